@@ -1,0 +1,17 @@
+//! drumline: dynamics of an underwater cable whose length changes in time.
+//!
+//! The physics is specified in `MODEL.md` (shared with the project) after Wang, Fung &
+//! Lee, J. Sound Vib. 1998. Layers, from the bottom:
+//!
+//! - [`banded`]: banded matrices and LU (all global linear algebra is banded);
+//! - [`config`]: the validated description of a run (what `case` produces);
+//! - [`model`]: the variable-domain finite-element cable, free of any solver type;
+//! - [`problem`]: the first-order forms of a second-order model that integrators consume;
+//! - [`solver`]: RK45 (in-house) and SUNDIALS CVODE / IDA behind one interface;
+//! - [`case`], [`output`], [`cli`]: case files, streamed outputs, the command line.
+
+pub mod banded;
+pub mod config;
+pub mod model;
+pub mod problem;
+pub mod solver;

@@ -1,0 +1,3 @@
+fn main() {
+    println!("drumline: command line not yet wired");
+}

@@ -1,0 +1,97 @@
+//! Numbering of the unknowns: node by node, `(u, v, w)` within a node, constrained
+//! components left out. With this order every global matrix is banded.
+
+use crate::config::{Dimension, EndCondition};
+
+/// Where each nodal component lives in `q` (`None` where it is constrained or not modelled).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layout {
+    elements: usize,
+    /// `index[node][c]`, nodes `0..=elements`, components `c` = 0 (u), 1 (v), 2 (w).
+    index: Vec<[Option<usize>; 3]>,
+    nq: usize,
+    half_bandwidth: usize,
+}
+
+impl Layout {
+    pub fn new(elements: usize, dimension: Dimension, end: EndCondition) -> Self {
+        let comps = dimension.components();
+        let mut index = vec![[None; 3]; elements + 1];
+        let mut next = 0;
+        for (node, slots) in index.iter_mut().enumerate().skip(1) {
+            for &c in comps {
+                if node < elements || end.is_free(c) {
+                    slots[c] = Some(next);
+                    next += 1;
+                }
+            }
+        }
+        let mut half_bandwidth = 0;
+        for e in 0..elements {
+            for a in index[e].iter().chain(&index[e + 1]).flatten() {
+                for b in index[e].iter().chain(&index[e + 1]).flatten() {
+                    half_bandwidth = half_bandwidth.max(usize::abs_diff(*a, *b));
+                }
+            }
+        }
+        Self {
+            elements,
+            index,
+            nq: next,
+            half_bandwidth,
+        }
+    }
+
+    pub fn elements(&self) -> usize {
+        self.elements
+    }
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+    pub fn half_bandwidth(&self) -> usize {
+        self.half_bandwidth
+    }
+
+    /// Index in `q` of component `c` of `node`.
+    #[inline]
+    pub fn dof(&self, node: usize, c: usize) -> Option<usize> {
+        self.index[node][c]
+    }
+
+    /// Nodal displacement vector (zeros where constrained).
+    #[inline]
+    pub fn nodal(&self, q: &[f64], node: usize) -> [f64; 3] {
+        let ix = &self.index[node];
+        [0, 1, 2].map(|c| ix[c].map_or(0.0, |i| q[i]))
+    }
+
+    /// `(node, component)` of unknown `i`.
+    pub fn locate(&self, i: usize) -> (usize, usize) {
+        for (node, ix) in self.index.iter().enumerate() {
+            for (c, slot) in ix.iter().enumerate() {
+                if *slot == Some(i) {
+                    return (node, c);
+                }
+            }
+        }
+        panic!("unknown {i} outside the layout of {} unknowns", self.nq)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_and_bandwidths() {
+        let l = Layout::new(4, Dimension::One, EndCondition::Fixed);
+        assert_eq!((l.nq(), l.half_bandwidth()), (3, 1));
+        let l = Layout::new(4, Dimension::Two, EndCondition::Guided);
+        assert_eq!((l.nq(), l.half_bandwidth()), (7, 3));
+        let l = Layout::new(4, Dimension::Three, EndCondition::Free);
+        assert_eq!((l.nq(), l.half_bandwidth()), (12, 5));
+        assert_eq!(l.locate(11), (4, 2));
+        let l = Layout::new(4, Dimension::One, EndCondition::Guided);
+        assert_eq!(l.nq(), 3);
+    }
+}

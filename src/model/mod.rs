@@ -1,0 +1,420 @@
+//! The variable-domain finite-element cable (MODEL.md sections 1-8).
+//!
+//! `n` linear elements on the fixed mesh `xi = x / l(t)` in `[0, 1]`; per component, the
+//! Lagrange equations are
+//! `rho l M0 q'' + rho l' (M0 + G1 - G1^T) q' + rho (l'' G1 - (l'^2/l) K2) q
+//!  + rho l l'' f0 (axial only) + dU/dq = Q`,
+//! plus the end mass in its free directions. [`CableModel`] implements
+//! [`SecondOrderProblem`]: forces, mass and the Jacobian blocks, nothing about solvers.
+
+pub mod elastic;
+pub mod element;
+pub mod fluid;
+pub mod layout;
+pub mod motion;
+
+use crate::banded::Banded;
+use crate::config::{Case, RateConvention, Shape, Strain, Tension};
+use crate::problem::{JacobianBlocks, SecondOrderProblem};
+use element::{ElementConstants, ElementKinematics, GAUSS2};
+use fluid::FluidModel;
+use layout::Layout;
+use motion::{AxialMotion, AxialState};
+use nalgebra::{Matrix3, Vector3};
+
+/// The cable of one case, discretised.
+#[derive(Debug, Clone)]
+pub struct CableModel {
+    case: Case,
+    layout: Layout,
+    elements: Vec<ElementConstants>,
+    motion: AxialMotion,
+    rho: f64,
+    ea: f64,
+    end_mass: f64,
+    fluid: Option<FluidModel>,
+}
+
+/// Why a case cannot be turned into a model.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    #[error("{0}")]
+    Invalid(String),
+}
+
+impl CableModel {
+    pub fn new(case: &Case) -> Result<Self, ModelError> {
+        let n = case.model.elements;
+        if n < 2 {
+            return Err(ModelError::Invalid(format!(
+                "model.elements = {n}: at least 2 are needed"
+            )));
+        }
+        let layout = Layout::new(n, case.model.dimension, case.end.condition);
+        let elements = (0..n)
+            .map(|e| ElementConstants::new(e as f64 / n as f64, (e + 1) as f64 / n as f64))
+            .collect();
+        let fluid = match (&case.fluid, case.cable.diameter) {
+            (None, _) => None,
+            (Some(f), Some(d)) => Some(FluidModel::new(f, d)),
+            (Some(_), None) => {
+                return Err(ModelError::Invalid(
+                    "cable.diameter is required with [fluid]".into(),
+                ))
+            }
+        };
+        Ok(Self {
+            layout,
+            elements,
+            motion: AxialMotion::new(case.cable.length, case.motion),
+            rho: case.cable.mass_per_length,
+            ea: case.cable.axial_stiffness,
+            end_mass: case.end.mass,
+            fluid,
+            case: case.clone(),
+        })
+    }
+
+    pub fn case(&self) -> &Case {
+        &self.case
+    }
+    pub fn layout(&self) -> &Layout {
+        &self.layout
+    }
+    pub fn motion(&self) -> &AxialMotion {
+        &self.motion
+    }
+    pub fn fluid(&self) -> Option<&FluidModel> {
+        self.fluid.as_ref()
+    }
+
+    /// Static tension `H` at `xi` when the length is `l`.
+    #[inline]
+    pub fn prestress(&self, xi: f64, l: f64) -> f64 {
+        match self.case.tension {
+            Tension::Gravity => self.case.gravity * (self.end_mass + self.rho * l * (1.0 - xi)),
+            Tension::Constant { value } => value,
+        }
+    }
+
+    /// `k = EA (1 + H/EA)^3`.
+    #[inline]
+    pub fn axial_modulus(&self, h: f64) -> f64 {
+        self.ea * (1.0 + h / self.ea).powi(3)
+    }
+
+    /// Element means of `H` and `k` (2-point Gauss: exact, `k` is cubic in `xi`).
+    #[inline]
+    fn element_prestress(&self, e: &ElementConstants, l: f64) -> (f64, f64) {
+        let mut hbar = 0.0;
+        let mut kbar = 0.0;
+        for (tau, w) in GAUSS2 {
+            let h = self.prestress(e.xi_a + tau * e.width(), l);
+            hbar += w * h;
+            kbar += w * self.axial_modulus(h);
+        }
+        (hbar, kbar)
+    }
+
+    fn kinematics(&self, e: usize, ax: &AxialState, q: &[f64], p: &[f64]) -> ElementKinematics {
+        let c = &self.elements[e];
+        ElementKinematics {
+            xi_a: c.xi_a,
+            xi_b: c.xi_b,
+            l: ax.l,
+            dl: ax.dl,
+            ddl: ax.ddl,
+            q: [
+                self.layout.nodal(q, e).into(),
+                self.layout.nodal(q, e + 1).into(),
+            ],
+            p: [
+                self.layout.nodal(p, e).into(),
+                self.layout.nodal(p, e + 1).into(),
+            ],
+        }
+    }
+
+    /// Elastic energy, force and tangent of element `e` (w.r.t. its node-`b` displacement).
+    fn element_elastic(
+        &self,
+        e: &ElementConstants,
+        l: f64,
+        qa: &[f64; 3],
+        qb: &[f64; 3],
+    ) -> elastic::ElasticPoint {
+        let (hbar, kbar) = self.element_prestress(e, l);
+        let s = (Vector3::from(*qb) - Vector3::from(*qa)) / (e.width() * l);
+        elastic::evaluate(self.case.model.strain, hbar, kbar, &s)
+    }
+
+    /// Scatter a 3-vector into `out` at the free components of `node`.
+    #[inline]
+    fn scatter_vec(&self, out: &mut [f64], node: usize, v: &Vector3<f64>) {
+        for c in 0..3 {
+            if let Some(i) = self.layout.dof(node, c) {
+                out[i] += v[c];
+            }
+        }
+    }
+
+    /// Scatter a 3x3 block coupling `row_node` and `col_node`.
+    #[inline]
+    fn scatter_block(&self, out: &mut Banded, row_node: usize, col_node: usize, b: &Matrix3<f64>) {
+        for r in 0..3 {
+            let Some(i) = self.layout.dof(row_node, r) else {
+                continue;
+            };
+            for c in 0..3 {
+                if let Some(j) = self.layout.dof(col_node, c) {
+                    out.add(i, j, b[(r, c)]);
+                }
+            }
+        }
+    }
+
+    /// Add `factor * a[i][j]` (a scalar element matrix) to every component's block.
+    #[inline]
+    fn scatter_scalar_matrix(&self, out: &mut Banded, e: usize, factor: f64, a: &[[f64; 2]; 2]) {
+        for c in 0..3 {
+            for (i, row) in a.iter().enumerate() {
+                let Some(gi) = self.layout.dof(e + i, c) else {
+                    continue;
+                };
+                for (j, v) in row.iter().enumerate() {
+                    if let Some(gj) = self.layout.dof(e + j, c) {
+                        out.add(gi, gj, factor * v);
+                    }
+                }
+            }
+        }
+    }
+
+    /// Is the lower end free axially (the end mass moves with `l''`)?
+    fn end_free_axially(&self) -> bool {
+        self.case.end.condition.is_free(0)
+    }
+
+    /// The initial state `y0 = (q0, p0)` (MODEL.md section 8).
+    pub fn initial_state(&self) -> Vec<f64> {
+        let nq = self.layout.nq();
+        let mut y = vec![0.0; 2 * nq];
+        let l0 = self.case.cable.length;
+        let dl0 = self.motion.at(0.0).dl;
+        let shapes = [
+            self.case.initial.u,
+            self.case.initial.v,
+            self.case.initial.w,
+        ];
+        let n = self.layout.elements();
+        for node in 1..=n {
+            let xi = node as f64 / n as f64;
+            for (c, shape) in shapes.iter().enumerate() {
+                if let Some(i) = self.layout.dof(node, c) {
+                    let (value, slope) = shape_value(shape, xi, l0);
+                    y[i] = value;
+                    // d/dt|_xi = d/dt|_x + xi l' d_x, with d_t|_x = 0 (fixed-x).
+                    if self.case.initial.rate == RateConvention::FixedX {
+                        y[nq + i] = xi * dl0 * slope / l0;
+                    }
+                }
+            }
+        }
+        y
+    }
+
+    /// Displacement `(u, v, w)` at `x / l(t) = xi` from `q` (the first half of `y`).
+    pub fn displacement_at(&self, q: &[f64], xi: f64) -> [f64; 3] {
+        let n = self.layout.elements();
+        let s = xi.clamp(0.0, 1.0) * n as f64;
+        let e = (s.floor() as usize).min(n - 1);
+        let tau = s - e as f64;
+        let a = self.layout.nodal(q, e);
+        let b = self.layout.nodal(q, e + 1);
+        [0, 1, 2].map(|c| (1.0 - tau) * a[c] + tau * b[c])
+    }
+
+    /// Kinetic energy `T` (cable with the transport velocity, and the end mass in its free
+    /// directions; plus the fluid's added mass when present) and strain energy `U`.
+    pub fn energies(&self, t: f64, y: &[f64]) -> (f64, f64) {
+        let nq = self.layout.nq();
+        let (q, p) = y.split_at(nq);
+        let ax = self.motion.at(t);
+        let mut kinetic = 0.0;
+        let mut strain = 0.0;
+        for (e, c) in self.elements.iter().enumerate() {
+            let ek = self.kinematics(e, &ax, q, p);
+            // V is linear in xi on an element: the 2-point rule is exact for |V|^2.
+            for (tau, w) in GAUSS2 {
+                kinetic += 0.5 * self.rho * ax.l * c.width() * w * ek.velocity(tau).norm_squared();
+            }
+            if let Some(f) = &self.fluid {
+                kinetic += f.element_kinetic_energy(&ek);
+            }
+            let pt = self.element_elastic(
+                c,
+                ax.l,
+                &self.layout.nodal(q, e),
+                &self.layout.nodal(q, e + 1),
+            );
+            strain += ax.l * c.width() * pt.energy;
+        }
+        let n = self.layout.elements();
+        let pe = self.layout.nodal(p, n);
+        let mut v_end = [ax.dl + pe[0], pe[1], pe[2]];
+        for (c, v) in v_end.iter_mut().enumerate() {
+            if !self.case.end.condition.is_free(c) {
+                *v = 0.0;
+            }
+        }
+        kinetic += 0.5 * self.end_mass * v_end.iter().map(|v| v * v).sum::<f64>();
+        (kinetic, strain)
+    }
+
+    /// Total mechanical energy `T + U`.
+    pub fn energy(&self, t: f64, y: &[f64]) -> f64 {
+        let (k, u) = self.energies(t, y);
+        k + u
+    }
+}
+
+/// Value and `s`-derivative of an initial shape at `s = x / l0`.
+fn shape_value(shape: &Shape, s: f64, l0: f64) -> (f64, f64) {
+    use std::f64::consts::PI;
+    match *shape {
+        Shape::Zero => (0.0, 0.0),
+        Shape::Sine { amplitude: b } => (b * (PI * s).sin(), b * PI * (PI * s).cos()),
+        Shape::Linear { amplitude: b } => (b * s, b),
+        Shape::TensionConsistent { b } => {
+            let a = -PI * b * b / (8.0 * l0);
+            (
+                a * (2.0 * PI * s).sin(),
+                a * 2.0 * PI * (2.0 * PI * s).cos(),
+            )
+        }
+    }
+}
+
+impl SecondOrderProblem for CableModel {
+    fn nq(&self) -> usize {
+        self.layout.nq()
+    }
+
+    fn half_bandwidth(&self) -> usize {
+        self.layout.half_bandwidth()
+    }
+
+    fn forces(&self, t: f64, q: &[f64], p: &[f64], h: &mut [f64]) {
+        h.fill(0.0);
+        let ax = self.motion.at(t);
+        let rho = self.rho;
+        let cg = rho * ax.dl; // gyroscopic/transport factor on p
+        let ck = rho * (ax.ddl); // on G1 q
+        let ck2 = -rho * ax.dl * ax.dl / ax.l; // on K2 q
+        for (e, c) in self.elements.iter().enumerate() {
+            let (qa, qb) = (self.layout.nodal(q, e), self.layout.nodal(q, e + 1));
+            let (pa, pb) = (self.layout.nodal(p, e), self.layout.nodal(p, e + 1));
+            let qn = [qa, qb];
+            let pn = [pa, pb];
+            let mut fe = [Vector3::zeros(); 2];
+            for i in 0..2 {
+                for j in 0..2 {
+                    let a = cg * c.gyro[i][j];
+                    let b = ck * c.g1[i][j] + ck2 * c.k2[i][j];
+                    for comp in 0..3 {
+                        fe[i][comp] += a * pn[j][comp] + b * qn[j][comp];
+                    }
+                }
+                fe[i].x += rho * ax.l * ax.ddl * c.f0[i];
+            }
+            let pt = self.element_elastic(c, ax.l, &qa, &qb);
+            fe[0] -= pt.force;
+            fe[1] += pt.force;
+            if let Some(f) = &self.fluid {
+                let r = f.element_forces(&self.kinematics(e, &ax, q, p));
+                fe[0] += r[0];
+                fe[1] += r[1];
+            }
+            self.scatter_vec(h, e, &fe[0]);
+            self.scatter_vec(h, e + 1, &fe[1]);
+        }
+        if self.end_free_axially() {
+            if let Some(i) = self.layout.dof(self.layout.elements(), 0) {
+                h[i] += self.end_mass * ax.ddl;
+            }
+        }
+    }
+
+    fn mass(&self, t: f64, q: &[f64], m: &mut Banded) {
+        m.set_zero();
+        let ax = self.motion.at(t);
+        for (e, c) in self.elements.iter().enumerate() {
+            self.scatter_scalar_matrix(m, e, self.rho * ax.l, &c.m0);
+        }
+        let n = self.layout.elements();
+        for comp in 0..3 {
+            if let Some(i) = self.layout.dof(n, comp) {
+                m.add(i, i, self.end_mass);
+            }
+        }
+        if let Some(f) = &self.fluid {
+            let zeros = vec![0.0; q.len()];
+            for e in 0..self.elements.len() {
+                // Added mass depends on the tangent only, not on the rates.
+                let blocks = f.element_mass(&self.kinematics(e, &ax, q, &zeros));
+                for (i, row) in blocks.iter().enumerate() {
+                    for (j, b) in row.iter().enumerate() {
+                        self.scatter_block(m, e + i, e + j, b);
+                    }
+                }
+            }
+        }
+    }
+
+    fn jacobian(&self, t: f64, q: &[f64], p: &[f64], pdot: &[f64], jac: &mut JacobianBlocks) {
+        jac.set_zero();
+        self.mass(t, q, &mut jac.m);
+        let ax = self.motion.at(t);
+        let rho = self.rho;
+        for (e, c) in self.elements.iter().enumerate() {
+            self.scatter_scalar_matrix(&mut jac.c, e, rho * ax.dl, &c.gyro);
+            self.scatter_scalar_matrix(&mut jac.k, e, rho * ax.ddl, &c.g1);
+            self.scatter_scalar_matrix(&mut jac.k, e, -rho * ax.dl * ax.dl / ax.l, &c.k2);
+            let (qa, qb) = (self.layout.nodal(q, e), self.layout.nodal(q, e + 1));
+            let pt = self.element_elastic(c, ax.l, &qa, &qb);
+            // s = (q_b - q_a) / (h l): d(force_b)/dq_b = tangent / (h l), and so on.
+            let kt = pt.tangent / (c.width() * ax.l);
+            self.scatter_block(&mut jac.k, e, e, &kt);
+            self.scatter_block(&mut jac.k, e + 1, e + 1, &kt);
+            self.scatter_block(&mut jac.k, e, e + 1, &(-kt));
+            self.scatter_block(&mut jac.k, e + 1, e, &(-kt));
+            if let Some(f) = &self.fluid {
+                let ek = self.kinematics(e, &ax, q, p);
+                let pd = [
+                    self.layout.nodal(pdot, e).into(),
+                    self.layout.nodal(pdot, e + 1).into(),
+                ];
+                let (bc, bk) = f.element_jacobian(&ek, &pd);
+                for i in 0..2 {
+                    for j in 0..2 {
+                        self.scatter_block(&mut jac.c, e + i, e + j, &bc[i][j]);
+                        self.scatter_block(&mut jac.k, e + i, e + j, &bk[i][j]);
+                    }
+                }
+            }
+        }
+    }
+
+    fn coordinate_name(&self, i: usize) -> String {
+        let (node, c) = self.layout.locate(i);
+        let xi = node as f64 / self.layout.elements() as f64;
+        format!("{} at node {node} (x/l = {xi:.4})", ["u", "v", "w"][c])
+    }
+}
+
+impl CableModel {
+    /// Is the strain law non-linear?
+    pub fn is_nonlinear(&self) -> bool {
+        self.case.model.strain == Strain::Nonlinear
+    }
+}

@@ -1,0 +1,159 @@
+//! Prescribed axial motion `l(t)` (MODEL.md section 4).
+
+use crate::config::Motion;
+
+/// `l`, `l'`, `l''` at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxialState {
+    pub l: f64,
+    pub dl: f64,
+    pub ddl: f64,
+}
+
+/// The length history of one run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxialMotion {
+    pub l0: f64,
+    pub law: Motion,
+}
+
+impl AxialMotion {
+    pub fn new(l0: f64, law: Motion) -> Self {
+        Self { l0, law }
+    }
+
+    pub fn at(&self, t: f64) -> AxialState {
+        match self.law {
+            Motion::Fixed => AxialState {
+                l: self.l0,
+                dl: 0.0,
+                ddl: 0.0,
+            },
+            Motion::ConstantSpeed { v0 } => AxialState {
+                l: self.l0 + v0 * t,
+                dl: v0,
+                ddl: 0.0,
+            },
+            Motion::Sinusoidal { v0, v1, omega } => {
+                let (s, c) = (omega * t).sin_cos();
+                AxialState {
+                    l: self.l0 + v0 * t + v1 / omega * (1.0 - c),
+                    dl: v0 + v1 * s,
+                    ddl: omega * v1 * c,
+                }
+            }
+        }
+    }
+
+    /// The first time in `[0, t_end]` at which `l(t) <= l_min`, if any.
+    ///
+    /// Constant speed is solved exactly. For the sinusoidal law the length is sampled
+    /// at 64 points per period (and at least 4096 over the run) and the first crossing
+    /// is refined by bisection: between samples `l` can dip by at most
+    /// `|v1| * pi / 64 / omega`, which the check adds as a margin before bisecting.
+    pub fn first_time_at_or_below(&self, l_min: f64, t_end: f64) -> Option<f64> {
+        if self.l0 <= l_min {
+            return Some(0.0);
+        }
+        match self.law {
+            Motion::Fixed => None,
+            Motion::ConstantSpeed { v0 } => {
+                if v0 >= 0.0 {
+                    return None;
+                }
+                let t = (self.l0 - l_min) / -v0;
+                (t <= t_end).then_some(t)
+            }
+            Motion::Sinusoidal { v1, omega, .. } => {
+                let period = 2.0 * std::f64::consts::PI / omega;
+                let n = ((t_end / period) * 64.0).ceil().max(4096.0) as u64;
+                let dt = t_end / n as f64;
+                let margin = v1.abs() * dt; // |l'| <= |v0| + |v1|; v0 handled by sampling
+                let mut prev = 0.0;
+                for k in 1..=n {
+                    let t = k as f64 * dt;
+                    let l = self.at(t).l;
+                    let lmid = self.at(t - 0.5 * dt).l;
+                    if l <= l_min || lmid - margin <= l_min {
+                        // Refine on the finer grid of the interval.
+                        let m = 256;
+                        for j in 1..=m {
+                            let tj = prev + (t - prev) * j as f64 / m as f64;
+                            if self.at(tj).l <= l_min {
+                                return Some(self.bisect(
+                                    l_min,
+                                    prev + (t - prev) * (j - 1) as f64 / m as f64,
+                                    tj,
+                                ));
+                            }
+                        }
+                    }
+                    prev = t;
+                }
+                None
+            }
+        }
+    }
+
+    fn bisect(&self, l_min: f64, mut a: f64, mut b: f64) -> f64 {
+        for _ in 0..100 {
+            let m = 0.5 * (a + b);
+            if self.at(m).l <= l_min {
+                b = m;
+            } else {
+                a = m;
+            }
+        }
+        b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn retraction_from_half_a_metre_at_one_metre_per_second_ends_at_half_a_second() {
+        let m = AxialMotion::new(0.5, Motion::ConstantSpeed { v0: -1.0 });
+        assert_eq!(m.first_time_at_or_below(0.0, 1.0), Some(0.5));
+        assert_eq!(m.first_time_at_or_below(0.0, 0.4), None);
+        assert!((m.first_time_at_or_below(0.1, 1.0).unwrap() - 0.4).abs() < 1e-15);
+    }
+
+    #[test]
+    fn sinusoidal_derivatives_match_finite_differences() {
+        let m = AxialMotion::new(
+            0.5,
+            Motion::Sinusoidal {
+                v0: 0.1,
+                v1: 0.5,
+                omega: 7.0,
+            },
+        );
+        let h = 1e-6;
+        for &t in &[0.0, 0.3, 1.1] {
+            let s = m.at(t);
+            let dl = (m.at(t + h).l - m.at(t - h).l) / (2.0 * h);
+            let ddl = (m.at(t + h).dl - m.at(t - h).dl) / (2.0 * h);
+            // Central differences: error ~ h^2 |l'''| / 6 ~ 1e-12 * omega^2 v1.
+            assert!((dl - s.dl).abs() < 1e-8, "{dl} {}", s.dl);
+            assert!((ddl - s.ddl).abs() < 1e-7, "{ddl} {}", s.ddl);
+        }
+    }
+
+    #[test]
+    fn sinusoidal_retraction_crossing_is_found() {
+        // v0 = -0.5 drifts down; crossing l = 0 well before 10 s.
+        let m = AxialMotion::new(
+            0.5,
+            Motion::Sinusoidal {
+                v0: -0.5,
+                v1: 0.5,
+                omega: 20.0,
+            },
+        );
+        let t = m.first_time_at_or_below(0.0, 10.0).unwrap();
+        assert!(m.at(t).l.abs() < 1e-9);
+        assert!(m.at(t * 0.999).l > 0.0);
+    }
+}

@@ -1,0 +1,353 @@
+//! The interface between physics and integrators.
+//!
+//! A mechanical model is a second-order system `M(t, q) q'' + h(t, q, q') = 0` with banded
+//! `M` (MODEL.md section 7). [`SecondOrderProblem`] is all a model provides: forces, mass,
+//! and the three Jacobian blocks. [`FirstOrderSystem`] turns it into the first-order forms
+//! every integrator consumes, with `y = (q, p)`, `p = q'`:
+//!
+//! - the explicit right-hand side `f = (p, -M^{-1} h)` (RK45, CVODE);
+//! - the implicit residual `R(t, y, y') = (q' - p, M p' + h)` (IDA);
+//! - the Newton solves of CVODE (`I - gamma J`) and IDA (`dR/dy + cj dR/dy'`), both reduced
+//!   to one banded system of the size of `q` (never forming `M^{-1}`).
+//!
+//! The adapter owns all scratch space, so no evaluation allocates.
+
+use crate::banded::{Banded, BandedLu, Singular};
+
+/// The banded Jacobian blocks of `R_p = M p' + h`: `M = dR_p/dp'`, `C = dR_p/dp`,
+/// `K = dR_p/dq` (including `d(M p')/dq` when the mass depends on `q`).
+#[derive(Debug, Clone)]
+pub struct JacobianBlocks {
+    pub m: Banded,
+    pub c: Banded,
+    pub k: Banded,
+}
+
+impl JacobianBlocks {
+    pub fn zeros(n: usize, half_bandwidth: usize) -> Self {
+        let z = Banded::zeros(n, half_bandwidth, half_bandwidth);
+        Self {
+            m: z.clone(),
+            c: z.clone(),
+            k: z,
+        }
+    }
+    pub fn set_zero(&mut self) {
+        self.m.set_zero();
+        self.c.set_zero();
+        self.k.set_zero();
+    }
+}
+
+/// A banded second-order mechanical system. Implementations are pure functions of their
+/// arguments (`&self`): no solver types, no hidden state.
+pub trait SecondOrderProblem {
+    /// Number of generalised coordinates `q`.
+    fn nq(&self) -> usize;
+    /// Half-bandwidth of `M`, `C`, `K` (same below and above the diagonal).
+    fn half_bandwidth(&self) -> usize;
+    /// `h(t, q, p)`: everything in `R_p` except `M p'`. Overwrites `h`.
+    fn forces(&self, t: f64, q: &[f64], p: &[f64], h: &mut [f64]);
+    /// `M(t, q)`. Overwrites `m` (shape `nq`, `half_bandwidth`).
+    fn mass(&self, t: f64, q: &[f64], m: &mut Banded);
+    /// The three blocks at `(t, q, p, p')`. Overwrites `jac`.
+    fn jacobian(&self, t: f64, q: &[f64], p: &[f64], pdot: &[f64], jac: &mut JacobianBlocks);
+    /// A human-readable name of unknown `i` of `q` (for error messages).
+    fn coordinate_name(&self, i: usize) -> String {
+        format!("q[{i}]")
+    }
+}
+
+/// Why an evaluation of the first-order system could not be completed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EvalError {
+    #[error("non-finite {what} at t = {t:.6e} s in {name}")]
+    NonFinite {
+        what: &'static str,
+        t: f64,
+        index: usize,
+        name: String,
+    },
+    #[error("singular {what} at t = {t:.6e} s ({source})")]
+    Singular {
+        what: &'static str,
+        t: f64,
+        source: Singular,
+    },
+}
+
+impl EvalError {
+    /// Is this failure one a step-size reduction can cure? (Only singular Newton matrices:
+    /// a singular mass matrix or a NaN is a property of the state, not of the step.)
+    pub fn is_recoverable(&self) -> bool {
+        matches!(self, EvalError::Singular { what, .. } if *what == "Newton matrix")
+    }
+}
+
+/// Counters that the adapter fills in on behalf of every method.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct EvalCounts {
+    pub rhs_evals: u64,
+    pub residual_evals: u64,
+    pub jacobian_evals: u64,
+    pub linear_setups: u64,
+    pub linear_solves: u64,
+}
+
+/// Which Newton combination is currently factored.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Factored {
+    None,
+    /// CVODE: `M + gamma C + gamma^2 K`, solving for `x_p`.
+    Cvode {
+        gamma: f64,
+    },
+    /// IDA: `K + cj C + cj^2 M`, solving for `x_q`.
+    Ida {
+        cj: f64,
+    },
+}
+
+/// First-order forms of a [`SecondOrderProblem`], with all scratch space.
+pub struct FirstOrderSystem<'a> {
+    problem: &'a dyn SecondOrderProblem,
+    nq: usize,
+    m: Banded,
+    m_lu: BandedLu,
+    jac: JacobianBlocks,
+    newton: Banded,
+    newton_lu: BandedLu,
+    factored: Factored,
+    h: Vec<f64>,
+    pdot: Vec<f64>,
+    tmp: Vec<f64>,
+    pub counts: EvalCounts,
+}
+
+impl<'a> FirstOrderSystem<'a> {
+    pub fn new(problem: &'a dyn SecondOrderProblem) -> Self {
+        let nq = problem.nq();
+        let b = problem.half_bandwidth();
+        let m = Banded::zeros(nq, b, b);
+        let m_lu = BandedLu::new_for(&m);
+        Self {
+            problem,
+            nq,
+            newton: m.clone(),
+            newton_lu: BandedLu::new_for(&m),
+            m,
+            m_lu,
+            jac: JacobianBlocks::zeros(nq, b),
+            factored: Factored::None,
+            h: vec![0.0; nq],
+            pdot: vec![0.0; nq],
+            tmp: vec![0.0; nq],
+            counts: EvalCounts::default(),
+        }
+    }
+
+    pub fn problem(&self) -> &'a dyn SecondOrderProblem {
+        self.problem
+    }
+
+    /// Length of `q`.
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// Length of `y = (q, p)`.
+    pub fn len(&self) -> usize {
+        2 * self.nq
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nq == 0
+    }
+
+    fn check_finite(
+        &self,
+        what: &'static str,
+        t: f64,
+        v: &[f64],
+        offset: usize,
+    ) -> Result<(), EvalError> {
+        match v.iter().position(|x| !x.is_finite()) {
+            None => Ok(()),
+            Some(i) => {
+                let name = self.problem.coordinate_name(i);
+                let name = if offset == 0 {
+                    name
+                } else {
+                    format!("the rate of {name}")
+                };
+                Err(EvalError::NonFinite {
+                    what,
+                    t,
+                    index: offset + i,
+                    name,
+                })
+            }
+        }
+    }
+
+    /// `pdot = -M^{-1} h` into `self.pdot` (shared by the RHS and the CVODE setup).
+    fn accelerations(&mut self, t: f64, q: &[f64], p: &[f64]) -> Result<(), EvalError> {
+        self.check_finite("state", t, q, 0)?;
+        self.check_finite("state", t, p, self.nq)?;
+        self.problem.forces(t, q, p, &mut self.h);
+        self.check_finite("force", t, &self.h, 0)?;
+        self.problem.mass(t, q, &mut self.m);
+        self.m_lu
+            .factor(&self.m)
+            .map_err(|source| EvalError::Singular {
+                what: "mass matrix",
+                t,
+                source,
+            })?;
+        for (a, h) in self.pdot.iter_mut().zip(&self.h) {
+            *a = -h;
+        }
+        self.m_lu.solve_in_place(&mut self.pdot);
+        Ok(())
+    }
+
+    /// `ydot = f(t, y) = (p, -M^{-1} h)`.
+    pub fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), EvalError> {
+        let n = self.nq;
+        let (q, p) = y.split_at(n);
+        self.counts.rhs_evals += 1;
+        self.accelerations(t, q, p)?;
+        ydot[..n].copy_from_slice(p);
+        ydot[n..].copy_from_slice(&self.pdot);
+        Ok(())
+    }
+
+    /// `r = R(t, y, y') = (q' - p, M p' + h)`.
+    pub fn residual(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        yp: &[f64],
+        r: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let n = self.nq;
+        let (q, p) = y.split_at(n);
+        let (qd, pd) = yp.split_at(n);
+        self.counts.residual_evals += 1;
+        self.check_finite("state", t, q, 0)?;
+        self.check_finite("state", t, p, n)?;
+        let (rq, rp) = r.split_at_mut(n);
+        for ((r, a), b) in rq.iter_mut().zip(qd).zip(p) {
+            *r = a - b;
+        }
+        self.problem.forces(t, q, p, rp);
+        self.problem.mass(t, q, &mut self.m);
+        self.m.mul_add(1.0, pd, rp);
+        self.check_finite("residual", t, rp, 0)?;
+        Ok(())
+    }
+
+    /// Consistent initial rates: `y' = (p, -M^{-1} h)` (the residual's only solution).
+    pub fn consistent_rates(&mut self, t: f64, y: &[f64], yp: &mut [f64]) -> Result<(), EvalError> {
+        self.rhs(t, y, yp)
+    }
+
+    /// Evaluate `M, C, K` at `(t, y)` with `p' = f_p(t, y)` and factor
+    /// `M + gamma C + gamma^2 K` for [`Self::solve_cvode`].
+    pub fn setup_cvode(&mut self, t: f64, y: &[f64], gamma: f64) -> Result<(), EvalError> {
+        let n = self.nq;
+        let (q, p) = y.split_at(n);
+        self.accelerations(t, q, p)?;
+        self.problem.jacobian(t, q, p, &self.pdot, &mut self.jac);
+        self.counts.jacobian_evals += 1;
+        self.refactor_cvode(t, gamma)
+    }
+
+    /// Refactor with the last blocks for a new `gamma` (cheap: `O(n)`).
+    pub fn refactor_cvode(&mut self, t: f64, gamma: f64) -> Result<(), EvalError> {
+        let j = &self.jac;
+        self.newton
+            .assign_combination(1.0, &j.m, gamma, &j.c, gamma * gamma, &j.k);
+        self.factor_newton(t)?;
+        self.factored = Factored::Cvode { gamma };
+        Ok(())
+    }
+
+    /// The `gamma` of the current CVODE factorisation, if any.
+    pub fn cvode_gamma(&self) -> Option<f64> {
+        match self.factored {
+            Factored::Cvode { gamma } => Some(gamma),
+            _ => None,
+        }
+    }
+
+    /// Solve `(I - gamma J) x = b` in place, `J = df/dy`, with the factored `gamma`:
+    /// `(M + gamma C + gamma^2 K) x_p = M b_p - gamma K b_q`, `x_q = b_q + gamma x_p`.
+    pub fn solve_cvode(&mut self, b: &mut [f64]) {
+        let gamma = self.cvode_gamma().expect("solve_cvode before setup_cvode");
+        let n = self.nq;
+        self.counts.linear_solves += 1;
+        let (bq, bp) = b.split_at_mut(n);
+        self.tmp.fill(0.0);
+        self.jac.m.mul_add(1.0, bp, &mut self.tmp);
+        self.jac.k.mul_add(-gamma, bq, &mut self.tmp);
+        self.newton_lu.solve_in_place(&mut self.tmp);
+        for ((xq, xp), t) in bq.iter_mut().zip(bp.iter_mut()).zip(&self.tmp) {
+            *xp = *t;
+            *xq += gamma * t;
+        }
+    }
+
+    /// Evaluate `M, C, K` at `(t, y, y')` and factor `K + cj C + cj^2 M` for
+    /// [`Self::solve_ida`].
+    pub fn setup_ida(&mut self, t: f64, y: &[f64], yp: &[f64], cj: f64) -> Result<(), EvalError> {
+        let n = self.nq;
+        let (q, p) = y.split_at(n);
+        self.check_finite("state", t, q, 0)?;
+        self.check_finite("state", t, p, n)?;
+        self.problem.jacobian(t, q, p, &yp[n..], &mut self.jac);
+        self.counts.jacobian_evals += 1;
+        let j = &self.jac;
+        self.newton
+            .assign_combination(cj * cj, &j.m, cj, &j.c, 1.0, &j.k);
+        self.factor_newton(t)?;
+        self.factored = Factored::Ida { cj };
+        Ok(())
+    }
+
+    /// Solve `[[cj I, -I], [K, C + cj M]] x = b` in place:
+    /// `(K + cj C + cj^2 M) x_q = b_p + (C + cj M) b_q`, `x_p = cj x_q - b_q`.
+    pub fn solve_ida(&mut self, b: &mut [f64]) {
+        let Factored::Ida { cj } = self.factored else {
+            panic!("solve_ida before setup_ida")
+        };
+        let n = self.nq;
+        self.counts.linear_solves += 1;
+        let (bq, bp) = b.split_at_mut(n);
+        self.tmp.copy_from_slice(bp);
+        self.jac.c.mul_add(1.0, bq, &mut self.tmp);
+        self.jac.m.mul_add(cj, bq, &mut self.tmp);
+        self.newton_lu.solve_in_place(&mut self.tmp);
+        for ((xq, xp), t) in bq.iter_mut().zip(bp.iter_mut()).zip(&self.tmp) {
+            *xp = cj * t - *xq;
+            *xq = *t;
+        }
+    }
+
+    fn factor_newton(&mut self, t: f64) -> Result<(), EvalError> {
+        self.counts.linear_setups += 1;
+        self.factored = Factored::None;
+        self.newton_lu
+            .factor(&self.newton)
+            .map_err(|source| EvalError::Singular {
+                what: "Newton matrix",
+                t,
+                source,
+            })
+    }
+
+    /// The last evaluated blocks (for tests and diagnostics).
+    pub fn blocks(&self) -> &JacobianBlocks {
+        &self.jac
+    }
+}

@@ -11,6 +11,7 @@
 //! - [`case`], [`output`], [`cli`]: case files, streamed outputs, the command line.
 
 pub mod banded;
+pub mod case;
 pub mod config;
 pub mod model;
 pub mod problem;

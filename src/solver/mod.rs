@@ -4,7 +4,7 @@
 
 pub mod rk45;
 
-use crate::config::SolverOptions;
+use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};
 use serde::{Deserialize, Serialize};
 
@@ -136,6 +136,11 @@ pub trait Integrator {
         interval: f64,
         sink: &mut dyn SampleSink,
     ) -> Result<Solution, SolveError>;
+}
+
+/// The integrator for a method. (RK45, CVODE and IDA register here as they land.)
+pub fn integrator_for(method: Method) -> Result<Box<dyn Integrator>, String> {
+    Err(format!("method `{}` is not available yet", method.name()))
 }
 
 #[cfg(test)]

@@ -1,18 +1,65 @@
 //! Case files: TOML in, a validated [`Case`](crate::config::Case) out.
 //!
-//! (Contract only: the parser and validator are being written.)
+//! The text is parsed with `toml_edit` (which keeps the text of every value, so that a
+//! probe written `1.0` is labelled "1.0"), the `--set` overrides are applied to the
+//! document, every key is checked against the schema (unknown keys are refused with
+//! the nearest valid name), and the case is built section by section, refusing the
+//! first value out of its physical range or combination that does not fit, before any
+//! work is done. The first refusal is reported: its key and its reason.
+//!
+//! Modules: [`schema`] (valid names, suggestions), [`overrides`] (`--set`),
+//! [`reader`] (typed access), [`ranges`] (numeric ranges), [`limits`] (memory, the
+//! first natural frequency, the length history), [`build`] (assembly).
+
+mod build;
+mod limits;
+mod overrides;
+mod ranges;
+mod reader;
+mod schema;
 
 use crate::config::Case;
 use std::path::Path;
+use toml_edit::DocumentMut;
+
+pub use limits::MEMORY_LIMIT_BYTES;
+
+/// Process exit status for a refused case (bad input).
+pub const EXIT_BAD_INPUT: i32 = 2;
 
 /// A case refused before any work: which key, and why.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("`{key}`: {reason}")]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CaseError {
     /// Dotted key path, e.g. `cable.length` (empty for whole-file problems).
     pub key: String,
     pub reason: String,
 }
+
+impl CaseError {
+    pub fn new(key: &str, reason: impl Into<String>) -> Self {
+        Self {
+            key: key.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    /// The process exit status for this error: always [`EXIT_BAD_INPUT`].
+    pub fn exit_code(&self) -> i32 {
+        EXIT_BAD_INPUT
+    }
+}
+
+impl std::fmt::Display for CaseError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "{}", self.reason)
+        } else {
+            write!(f, "`{}`: {}", self.key, self.reason)
+        }
+    }
+}
+
+impl std::error::Error for CaseError {}
 
 /// Read, override (`key.path=value`, TOML syntax) and validate a case file.
 pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
@@ -20,13 +67,27 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
         key: String::new(),
         reason: format!("cannot read {}: {e}", path.display()),
     })?;
-    parse(&text, overrides)
+    parse(&text, overrides).map_err(|e| {
+        if e.key.is_empty() {
+            CaseError::new("", format!("{}: {}", path.display(), e.reason))
+        } else {
+            e
+        }
+    })
 }
 
 /// Parse, override and validate case text.
-pub fn parse(_text: &str, _overrides: &[String]) -> Result<Case, CaseError> {
-    Err(CaseError {
-        key: String::new(),
-        reason: "case parsing is not implemented yet".into(),
-    })
+///
+/// `overrides` are `key.path=value` with the value in TOML syntax
+/// (`model.elements=64`, `initial.v={shape="sine",amplitude=0.01}`; a bare word such
+/// as `motion.law=fixed` is read as a string). They are applied to the document before
+/// validation, so an overridden value is checked exactly like one in the file, and an
+/// unknown override key is refused like an unknown file key.
+pub fn parse(text: &str, overrides: &[String]) -> Result<Case, CaseError> {
+    let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| {
+        CaseError::new("", format!("not valid TOML: {}", e.to_string().trim_end()))
+    })?;
+    overrides::apply(&mut doc, overrides)?;
+    schema::check_keys(doc.as_table())?;
+    build::case(doc.as_table())
 }

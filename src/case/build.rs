@@ -1,0 +1,701 @@
+//! Building a validated [`Case`] from the (already key-checked) document, section by
+//! section, refusing the first value out of range or combination that does not fit.
+
+use super::limits::{self, MEMORY_LIMIT_BYTES};
+use super::ranges::{check, short, Range};
+use super::reader::{value_number, value_vector3, wrong_type, wrong_value_type, Section};
+use super::CaseError;
+use crate::config::*;
+use toml_edit::{TableLike, Value};
+
+// Ranges (see `ranges` for why the upper bounds exist).
+const LENGTH: Range = Range::size(1e-6, 1e5, "m");
+const MASS_PER_LENGTH: Range = Range::size(1e-9, 1e6, "kg/m");
+const AXIAL_STIFFNESS: Range = Range::size(1e-6, 1e15, "N");
+const DIAMETER: Range = Range::size(1e-6, 1e2, "m");
+const END_MASS: Range = Range::non_negative(1e12, "kg");
+const END_WEIGHT: Range = Range::non_negative(1e13, "N");
+const GRAVITY: Range = Range::size(1e-3, 1e3, "m/s^2");
+const TENSION: Range = Range::size(1e-9, 1e15, "N");
+const SPEED: Range = Range::magnitude(1e4, "m/s");
+const OMEGA: Range = Range::positive(1e9, "rad/s");
+const OMEGA_RATIO: Range = Range::positive(1e6, "");
+const TIME: Range = Range::positive(1e9, "s");
+const STEP: Range = Range::non_negative(1e9, "s");
+const TOLERANCE: Range = Range::positive(1e300, "");
+const FLUID_DENSITY: Range = Range::size(1e-6, 1e5, "kg/m^3");
+const VISCOSITY: Range = Range::size(1e-12, 1e6, "Pa s");
+const CURRENT: Range = Range::magnitude(1e3, "m/s");
+const DEPTH: Range = Range::magnitude(1e6, "m");
+const COEFFICIENT: Range = Range::non_negative(1e3, "");
+/// More samples than this would write gigabytes of CSV.
+const MAX_SAMPLES: f64 = 1e8;
+
+pub(crate) const DEFAULT_GRAVITY: f64 = 9.81;
+const DEFAULT_ELEMENTS: i64 = 16;
+const DEFAULT_RTOL: f64 = 1e-6;
+const DEFAULT_ATOL: f64 = 1e-10;
+const DEFAULT_MAX_STEPS: i64 = 1_000_000;
+const DEFAULT_MAX_ORDER: i64 = 5;
+/// Default probes, as written in a case file.
+const DEFAULT_PROBES: [(&str, f64); 4] = [("0.25", 0.25), ("0.5", 0.5), ("0.75", 0.75), ("1.0", 1.0)];
+
+/// A number at `name`, checked against `range`.
+fn number(s: &Section, name: &str, range: Range) -> Result<Option<f64>, CaseError> {
+    s.number(name)?
+        .map(|x| check(&s.key(name), x, range))
+        .transpose()
+}
+
+fn required_number(s: &Section, name: &str, range: Range) -> Result<f64, CaseError> {
+    let x = number(s, name, range)?;
+    s.required(name, x)
+}
+
+pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
+    let root = Section::root(root);
+    let title = root.string("title")?.unwrap_or("").to_string();
+
+    let cable_s = root.section("cable")?;
+    let cable = cable(&cable_s)?;
+
+    let tension_s = root.section("tension")?;
+    let gravity = number(&tension_s, "gravity", GRAVITY)?.unwrap_or(DEFAULT_GRAVITY);
+    let tension = tension(&tension_s)?;
+
+    let end = end(&root.section("end")?, gravity)?;
+
+    let motion_s = root.section("motion")?;
+    let hbar = limits::mean_prestress(
+        tension,
+        end.mass,
+        cable.mass_per_length,
+        gravity,
+        cable.length,
+    );
+    let big_omega = limits::first_transverse_frequency(hbar, cable.mass_per_length, cable.length);
+    let motion = motion(&motion_s, big_omega)?;
+    let min_length = number(&motion_s, "min_length", Range::non_negative(LENGTH.hi, "m"))?
+        .unwrap_or(0.0);
+    if min_length >= cable.length {
+        return Err(CaseError::new(
+            "motion.min_length",
+            format!(
+                "must be below cable.length = {} m, got {} m",
+                short(cable.length),
+                short(min_length)
+            ),
+        ));
+    }
+
+    let model = model(&root.section("model")?, end.condition)?;
+    let initial = initial(&root.section("initial")?, model.dimension, cable.length)?;
+
+    let fluid_s = root.section("fluid")?;
+    let fluid = if fluid_s.present() {
+        if cable.diameter.is_none() {
+            return Err(CaseError::new(
+                "cable.diameter",
+                "missing: the cable diameter is required when [fluid] is present",
+            ));
+        }
+        Some(fluid(&fluid_s)?)
+    } else {
+        None
+    };
+
+    let solver = solver(&root.section("solver")?)?;
+    let output = output(&root.section("output")?, solver.t_end)?;
+
+    limits::check_length(cable.length, motion, min_length, solver.t_end)?;
+
+    Ok(Case {
+        title,
+        cable,
+        end,
+        tension,
+        gravity,
+        motion,
+        min_length,
+        model,
+        initial,
+        fluid,
+        solver,
+        output,
+    })
+}
+
+fn cable(s: &Section) -> Result<Cable, CaseError> {
+    Ok(Cable {
+        length: required_number(s, "length", LENGTH)?,
+        mass_per_length: required_number(s, "mass_per_length", MASS_PER_LENGTH)?,
+        axial_stiffness: required_number(s, "axial_stiffness", AXIAL_STIFFNESS)?,
+        diameter: number(s, "diameter", DIAMETER)?,
+    })
+}
+
+fn tension(s: &Section) -> Result<Tension, CaseError> {
+    let model = s.choice(
+        "model",
+        &[("gravity", false), ("constant", true)],
+        Some(false),
+    )?;
+    if model {
+        Ok(Tension::Constant {
+            value: required_number(s, "value", TENSION)?,
+        })
+    } else {
+        s.forbid(
+            "value",
+            "only used with tension.model = \"constant\" (gravity tension is m g + rho g (l - x))",
+        )?;
+        Ok(Tension::Gravity)
+    }
+}
+
+fn end(s: &Section, gravity: f64) -> Result<End, CaseError> {
+    let condition = s.choice(
+        "condition",
+        &[
+            ("fixed", EndCondition::Fixed),
+            ("free", EndCondition::Free),
+            ("guided", EndCondition::Guided),
+        ],
+        None,
+    )?;
+    let mass = number(s, "mass", END_MASS)?;
+    let weight = number(s, "weight", END_WEIGHT)?;
+    let mass = match (mass, weight) {
+        (Some(_), Some(_)) => {
+            return Err(CaseError::new(
+                "end.weight",
+                "give either end.mass [kg] or end.weight [N], not both",
+            ))
+        }
+        (Some(m), None) => Some(m),
+        (None, Some(w)) => Some(w / gravity),
+        (None, None) => None,
+    };
+    let name = match condition {
+        EndCondition::Fixed => "fixed",
+        EndCondition::Free => "free",
+        EndCondition::Guided => "guided",
+    };
+    let mass = match (condition, mass) {
+        (EndCondition::Fixed, m) => m.unwrap_or(0.0),
+        (_, None) => {
+            return Err(CaseError::new(
+                "end.mass",
+                format!("missing: a {name} end carries the end mass; give end.mass [kg] or end.weight [N]"),
+            ))
+        }
+        (_, Some(m)) if m <= 0.0 => {
+            return Err(CaseError::new(
+                "end.mass",
+                format!("must be > 0 for a {name} end (the end mass moves with the cable), got {}", short(m)),
+            ))
+        }
+        (_, Some(m)) => m,
+    };
+    Ok(End { condition, mass })
+}
+
+#[derive(Clone, Copy)]
+enum Law {
+    Fixed,
+    ConstantSpeed,
+    Sinusoidal,
+}
+
+fn motion(s: &Section, big_omega: f64) -> Result<Motion, CaseError> {
+    let law = s.choice(
+        "law",
+        &[
+            ("fixed", Law::Fixed),
+            ("constant-speed", Law::ConstantSpeed),
+            ("sinusoidal", Law::Sinusoidal),
+        ],
+        Some(Law::Fixed),
+    )?;
+    let no_frequency = |law: &str| {
+        format!("the motion law \"{law}\" has no frequency; use motion.law = \"sinusoidal\"")
+    };
+    match law {
+        Law::Fixed => {
+            s.forbid(
+                "v0",
+                "the motion law \"fixed\" keeps the length constant; use motion.law = \"constant-speed\" or \"sinusoidal\"",
+            )?;
+            for k in ["v1", "omega", "omega_ratio"] {
+                s.forbid(k, &no_frequency("fixed"))?;
+            }
+            Ok(Motion::Fixed)
+        }
+        Law::ConstantSpeed => {
+            for k in ["v1", "omega", "omega_ratio"] {
+                s.forbid(k, &no_frequency("constant-speed"))?;
+            }
+            Ok(Motion::ConstantSpeed {
+                v0: required_number(s, "v0", SPEED)?,
+            })
+        }
+        Law::Sinusoidal => {
+            let v0 = number(s, "v0", SPEED)?.unwrap_or(0.0);
+            let v1 = required_number(s, "v1", SPEED)?;
+            let omega = number(s, "omega", OMEGA)?;
+            let ratio = number(s, "omega_ratio", OMEGA_RATIO)?;
+            let omega = match (omega, ratio) {
+                (Some(_), Some(_)) => {
+                    return Err(CaseError::new(
+                        "motion.omega_ratio",
+                        "give either motion.omega [rad/s] or motion.omega_ratio, not both",
+                    ))
+                }
+                (Some(w), None) => w,
+                (None, Some(r)) => r * big_omega,
+                (None, None) => {
+                    return Err(CaseError::new(
+                        "motion.omega",
+                        "missing: the sinusoidal law needs motion.omega [rad/s] or motion.omega_ratio",
+                    ))
+                }
+            };
+            Ok(Motion::Sinusoidal { v0, v1, omega })
+        }
+    }
+}
+
+fn model(s: &Section, end: EndCondition) -> Result<Discretisation, CaseError> {
+    let dimension = match s.integer("dimension")? {
+        None => Dimension::Two,
+        Some(1) => Dimension::One,
+        Some(2) => Dimension::Two,
+        Some(3) => Dimension::Three,
+        Some(d) => {
+            return Err(CaseError::new(
+                "model.dimension",
+                format!("must be 1, 2 or 3, got {d}"),
+            ))
+        }
+    };
+    let strain = s.choice(
+        "strain",
+        &[("nonlinear", Strain::Nonlinear), ("linear", Strain::Linear)],
+        Some(Strain::Nonlinear),
+    )?;
+    let n = s.integer("elements")?.unwrap_or(DEFAULT_ELEMENTS);
+    if n < 2 {
+        return Err(CaseError::new(
+            "model.elements",
+            format!("must be at least 2, got {n}"),
+        ));
+    }
+    let bytes = limits::memory_bytes(n as f64, dimension, end);
+    if bytes > MEMORY_LIMIT_BYTES || usize::try_from(n).is_err() {
+        return Err(CaseError::new(
+            "model.elements",
+            format!(
+                "{n} elements need about {} of memory (banded matrices and state vectors), \
+                 more than the {} limit",
+                limits::bytes_text(bytes),
+                limits::bytes_text(MEMORY_LIMIT_BYTES)
+            ),
+        ));
+    }
+    Ok(Discretisation {
+        dimension,
+        strain,
+        elements: n as usize,
+    })
+}
+
+/// The shape kinds a case may name.
+#[derive(Clone, Copy, PartialEq)]
+enum ShapeKind {
+    Zero,
+    Sine,
+    Linear,
+    TensionConsistent,
+}
+
+/// Parse `initial.<name>`; `v_amplitude` is the transverse amplitude for
+/// `tension-consistent` when the `u` shape does not give one.
+fn shape(s: &Section, name: &str, l0: f64, v_amplitude: Option<f64>) -> Result<Shape, CaseError> {
+    let key = s.key(name);
+    let Some(item) = s.item(name) else {
+        return Ok(Shape::Zero);
+    };
+    // A bare string is shorthand for `{ shape = "..." }`.
+    let (kind, amplitude) = if let Some(text) = item.as_str() {
+        (shape_kind(&key, text)?, None)
+    } else {
+        if !item.is_table_like() {
+            return Err(wrong_type(&key, "a shape table { shape = ..., amplitude = ... }", item));
+        }
+        let sub = s.section(name)?;
+        let kind_text = sub.string("shape")?;
+        let kind_text = sub.required("shape", kind_text)?;
+        let kind = shape_kind(&sub.key("shape"), kind_text)?;
+        let amplitude = number(&sub, "amplitude", Range::magnitude(l0, "m"))
+            .map_err(|e| {
+                if e.reason.contains("accepted range") {
+                    CaseError::new(
+                        &e.key,
+                        format!("{}: an initial displacement larger than cable.length is not a small perturbation of the taut cable", e.reason),
+                    )
+                } else {
+                    e
+                }
+            })?;
+        (kind, amplitude)
+    };
+    let amp_key = format!("{key}.amplitude");
+    let need = |a: Option<f64>, what: &str| {
+        a.ok_or_else(|| CaseError::new(&amp_key, format!("missing: the {what} shape needs an amplitude [m]")))
+    };
+    match kind {
+        ShapeKind::Zero => {
+            if amplitude.is_some() {
+                return Err(CaseError::new(&amp_key, "the \"zero\" shape takes no amplitude"));
+            }
+            Ok(Shape::Zero)
+        }
+        ShapeKind::Sine => Ok(Shape::Sine {
+            amplitude: need(amplitude, "\"sine\"")?,
+        }),
+        ShapeKind::Linear => Ok(Shape::Linear {
+            amplitude: need(amplitude, "\"linear\"")?,
+        }),
+        ShapeKind::TensionConsistent => {
+            if name != "u" {
+                return Err(CaseError::new(
+                    &format!("{key}.shape"),
+                    "\"tension-consistent\" is an axial (u) shape; use it for initial.u only",
+                ));
+            }
+            let b = amplitude.or(v_amplitude).ok_or_else(|| {
+                CaseError::new(
+                    &amp_key,
+                    "missing: \"tension-consistent\" takes b from initial.u.amplitude or, \
+                     if absent, from a \"sine\" or \"linear\" initial.v",
+                )
+            })?;
+            Ok(Shape::TensionConsistent { b })
+        }
+    }
+}
+
+fn shape_kind(key: &str, text: &str) -> Result<ShapeKind, CaseError> {
+    const KINDS: [(&str, ShapeKind); 4] = [
+        ("zero", ShapeKind::Zero),
+        ("sine", ShapeKind::Sine),
+        ("linear", ShapeKind::Linear),
+        ("tension-consistent", ShapeKind::TensionConsistent),
+    ];
+    KINDS
+        .iter()
+        .find(|(n, _)| *n == text)
+        .map(|(_, k)| *k)
+        .ok_or_else(|| {
+            CaseError::new(
+                key,
+                format!(
+                    "unknown shape \"{text}\": expected one of \"zero\" | \"sine\" | \"linear\" | \"tension-consistent\""
+                ),
+            )
+        })
+}
+
+fn initial(s: &Section, dimension: Dimension, l0: f64) -> Result<Initial, CaseError> {
+    let rate = s.choice(
+        "rate",
+        &[
+            ("fixed-x", RateConvention::FixedX),
+            ("fixed-node", RateConvention::FixedNode),
+        ],
+        Some(RateConvention::FixedX),
+    )?;
+    let v = shape(s, "v", l0, None)?;
+    let v_amplitude = match v {
+        Shape::Sine { amplitude } | Shape::Linear { amplitude } => Some(amplitude),
+        _ => None,
+    };
+    let u = shape(s, "u", l0, v_amplitude)?;
+    let w = shape(s, "w", l0, None)?;
+    let kept = dimension.components();
+    for (c, name, sh) in [(0, "u", u), (2, "w", w)] {
+        if sh != Shape::Zero && !kept.contains(&c) {
+            let d = kept.len();
+            return Err(CaseError::new(
+                &s.key(name),
+                format!(
+                    "a non-zero `{name}` initial shape needs a model that keeps {name}, \
+                     but model.dimension = {d} keeps only {}",
+                    ["u", "v", "w"]
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| kept.contains(i))
+                        .map(|(_, n)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(Initial { rate, u, v, w })
+}
+
+fn fluid(s: &Section) -> Result<Fluid, CaseError> {
+    let density = required_number(s, "density", FLUID_DENSITY)?;
+    let viscosity = required_number(s, "viscosity", VISCOSITY)?;
+    let current = match s.item("current") {
+        None => Current::Uniform([0.0; 3]),
+        Some(item) => {
+            let key = s.key("current");
+            if let Some(v) = item.as_value().filter(|v| v.is_array()) {
+                Current::Uniform(current_vector(&key, v)?)
+            } else if item.is_table_like() {
+                profile(&s.section("current")?)?
+            } else {
+                return Err(wrong_type(
+                    &key,
+                    "a vector [x, y, z] or a table { depths = [...], velocities = [[...], ...] }",
+                    item,
+                ));
+            }
+        }
+    };
+    let coefficients = match s.item("coefficients") {
+        None => Coefficients::Webster,
+        Some(item) if item.is_str() => {
+            s.choice("coefficients", &[("webster", Coefficients::Webster)], None)?
+        }
+        Some(item) if item.is_table_like() => {
+            let c = s.section("coefficients")?;
+            Coefficients::Constant {
+                normal: required_number(&c, "normal", COEFFICIENT)?,
+                tangential: required_number(&c, "tangential", COEFFICIENT)?,
+                added_mass: required_number(&c, "added_mass", COEFFICIENT)?,
+            }
+        }
+        Some(item) => {
+            return Err(wrong_type(
+                &s.key("coefficients"),
+                "\"webster\" or a table { normal, tangential, added_mass }",
+                item,
+            ))
+        }
+    };
+    Ok(Fluid {
+        density,
+        viscosity,
+        current,
+        coefficients,
+    })
+}
+
+fn current_vector(key: &str, v: &Value) -> Result<[f64; 3], CaseError> {
+    let c = value_vector3(key, v)?;
+    for (i, x) in c.iter().enumerate() {
+        check(&format!("{key}[{i}]"), *x, CURRENT)?;
+    }
+    Ok(c)
+}
+
+fn profile(s: &Section) -> Result<Current, CaseError> {
+    let array = |name: &str| -> Result<Vec<&Value>, CaseError> {
+        let key = s.key(name);
+        let item = s.item(name);
+        let item = s.required(name, item)?;
+        match item.as_array() {
+            Some(a) => Ok(a.iter().collect()),
+            None => Err(wrong_type(&key, "an array", item)),
+        }
+    };
+    let depths_key = s.key("depths");
+    let mut depths = Vec::new();
+    for (i, v) in array("depths")?.into_iter().enumerate() {
+        let k = format!("{depths_key}[{i}]");
+        depths.push(check(&k, value_number(&k, v)?, DEPTH)?);
+    }
+    if depths.is_empty() {
+        return Err(CaseError::new(&depths_key, "needs at least one depth"));
+    }
+    if let Some(i) = depths.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(CaseError::new(
+            &depths_key,
+            format!(
+                "depths must be strictly increasing: depths[{}] = {} m is not above depths[{i}] = {} m",
+                i + 1,
+                short(depths[i + 1]),
+                short(depths[i])
+            ),
+        ));
+    }
+    let vel_key = s.key("velocities");
+    let mut velocities = Vec::new();
+    for (i, v) in array("velocities")?.into_iter().enumerate() {
+        velocities.push(current_vector(&format!("{vel_key}[{i}]"), v)?);
+    }
+    if velocities.len() != depths.len() {
+        return Err(CaseError::new(
+            &vel_key,
+            format!(
+                "{} velocities for {} depths: give one [x, y, z] per depth",
+                velocities.len(),
+                depths.len()
+            ),
+        ));
+    }
+    Ok(Current::Profile { depths, velocities })
+}
+
+fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
+    let method = s.choice(
+        "method",
+        &[
+            ("rk45", Method::Rk45),
+            ("cvode", Method::Cvode),
+            ("ida", Method::Ida),
+        ],
+        Some(Method::Cvode),
+    )?;
+    let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(DEFAULT_RTOL);
+    if rtol >= 1.0 || rtol < f64::EPSILON {
+        return Err(CaseError::new(
+            "solver.rtol",
+            format!(
+                "must lie between the machine precision {:.1e} and 1, got {}",
+                f64::EPSILON,
+                short(rtol)
+            ),
+        ));
+    }
+    let atol = number(s, "atol", TOLERANCE)?.unwrap_or(DEFAULT_ATOL);
+    let atol_q = number(s, "atol_q", TOLERANCE)?.unwrap_or(atol);
+    let atol_p = number(s, "atol_p", TOLERANCE)?.unwrap_or(atol);
+    let t_end = required_number(s, "t_end", TIME)?;
+    let max_steps = s.integer("max_steps")?.unwrap_or(DEFAULT_MAX_STEPS);
+    if max_steps < 1 {
+        return Err(CaseError::new(
+            "solver.max_steps",
+            format!("must be at least 1, got {max_steps}"),
+        ));
+    }
+    let max_order = s.integer("max_order")?.unwrap_or(DEFAULT_MAX_ORDER);
+    if !(1..=5).contains(&max_order) {
+        return Err(CaseError::new(
+            "solver.max_order",
+            format!("the BDF order must be 1 to 5, got {max_order}"),
+        ));
+    }
+    let initial_step = number(s, "initial_step", STEP)?.unwrap_or(0.0);
+    let max_step = number(s, "max_step", STEP)?.unwrap_or(0.0);
+    if initial_step > t_end {
+        return Err(CaseError::new(
+            "solver.initial_step",
+            format!(
+                "{} s is longer than the run (solver.t_end = {} s)",
+                short(initial_step),
+                short(t_end)
+            ),
+        ));
+    }
+    if max_step > 0.0 && initial_step > max_step {
+        return Err(CaseError::new(
+            "solver.initial_step",
+            format!(
+                "{} s exceeds solver.max_step = {} s",
+                short(initial_step),
+                short(max_step)
+            ),
+        ));
+    }
+    let stab_lim_det = s.boolean("stab_lim_det")?.unwrap_or(true);
+    Ok(SolverOptions {
+        method,
+        rtol,
+        atol_q,
+        atol_p,
+        t_end,
+        max_steps: max_steps as u64,
+        max_order: max_order as u32,
+        initial_step,
+        max_step,
+        stab_lim_det,
+    })
+}
+
+fn output(s: &Section, t_end: f64) -> Result<Output, CaseError> {
+    let interval = number(s, "interval", TIME)?.unwrap_or(t_end / 1000.0);
+    let samples = t_end / interval;
+    if samples > MAX_SAMPLES {
+        return Err(CaseError::new(
+            "output.interval",
+            format!(
+                "{} s over solver.t_end = {} s is {} samples, more than the {} accepted",
+                short(interval),
+                short(t_end),
+                short(samples.floor()),
+                short(MAX_SAMPLES)
+            ),
+        ));
+    }
+    let probes = match s.item("probes") {
+        None => DEFAULT_PROBES
+            .iter()
+            .map(|(label, xi)| Probe {
+                label: label.to_string(),
+                xi: *xi,
+            })
+            .collect(),
+        Some(item) => {
+            let key = s.key("probes");
+            let Some(array) = item.as_array() else {
+                return Err(wrong_type(&key, "an array of positions x/l in [0, 1]", item));
+            };
+            let mut probes: Vec<Probe> = Vec::with_capacity(array.len());
+            for (i, v) in array.iter().enumerate() {
+                let p = probe(&format!("{key}[{i}]"), v)?;
+                if probes.iter().any(|q| q.label == p.label) {
+                    return Err(CaseError::new(
+                        &key,
+                        format!("probe \"{}\" is listed twice", p.label),
+                    ));
+                }
+                probes.push(p);
+            }
+            probes
+        }
+    };
+    Ok(Output { interval, probes })
+}
+
+/// A probe written as a number or as a string of a number; the label is the text as
+/// written (`1.0` stays "1.0").
+fn probe(key: &str, v: &Value) -> Result<Probe, CaseError> {
+    let (label, xi) = match v {
+        Value::Float(f) => (f.display_repr().trim().to_string(), *f.value()),
+        Value::Integer(i) => (i.display_repr().trim().to_string(), *i.value() as f64),
+        Value::String(s) => {
+            let text = s.value().trim();
+            match text.parse::<f64>() {
+                Ok(x) => (text.to_string(), x),
+                Err(_) => {
+                    return Err(CaseError::new(
+                        key,
+                        format!("probe \"{text}\" is not a number (a position x/l in [0, 1])"),
+                    ))
+                }
+            }
+        }
+        other => return Err(wrong_value_type(key, "a position x/l in [0, 1]", other)),
+    };
+    if !(0.0..=1.0).contains(&xi) {
+        return Err(CaseError::new(
+            key,
+            format!("probe {label} is outside [0, 1] (positions are fractions x/l(t); 1 is the lower end)"),
+        ));
+    }
+    Ok(Probe { label, xi })
+}

@@ -1,0 +1,176 @@
+//! Physical ranges of the numeric keys.
+//!
+//! The lower bounds are physical (lengths, masses, stiffnesses, tolerances are
+//! positive). The upper bounds, and the small positive lower bounds of the sizes, are
+//! not physics but the envelope inside which every product the model forms (element
+//! masses `rho l / n`, stiffnesses `k n / l` with `k = EA (1 + H/EA)^3`, drag
+//! `rho_f d |v|^2`) stays many orders of magnitude away from overflow and underflow
+//! of double precision. Each is several decades beyond any real cable, so a value
+//! outside it is a typo or a unit error, and is refused rather than integrated.
+
+use super::CaseError;
+
+/// `lo <= x <= hi` (or `lo < x` when `lo_open`), in `unit`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Range {
+    pub lo: f64,
+    pub lo_open: bool,
+    pub hi: f64,
+    pub unit: &'static str,
+}
+
+impl Range {
+    /// `0 < x <= hi`.
+    pub const fn positive(hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo: 0.0,
+            lo_open: true,
+            hi,
+            unit,
+        }
+    }
+    /// `lo <= x <= hi` with `lo > 0`: a positive size with a smallest sensible value.
+    pub const fn size(lo: f64, hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo,
+            lo_open: false,
+            hi,
+            unit,
+        }
+    }
+    /// `0 <= x <= hi`.
+    pub const fn non_negative(hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo: 0.0,
+            lo_open: false,
+            hi,
+            unit,
+        }
+    }
+    /// `|x| <= hi`.
+    pub const fn magnitude(hi: f64, unit: &'static str) -> Self {
+        Self {
+            lo: -hi,
+            lo_open: false,
+            hi,
+            unit,
+        }
+    }
+}
+
+/// `x` with its unit, for messages.
+pub(crate) fn with_unit(x: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        short(x)
+    } else {
+        format!("{} {unit}", short(x))
+    }
+}
+
+/// A compact rendering of `x`: at most 6 significant digits, no trailing zeros.
+pub(crate) fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let a = x.abs();
+    if (1e-4..1e6).contains(&a) {
+        let digits = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.digits$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{x:.5e}");
+        let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = if mantissa.contains('.') {
+            mantissa.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            mantissa
+        };
+        format!("{mantissa}e{exponent}")
+    }
+}
+
+/// Refuse `x` outside `range`, naming `key`.
+pub(crate) fn check(key: &str, x: f64, range: Range) -> Result<f64, CaseError> {
+    let unit = range.unit;
+    let refuse = |reason: String| Err(CaseError::new(key, reason));
+    if x.is_nan() {
+        return refuse("must be a number, got NaN".into());
+    }
+    if x.is_infinite() {
+        return refuse(format!("must be finite, got {x}"));
+    }
+    if range.lo == -range.hi && x.abs() > range.hi {
+        return refuse(format!(
+            "{} is outside the accepted range (magnitude at most {})",
+            with_unit(x, unit),
+            with_unit(range.hi, unit)
+        ));
+    }
+    if range.lo_open && x <= range.lo {
+        return refuse(format!(
+            "must be > {}, got {}",
+            with_unit(range.lo, unit),
+            with_unit(x, unit)
+        ));
+    }
+    if !range.lo_open && x < range.lo {
+        return if range.lo > 0.0 && x <= 0.0 {
+            refuse(format!("must be > 0, got {}", with_unit(x, unit)))
+        } else if range.lo == 0.0 {
+            refuse(format!("must be >= 0, got {}", with_unit(x, unit)))
+        } else {
+            refuse(format!(
+                "{} is below the smallest accepted value {}",
+                with_unit(x, unit),
+                with_unit(range.lo, unit)
+            ))
+        };
+    }
+    if x > range.hi {
+        return refuse(format!(
+            "{} is above the largest accepted value {}",
+            with_unit(x, unit),
+            with_unit(range.hi, unit)
+        ));
+    }
+    Ok(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn short_numbers_read_naturally() {
+        assert_eq!(short(0.5), "0.5");
+        assert_eq!(short(0.6), "0.6");
+        assert_eq!(short(100.0), "100");
+        assert_eq!(short(62.83185307), "62.8319");
+        assert_eq!(short(1e-10), "1e-10");
+        assert_eq!(short(1.5e20), "1.5e20");
+        assert_eq!(short(-3.0), "-3");
+    }
+
+    #[test]
+    fn every_side_of_a_range_is_refused_with_its_reason() {
+        let r = Range::size(1e-6, 1e5, "m");
+        assert!(check("k", f64::NAN, r).unwrap_err().reason.contains("NaN"));
+        assert!(check("k", f64::INFINITY, r)
+            .unwrap_err()
+            .reason
+            .contains("finite"));
+        assert!(check("k", 0.0, r).unwrap_err().reason.contains("> 0"));
+        assert!(check("k", 1e-9, r).unwrap_err().reason.contains("smallest"));
+        assert!(check("k", 1e6, r).unwrap_err().reason.contains("largest"));
+        assert_eq!(check("k", 0.5, r), Ok(0.5));
+        let p = Range::positive(1.0, "");
+        assert!(check("k", -1.0, p).unwrap_err().reason.contains("> 0"));
+        let n = Range::non_negative(1.0, "kg");
+        assert!(check("k", -1.0, n).unwrap_err().reason.contains(">= 0"));
+        assert_eq!(check("k", 0.0, n), Ok(0.0));
+    }
+}

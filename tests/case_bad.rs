@@ -1,0 +1,90 @@
+//! The catalogue of refused cases, `tests/bad-cases/*.toml`.
+//!
+//! Each file starts with `# expect: <substring of the message>`, then `# key: <dotted
+//! key>` (empty for whole-file errors) and optional `# set: key=value` overrides. Every
+//! file is one defect applied to `base.toml.ok`, which must itself be accepted, so each
+//! refusal is the file's own.
+
+use drumline::case::{parse, CaseError, EXIT_BAD_INPUT};
+use std::path::{Path, PathBuf};
+
+struct Expectation {
+    expect: String,
+    key: String,
+    sets: Vec<String>,
+}
+
+fn header(path: &Path, text: &str) -> Expectation {
+    let mut lines = text.lines();
+    let first = lines.next().unwrap_or_default();
+    let expect = first
+        .strip_prefix("# expect: ")
+        .unwrap_or_else(|| panic!("{}: first line must be `# expect: ...`", path.display()))
+        .to_string();
+    let mut key = None;
+    let mut sets = Vec::new();
+    for line in lines.take_while(|l| l.starts_with('#')) {
+        if let Some(k) = line.strip_prefix("# key:") {
+            key = Some(k.trim().to_string());
+        } else if let Some(s) = line.strip_prefix("# set: ") {
+            sets.push(s.to_string());
+        }
+    }
+    let key = key.unwrap_or_else(|| panic!("{}: no `# key:` line", path.display()));
+    Expectation { expect, key, sets }
+}
+
+fn catalogue() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad-cases");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("tests/bad-cases exists")
+        .map(|e| e.expect("readable entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn the_base_of_the_catalogue_is_accepted() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad-cases/base.toml.ok");
+    let text = std::fs::read_to_string(path).unwrap();
+    parse(&text, &[]).expect("the base case is valid");
+}
+
+#[test]
+fn every_bad_case_is_refused_with_its_message_and_key() {
+    let files = catalogue();
+    assert!(files.len() >= 40, "only {} bad cases", files.len());
+    let mut failures = Vec::new();
+    for path in &files {
+        let text = std::fs::read_to_string(path).unwrap();
+        let want = header(path, &text);
+        let name = path.file_name().unwrap().to_string_lossy();
+        match parse(&text, &want.sets) {
+            Ok(_) => failures.push(format!("{name}: accepted")),
+            Err(e) => {
+                let shown = e.to_string();
+                if !shown.contains(&want.expect) {
+                    failures.push(format!("{name}: message {shown:?} lacks {:?}", want.expect));
+                }
+                if e.key != want.key {
+                    failures.push(format!("{name}: key {:?}, expected {:?}", e.key, want.key));
+                }
+                if !want.key.is_empty() && !shown.contains(&want.key) {
+                    failures.push(format!("{name}: message {shown:?} does not name the key"));
+                }
+                if e.exit_code() != EXIT_BAD_INPUT || EXIT_BAD_INPUT != 2 {
+                    failures.push(format!("{name}: exit code {}", e.exit_code()));
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+#[test]
+fn load_names_the_file_it_cannot_read() {
+    let e: CaseError = drumline::case::load(Path::new("/nonexistent/case.toml"), &[]).unwrap_err();
+    assert!(e.to_string().contains("/nonexistent/case.toml"), "{e}");
+}

@@ -20,7 +20,10 @@ fn case_files(dir: &Path, out: &mut Vec<PathBuf>) {
 
 fn all_cases() -> Vec<PathBuf> {
     let mut files = Vec::new();
-    case_files(&Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"), &mut files);
+    case_files(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"),
+        &mut files,
+    );
     files.sort();
     files
 }
@@ -72,7 +75,12 @@ fn paper_cases_carry_the_paper_data() {
     }
     let fig13 = load(&root.join("fig13_linear.toml"), &[]).unwrap();
     assert_eq!(fig13.model.dimension, Dimension::One);
-    let Motion::Sinusoidal { omega, .. } = fig13.motion else { panic!() };
+    let Motion::Sinusoidal { omega, .. } = fig13.motion else {
+        panic!()
+    };
     // omega = 2 Omega, Omega = 2 pi / (0.1 s) to 1.2 % (Hbar = 102.45 N, not 100 N).
-    assert!((omega / (2.0 * 20.0 * std::f64::consts::PI) - 1.0).abs() < 0.013, "{omega}");
+    assert!(
+        (omega / (2.0 * 20.0 * std::f64::consts::PI) - 1.0).abs() < 0.013,
+        "{omega}"
+    );
 }

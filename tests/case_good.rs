@@ -28,18 +28,33 @@ fn defaults_fill_every_optional_key() {
     let c = with(&[]);
     assert_eq!(c.title, "");
     assert_eq!(c.cable.diameter, None);
-    assert_eq!(c.end, End { condition: EndCondition::Fixed, mass: 0.0 });
+    assert_eq!(
+        c.end,
+        End {
+            condition: EndCondition::Fixed,
+            mass: 0.0
+        }
+    );
     assert_eq!(c.tension, Tension::Gravity);
     assert_eq!(c.gravity, 9.81);
     assert_eq!(c.motion, Motion::Fixed);
     assert_eq!(c.min_length, 0.0);
     assert_eq!(
         c.model,
-        Discretisation { dimension: Dimension::Two, strain: Strain::Nonlinear, elements: 16 }
+        Discretisation {
+            dimension: Dimension::Two,
+            strain: Strain::Nonlinear,
+            elements: 16
+        }
     );
     assert_eq!(
         c.initial,
-        Initial { rate: RateConvention::FixedX, u: Shape::Zero, v: Shape::Zero, w: Shape::Zero }
+        Initial {
+            rate: RateConvention::FixedX,
+            u: Shape::Zero,
+            v: Shape::Zero,
+            w: Shape::Zero
+        }
     );
     assert_eq!(c.fluid, None);
     assert_eq!(
@@ -72,7 +87,13 @@ fn weight_is_converted_with_the_case_gravity() {
     assert_eq!(c.end.mass, 10.0);
     assert_eq!(c.gravity, 10.0);
     let c = with(&["end.condition=free", "end.mass=10.19"]);
-    assert_eq!(c.end, End { condition: EndCondition::Free, mass: 10.19 });
+    assert_eq!(
+        c.end,
+        End {
+            condition: EndCondition::Free,
+            mass: 10.19
+        }
+    );
 }
 
 #[test]
@@ -92,7 +113,10 @@ fn omega_ratio_multiplies_the_first_transverse_frequency_at_l0() {
     };
     assert_eq!((v0, v1), (0.0, 0.5));
     // Same formula evaluated in another order: a few ulps.
-    assert!((omega / expected - 1.0).abs() < 4.0 * f64::EPSILON, "{omega} {expected}");
+    assert!(
+        (omega / expected - 1.0).abs() < 4.0 * f64::EPSILON,
+        "{omega} {expected}"
+    );
     assert!((omega - 127.2).abs() < 0.05, "{omega}"); // 2 * 63.6 rad/s: the paper's 0.1 s period
 
     // Constant tension: Hbar = H0.
@@ -103,12 +127,29 @@ fn omega_ratio_multiplies_the_first_transverse_frequency_at_l0() {
         "motion.v1=0.5",
         "motion.omega_ratio=1",
     ]);
-    let Motion::Sinusoidal { omega, .. } = c.motion else { panic!() };
-    assert!((omega / (PI / 0.5 * 20.0) - 1.0).abs() < 4.0 * f64::EPSILON, "{omega}");
+    let Motion::Sinusoidal { omega, .. } = c.motion else {
+        panic!()
+    };
+    assert!(
+        (omega / (PI / 0.5 * 20.0) - 1.0).abs() < 4.0 * f64::EPSILON,
+        "{omega}"
+    );
 
     // An explicit omega is taken as is.
-    let c = with(&["motion.law=sinusoidal", "motion.v0=0.1", "motion.v1=0.5", "motion.omega=7"]);
-    assert_eq!(c.motion, Motion::Sinusoidal { v0: 0.1, v1: 0.5, omega: 7.0 });
+    let c = with(&[
+        "motion.law=sinusoidal",
+        "motion.v0=0.1",
+        "motion.v1=0.5",
+        "motion.omega=7",
+    ]);
+    assert_eq!(
+        c.motion,
+        Motion::Sinusoidal {
+            v0: 0.1,
+            v1: 0.5,
+            omega: 7.0
+        }
+    );
 }
 
 #[test]
@@ -138,10 +179,22 @@ fn overrides_apply_in_toml_syntax_and_the_last_wins() {
 fn probe_labels_are_the_text_as_written() {
     let text = format!("{MINIMAL}[output]\nprobes = [1.0, 0.50, \"0.75\", 1, 2.5e-1, \" 0 \"]\n");
     let c = parse(&text, &[]).unwrap();
-    let got: Vec<(&str, f64)> = c.output.probes.iter().map(|p| (p.label.as_str(), p.xi)).collect();
+    let got: Vec<(&str, f64)> = c
+        .output
+        .probes
+        .iter()
+        .map(|p| (p.label.as_str(), p.xi))
+        .collect();
     assert_eq!(
         got,
-        [("1.0", 1.0), ("0.50", 0.5), ("0.75", 0.75), ("1", 1.0), ("2.5e-1", 0.25), ("0", 0.0)]
+        [
+            ("1.0", 1.0),
+            ("0.50", 0.5),
+            ("0.75", 0.75),
+            ("1", 1.0),
+            ("2.5e-1", 0.25),
+            ("0", 0.0)
+        ]
     );
 }
 
@@ -158,14 +211,21 @@ fn tension_consistent_takes_b_from_u_or_else_from_v() {
     ]);
     assert_eq!(c.initial.u, Shape::TensionConsistent { b: 0.01 });
     // A bare shape name is shorthand for the table.
-    let c = with(&["model.dimension=3", "initial.w=\"zero\"", "initial.rate=fixed-node"]);
+    let c = with(&[
+        "model.dimension=3",
+        "initial.w=\"zero\"",
+        "initial.rate=fixed-node",
+    ]);
     assert_eq!(c.initial.w, Shape::Zero);
     assert_eq!(c.initial.rate, RateConvention::FixedNode);
 }
 
 #[test]
 fn fluid_section_resolves_currents_and_coefficients() {
-    let c = with(&["cable.diameter=0.01", "fluid={density=1025, viscosity=1.08e-3}"]);
+    let c = with(&[
+        "cable.diameter=0.01",
+        "fluid={density=1025, viscosity=1.08e-3}",
+    ]);
     assert_eq!(
         c.fluid,
         Some(Fluid {
@@ -183,19 +243,34 @@ fn fluid_section_resolves_currents_and_coefficients() {
     let f = c.fluid.unwrap();
     assert_eq!(
         f.current,
-        Current::Profile { depths: vec![0.0, 1.5], velocities: vec![[0.0, 0.5, 0.0], [0.0, 0.0, 0.25]] }
+        Current::Profile {
+            depths: vec![0.0, 1.5],
+            velocities: vec![[0.0, 0.5, 0.0], [0.0, 0.0, 0.25]]
+        }
     );
     assert_eq!(
         f.coefficients,
-        Coefficients::Constant { normal: 1.2, tangential: 0.01, added_mass: 0.0 }
+        Coefficients::Constant {
+            normal: 1.2,
+            tangential: 0.01,
+            added_mass: 0.0
+        }
     );
-    let c = with(&["cable.diameter=0.01", "fluid={density=1025, viscosity=1e-3, current=[0, 0, 0.5]}"]);
+    let c = with(&[
+        "cable.diameter=0.01",
+        "fluid={density=1025, viscosity=1e-3, current=[0, 0, 0.5]}",
+    ]);
     assert_eq!(c.fluid.unwrap().current, Current::Uniform([0.0, 0.0, 0.5]));
 }
 
 #[test]
 fn solver_keys_resolve_with_their_defaults() {
-    let c = with(&["solver.atol=1e-8", "solver.atol_p=1e-6", "solver.method=ida", "solver.max_order=2"]);
+    let c = with(&[
+        "solver.atol=1e-8",
+        "solver.atol_p=1e-6",
+        "solver.method=ida",
+        "solver.max_order=2",
+    ]);
     assert_eq!((c.solver.atol_q, c.solver.atol_p), (1e-8, 1e-6));
     assert_eq!(c.solver.method, Method::Ida);
     assert_eq!(c.solver.max_order, 2);
@@ -207,7 +282,12 @@ fn solver_keys_resolve_with_their_defaults() {
         "output.interval=0.01",
     ]);
     assert_eq!(
-        (c.solver.initial_step, c.solver.max_step, c.solver.max_steps, c.solver.stab_lim_det),
+        (
+            c.solver.initial_step,
+            c.solver.max_step,
+            c.solver.max_steps,
+            c.solver.stab_lim_det
+        ),
         (1e-6, 1e-3, 10, false)
     );
     assert_eq!(c.output.interval, 0.01);
@@ -216,13 +296,26 @@ fn solver_keys_resolve_with_their_defaults() {
 #[test]
 fn a_length_that_stays_above_its_minimum_is_accepted() {
     // Retraction at 1 m/s for 0.45 s leaves 0.05 m; the minimum 0.04 m is not reached.
-    let c = with(&["motion.law=constant-speed", "motion.v0=-1", "motion.min_length=0.04", "solver.t_end=0.45"]);
+    let c = with(&[
+        "motion.law=constant-speed",
+        "motion.v0=-1",
+        "motion.min_length=0.04",
+        "solver.t_end=0.45",
+    ]);
     assert_eq!(c.min_length, 0.04);
     let e = parse(
         MINIMAL,
-        &["motion.law=constant-speed", "motion.v0=-1", "motion.min_length=0.06", "solver.t_end=0.45"]
-            .map(String::from),
+        &[
+            "motion.law=constant-speed",
+            "motion.v0=-1",
+            "motion.min_length=0.06",
+            "solver.t_end=0.45",
+        ]
+        .map(String::from),
     )
     .unwrap_err();
-    assert!(e.to_string().contains("reaches 0.06 m at t = 0.44 s"), "{e}");
+    assert!(
+        e.to_string().contains("reaches 0.06 m at t = 0.44 s"),
+        "{e}"
+    );
 }

@@ -38,7 +38,8 @@ const DEFAULT_ATOL: f64 = 1e-10;
 const DEFAULT_MAX_STEPS: i64 = 1_000_000;
 const DEFAULT_MAX_ORDER: i64 = 5;
 /// Default probes, as written in a case file.
-const DEFAULT_PROBES: [(&str, f64); 4] = [("0.25", 0.25), ("0.5", 0.5), ("0.75", 0.75), ("1.0", 1.0)];
+const DEFAULT_PROBES: [(&str, f64); 4] =
+    [("0.25", 0.25), ("0.5", 0.5), ("0.75", 0.75), ("1.0", 1.0)];
 
 /// A number at `name`, checked against `range`.
 fn number(s: &Section, name: &str, range: Range) -> Result<Option<f64>, CaseError> {
@@ -75,8 +76,8 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
     );
     let big_omega = limits::first_transverse_frequency(hbar, cable.mass_per_length, cable.length);
     let motion = motion(&motion_s, big_omega)?;
-    let min_length = number(&motion_s, "min_length", Range::non_negative(LENGTH.hi, "m"))?
-        .unwrap_or(0.0);
+    let min_length =
+        number(&motion_s, "min_length", Range::non_negative(LENGTH.hi, "m"))?.unwrap_or(0.0);
     if min_length >= cable.length {
         return Err(CaseError::new(
             "motion.min_length",
@@ -173,7 +174,8 @@ fn end(s: &Section, gravity: f64) -> Result<End, CaseError> {
             ))
         }
         (Some(m), None) => Some(m),
-        (None, Some(w)) => Some(w / gravity),
+        // The converted mass is held to the same range as a mass given directly.
+        (None, Some(w)) => Some(check("end.weight", w / gravity, END_MASS)?),
         (None, None) => None,
     };
     let name = match condition {
@@ -186,13 +188,18 @@ fn end(s: &Section, gravity: f64) -> Result<End, CaseError> {
         (_, None) => {
             return Err(CaseError::new(
                 "end.mass",
-                format!("missing: a {name} end carries the end mass; give end.mass [kg] or end.weight [N]"),
+                format!(
+                "missing: a {name} end carries the end mass; give end.mass [kg] or end.weight [N]"
+            ),
             ))
         }
         (_, Some(m)) if m <= 0.0 => {
             return Err(CaseError::new(
                 "end.mass",
-                format!("must be > 0 for a {name} end (the end mass moves with the cable), got {}", short(m)),
+                format!(
+                    "must be > 0 for a {name} end (the end mass moves with the cable), got {}",
+                    short(m)
+                ),
             ))
         }
         (_, Some(m)) => m,
@@ -253,12 +260,10 @@ fn motion(s: &Section, big_omega: f64) -> Result<Motion, CaseError> {
                 }
                 (Some(w), None) => w,
                 (None, Some(r)) => r * big_omega,
-                (None, None) => {
-                    return Err(CaseError::new(
-                        "motion.omega",
-                        "missing: the sinusoidal law needs motion.omega [rad/s] or motion.omega_ratio",
-                    ))
-                }
+                (None, None) => return Err(CaseError::new(
+                    "motion.omega",
+                    "missing: the sinusoidal law needs motion.omega [rad/s] or motion.omega_ratio",
+                )),
             };
             Ok(Motion::Sinusoidal { v0, v1, omega })
         }
@@ -330,7 +335,11 @@ fn shape(s: &Section, name: &str, l0: f64, v_amplitude: Option<f64>) -> Result<S
         (shape_kind(&key, text)?, None)
     } else {
         if !item.is_table_like() {
-            return Err(wrong_type(&key, "a shape table { shape = ..., amplitude = ... }", item));
+            return Err(wrong_type(
+                &key,
+                "a shape table { shape = ..., amplitude = ... }",
+                item,
+            ));
         }
         let sub = s.section(name)?;
         let kind_text = sub.string("shape")?;
@@ -351,12 +360,20 @@ fn shape(s: &Section, name: &str, l0: f64, v_amplitude: Option<f64>) -> Result<S
     };
     let amp_key = format!("{key}.amplitude");
     let need = |a: Option<f64>, what: &str| {
-        a.ok_or_else(|| CaseError::new(&amp_key, format!("missing: the {what} shape needs an amplitude [m]")))
+        a.ok_or_else(|| {
+            CaseError::new(
+                &amp_key,
+                format!("missing: the {what} shape needs an amplitude [m]"),
+            )
+        })
     };
     match kind {
         ShapeKind::Zero => {
             if amplitude.is_some() {
-                return Err(CaseError::new(&amp_key, "the \"zero\" shape takes no amplitude"));
+                return Err(CaseError::new(
+                    &amp_key,
+                    "the \"zero\" shape takes no amplitude",
+                ));
             }
             Ok(Shape::Zero)
         }
@@ -561,7 +578,7 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
         Some(Method::Cvode),
     )?;
     let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(DEFAULT_RTOL);
-    if rtol >= 1.0 || rtol < f64::EPSILON {
+    if !(f64::EPSILON..1.0).contains(&rtol) {
         return Err(CaseError::new(
             "solver.rtol",
             format!(
@@ -652,7 +669,11 @@ fn output(s: &Section, t_end: f64) -> Result<Output, CaseError> {
         Some(item) => {
             let key = s.key("probes");
             let Some(array) = item.as_array() else {
-                return Err(wrong_type(&key, "an array of positions x/l in [0, 1]", item));
+                return Err(wrong_type(
+                    &key,
+                    "an array of positions x/l in [0, 1]",
+                    item,
+                ));
             };
             let mut probes: Vec<Probe> = Vec::with_capacity(array.len());
             for (i, v) in array.iter().enumerate() {

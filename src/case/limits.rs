@@ -114,7 +114,11 @@ mod tests {
     fn unknowns_follow_the_layout() {
         use crate::model::layout::Layout;
         for dim in [Dimension::One, Dimension::Two, Dimension::Three] {
-            for end in [EndCondition::Fixed, EndCondition::Free, EndCondition::Guided] {
+            for end in [
+                EndCondition::Fixed,
+                EndCondition::Free,
+                EndCondition::Guided,
+            ] {
                 for n in [2, 3, 16] {
                     let layout = Layout::new(n, dim, end);
                     assert_eq!(unknowns(n as f64, dim, end), layout.nq() as f64);

@@ -32,9 +32,12 @@ fn apply_one(doc: &mut DocumentMut, text: &str) -> Result<(), CaseError> {
         reason: format!("{} (in override `{text}`)", e.reason),
     })?;
     let value = parse_value(value.trim()).map_err(|reason| {
-        CaseError::new(path, format!("override `{text}`: the value is not TOML: {reason}"))
+        CaseError::new(
+            path,
+            format!("override `{text}`: the value is not TOML: {reason}"),
+        )
     })?;
-    set(doc.as_table_mut(), &segments, value, path)
+    set(doc.as_table_mut(), &segments, 0, value, path)
 }
 
 /// A TOML value; a bare word (`fixed`, `constant-speed`) is taken as a string so that
@@ -56,7 +59,14 @@ fn parse_value(text: &str) -> Result<Value, String> {
     }
 }
 
-fn set(table: &mut dyn TableLike, segments: &[&str], value: Value, path: &str) -> Result<(), CaseError> {
+/// Set `segments` to `value`; `done` parts of `path` lie above `table`.
+fn set(
+    table: &mut dyn TableLike,
+    segments: &[&str],
+    done: usize,
+    value: Value,
+    path: &str,
+) -> Result<(), CaseError> {
     let (first, rest) = segments.split_first().expect("a checked, non-empty path");
     if rest.is_empty() {
         table.insert(first, Item::Value(value));
@@ -68,11 +78,12 @@ fn set(table: &mut dyn TableLike, segments: &[&str], value: Value, path: &str) -
     }
     let child = table.get_mut(first).expect("present or just inserted");
     match child.as_table_like_mut() {
-        Some(sub) => set(sub, rest, value, path),
+        Some(sub) => set(sub, rest, done + 1, value, path),
         None => Err(CaseError::new(
             path,
             format!(
-                "cannot set `{path}`: `{first}` in the case is {}, not a table",
+                "cannot set `{path}`: `{}` in the case is a {}, not a table",
+                path.split('.').take(done + 1).collect::<Vec<_>>().join("."),
                 child.type_name()
             ),
         )),

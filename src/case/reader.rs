@@ -127,7 +127,10 @@ impl<'a> Section<'a> {
                     .unwrap_or_default();
                 CaseError::new(
                     &self.key(name),
-                    format!("unknown value \"{text}\": expected one of {}{near}", names()),
+                    format!(
+                        "unknown value \"{text}\": expected one of {}{near}",
+                        names()
+                    ),
                 )
             })
     }
@@ -190,7 +193,10 @@ pub(crate) fn wrong_type(key: &str, expected: &str, item: &Item) -> CaseError {
         Some(v) => wrong_value_type(key, expected, v),
         None => CaseError::new(
             key,
-            format!("wrong type: expected {expected}, found a {}", item.type_name()),
+            format!(
+                "wrong type: expected {expected}, found {}",
+                article(item.type_name())
+            ),
         ),
     }
 }

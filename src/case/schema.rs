@@ -171,7 +171,10 @@ fn suggestion(parent: &str, name: &str, siblings: &[Key]) -> String {
     // 2. The same name in another section (`cable.weight` -> `end.weight`).
     let mut everywhere = Vec::new();
     collect(ROOT, "", &mut everywhere);
-    if let Some((path, _)) = everywhere.iter().find(|(_, leaf)| normalise(leaf) == wanted) {
+    if let Some((path, _)) = everywhere
+        .iter()
+        .find(|(_, leaf)| normalise(leaf) == wanted)
+    {
         return format!("; did you mean `{path}`?");
     }
     // 3. A near miss anywhere.
@@ -240,12 +243,11 @@ mod tests {
 
     #[test]
     fn typo_suggests_the_sibling() {
-        let e = unknown(
-            "cable.axial_stifness",
-            "axial_stifness",
-            ROOT[1].children,
+        let e = unknown("cable.axial_stifness", "axial_stifness", ROOT[1].children);
+        assert!(
+            e.reason.contains("did you mean `cable.axial_stiffness`?"),
+            "{e}"
         );
-        assert!(e.reason.contains("did you mean `cable.axial_stiffness`?"), "{e}");
     }
 
     #[test]

@@ -1,0 +1,111 @@
+//! Every Jacobian block of the cable model against central finite differences of the
+//! residual `R_p(q, p, p') = M(q) p' + h(t, q, p)`, at random states, for every model
+//! variant and every motion law (MODEL.md section 7).
+
+mod common;
+use common::*;
+use drumline::banded::Banded;
+use drumline::config::*;
+use drumline::model::CableModel;
+use drumline::problem::{JacobianBlocks, SecondOrderProblem};
+
+fn residual(model: &CableModel, t: f64, q: &[f64], p: &[f64], pd: &[f64]) -> Vec<f64> {
+    let n = model.nq();
+    let mut r = vec![0.0; n];
+    model.forces(t, q, p, &mut r);
+    let mut m = Banded::zeros(n, model.half_bandwidth(), model.half_bandwidth());
+    model.mass(t, q, &mut m);
+    m.mul_add(1.0, pd, &mut r);
+    r
+}
+
+/// Central difference of `R_p` along unknown `j` of argument `which` (0 = q, 1 = p, 2 = p').
+fn central(model: &CableModel, t: f64, y: [&[f64]; 3], which: usize, j: usize, d: f64) -> Vec<f64> {
+    let mut plus: Vec<Vec<f64>> = y.iter().map(|v| v.to_vec()).collect();
+    let mut minus = plus.clone();
+    plus[which][j] += d;
+    minus[which][j] -= d;
+    let rp = residual(model, t, &plus[0], &plus[1], &plus[2]);
+    let rm = residual(model, t, &minus[0], &minus[1], &minus[2]);
+    rp.iter()
+        .zip(&rm)
+        .map(|(a, b)| (a - b) / (2.0 * d))
+        .collect()
+}
+
+/// Compare `block` with a Richardson-extrapolated central difference of `R_p`,
+/// `(4 D(d/2) - D(d)) / 3`. Without fluid the residual is a cubic polynomial in `q` and
+/// linear in `p, p'`, so the extrapolation has no truncation error at all; what remains
+/// is round-off, about `eps max|R| / d` per difference, amplified by at most
+/// `(4 * 2 + 1) / 3 = 3` by the extrapolation: the bound `8 eps max|R| / d` covers it.
+fn check_block(
+    model: &CableModel,
+    t: f64,
+    y: [&[f64]; 3],
+    which: usize,
+    block: &Banded,
+    what: &str,
+) {
+    let n = model.nq();
+    let d = 1e-5;
+    let r0 = residual(model, t, y[0], y[1], y[2]);
+    let rmax = r0.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1.0);
+    let scale = block.max_abs().max(1.0);
+    let tol = 1e-10 * scale + 8.0 * f64::EPSILON * rmax / d;
+    for j in 0..n {
+        let coarse = central(model, t, y, which, j, d);
+        let fine = central(model, t, y, which, j, d / 2.0);
+        for i in 0..n {
+            let fd = (4.0 * fine[i] - coarse[i]) / 3.0;
+            let an = block.get(i, j);
+            assert!(
+                (fd - an).abs() <= tol,
+                "{what}: ({i},{j}) analytic {an:e} vs finite difference {fd:e} (scale {scale:e}, tol {tol:e})"
+            );
+        }
+    }
+}
+
+#[test]
+fn jacobian_blocks_match_finite_differences_for_every_variant_and_motion() {
+    let motions = [
+        Motion::Fixed,
+        Motion::ConstantSpeed { v0: 1.0 },
+        Motion::ConstantSpeed { v0: -1.0 },
+        Motion::Sinusoidal {
+            v0: 0.2,
+            v1: 0.5,
+            omega: 40.0,
+        },
+    ];
+    let mut seed = 42;
+    let mut checked = 0;
+    for (dimension, strain, end) in variants() {
+        for motion in motions {
+            let mut c = paper_case();
+            c.model = Discretisation {
+                dimension,
+                strain,
+                elements: 5,
+            };
+            c.end.condition = end;
+            c.motion = motion;
+            let model = CableModel::new(&c).unwrap();
+            let n = model.nq();
+            // Displacements of a few cm (large slopes: the non-linear terms matter),
+            // rates of O(1 m/s).
+            let q: Vec<f64> = (0..n).map(|_| 0.05 * lcg(&mut seed)).collect();
+            let p: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+            let pd: Vec<f64> = (0..n).map(|_| 100.0 * lcg(&mut seed)).collect();
+            let t = 0.137;
+            let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
+            model.jacobian(t, &q, &p, &pd, &mut jac);
+            let name = format!("{dimension:?} {strain:?} {end:?} {motion:?}");
+            check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
+            check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
+            check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 18 * 4);
+}

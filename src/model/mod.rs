@@ -358,10 +358,10 @@ impl SecondOrderProblem for CableModel {
             }
         }
         if let Some(f) = &self.fluid {
-            let zeros = vec![0.0; q.len()];
             for e in 0..self.elements.len() {
-                // Added mass depends on the tangent only, not on the rates.
-                let blocks = f.element_mass(&self.kinematics(e, &ax, q, &zeros));
+                // Added mass depends on the tangent only, not on the rates: pass `q` as
+                // the rates (ignored) rather than allocating zeros.
+                let blocks = f.element_mass(&self.kinematics(e, &ax, q, q));
                 for (i, row) in blocks.iter().enumerate() {
                     for (j, b) in row.iter().enumerate() {
                         self.scatter_block(m, e + i, e + j, b);

@@ -69,14 +69,19 @@ const FAC_MAX: f64 = 10.0;
 const ERR_OLD_MIN: f64 = 1e-4;
 
 /// `h |lambda|` above this on the stability boundary of DOPRI5 (about 3.3 on the negative
-/// real axis) counts as a stiff step.
+/// real axis) counts as a stiff step. Undamped fast modes (imaginary eigenvalues) hold the
+/// step lower, near `h omega ~ 1` where `|R(i h omega)|` starts to exceed 1, so for them
+/// the test fires only when the tolerance is loose enough for stability, not accuracy,
+/// to limit the step (measured on the test's stiff pair without its damper: fires at
+/// rtol 1e-4 and 1e-6, not at 1e-9).
 const STIFF_H_LAMBDA: f64 = 3.25;
 /// Consecutive stiff steps before the warning.
 const STIFF_STEPS: u32 = 15;
 /// Consecutive non-stiff steps that clear the count.
 const NONSTIFF_STEPS: u32 = 6;
 
-/// The in-house explicit method (`method = "rk45"`).
+/// The in-house explicit method (`method = "rk45"`). `opts.max_steps` bounds the attempted
+/// steps, accepted or rejected (DOPRI5's `NMAX`).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Rk45;
 

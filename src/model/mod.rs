@@ -309,7 +309,7 @@ impl SecondOrderProblem for CableModel {
         let ax = self.motion.at(t);
         let rho = self.rho;
         let cg = rho * ax.dl; // gyroscopic/transport factor on p
-        let ck = rho * (ax.ddl); // on G1 q
+        let ck = rho * ax.ddl; // on G1 q
         let ck2 = -rho * ax.dl * ax.dl / ax.l; // on K2 q
         for (e, c) in self.elements.iter().enumerate() {
             let (qa, qb) = (self.layout.nodal(q, e), self.layout.nodal(q, e + 1));
@@ -317,15 +317,15 @@ impl SecondOrderProblem for CableModel {
             let qn = [qa, qb];
             let pn = [pa, pb];
             let mut fe = [Vector3::zeros(); 2];
-            for i in 0..2 {
+            for (i, f) in fe.iter_mut().enumerate() {
                 for j in 0..2 {
                     let a = cg * c.gyro[i][j];
                     let b = ck * c.g1[i][j] + ck2 * c.k2[i][j];
                     for comp in 0..3 {
-                        fe[i][comp] += a * pn[j][comp] + b * qn[j][comp];
+                        f[comp] += a * pn[j][comp] + b * qn[j][comp];
                     }
                 }
-                fe[i].x += rho * ax.l * ax.ddl * c.f0[i];
+                f.x += rho * ax.l * ax.ddl * c.f0[i];
             }
             let pt = self.element_elastic(c, ax.l, &qa, &qb);
             fe[0] -= pt.force;

@@ -140,7 +140,10 @@ pub trait Integrator {
 
 /// The integrator for a method. (RK45, CVODE and IDA register here as they land.)
 pub fn integrator_for(method: Method) -> Result<Box<dyn Integrator>, String> {
-    Err(format!("method `{}` is not available yet", method.name()))
+    match method {
+        Method::Rk45 => Ok(Box::new(rk45::Rk45::new())),
+        other => Err(format!("method `{}` is not available yet", other.name())),
+    }
 }
 
 #[cfg(test)]

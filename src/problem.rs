@@ -307,12 +307,25 @@ impl<'a> FirstOrderSystem<'a> {
         self.check_finite("state", t, p, n)?;
         self.problem.jacobian(t, q, p, &yp[n..], &mut self.jac);
         self.counts.jacobian_evals += 1;
+        self.refactor_ida(t, cj)
+    }
+
+    /// Refactor with the last blocks for a new `cj` (cheap: `O(n)`).
+    pub fn refactor_ida(&mut self, t: f64, cj: f64) -> Result<(), EvalError> {
         let j = &self.jac;
         self.newton
             .assign_combination(cj * cj, &j.m, cj, &j.c, 1.0, &j.k);
         self.factor_newton(t)?;
         self.factored = Factored::Ida { cj };
         Ok(())
+    }
+
+    /// The `cj` of the current IDA factorisation, if any.
+    pub fn ida_cj(&self) -> Option<f64> {
+        match self.factored {
+            Factored::Ida { cj } => Some(cj),
+            _ => None,
+        }
     }
 
     /// Solve `[[cj I, -I], [K, C + cj M]] x = b` in place:

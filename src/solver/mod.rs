@@ -2,6 +2,8 @@
 //! requested times through a [`SampleSink`] as soon as they are computed, and fills the
 //! same [`Stats`].
 
+pub mod cvode;
+pub mod ida;
 pub mod rk45;
 
 use crate::config::{Method, SolverOptions};
@@ -140,7 +142,11 @@ pub trait Integrator {
 
 /// The integrator for a method. (RK45, CVODE and IDA register here as they land.)
 pub fn integrator_for(method: Method) -> Result<Box<dyn Integrator>, String> {
-    Err(format!("method `{}` is not available yet", method.name()))
+    match method {
+        Method::Cvode => Ok(Box::new(cvode::Cvode::new())),
+        Method::Ida => Ok(Box::new(ida::Ida::new())),
+        Method::Rk45 => Err(format!("method `{}` is not available yet", method.name())),
+    }
 }
 
 #[cfg(test)]

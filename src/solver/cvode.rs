@@ -1,0 +1,410 @@
+//! SUNDIALS CVODE: variable-order BDF with Newton iteration on `y' = f(t, y)`, the Newton
+//! systems `(I - gamma J) x = b` solved through the banded `M + gamma C + gamma^2 K` of
+//! [`FirstOrderSystem::solve_cvode`] by a matrix-embedded linear solver (`O(n)` per solve,
+//! `M^{-1}` never formed).
+
+use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
+use crate::config::SolverOptions;
+use crate::problem::{EvalError, FirstOrderSystem};
+use crate::sundials::callback::{JacobianPolicy, Outcome};
+use crate::sundials::failure::{self, Source};
+use crate::sundials::nvector::{slice, slice_mut};
+use crate::sundials::{
+    check_flag, version, Context, CvodeMemory, EmbeddedSolve, MatrixEmbeddedSolver, RawBox,
+    SerialVector,
+};
+use std::ffi::{c_int, c_long, c_void};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+use sundials_sys::{sunrealtype, N_Vector};
+
+/// The CVODE integrator (no state between runs).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Cvode;
+
+impl Cvode {
+    pub fn new() -> Self {
+        Self
+    }
+}
+
+/// What the callbacks reach through the user-data pointer (one `Box`, see [`RawBox`]).
+struct CvodeData<'s, 'a> {
+    sys: &'s mut FirstOrderSystem<'a>,
+    /// The CVODE memory (for the nonlinear-system data and counters in the solve).
+    mem: *mut c_void,
+    n: usize,
+    outcome: Outcome,
+    policy: JacobianPolicy,
+}
+
+/// `CVRhsFn`: `ydot = f(t, y)`.
+unsafe extern "C" fn rhs(t: sunrealtype, y: N_Vector, ydot: N_Vector, ud: *mut c_void) -> c_int {
+    // SAFETY: `ud` is the `CvodeData` given to CVodeSetUserData; CVODE runs callbacks one at
+    // a time and the Rust side does not touch the data while CVode runs.
+    let data = unsafe { &mut *(ud as *mut CvodeData<'_, '_>) };
+    let n = data.n;
+    let sys = &mut *data.sys;
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: CVODE passes two distinct serial vectors of length n.
+        let (y, ydot) = unsafe { (slice(y, n), slice_mut(ydot, n)) };
+        sys.rhs(t, y, ydot)
+    }));
+    data.outcome.code(result)
+}
+
+impl EmbeddedSolve for CvodeData<'_, '_> {
+    fn len(&self) -> usize {
+        self.n
+    }
+
+    fn setup(&mut self) -> c_int {
+        // Not called by CVLS for a matrix-embedded solver; if a SUNDIALS version does call
+        // it, the Jacobian is re-evaluated at the next solve, with the then-current data.
+        self.policy.invalidate();
+        0
+    }
+
+    fn solve(&mut self, x: &mut [f64], b: &[f64]) -> c_int {
+        let (mem, n) = (self.mem, self.n);
+        let (sys, policy) = (&mut *self.sys, &mut self.policy);
+        let result = catch_unwind(AssertUnwindSafe(|| -> Result<(), EvalError> {
+            let (mut tcur, mut gamma, mut rl1) = (0.0, 0.0, 0.0);
+            let (mut ypred, mut yn, mut fn_, mut zn1): (N_Vector, N_Vector, N_Vector, N_Vector) = (
+                ptr::null_mut(),
+                ptr::null_mut(),
+                ptr::null_mut(),
+                ptr::null_mut(),
+            );
+            let mut ud: *mut c_void = ptr::null_mut();
+            let (mut steps, mut ncfn, mut netf): (c_long, c_long, c_long) = (0, 0, 0);
+            // SAFETY: `mem` is the live CVODE memory running this solve; out-pointers valid.
+            unsafe {
+                sundials_sys::CVodeGetNonlinearSystemData(
+                    mem, &mut tcur, &mut ypred, &mut yn, &mut fn_, &mut gamma, &mut rl1, &mut zn1,
+                    &mut ud,
+                );
+                sundials_sys::CVodeGetNumSteps(mem, &mut steps);
+                sundials_sys::CVodeGetNumNonlinSolvConvFails(mem, &mut ncfn);
+                sundials_sys::CVodeGetNumErrTestFails(mem, &mut netf);
+            }
+            let failures = (ncfn + netf) as i64;
+            if policy.needs_evaluation(steps as i64, failures) {
+                policy.invalidate();
+                // SAFETY: `ypred` (zn[0], the predictor at tcur) is a serial vector of
+                // length n that CVODE does not modify during the linear solve.
+                let y = unsafe { slice(ypred, n) };
+                sys.setup_cvode(tcur, y, gamma)?;
+                policy.evaluated(steps as i64, failures);
+            } else if sys.cvode_gamma() != Some(gamma) {
+                // The matrix is used unscaled (no 2/(1+gamrat) for this solver type): it
+                // must be `I - gamma J` for the current gamma exactly.
+                sys.refactor_cvode(tcur, gamma)?;
+            }
+            x.copy_from_slice(b);
+            sys.solve_cvode(x);
+            Ok(())
+        }));
+        self.outcome.code(result)
+    }
+}
+
+/// CVODE's counters, plus the adapter's evaluation counts since `counts0`.
+fn collect_stats(
+    mem: *mut c_void,
+    sys: &FirstOrderSystem,
+    counts0: crate::problem::EvalCounts,
+) -> Stats {
+    let (mut nst, mut netf, mut nni, mut ncfn): (c_long, c_long, c_long, c_long) = (0, 0, 0, 0);
+    let mut qlast: c_int = 0;
+    let mut hlast: sunrealtype = 0.0;
+    // SAFETY: `mem` is a live CVODE memory and no CVode call is running; out-pointers valid.
+    unsafe {
+        sundials_sys::CVodeGetNumSteps(mem, &mut nst);
+        sundials_sys::CVodeGetNumErrTestFails(mem, &mut netf);
+        sundials_sys::CVodeGetNonlinSolvStats(mem, &mut nni, &mut ncfn);
+        sundials_sys::CVodeGetLastOrder(mem, &mut qlast);
+        sundials_sys::CVodeGetLastStep(mem, &mut hlast);
+    }
+    let c = sys.counts;
+    Stats {
+        steps: nst as u64,
+        rejected_steps: (netf + ncfn) as u64,
+        rhs_evals: c.rhs_evals - counts0.rhs_evals,
+        residual_evals: c.residual_evals - counts0.residual_evals,
+        jacobian_evals: c.jacobian_evals - counts0.jacobian_evals,
+        linear_setups: c.linear_setups - counts0.linear_setups,
+        linear_solves: c.linear_solves - counts0.linear_solves,
+        nonlinear_iterations: nni as u64,
+        nonlinear_convergence_failures: ncfn as u64,
+        error_test_failures: netf as u64,
+        last_order: qlast.max(0) as u32,
+        last_step: hlast,
+        stiffness_detected: false,
+    }
+}
+
+/// The absolute-tolerance vector: `atol_q` on the `q` half, `atol_p` on the `p` half.
+pub(crate) fn fill_abs_tolerances(atol: &mut [f64], opts: &SolverOptions) {
+    let nq = atol.len() / 2;
+    atol[..nq].fill(opts.atol_q);
+    atol[nq..].fill(opts.atol_p);
+}
+
+/// Refuse options SUNDIALS would reject with a less helpful message.
+pub(crate) fn validate(
+    sys: &FirstOrderSystem,
+    t0: f64,
+    y0: &[f64],
+    opts: &SolverOptions,
+    interval: f64,
+) -> Result<(), String> {
+    if y0.len() != sys.len() {
+        return Err(format!(
+            "y0 has length {}, the system {}",
+            y0.len(),
+            sys.len()
+        ));
+    }
+    if y0.is_empty() {
+        return Err("the system has no unknowns".into());
+    }
+    let positive = [
+        ("solver.rtol", opts.rtol),
+        ("solver.atol_q", opts.atol_q),
+        ("solver.atol_p", opts.atol_p),
+        ("output.interval", interval),
+    ];
+    for (name, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(format!("{name} = {v} must be positive"));
+        }
+    }
+    if !(opts.t_end > t0) {
+        return Err(format!(
+            "solver.t_end = {} must exceed t0 = {t0}",
+            opts.t_end
+        ));
+    }
+    if !(1..=5).contains(&opts.max_order) {
+        return Err(format!(
+            "solver.max_order = {} must be 1..=5",
+            opts.max_order
+        ));
+    }
+    if opts.max_steps == 0 {
+        return Err("solver.max_steps must be at least 1".into());
+    }
+    if opts.initial_step < 0.0 || opts.max_step < 0.0 {
+        return Err("solver.initial_step and solver.max_step must be >= 0".into());
+    }
+    Ok(())
+}
+
+impl Integrator for Cvode {
+    fn name(&self) -> &'static str {
+        "cvode"
+    }
+
+    fn integrate(
+        &mut self,
+        sys: &mut FirstOrderSystem,
+        t0: f64,
+        y0: &[f64],
+        opts: &SolverOptions,
+        interval: f64,
+        sink: &mut dyn SampleSink,
+    ) -> Result<Solution, SolveError> {
+        let counts0 = sys.counts;
+        let setup_error = |kind: FailureKind, hint: &str| SolveError {
+            method: "cvode",
+            t: t0,
+            kind,
+            hint: hint.to_string(),
+            stats: Stats::default(),
+        };
+        version::ensure().map_err(|e| setup_error(FailureKind::Other(e), "Rebuild drumline."))?;
+        validate(sys, t0, y0, opts, interval)
+            .map_err(|e| setup_error(FailureKind::Input(e), "Fix the case file."))?;
+        let internal = |e: String| setup_error(FailureKind::Other(e), "SUNDIALS set-up failed.");
+
+        let n = y0.len();
+        let ctx = Context::new().map_err(internal)?;
+        let y = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
+        let mut atol = SerialVector::new(&ctx, n).map_err(internal)?;
+        fill_abs_tolerances(atol.as_mut_slice(), opts);
+        // Declared before the memory and solver that hold its pointer: dropped after them.
+        let mut data = RawBox::new(CvodeData {
+            sys,
+            mem: ptr::null_mut(),
+            n,
+            outcome: Outcome::default(),
+            policy: JacobianPolicy::default(),
+        });
+        // SAFETY: the solver's content is the boxed data, valid until `data` drops (after
+        // `solver` and `mem`); CVODE is the only one using it while CVode runs.
+        let solver = unsafe { MatrixEmbeddedSolver::new(&ctx, data.as_ptr()) }.map_err(internal)?;
+        // Declared last, so freed first (before the solver and data it points to).
+        let mem = CvodeMemory::new_bdf(&ctx).map_err(internal)?;
+        let m = mem.as_raw();
+        // SAFETY: `m` is live; `y`, `atol` are live vectors of length n (CVODE copies them);
+        // the user data and the linear solver outlive `mem`; a matrix-embedded solver is
+        // attached with a NULL matrix, as CVLS requires.
+        let configured = unsafe {
+            (*data.as_ptr()).mem = m;
+            check_flag(
+                sundials_sys::CVodeInit(m, Some(rhs), t0, y.as_raw()),
+                "CVodeInit",
+            )
+            .and_then(|_| {
+                check_flag(
+                    sundials_sys::CVodeSVtolerances(m, opts.rtol, atol.as_raw()),
+                    "CVodeSVtolerances",
+                )
+            })
+            .and_then(|_| {
+                check_flag(
+                    sundials_sys::CVodeSetUserData(m, data.as_ptr() as *mut c_void),
+                    "CVodeSetUserData",
+                )
+            })
+            .and_then(|_| {
+                check_flag(
+                    sundials_sys::CVodeSetLinearSolver(m, solver.as_raw(), ptr::null_mut()),
+                    "CVodeSetLinearSolver",
+                )
+            })
+            .and_then(|_| {
+                check_flag(
+                    sundials_sys::CVodeSetMaxOrd(m, opts.max_order as c_int),
+                    "CVodeSetMaxOrd",
+                )
+            })
+            .and_then(|_| {
+                check_flag(
+                    sundials_sys::CVodeSetStabLimDet(m, opts.stab_lim_det as c_int),
+                    "CVodeSetStabLimDet",
+                )
+            })
+            .and_then(|_| {
+                check_flag(
+                    sundials_sys::CVodeSetStopTime(m, opts.t_end),
+                    "CVodeSetStopTime",
+                )
+            })
+            .and_then(|_| {
+                if opts.initial_step > 0.0 {
+                    check_flag(
+                        sundials_sys::CVodeSetInitStep(m, opts.initial_step),
+                        "CVodeSetInitStep",
+                    )
+                } else {
+                    Ok(())
+                }
+            })
+            .and_then(|_| {
+                if opts.max_step > 0.0 {
+                    check_flag(
+                        sundials_sys::CVodeSetMaxStep(m, opts.max_step),
+                        "CVodeSetMaxStep",
+                    )
+                } else {
+                    Ok(())
+                }
+            })
+        };
+        if let Err(e) = configured {
+            let msg = ctx.take_message().unwrap_or_default();
+            return Err(setup_error(
+                FailureKind::Input(format!("{e}: {msg}")),
+                "Check [solver].",
+            ));
+        }
+
+        let stats_now = |data: &mut RawBox<CvodeData>| {
+            // SAFETY: called only between CVode calls.
+            collect_stats(m, unsafe { data.get() }.sys, counts0)
+        };
+        let mut t_reached = t0;
+        for tout in sample_times(t0, opts.t_end, interval) {
+            if tout > t0 {
+                let mut steps: c_long = 0;
+                let mut tcur: sunrealtype = t0;
+                // SAFETY: `m` is live, no CVode call is running.
+                unsafe {
+                    sundials_sys::CVodeGetNumSteps(m, &mut steps);
+                    sundials_sys::CVodeGetCurrentTime(m, &mut tcur);
+                }
+                let remaining = opts.max_steps.saturating_sub(steps as u64);
+                let flag = if remaining == 0 && tout > tcur {
+                    sundials_sys::CV_TOO_MUCH_WORK
+                } else if remaining == 0 {
+                    // Within the last step: interpolate, as CVode itself would.
+                    t_reached = tout;
+                    // SAFETY: `y` is a live vector of length n; tout is within the last step.
+                    unsafe { sundials_sys::CVodeGetDky(m, tout, 0, y.as_raw()) }
+                } else {
+                    // The step budget is for the whole run; CVODE's own limit is per call.
+                    // SAFETY: `m` live; `y` a live vector CVode writes the solution into;
+                    // the Rust side does not touch `data` during the call.
+                    unsafe {
+                        sundials_sys::CVodeSetMaxNumSteps(
+                            m,
+                            remaining.min(c_long::MAX as u64) as c_long,
+                        );
+                        sundials_sys::CVode(
+                            m,
+                            tout,
+                            y.as_raw(),
+                            &mut t_reached,
+                            sundials_sys::CV_NORMAL,
+                        )
+                    }
+                };
+                if flag < 0 {
+                    // SAFETY: between CVode calls.
+                    let outcome = &unsafe { data.get() }.outcome;
+                    let message = ctx.take_message();
+                    let (kind, hint) = failure::describe(
+                        Source::Cvode,
+                        flag,
+                        outcome,
+                        opts.max_steps,
+                        message.as_deref(),
+                    );
+                    let stats = stats_now(&mut data);
+                    return Err(SolveError {
+                        method: "cvode",
+                        t: t_reached,
+                        kind,
+                        hint,
+                        stats,
+                    });
+                }
+            }
+            let (t, values) = if tout > t0 {
+                (t_reached, y.as_slice())
+            } else {
+                (t0, y0)
+            };
+            if let Err(e) = sink.sample(t, values) {
+                return Err(SolveError {
+                    method: "cvode",
+                    t,
+                    kind: FailureKind::Output(e.to_string()),
+                    hint: "Check the output directory (space, permissions).".into(),
+                    stats: stats_now(&mut data),
+                });
+            }
+        }
+        let stats = stats_now(&mut data);
+        let y_end = y.as_slice().to_vec();
+        drop(mem);
+        drop(solver);
+        Ok(Solution {
+            t_end: t_reached,
+            y_end,
+            stats,
+        })
+    }
+}

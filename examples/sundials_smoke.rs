@@ -1,0 +1,144 @@
+//! Short CVODE and IDA runs for `scripts/valgrind.sh`: a cable case with each method, a
+//! run that fails (`max_steps = 5`), and a callback that panics. Exits non-zero if any of
+//! them does not behave as expected, so that memcheck sees every path: success, SUNDIALS
+//! failure, and a panic carried out of a callback.
+
+use drumline::banded::Banded;
+use drumline::config::*;
+use drumline::model::CableModel;
+use drumline::problem::{FirstOrderSystem, JacobianBlocks, SecondOrderProblem};
+use drumline::solver::{integrator_for, FailureKind, Recorder};
+
+/// `q'' + q = 0`, panicking in the force evaluation once `t > 0.2`.
+struct PanickingOscillator;
+
+impl SecondOrderProblem for PanickingOscillator {
+    fn nq(&self) -> usize {
+        1
+    }
+    fn half_bandwidth(&self) -> usize {
+        0
+    }
+    fn forces(&self, t: f64, q: &[f64], _p: &[f64], h: &mut [f64]) {
+        assert!(
+            t <= 0.2,
+            "deliberate panic in a callback (valgrind smoke test)"
+        );
+        h[0] = q[0];
+    }
+    fn mass(&self, _t: f64, _q: &[f64], m: &mut Banded) {
+        m.set(0, 0, 1.0);
+    }
+    fn jacobian(&self, t: f64, q: &[f64], _p: &[f64], _pd: &[f64], jac: &mut JacobianBlocks) {
+        jac.set_zero();
+        self.mass(t, q, &mut jac.m);
+        jac.k.set(0, 0, 1.0);
+    }
+}
+
+fn case(method: Method) -> Case {
+    let gravity = 9.81;
+    Case {
+        title: "valgrind smoke".into(),
+        cable: Cable {
+            length: 0.5,
+            mass_per_length: 1.0,
+            axial_stiffness: 1e6,
+            diameter: None,
+        },
+        end: End {
+            condition: EndCondition::Fixed,
+            mass: 100.0 / gravity,
+        },
+        tension: Tension::Gravity,
+        gravity,
+        motion: Motion::ConstantSpeed { v0: 1.0 },
+        min_length: 0.0,
+        model: Discretisation {
+            dimension: Dimension::Two,
+            strain: Strain::Nonlinear,
+            elements: 8,
+        },
+        initial: Initial {
+            rate: RateConvention::FixedX,
+            u: Shape::TensionConsistent { b: 0.005 },
+            v: Shape::Sine { amplitude: 0.005 },
+            w: Shape::Zero,
+        },
+        fluid: None,
+        solver: SolverOptions {
+            method,
+            rtol: 1e-6,
+            atol_q: 1e-9,
+            atol_p: 1e-8,
+            t_end: 0.02,
+            max_steps: 100_000,
+            max_order: 5,
+            initial_step: 0.0,
+            max_step: 0.0,
+            stab_lim_det: true,
+        },
+        output: Output {
+            interval: 0.005,
+            probes: vec![],
+        },
+    }
+}
+
+fn main() {
+    let mut failures = 0;
+    for method in [Method::Cvode, Method::Ida] {
+        let case = case(method);
+        let model = CableModel::new(&case).expect("model");
+        let y0 = model.initial_state();
+
+        let mut sys = FirstOrderSystem::new(&model);
+        let mut rec = Recorder::default();
+        let mut integrator = integrator_for(method).expect("integrator");
+        match integrator.integrate(&mut sys, 0.0, &y0, &case.solver, 0.005, &mut rec) {
+            Ok(sol) => println!(
+                "{}: ok, {} samples, {} steps, {} evaluations",
+                method.name(),
+                rec.t.len(),
+                sol.stats.steps,
+                sol.stats.rhs_evals + sol.stats.residual_evals
+            ),
+            Err(e) => {
+                println!("{}: unexpected failure: {e}", method.name());
+                failures += 1;
+            }
+        }
+
+        let mut opts = case.solver;
+        opts.max_steps = 5;
+        let mut sys = FirstOrderSystem::new(&model);
+        let mut rec = Recorder::default();
+        match integrator.integrate(&mut sys, 0.0, &y0, &opts, 0.005, &mut rec) {
+            Err(e) if e.kind == FailureKind::TooManySteps(5) => {
+                println!("{}: failed as expected: {e}", method.name())
+            }
+            other => {
+                println!("{}: expected TooManySteps, got {other:?}", method.name());
+                failures += 1;
+            }
+        }
+
+        let toy = PanickingOscillator;
+        let mut sys = FirstOrderSystem::new(&toy);
+        let mut rec = Recorder::default();
+        let mut opts = case.solver;
+        opts.t_end = 1.0;
+        match integrator.integrate(&mut sys, 0.0, &[1.0, 0.0], &opts, 0.1, &mut rec) {
+            Err(e) if matches!(&e.kind, FailureKind::Other(m) if m.contains("deliberate panic")) => {
+                println!("{}: panic reported as an error: {e}", method.name())
+            }
+            other => {
+                println!("{}: expected a panic error, got {other:?}", method.name());
+                failures += 1;
+            }
+        }
+    }
+    if failures > 0 {
+        std::process::exit(1);
+    }
+}

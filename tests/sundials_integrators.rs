@@ -1,8 +1,8 @@
 //! CVODE and IDA on toy problems: exact solutions, failures, panics, the version guard.
 
-mod common;
+mod sundials_common;
 
-use common::*;
+use sundials_common::*;
 use drumline::config::Method;
 use drumline::problem::{EvalError, FirstOrderSystem};
 use drumline::solver::{integrator_for, FailureKind, Recorder, Solution, SolveError};
@@ -70,15 +70,14 @@ fn max_error(p: &Oscillators, rec: &Recorder) -> f64 {
 /// `max(omega, 1/omega)` in `(q, p)`, and the global error is at most the sum over steps.
 fn error_bound(p: &Oscillators, rtol: f64, steps: u64) -> f64 {
     let amplitude = 5.0 * max_abs(&Q0); // |p| <= omega |q0|, omega <= 5
-    let kappa: f64 = p
-        .m
-        .iter()
-        .zip(&p.k)
-        .map(|(m, k)| {
-            let w = (k / m).sqrt();
-            w.max(1.0 / w)
-        })
-        .fold(1.0, f64::max);
+    let kappa: f64 =
+        p.m.iter()
+            .zip(&p.k)
+            .map(|(m, k)| {
+                let w = (k / m).sqrt();
+                w.max(1.0 / w)
+            })
+            .fold(1.0, f64::max);
     let n = (2 * p.m.len()) as f64;
     steps as f64 * n.sqrt() * (rtol * amplitude + rtol * 1e-3) * kappa
 }
@@ -95,7 +94,10 @@ fn check_exact(method: Method) {
         let err = max_error(&p, &rec);
         let bound = error_bound(&p, rtol, s.steps);
         println!("{method:?} rtol {rtol:e}: error {err:e}, bound {bound:e}, {s:?}");
-        assert!(err <= bound, "{method:?} rtol {rtol:e}: error {err:e} > {bound:e}");
+        assert!(
+            err <= bound,
+            "{method:?} rtol {rtol:e}: error {err:e} > {bound:e}"
+        );
         // A linear problem with the exact Newton matrix converges in one iteration; CVODE
         // and IDA take at most one more to confirm convergence.
         assert!(
@@ -133,7 +135,10 @@ fn check_too_many_steps(method: Method) {
     assert_eq!(e.kind, FailureKind::TooManySteps(5), "{e}");
     assert_eq!(e.stats.steps, 5);
     let msg = e.to_string();
-    assert!(msg.contains("solver.max_steps") && msg.contains("t = "), "{msg}");
+    assert!(
+        msg.contains("solver.max_steps") && msg.contains("t = "),
+        "{msg}"
+    );
     // The samples computed before the failure were handed to the sink.
     assert!(rec.t.len() >= 2, "samples kept: {:?}; {e}", rec.t);
     assert!(rec.t.iter().all(|t| *t <= e.t) && e.t > 0.0, "{e}");
@@ -182,7 +187,10 @@ fn check_nan(method: Method) {
         "{e}"
     );
     let msg = e.to_string();
-    assert!(msg.contains("non-finite") && msg.contains("diverged"), "{msg}");
+    assert!(
+        msg.contains("non-finite") && msg.contains("diverged"),
+        "{msg}"
+    );
 }
 
 #[test]

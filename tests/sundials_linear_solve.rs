@@ -15,9 +15,9 @@
 //! `||x_structured - x_dense|| <= u (kappa(A) ||x|| + (1 + s) kappa(S) ||x_half||)`,
 //! `s` = `gamma` or `cj`, `x_half` the half solved through `S`.
 
-mod common;
+mod sundials_common;
 
-use common::*;
+use sundials_common::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::{FirstOrderSystem, SecondOrderProblem};

@@ -12,7 +12,13 @@
 
 pub mod banded;
 pub mod case;
+pub mod cli;
+pub mod compare;
 pub mod config;
 pub mod model;
+pub mod output;
+pub mod plot;
 pub mod problem;
+pub mod progress;
+pub mod run;
 pub mod solver;

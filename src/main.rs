@@ -1,3 +1,5 @@
+//! The `drumline` binary: everything lives in the library ([`drumline::cli`]).
+
 fn main() {
-    println!("drumline: command line not yet wired");
+    std::process::exit(drumline::cli::main());
 }

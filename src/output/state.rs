@@ -1,0 +1,55 @@
+//! `state.json`: a state `y = (q, p)` at time `t` together with the case that produced
+//! it, enough to resume the integration later (checkpoint / restart).
+
+use crate::config::Case;
+use serde::{Deserialize, Serialize};
+use std::io;
+use std::path::Path;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    pub t: f64,
+    pub y: Vec<f64>,
+    pub case: Case,
+}
+
+impl State {
+    /// serde_json prints floats in shortest round-trip form, so `read` gives back the
+    /// same bits.
+    pub fn write(&self, path: &Path) -> io::Result<()> {
+        let mut text = serde_json::to_string(self).map_err(io::Error::other)?;
+        text.push('\n');
+        std::fs::write(path, text)
+    }
+
+    pub fn read(path: &Path) -> io::Result<Self> {
+        let text = std::fs::read_to_string(path)?;
+        serde_json::from_str(&text).map_err(|e| {
+            io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!("{}: {e}", path.display()),
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::fixtures::string_case;
+
+    #[test]
+    fn round_trips_exactly() {
+        let s = State {
+            t: 0.1 + 0.2,
+            y: vec![1.0 / 3.0, -2.5e-300, 0.0, 7e22],
+            case: string_case(),
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("state.json");
+        s.write(&p).unwrap();
+        let back = State::read(&p).unwrap();
+        assert_eq!(back, s);
+        assert_eq!(back.t.to_bits(), s.t.to_bits());
+    }
+}

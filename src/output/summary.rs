@@ -1,0 +1,97 @@
+//! `summary.json`: what ran, how it ended, and the solver's statistics.
+
+use crate::solver::Stats;
+use serde::{Deserialize, Serialize};
+use std::io;
+use std::path::Path;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    Ok,
+    Failed,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub title: String,
+    pub drumline_version: String,
+    pub method: String,
+    pub status: Status,
+    /// Why the run failed (what, when, what to try); absent on success.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Requested end time [s].
+    pub t_end: f64,
+    /// Time of the last sample written [s].
+    pub t_reached: f64,
+    /// Rows in `probes.csv`.
+    pub samples: u64,
+    pub elements: usize,
+    /// Size of the first-order system `y = (q, p)`.
+    pub unknowns: usize,
+    #[serde(flatten)]
+    pub stats: Stats,
+    pub wall_seconds: f64,
+}
+
+impl Summary {
+    pub fn write(&self, path: &Path) -> io::Result<()> {
+        let mut text = serde_json::to_string_pretty(self).map_err(io::Error::other)?;
+        text.push('\n');
+        std::fs::write(path, text)
+    }
+
+    pub fn read(path: &Path) -> io::Result<Self> {
+        let text = std::fs::read_to_string(path)?;
+        serde_json::from_str(&text).map_err(|e| {
+            io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!("{}: {e}", path.display()),
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_are_flat_and_status_lowercase() {
+        let s = Summary {
+            title: "x".into(),
+            drumline_version: env!("CARGO_PKG_VERSION").into(),
+            method: "rk45".into(),
+            status: Status::Failed,
+            reason: Some("boom".into()),
+            t_end: 1.0,
+            t_reached: 0.5,
+            samples: 6,
+            elements: 4,
+            unknowns: 6,
+            stats: Stats {
+                steps: 5,
+                ..Stats::default()
+            },
+            wall_seconds: 0.1,
+        };
+        let v: serde_json::Value = serde_json::to_value(&s).unwrap();
+        assert_eq!(v["status"], "failed");
+        assert_eq!(v["steps"], 5);
+        assert_eq!(v["rhs_evals"], 0);
+        assert_eq!(v["reason"], "boom");
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("summary.json");
+        s.write(&p).unwrap();
+        assert_eq!(Summary::read(&p).unwrap(), s);
+        let ok = Summary {
+            status: Status::Ok,
+            reason: None,
+            ..s
+        };
+        let v: serde_json::Value = serde_json::to_value(&ok).unwrap();
+        assert_eq!(v["status"], "ok");
+        assert!(v.get("reason").is_none());
+    }
+}

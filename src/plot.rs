@@ -1,0 +1,601 @@
+//! Dependency-free SVG plots of the run outputs.
+//!
+//! [`plot_probes`]: one panel per displacement component that is not identically zero
+//! (`u`, `v`, `w`), the length when it varies, and the energy; time on x, one line per
+//! probe. [`plot_comparison`]: one channel from several methods overlaid, and their
+//! differences from the first. Axes carry SI units with a prefix chosen so that tick
+//! labels stay short (`v [mm]`). Long series are reduced per pixel column to their
+//! first, smallest, largest and last values, which keeps the envelope exact and the file
+//! small. The output depends only on the data, so identical runs give identical files.
+
+use crate::output::ProbeTable;
+use std::fmt::Write;
+use std::io;
+use std::path::Path;
+
+const WIDTH: f64 = 1000.0;
+const LEFT: f64 = 90.0;
+const PLOT_W: f64 = 700.0;
+const PANEL_H: f64 = 190.0;
+const PANEL_GAP: f64 = 62.0;
+const TOP: f64 = 56.0;
+const PALETTE: [&str; 10] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
+    "#bcbd22", "#17becf",
+];
+
+/// One line of a panel.
+pub struct Series<'a> {
+    pub label: String,
+    pub t: &'a [f64],
+    pub y: Vec<f64>,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// One set of axes.
+pub struct Panel<'a> {
+    /// What is plotted, e.g. `v` or `energy - E(0)`.
+    pub quantity: String,
+    /// SI unit of the values, e.g. `m`, `J`.
+    pub unit: &'static str,
+    pub series: Vec<Series<'a>>,
+    /// A line of text under the legend.
+    pub note: Option<String>,
+}
+
+pub struct Figure<'a> {
+    pub title: String,
+    pub subtitle: String,
+    pub panels: Vec<Panel<'a>>,
+}
+
+/// Plot a `probes.csv` into an SVG file.
+pub fn plot_probes(csv: &Path, svg: &Path, title: &str) -> io::Result<()> {
+    let table = ProbeTable::read(csv)?;
+    std::fs::write(svg, render(&probes_figure(&table, title)))
+}
+
+/// The figure for a probe table (see the module documentation).
+pub fn probes_figure<'a>(table: &'a ProbeTable, title: &str) -> Figure<'a> {
+    let t = table.time();
+    let labels = table.probe_labels();
+    let mut panels = Vec::new();
+    for c in ["u", "v", "w"] {
+        let series: Vec<Series> = labels
+            .iter()
+            .enumerate()
+            .filter_map(|(i, label)| {
+                let y = table.column(&format!("{c}@{label}"))?;
+                Some(Series {
+                    label: format!("x/l = {label}"),
+                    t,
+                    y: y.to_vec(),
+                    color: i,
+                })
+            })
+            .collect();
+        if series.iter().any(|s| s.y.iter().any(|&v| v != 0.0)) {
+            panels.push(Panel {
+                quantity: c.to_string(),
+                unit: "m",
+                series,
+                note: None,
+            });
+        }
+    }
+    if let Some(l) = table.column("l") {
+        if l.iter().any(|&v| v != l[0]) {
+            panels.push(single("l", "m", t, l.to_vec()));
+        }
+    }
+    if let Some(e) = table.column("energy") {
+        panels.push(energy_panel(t, e));
+    }
+    Figure {
+        title: title.to_string(),
+        subtitle: format!("{} samples, t in [{}, {}] s", t.len(), first(t), last(t)),
+        panels,
+    }
+}
+
+fn first(t: &[f64]) -> f64 {
+    t.first().copied().unwrap_or(0.0)
+}
+fn last(t: &[f64]) -> f64 {
+    t.last().copied().unwrap_or(0.0)
+}
+
+fn single<'a>(quantity: &str, unit: &'static str, t: &'a [f64], y: Vec<f64>) -> Panel<'a> {
+    Panel {
+        quantity: quantity.to_string(),
+        unit,
+        series: vec![Series {
+            label: quantity.to_string(),
+            t,
+            y,
+            color: 0,
+        }],
+        note: None,
+    }
+}
+
+/// The energy, or its change from `E(0)` when the change is too small to see against
+/// the total (a conserving run), with `E(0)` stated.
+fn energy_panel<'a>(t: &'a [f64], e: &[f64]) -> Panel<'a> {
+    let (lo, hi) = finite_range(e.iter().copied()).unwrap_or((0.0, 0.0));
+    let e0 = e.first().copied().unwrap_or(0.0);
+    if hi - lo <= 1e-3 * lo.abs().max(hi.abs()) && e0 != 0.0 {
+        let mut p = single("energy - E(0)", "J", t, e.iter().map(|v| v - e0).collect());
+        let mut note = String::from("E(0) = ");
+        crate::output::format::push_f64(&mut note, e0);
+        note.push_str(" J");
+        p.note = Some(note);
+        p
+    } else {
+        single("energy", "J", t, e.to_vec())
+    }
+}
+
+/// Overlay one channel computed by several methods (`(method, t, values)`), with the
+/// differences from the first method in a second panel.
+pub fn plot_comparison(
+    channel: &str,
+    runs: &[(String, &[f64], &[f64])],
+    svg: &Path,
+    title: &str,
+) -> io::Result<()> {
+    std::fs::write(svg, render(&comparison_figure(channel, runs, title)))
+}
+
+pub fn comparison_figure<'a>(
+    channel: &str,
+    runs: &[(String, &'a [f64], &[f64])],
+    title: &str,
+) -> Figure<'a> {
+    let unit = unit_of(channel);
+    let overlay = Panel {
+        quantity: channel.to_string(),
+        unit,
+        series: runs
+            .iter()
+            .enumerate()
+            .map(|(i, (m, t, y))| Series {
+                label: m.clone(),
+                t,
+                y: y.to_vec(),
+                color: i,
+            })
+            .collect(),
+        note: None,
+    };
+    let mut panels = vec![overlay];
+    if let Some((base, _, y0)) = runs.first() {
+        let diffs: Vec<Series> = runs
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(i, (m, t, y))| {
+                let n = y.len().min(y0.len());
+                Series {
+                    label: format!("{m} - {base}"),
+                    t: &t[..n],
+                    y: (0..n).map(|k| y[k] - y0[k]).collect(),
+                    color: i,
+                }
+            })
+            .collect();
+        if !diffs.is_empty() {
+            panels.push(Panel {
+                quantity: format!("difference in {channel}"),
+                unit,
+                series: diffs,
+                note: None,
+            });
+        }
+    }
+    Figure {
+        title: title.to_string(),
+        subtitle: format!("{channel}: the channel where the methods differ most"),
+        panels,
+    }
+}
+
+/// The SI unit of a `probes.csv` column.
+pub fn unit_of(column: &str) -> &'static str {
+    match column {
+        "t" => "s",
+        "energy" => "J",
+        _ => "m",
+    }
+}
+
+/// The SVG text of a figure.
+pub fn render(fig: &Figure) -> String {
+    let height = TOP + fig.panels.len() as f64 * (PANEL_H + PANEL_GAP) + 10.0;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        r##"<?xml version="1.0" encoding="UTF-8"?>
+<svg xmlns="http://www.w3.org/2000/svg" width="{WIDTH}" height="{height}" viewBox="0 0 {WIDTH} {height}" font-family="sans-serif" font-size="12">
+<rect x="0" y="0" width="{WIDTH}" height="{height}" fill="white"/>
+<text x="{}" y="22" font-size="16" font-weight="bold">{}</text>
+<text x="{}" y="40" fill="#555">{}</text>"##,
+        LEFT,
+        esc(&fig.title),
+        LEFT,
+        esc(&fig.subtitle)
+    );
+    // A common time axis for every panel.
+    let t_range = finite_range(
+        fig.panels
+            .iter()
+            .flat_map(|p| p.series.iter().flat_map(|s| s.t.iter().copied())),
+    );
+    let (t_lo, t_hi) = widen(t_range.unwrap_or((0.0, 1.0)), false);
+    for (k, panel) in fig.panels.iter().enumerate() {
+        let top = TOP + k as f64 * (PANEL_H + PANEL_GAP);
+        draw_panel(&mut s, panel, k, top, (t_lo, t_hi));
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn draw_panel(s: &mut String, panel: &Panel, index: usize, top: f64, (t_lo, t_hi): (f64, f64)) {
+    let y_range = finite_range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
+    let (y_lo, y_hi) = widen(y_range.unwrap_or((-1.0, 1.0)), true);
+    let bottom = top + PANEL_H;
+    let px = |t: f64| LEFT + (t - t_lo) / (t_hi - t_lo) * PLOT_W;
+    let py = |y: f64| bottom - (y - y_lo) / (y_hi - y_lo) * PANEL_H;
+
+    let _ = writeln!(
+        s,
+        r#"<clipPath id="clip{index}"><rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{PANEL_H}"/></clipPath>"#
+    );
+    // Grid, ticks and tick labels.
+    let (x_scale, x_prefix) = si_prefix(t_lo.abs().max(t_hi.abs()));
+    let (x_step, x_ticks) = ticks(t_lo, t_hi);
+    for &t in &x_ticks {
+        let x = px(t);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{x:.1}" y1="{top}" x2="{x:.1}" y2="{bottom}" stroke="#e4e4e4"/>
+<text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+            bottom + 16.0,
+            tick_label(t / x_scale, x_step / x_scale)
+        );
+    }
+    let (y_scale, y_prefix) = si_prefix(y_lo.abs().max(y_hi.abs()));
+    let (y_step, y_ticks) = ticks(y_lo, y_hi);
+    for &y in &y_ticks {
+        let yy = py(y);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{LEFT}" y1="{yy:.1}" x2="{:.1}" y2="{yy:.1}" stroke="#e4e4e4"/>
+<text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+            LEFT + PLOT_W,
+            LEFT - 6.0,
+            yy + 4.0,
+            tick_label(y / y_scale, y_step / y_scale)
+        );
+    }
+    if y_lo < 0.0 && y_hi > 0.0 {
+        let y0 = py(0.0);
+        let _ = writeln!(
+            s,
+            r##"<line x1="{LEFT}" y1="{y0:.1}" x2="{:.1}" y2="{y0:.1}" stroke="#999"/>"##,
+            LEFT + PLOT_W
+        );
+    }
+    let _ = writeln!(
+        s,
+        r#"<rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{PANEL_H}" fill="none" stroke="black"/>
+<text x="{:.1}" y="{:.1}" text-anchor="middle">t [{x_prefix}s]</text>
+<text x="22" y="{:.1}" text-anchor="middle" transform="rotate(-90 22 {:.1})">{} [{y_prefix}{}]</text>"#,
+        LEFT + PLOT_W / 2.0,
+        bottom + 34.0,
+        top + PANEL_H / 2.0,
+        top + PANEL_H / 2.0,
+        esc(&panel.quantity),
+        panel.unit
+    );
+    // The data.
+    for series in &panel.series {
+        let color = PALETTE[series.color % PALETTE.len()];
+        let _ = write!(
+            s,
+            r#"<polyline clip-path="url(#clip{index})" fill="none" stroke="{color}" stroke-width="1.3" stroke-linejoin="round" points=""#
+        );
+        let n = series.y.len().min(series.t.len());
+        for i in reduce(&series.t[..n], &series.y[..n], PLOT_W as usize) {
+            let _ = write!(s, "{:.2},{:.2} ", px(series.t[i]), py(series.y[i]));
+        }
+        s.push_str("\"/>\n");
+    }
+    // Legend.
+    let lx = LEFT + PLOT_W + 18.0;
+    for (j, series) in panel.series.iter().enumerate() {
+        let ly = top + 14.0 + 18.0 * j as f64;
+        let color = PALETTE[series.color % PALETTE.len()];
+        let _ = writeln!(
+            s,
+            r#"<line x1="{lx}" y1="{ly}" x2="{:.1}" y2="{ly}" stroke="{color}" stroke-width="2.5"/>
+<text x="{:.1}" y="{:.1}">{}</text>"#,
+            lx + 22.0,
+            lx + 28.0,
+            ly + 4.0,
+            esc(&series.label)
+        );
+    }
+    if let Some(note) = &panel.note {
+        let ly = top + 14.0 + 18.0 * panel.series.len() as f64 + 4.0;
+        let _ = writeln!(
+            s,
+            r##"<text x="{lx}" y="{ly:.1}" fill="#555">{}</text>"##,
+            esc(note)
+        );
+    }
+}
+
+/// Indices to draw: all points when there are few, otherwise per pixel column the first,
+/// smallest, largest and last finite point, in time order.
+fn reduce(t: &[f64], y: &[f64], columns: usize) -> Vec<usize> {
+    let finite: Vec<usize> = (0..t.len())
+        .filter(|&i| t[i].is_finite() && y[i].is_finite())
+        .collect();
+    if finite.len() <= 4 * columns {
+        return finite;
+    }
+    let (t0, t1) = (t[finite[0]], t[*finite.last().unwrap()]);
+    let column = |i: usize| (((t[i] - t0) / (t1 - t0)) * columns as f64) as usize;
+    let mut out = Vec::with_capacity(4 * columns + 4);
+    let mut start = 0;
+    while start < finite.len() {
+        let c = column(finite[start]);
+        let mut end = start;
+        while end < finite.len() && column(finite[end]) == c {
+            end += 1;
+        }
+        let bucket = &finite[start..end];
+        let lo = *bucket
+            .iter()
+            .min_by(|&&a, &&b| y[a].total_cmp(&y[b]))
+            .unwrap();
+        let hi = *bucket
+            .iter()
+            .max_by(|&&a, &&b| y[a].total_cmp(&y[b]))
+            .unwrap();
+        let mut picks = [bucket[0], lo, hi, bucket[bucket.len() - 1]];
+        picks.sort_unstable();
+        for i in picks {
+            if out.last() != Some(&i) {
+                out.push(i);
+            }
+        }
+        start = end;
+    }
+    out
+}
+
+fn finite_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    values.filter(|v| v.is_finite()).fold(None, |r, v| match r {
+        None => Some((v, v)),
+        Some((lo, hi)) => Some((lo.min(v), hi.max(v))),
+    })
+}
+
+/// Make a range drawable: never empty; with a 5 % margin for data (`pad`).
+fn widen((lo, hi): (f64, f64), pad: bool) -> (f64, f64) {
+    if hi > lo {
+        let m = if pad { 0.05 * (hi - lo) } else { 0.0 };
+        (lo - m, hi + m)
+    } else {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo - d, hi + d)
+    }
+}
+
+/// The smallest 1-2-5 step giving at most seven intervals in `[lo, hi]`, and the ticks.
+fn ticks(lo: f64, hi: f64) -> (f64, Vec<f64>) {
+    let raw = (hi - lo) / 7.0;
+    let mag = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * mag)
+        .find(|&s| s >= raw)
+        .unwrap_or(10.0 * mag);
+    // A tick that the division misses by round-off (0.3 / 0.05 = 5.999...) still counts.
+    let k0 = (lo / step - 1e-9).ceil() as i64;
+    let k1 = (hi / step + 1e-9).floor() as i64;
+    // Multiples of the step, not a running sum, so that 0 is exactly 0.
+    (step, (k0..=k1).map(|k| k as f64 * step).collect())
+}
+
+/// The scale and SI prefix that keep magnitudes in `[1e-2, 1e4)` unprefixed and put
+/// others in `[1, 1000)` prefixed.
+fn si_prefix(max_abs: f64) -> (f64, &'static str) {
+    if !(max_abs.is_finite() && max_abs > 0.0) || (1e-2..1e4).contains(&max_abs) {
+        return (1.0, "");
+    }
+    const PREFIXES: [(i32, &str); 10] = [
+        (-18, "a"),
+        (-15, "f"),
+        (-12, "p"),
+        (-9, "n"),
+        (-6, "µ"),
+        (-3, "m"),
+        (3, "k"),
+        (6, "M"),
+        (9, "G"),
+        (12, "T"),
+    ];
+    let e = (max_abs.log10() / 3.0).floor() as i32 * 3;
+    let e = e.clamp(-18, 12);
+    PREFIXES
+        .iter()
+        .find(|(p, _)| *p == e)
+        .map_or((1.0, ""), |&(p, name)| (10f64.powi(p), name))
+}
+
+/// A tick value with as many decimals as its step needs.
+fn tick_label(v: f64, step: f64) -> String {
+    let decimals = (-(step.abs().log10().floor())).max(0.0) as usize;
+    let s = format!("{:.*}", decimals.min(12), v);
+    // A tiny negative value rounds to "-0.0": print it as zero.
+    match s.strip_prefix('-') {
+        Some(rest) if rest.bytes().all(|b| b == b'0' || b == b'.') => rest.to_string(),
+        _ => s,
+    }
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+
+    /// A minimal XML well-formedness check: every element closes in order, attributes
+    /// are quoted, no stray `<` or `&`. Returns the element names in document order.
+    pub(crate) fn elements(svg: &str) -> Result<Vec<String>, String> {
+        let mut stack: Vec<String> = Vec::new();
+        let mut names = Vec::new();
+        let mut rest = svg;
+        if let Some(r) = rest.strip_prefix("<?xml") {
+            rest = &r[r.find("?>").ok_or("unterminated declaration")? + 2..];
+        }
+        while let Some(open) = rest.find('<') {
+            check_text(&rest[..open])?;
+            let close = rest[open..].find('>').ok_or("unterminated tag")? + open;
+            let tag = &rest[open + 1..close];
+            if let Some(name) = tag.strip_prefix('/') {
+                let top = stack.pop().ok_or(format!("stray </{name}>"))?;
+                if top != name.trim() {
+                    return Err(format!("</{name}> closes <{top}>"));
+                }
+            } else {
+                let self_closing = tag.ends_with('/');
+                let body = tag.trim_end_matches('/');
+                let name = body.split_whitespace().next().ok_or("empty tag")?;
+                if !body.matches('"').count().is_multiple_of(2) || body[name.len()..].contains('<')
+                {
+                    return Err(format!("bad attributes in <{name}>"));
+                }
+                names.push(name.to_string());
+                if !self_closing {
+                    stack.push(name.to_string());
+                }
+            }
+            rest = &rest[close + 1..];
+        }
+        check_text(rest)?;
+        match stack.pop() {
+            None => Ok(names),
+            Some(open) => Err(format!("<{open}> never closed")),
+        }
+    }
+
+    fn check_text(text: &str) -> Result<(), String> {
+        for (i, _) in text.match_indices('&') {
+            let entity = &text[i..];
+            if !["&amp;", "&lt;", "&gt;", "&quot;"]
+                .iter()
+                .any(|e| entity.starts_with(e))
+            {
+                return Err(format!("bare & in {text:?}"));
+            }
+        }
+        Ok(())
+    }
+
+    fn table() -> ProbeTable {
+        // 1-D data: u and w identically zero; v a sine per probe; energy nearly constant.
+        let mut text = String::from("t,l,energy,u@a,v@a,w@a,u@b<&>,v@b<&>,w@b<&>\n");
+        for k in 0..=5000 {
+            let t = k as f64 * 1e-4;
+            let v = 5e-3 * (2.0 * std::f64::consts::PI * 10.0 * t).sin();
+            let _ = writeln!(text, "{t},0.5,{},0,{v},0,0,{},0", 1.0 + 1e-6 * v, 0.5 * v);
+        }
+        ProbeTable::parse(&text).unwrap()
+    }
+
+    #[test]
+    fn probe_plot_is_well_formed_with_one_line_per_probe_and_nonzero_component() {
+        let t = table();
+        let svg = render(&probes_figure(&t, "A & B <test>"));
+        let names = elements(&svg).unwrap();
+        // Panels: v and energy (u, w identically zero; l constant): 2 + 1 lines.
+        assert_eq!(names.iter().filter(|n| *n == "polyline").count(), 3);
+        assert!(svg.contains("v [mm]"), "transverse axis in mm");
+        assert!(
+            svg.contains("energy - E(0) [nJ]"),
+            "energy shown as its change"
+        );
+        assert!(svg.contains("A &amp; B &lt;test&gt;"));
+        assert!(svg.contains("x/l = b&lt;&amp;&gt;"));
+        assert!(!svg.contains("u [m"));
+        // 5001 points reduced to at most 4 per pixel column.
+        let longest = svg
+            .lines()
+            .filter(|l| l.starts_with("<polyline"))
+            .map(|l| l.matches(',').count())
+            .max()
+            .unwrap();
+        assert!(longest <= 4 * PLOT_W as usize + 4, "{longest}");
+        assert!(longest > 2 * PLOT_W as usize / 2, "{longest}");
+    }
+
+    #[test]
+    fn checker_rejects_broken_xml() {
+        assert!(elements("<svg><g></svg>").is_err());
+        assert!(elements("<svg><text>a & b</text></svg>").is_err());
+        assert!(elements("<svg><rect x=\"1/></svg>").is_err());
+        assert_eq!(elements("<svg><g/></svg>").unwrap(), vec!["svg", "g"]);
+    }
+
+    #[test]
+    fn comparison_plot_overlays_and_differences() {
+        let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
+        let a: Vec<f64> = t.iter().map(|t| t.sin()).collect();
+        let b: Vec<f64> = t.iter().map(|t| t.sin() + 1e-6).collect();
+        let runs = vec![
+            ("cvode".to_string(), t.as_slice(), a.as_slice()),
+            ("rk45".to_string(), t.as_slice(), b.as_slice()),
+        ];
+        let svg = render(&comparison_figure("v@0.5", &runs, "cmp"));
+        let names = elements(&svg).unwrap();
+        assert_eq!(names.iter().filter(|n| *n == "polyline").count(), 3);
+        assert!(svg.contains("rk45 - cvode"));
+    }
+
+    #[test]
+    fn ticks_are_round_and_cover_the_range() {
+        let (step, t) = ticks(0.0, 0.3);
+        assert_eq!(step, 0.05);
+        assert_eq!(t.len(), 7);
+        assert_eq!(t[0], 0.0);
+        assert_eq!(tick_label(t[6], step), "0.30");
+        let (step, t) = ticks(-5.2e-3, 5.2e-3);
+        assert_eq!(step, 2e-3);
+        assert_eq!(t.len(), 5);
+        assert_eq!(si_prefix(5.2e-3), (1e-3, "m"));
+        assert_eq!(si_prefix(0.5), (1.0, ""));
+        assert_eq!(tick_label(-1e-17, 0.5), "0.0");
+    }
+
+    #[test]
+    fn reduction_keeps_extremes() {
+        let t: Vec<f64> = (0..10_000).map(|k| k as f64).collect();
+        let mut y = vec![0.0; 10_000];
+        y[1234] = 7.0;
+        y[8765] = -3.0;
+        let keep = reduce(&t, &y, 100);
+        assert!(keep.contains(&1234) && keep.contains(&8765));
+        assert!(keep.len() <= 400);
+        assert!(keep.windows(2).all(|w| w[0] < w[1]));
+    }
+}

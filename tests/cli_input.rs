@@ -1,0 +1,74 @@
+//! Bad input: exit status 2, `error: ...` naming the key, no outputs written.
+
+mod cli_support;
+use cli_support::*;
+
+#[test]
+fn a_bad_key_value_exits_2_and_names_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = write_case(dir.path(), "tiny.toml", TINY);
+    let c = case.to_str().unwrap();
+    for (set, key) in [
+        ("cable.length=-1.0", "cable.length"),
+        ("model.elements=1", "model.elements"),
+        ("output.interval=0.0", "output.interval"),
+    ] {
+        let o = drumline(&["run", c, "--set", set, "--out", "never"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "--set {set}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert!(err.starts_with("error: "), "{err}");
+        assert!(err.contains(key), "--set {set}: {err}");
+        assert!(
+            !dir.path().join("never").exists(),
+            "refused before any work"
+        );
+        let o = drumline(&["check", c, "--set", set], dir.path());
+        assert_eq!(o.status.code(), Some(2), "check --set {set}");
+    }
+}
+
+#[test]
+fn unknown_method_missing_file_and_bad_usage_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = write_case(dir.path(), "tiny.toml", TINY);
+    let c = case.to_str().unwrap();
+    let o = drumline(&["run", c, "--method", "euler"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("unknown method `euler`"),
+        "{}",
+        stderr(&o)
+    );
+    let o = drumline(&["run", "does-not-exist.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("does-not-exist.toml"), "{}", stderr(&o));
+    let o = drumline(&["run"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let o = drumline(&["compare", c, "--methods", "rk45"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("at least two"), "{}", stderr(&o));
+    let o = drumline(&["plot", "nowhere"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    let o = drumline(&["--help"], dir.path());
+    assert_eq!(o.status.code(), Some(0));
+}
+
+#[test]
+fn check_prints_the_resolved_case() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = write_case(dir.path(), "tiny.toml", TINY);
+    let o = drumline(
+        &[
+            "check",
+            case.to_str().unwrap(),
+            "--set",
+            "model.elements=12",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["model"]["elements"], 12);
+    assert_eq!(v["cable"]["length"], 0.5);
+    assert_eq!(v["title"], "tiny string");
+}

@@ -440,4 +440,31 @@ mod tests {
         assert_eq!(err.exit_code(), 2);
         assert!(err.to_string().contains("model.elements"), "{err}");
     }
+
+    #[test]
+    fn rk45_runs_are_deterministic_and_a_forced_failure_keeps_rows() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = string_case();
+        let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+        let ra = run_case(&case, &a, &opts()).unwrap();
+        run_case(&case, &b, &opts()).unwrap();
+        assert_eq!(ra.summary.method, "rk45");
+        assert!(ra.summary.stats.rhs_evals > ra.summary.stats.steps);
+        let read = |d: &Path, f| std::fs::read(d.join(f)).unwrap();
+        assert_eq!(read(&a, PROBES_CSV), read(&b, PROBES_CSV));
+
+        let mut short = case.clone();
+        short.solver.max_steps = 5;
+        short.solver.t_end = 1.0;
+        let f = dir.path().join("f");
+        let err = run_case(&short, &f, &opts()).unwrap_err();
+        assert_eq!(err.exit_code(), 1);
+        let s = Summary::read(&f.join(SUMMARY_JSON)).unwrap();
+        assert_eq!(s.status, Status::Failed);
+        assert!(s.reason.unwrap().contains("steps"));
+        let table = ProbeTable::read(&f.join(PROBES_CSV)).unwrap();
+        assert_eq!(table.rows() as u64, s.samples);
+        assert!(s.samples >= 1 && s.t_reached < 1.0);
+        assert_eq!(*table.time().last().unwrap(), s.t_reached);
+    }
 }

@@ -22,3 +22,4 @@ pub mod problem;
 pub mod progress;
 pub mod run;
 pub mod solver;
+pub mod sundials;

@@ -2,6 +2,8 @@
 //! requested times through a [`SampleSink`] as soon as they are computed, and fills the
 //! same [`Stats`].
 
+pub mod cvode;
+pub mod ida;
 pub mod rk45;
 
 use crate::config::{Method, SolverOptions};
@@ -138,11 +140,12 @@ pub trait Integrator {
     ) -> Result<Solution, SolveError>;
 }
 
-/// The integrator for a method. (RK45, CVODE and IDA register here as they land.)
+/// The integrator for a method.
 pub fn integrator_for(method: Method) -> Result<Box<dyn Integrator>, String> {
     match method {
         Method::Rk45 => Ok(Box::new(rk45::Rk45::new())),
-        other => Err(format!("method `{}` is not available yet", other.name())),
+        Method::Cvode => Ok(Box::new(cvode::Cvode::new())),
+        Method::Ida => Ok(Box::new(ida::Ida::new())),
     }
 }
 

@@ -234,20 +234,28 @@ impl Comparison {
         }
     }
 
-    /// The channel with the largest relative difference between any pair.
+    /// The displacement channel (`u@`, `v@`, `w@`) with the largest difference between any
+    /// pair relative to its amplitude; the energy only when no displacement differs.
+    /// (Energy is a derived quantity dominated by the static strain energy of a stiff
+    /// cable; the displacements are what a user compares.)
     pub fn worst_channel(&self) -> Option<&ChannelComparison> {
-        self.channels
-            .iter()
-            .filter_map(|c| {
-                let worst = c
-                    .pairs
-                    .iter()
-                    .filter_map(|p| p.relative)
-                    .fold(f64::NEG_INFINITY, f64::max);
-                worst.is_finite().then_some((c, worst))
-            })
-            .max_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(c, _)| c)
+        let worst = |c: &ChannelComparison| {
+            c.pairs
+                .iter()
+                .filter_map(|p| p.relative)
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        let is_displacement = |c: &&ChannelComparison| c.channel.contains('@');
+        let pick = |displacements: bool| {
+            self.channels
+                .iter()
+                .filter(|c| is_displacement(c) == displacements)
+                .map(|c| (c, worst(c)))
+                .filter(|(_, w)| w.is_finite())
+                .max_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(c, _)| c)
+        };
+        pick(true).or_else(|| pick(false))
     }
 
     /// The plain-text tables printed by `drumline compare`.
@@ -434,6 +442,10 @@ mod tests {
         let u = c.channels.iter().find(|c| c.channel == "u@m").unwrap();
         assert_eq!(u.pairs[0].relative, None);
         assert_eq!(c.worst_channel().unwrap().channel, "v@m");
+        // Identical results: no displacement differs, the energy is the fallback.
+        let same = Comparison::new("t", &[mk("cvode", 0.0), mk("ida", 0.0)]);
+        assert_eq!(same.worst_channel().unwrap().channel, "v@m");
+        assert_eq!(same.channels[0].pairs[0].max_abs_diff, 0.0);
         let table = c.table();
         assert!(table.contains("cvode-rk45"), "{table}");
     }

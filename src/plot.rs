@@ -196,7 +196,9 @@ pub fn comparison_figure<'a>(
     }
     Figure {
         title: title.to_string(),
-        subtitle: format!("{channel}: the channel where the methods differ most"),
+        subtitle: format!(
+            "{channel}: the displacement where the methods differ most, relative to its amplitude"
+        ),
         panels,
     }
 }

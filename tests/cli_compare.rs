@@ -3,28 +3,26 @@
 mod cli_support;
 use cli_support::*;
 
-/// Which methods the build provides: compare needs two. (CVODE and IDA register with
-/// the SUNDIALS work; until then this compares RK45 against itself at two tolerances via
-/// the library instead.)
-fn available() -> Vec<&'static str> {
-    use drumline::config::Method;
-    [Method::Rk45, Method::Cvode, Method::Ida]
-        .into_iter()
-        .filter(|&m| drumline::solver::integrator_for(m).is_ok())
-        .map(|m| m.name())
-        .collect()
-}
-
 #[test]
 fn compare_writes_each_method_a_json_and_a_table() {
-    let methods = available();
-    if methods.len() < 2 {
-        eprintln!("only {methods:?} available: compare needs two methods");
-        return;
-    }
+    let methods = ["cvode", "ida", "rk45"];
     let dir = tempfile::tempdir().unwrap();
     let case = write_case(dir.path(), "tiny.toml", TINY);
     let list = methods.join(",");
+    // A bad method list is refused before any run.
+    let o = drumline(
+        &[
+            "compare",
+            case.to_str().unwrap(),
+            "--methods",
+            "cvode,cvode",
+            "--out",
+            "x",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(!dir.path().join("x").exists());
     let o = drumline(
         &[
             "compare",
@@ -49,12 +47,33 @@ fn compare_writes_each_method_a_json_and_a_table() {
         .iter()
         .find(|ch| ch["channel"] == "v@0.5")
         .unwrap();
-    // Both methods at rtol 1e-8 on a 5 mm mode: they agree far below 1 % of it.
-    let rel = v["pairs"][0]["relative"].as_f64().unwrap();
-    assert!(rel < 1e-2, "{rel}");
+    // Every pair at rtol = 1e-8: the global error of each is a modest multiple of rtol
+    // times the 5 mm amplitude; 1e-5 of the amplitude leaves a factor 1000 for the error
+    // growth over the run and still fails on any real disagreement.
+    let pairs = v["pairs"].as_array().unwrap();
+    assert_eq!(pairs.len(), 3);
+    for p in pairs {
+        let rel = p["relative"].as_f64().unwrap();
+        assert!(rel < 1e-5, "{p}");
+    }
+    // 11 uniform samples over 0.01 s: the frequencies exist and agree to well within
+    // the DFT resolution 1/(16 * 1 ms) of the padded record.
+    let f: Vec<f64> = v["frequency_hz"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_f64().unwrap())
+        .collect();
+    assert_eq!(f.len(), 3);
+    assert!(f.iter().all(|x| (x - f[0]).abs() < 1.0 / 16e-3), "{f:?}");
+    assert_eq!(c["methods"][0]["method"], "cvode");
+    assert!(c["methods"][1]["residual_evals"].as_u64().unwrap() > 0);
+    assert!(c["methods"][2]["rhs_evals"].as_u64().unwrap() > 0);
     let table = stdout(&o);
     assert!(table.contains("v@0.5"), "{table}");
-    assert!(out.join("comparison.svg").exists());
+    let svg = std::fs::read_to_string(out.join("comparison.svg")).unwrap();
+    // Three methods overlaid, two differences.
+    assert_eq!(svg.matches("<polyline").count(), 5);
     let o = drumline(&["plot", "cmp"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }

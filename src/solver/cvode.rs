@@ -6,7 +6,7 @@
 use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
 use crate::config::SolverOptions;
 use crate::problem::{EvalError, FirstOrderSystem};
-use crate::sundials::callback::{JacobianPolicy, Outcome};
+use crate::sundials::callback::{wide, JacobianPolicy, Outcome};
 use crate::sundials::failure::{self, Source};
 use crate::sundials::nvector::{slice, slice_mut};
 use crate::sundials::{
@@ -54,7 +54,7 @@ unsafe extern "C" fn rhs(t: sunrealtype, y: N_Vector, ydot: N_Vector, ud: *mut c
 }
 
 impl EmbeddedSolve for CvodeData<'_, '_> {
-    fn len(&self) -> usize {
+    fn vector_len(&self) -> usize {
         self.n
     }
 
@@ -88,14 +88,14 @@ impl EmbeddedSolve for CvodeData<'_, '_> {
                 sundials_sys::CVodeGetNumNonlinSolvConvFails(mem, &mut ncfn);
                 sundials_sys::CVodeGetNumErrTestFails(mem, &mut netf);
             }
-            let failures = (ncfn + netf) as i64;
-            if policy.needs_evaluation(steps as i64, failures) {
+            let failures = wide(ncfn) + wide(netf);
+            if policy.needs_evaluation(wide(steps), failures) {
                 policy.invalidate();
                 // SAFETY: `ypred` (zn[0], the predictor at tcur) is a serial vector of
                 // length n that CVODE does not modify during the linear solve.
                 let y = unsafe { slice(ypred, n) };
                 sys.setup_cvode(tcur, y, gamma)?;
-                policy.evaluated(steps as i64, failures);
+                policy.evaluated(wide(steps), failures);
             } else if sys.cvode_gamma() != Some(gamma) {
                 // The matrix is used unscaled (no 2/(1+gamrat) for this solver type): it
                 // must be `I - gamma J` for the current gamma exactly.
@@ -180,7 +180,7 @@ pub(crate) fn validate(
             return Err(format!("{name} = {v} must be positive"));
         }
     }
-    if !(opts.t_end > t0) {
+    if opts.t_end.partial_cmp(&t0) != Some(std::cmp::Ordering::Greater) {
         return Err(format!(
             "solver.t_end = {} must exceed t0 = {t0}",
             opts.t_end

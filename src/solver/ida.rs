@@ -7,7 +7,7 @@ use super::cvode::{fill_abs_tolerances, validate};
 use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
 use crate::config::SolverOptions;
 use crate::problem::{EvalCounts, EvalError, FirstOrderSystem};
-use crate::sundials::callback::{JacobianPolicy, Outcome};
+use crate::sundials::callback::{wide, JacobianPolicy, Outcome};
 use crate::sundials::failure::{self, Source};
 use crate::sundials::nvector::{slice, slice_mut};
 use crate::sundials::{
@@ -60,7 +60,7 @@ unsafe extern "C" fn residual(
 }
 
 impl EmbeddedSolve for IdaData<'_, '_> {
-    fn len(&self) -> usize {
+    fn vector_len(&self) -> usize {
         self.n
     }
 
@@ -107,14 +107,14 @@ impl EmbeddedSolve for IdaData<'_, '_> {
                 sundials_sys::IDAGetNumNonlinSolvConvFails(mem, &mut ncfn);
                 sundials_sys::IDAGetNumErrTestFails(mem, &mut netf);
             }
-            let failures = (ncfn + netf) as i64;
-            if policy.needs_evaluation(steps as i64, failures) {
+            let failures = wide(ncfn) + wide(netf);
+            if policy.needs_evaluation(wide(steps), failures) {
                 policy.invalidate();
                 // SAFETY: the predicted y and y' are serial vectors of length n that IDA
                 // does not modify during the linear solve.
                 let (y, yp) = unsafe { (slice(yypred, n), slice(yppred, n)) };
                 sys.setup_ida(tcur, y, yp, cj)?;
-                policy.evaluated(steps as i64, failures);
+                policy.evaluated(wide(steps), failures);
             } else if sys.ida_cj() != Some(cj) {
                 // Used unscaled (no 2/(1+cjratio) for this solver type): refactor for the
                 // current cj exactly.

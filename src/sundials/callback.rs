@@ -97,3 +97,9 @@ impl JacobianPolicy {
         self.evaluated = false;
     }
 }
+
+/// A SUNDIALS `long int` counter as `i64` (`c_long` is 32 bits on some platforms).
+#[allow(clippy::useless_conversion)]
+pub fn wide(x: std::ffi::c_long) -> i64 {
+    i64::from(x)
+}

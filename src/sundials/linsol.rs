@@ -27,7 +27,7 @@ use sundials_sys::{sunrealtype, N_Vector, SUNLinearSolver, SUNLinearSolver_Type,
 /// What the embedded solver does; implemented by the integrators' callback data.
 pub trait EmbeddedSolve {
     /// Length of the vectors.
-    fn len(&self) -> usize;
+    fn vector_len(&self) -> usize;
     /// `SUNLinSolSetup` (not called by CVODE/IDA for this type; see the module docs).
     fn setup(&mut self) -> c_int;
     /// `x = A^{-1} b`. Implementations catch their own panics and record why they fail.
@@ -124,7 +124,7 @@ unsafe extern "C" fn solve<T: EmbeddedSolve>(
         // SAFETY: see `content`; `x` and `b` are distinct serial vectors of the
         // integrator's length (CVLS/IDALS pass their `x` work vector and the Newton rhs).
         let data = unsafe { content::<T>(s) };
-        let n = data.len();
+        let n = data.vector_len();
         let (x, b) = unsafe { (super::nvector::slice_mut(x, n), super::nvector::slice(b, n)) };
         data.solve(x, b)
     }))

@@ -92,6 +92,10 @@ pub enum Shape {
     TensionConsistent {
         b: f64,
     },
+    /// For `u`: the axial displacements and rates in equilibrium with the transverse
+    /// initial state, solved on the discrete model (the slow manifold of a stiff cable:
+    /// no axial waves at `t = 0`).
+    Static,
 }
 
 /// Where the initial rate `d_t = 0` holds.

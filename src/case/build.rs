@@ -321,6 +321,7 @@ enum ShapeKind {
     Sine,
     Linear,
     TensionConsistent,
+    Static,
 }
 
 /// Parse `initial.<name>`; `v_amplitude` is the transverse amplitude for
@@ -399,15 +400,31 @@ fn shape(s: &Section, name: &str, l0: f64, v_amplitude: Option<f64>) -> Result<S
             })?;
             Ok(Shape::TensionConsistent { b })
         }
+        ShapeKind::Static => {
+            if name != "u" {
+                return Err(CaseError::new(
+                    &format!("{key}.shape"),
+                    "\"static\" is an axial (u) shape; use it for initial.u only",
+                ));
+            }
+            if amplitude.is_some() {
+                return Err(CaseError::new(
+                    &amp_key,
+                    "the \"static\" shape takes no amplitude (it is solved from initial.v and initial.w)",
+                ));
+            }
+            Ok(Shape::Static)
+        }
     }
 }
 
 fn shape_kind(key: &str, text: &str) -> Result<ShapeKind, CaseError> {
-    const KINDS: [(&str, ShapeKind); 4] = [
+    const KINDS: [(&str, ShapeKind); 5] = [
         ("zero", ShapeKind::Zero),
         ("sine", ShapeKind::Sine),
         ("linear", ShapeKind::Linear),
         ("tension-consistent", ShapeKind::TensionConsistent),
+        ("static", ShapeKind::Static),
     ];
     KINDS
         .iter()
@@ -417,7 +434,7 @@ fn shape_kind(key: &str, text: &str) -> Result<ShapeKind, CaseError> {
             CaseError::new(
                 key,
                 format!(
-                    "unknown shape \"{text}\": expected one of \"zero\" | \"sine\" | \"linear\" | \"tension-consistent\""
+                    "unknown shape \"{text}\": expected one of \"zero\" | \"sine\" | \"linear\" | \"tension-consistent\" | \"static\""
                 ),
             )
         })

@@ -10,6 +10,7 @@
 pub mod elastic;
 pub mod element;
 pub mod fluid;
+pub mod initial;
 pub mod layout;
 pub mod motion;
 
@@ -33,6 +34,8 @@ pub struct CableModel {
     ea: f64,
     end_mass: f64,
     fluid: Option<FluidModel>,
+    /// `y0 = (q0, p0)`, computed once (it may need a solve).
+    initial: Vec<f64>,
 }
 
 /// Why a case cannot be turned into a model.
@@ -63,7 +66,7 @@ impl CableModel {
                 ))
             }
         };
-        Ok(Self {
+        let mut model = Self {
             layout,
             elements,
             motion: AxialMotion::new(case.cable.length, case.motion),
@@ -72,7 +75,14 @@ impl CableModel {
             end_mass: case.end.mass,
             fluid,
             case: case.clone(),
-        })
+            initial: Vec::new(),
+        };
+        let mut y0 = model.shaped_initial_state();
+        if case.initial.u == Shape::Static {
+            initial::relax_axial(&model, &mut y0)?;
+        }
+        model.initial = y0;
+        Ok(model)
     }
 
     pub fn case(&self) -> &Case {
@@ -197,6 +207,11 @@ impl CableModel {
 
     /// The initial state `y0 = (q0, p0)` (MODEL.md section 8).
     pub fn initial_state(&self) -> Vec<f64> {
+        self.initial.clone()
+    }
+
+    /// `y0` from the shapes at the nodes (`static` axial shapes start at zero).
+    fn shaped_initial_state(&self) -> Vec<f64> {
         let nq = self.layout.nq();
         let mut y = vec![0.0; 2 * nq];
         let l0 = self.case.cable.length;
@@ -282,7 +297,7 @@ impl CableModel {
 fn shape_value(shape: &Shape, s: f64, l0: f64) -> (f64, f64) {
     use std::f64::consts::PI;
     match *shape {
-        Shape::Zero => (0.0, 0.0),
+        Shape::Zero | Shape::Static => (0.0, 0.0),
         Shape::Sine { amplitude: b } => (b * (PI * s).sin(), b * PI * (PI * s).cos()),
         Shape::Linear { amplitude: b } => (b * s, b),
         Shape::TensionConsistent { b } => {

@@ -1,0 +1,123 @@
+//! The `static` axial initial state: axial displacements and rates in equilibrium with the
+//! transverse initial state, solved on the discrete model.
+//!
+//! Why: a stiff cable (large `EA/H`) set off with an axial state that is not in discrete
+//! equilibrium carries axial waves `sqrt(EA/H)` times faster than the transverse motion for
+//! the whole run (the model has no axial damping). They are physical for that initial state,
+//! so every method must resolve them, and an implicit method loses its advantage. Started
+//! on the slow manifold, the axial field follows the transverse motion quasi-statically
+//! and the fast modes carry only `O((omega_slow/omega_fast)^2)` of it.
+//!
+//! Displacements: Newton on `h_u(0, q, p) = 0` for the axial unknowns `q_u` (transverse
+//! `q`, `p` held), with the `K_uu` block. Rates: differentiating `h_u = 0` along the motion
+//! with the axial acceleration neglected gives
+//! `K_uu p_u = -(K_uv p_v + C_uu... )`, here `K_uu p_u = -(K_ut p_t + dh_u/dt)`, where `t`
+//! runs over the transverse unknowns and `dh_u/dt` (the prestress and transport terms that
+//! change with `l(t)`) is a central difference in time. The `p_u` dependence of `h_u`
+//! (gyroscopic terms) is folded in by repeating the displacement solve with the new rates.
+
+use super::{CableModel, ModelError};
+use crate::banded::{Banded, BandedLu};
+use crate::problem::{JacobianBlocks, SecondOrderProblem};
+
+/// Newton iterations before giving up (quadratic convergence needs 3-5 for a taut cable).
+const MAX_NEWTON: usize = 30;
+
+/// Replace the axial part of `y = (q, p)` by its discrete equilibrium at `t = 0`.
+pub fn relax_axial(model: &CableModel, y: &mut [f64]) -> Result<(), ModelError> {
+    let nq = model.nq();
+    let axial: Vec<usize> = (0..nq)
+        .filter(|&i| model.layout().locate(i).1 == 0)
+        .collect();
+    if axial.is_empty() {
+        return Ok(());
+    }
+    let na = axial.len();
+    let mut jac = JacobianBlocks::zeros(nq, model.half_bandwidth());
+    let mut h = vec![0.0; nq];
+    let zero = vec![0.0; nq];
+    // Axial unknowns of neighbouring nodes are neighbours in this numbering.
+    let mut kuu = Banded::zeros(na, 1, 1);
+    let mut lu = BandedLu::new_for(&kuu);
+    let mut rhs = vec![0.0; na];
+    for _outer in 0..2 {
+        let mut converged = false;
+        for _ in 0..MAX_NEWTON {
+            let (q, p) = y.split_at(nq);
+            model.forces(0.0, q, p, &mut h);
+            model.jacobian(0.0, q, p, &zero, &mut jac);
+            axial_block(&jac.k, &axial, &mut kuu)?;
+            lu.factor(&kuu).map_err(|e| singular(e.column))?;
+            for (r, &i) in rhs.iter_mut().zip(&axial) {
+                *r = -h[i];
+            }
+            lu.solve_in_place(&mut rhs);
+            let scale = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            let step = rhs.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+            for (d, &i) in rhs.iter().zip(&axial) {
+                y[i] += d;
+            }
+            if !step.is_finite() {
+                break;
+            }
+            // Round-off floor of the update relative to the displacements.
+            if step <= 1e-13 * scale.max(f64::MIN_POSITIVE) {
+                converged = true;
+                break;
+            }
+        }
+        if !converged {
+            return Err(ModelError::Invalid(format!(
+                "initial.u = \"static\": the axial equilibrium did not converge in {MAX_NEWTON} \
+                 Newton iterations (is the cable taut? H > 0 is needed)"
+            )));
+        }
+        // Rates: K_uu p_u = -(K_ut p_t + dh_u/dt), with p_u = 0 in the product.
+        let (q, p) = y.split_at(nq);
+        let mut p_t = p.to_vec();
+        for &i in &axial {
+            p_t[i] = 0.0;
+        }
+        let dt = 1e-6 * model.case().cable.length / (model.case().cable.length + 1.0);
+        let mut hp = vec![0.0; nq];
+        let mut hm = vec![0.0; nq];
+        model.forces(dt, q, &p_t, &mut hp);
+        model.forces(-dt, q, &p_t, &mut hm);
+        let mut kp = vec![0.0; nq];
+        jac.k.mul_add(1.0, &p_t, &mut kp);
+        for (r, &i) in rhs.iter_mut().zip(&axial) {
+            *r = -(kp[i] + (hp[i] - hm[i]) / (2.0 * dt));
+        }
+        lu.solve_in_place(&mut rhs);
+        for (v, &i) in rhs.iter().zip(&axial) {
+            y[nq + i] = *v;
+        }
+    }
+    Ok(())
+}
+
+fn singular(column: usize) -> ModelError {
+    ModelError::Invalid(format!(
+        "initial.u = \"static\": the axial stiffness is singular (column {column}); a slack \
+         cable has no axial equilibrium"
+    ))
+}
+
+/// Copy the axial-axial entries of `k` into `out`.
+fn axial_block(k: &Banded, axial: &[usize], out: &mut Banded) -> Result<(), ModelError> {
+    out.set_zero();
+    for (a, &i) in axial.iter().enumerate() {
+        for (b, &j) in axial.iter().enumerate() {
+            let v = k.get(i, j);
+            if v != 0.0 {
+                if !out.in_band(a, b) {
+                    return Err(ModelError::Invalid(format!(
+                        "internal: axial coupling between non-neighbouring nodes ({i}, {j})"
+                    )));
+                }
+                out.set(a, b, v);
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,165 +1,251 @@
-//! Benchmark on the paper's Fig. 6 setup at EA = 1e8 N (fixed ends, l0 = 0.5 m, rho = 1,
-//! end weight 100 N, gravity tension, pay-out 1 m/s, b = 0.005 sine, 2-D nonlinear):
-//! wall time, RHS/residual evaluations and steps per method, and CVODE orders 2-5 with and
-//! without stability-limit detection; the accuracy of each run is the largest difference
-//! of the transverse midpoint displacement from a tight RK45 reference, in units of b.
+//! Stiff-case benchmark and accuracy study (issue #3, item 9; numbers in BENCHMARKS.md).
 //!
-//! `cargo run --release --example stiff_bench -- [ELEMENTS=64] [T_END=0.1] [EA=1e8] [RTOL=1e-6]
-//! [ATOL_Q=1e-9] [ATOL_P=1e-7] [INITIAL_STEP=0 (CVODE's choice)]
-//! [CVODE_ORDERS=2,3,4,5]`
+//! Every run is measured against a tight RK45 reference (rtol 1e-11) of the same case: the
+//! error is the largest difference of the transverse displacement at the probe `xi`
+//! (default 0.5, the midpoint) over the samples, in units of `b` (the amplitude of
+//! `initial.v`).
+//!
+//! ```text
+//! cargo run --release --example stiff_bench -- MODE CASE.toml [--set KEY=VALUE]...
+//!     [--xi 0.5] [--rtols 1e-5,1e-6] [--orders 2,3,4,5] [--reps 5] [--methods rk45,cvode,ida]
+//! ```
+//!
+//! Modes:
+//! - `study`: RK45 at each `--rtols` (atol_q = 1e-3 rtol * b-scale, see `tolerances`), then
+//!   CVODE at each `--rtols`, max order in `--orders`, stab_lim_det off/on: RHS evaluations,
+//!   steps, Jacobian evaluations, error / b, wall time (single run).
+//! - `wall`: each of `--methods` at the case's own `[solver]` settings, `--reps` repetitions
+//!   after one warm-up: median wall time, RHS (or residual) evaluations, steps, error / b.
 
-use drumline::config::*;
+use drumline::config::{Case, Method, Shape, SolverOptions};
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;
-use drumline::solver::cvode::Cvode;
-use drumline::solver::ida::Ida;
-use drumline::solver::rk45::Rk45;
-use drumline::solver::{Integrator, Recorder, Stats};
+use drumline::solver::{integrator_for, Integrator, Recorder, Stats};
+use std::path::PathBuf;
 use std::time::Instant;
 
-const B: f64 = 0.005;
-
-pub fn case(elements: usize, t_end: f64, ea: f64) -> Case {
-    let gravity = 9.81;
-    Case {
-        title: "Fig. 6, stiff".into(),
-        cable: Cable {
-            length: 0.5,
-            mass_per_length: 1.0,
-            axial_stiffness: ea,
-            diameter: None,
-        },
-        end: End {
-            condition: EndCondition::Fixed,
-            mass: 100.0 / gravity,
-        },
-        tension: Tension::Gravity,
-        gravity,
-        motion: Motion::ConstantSpeed { v0: 1.0 },
-        min_length: 0.0,
-        model: Discretisation {
-            dimension: Dimension::Two,
-            strain: Strain::Nonlinear,
-            elements,
-        },
-        initial: Initial {
-            rate: RateConvention::FixedX,
-            u: Shape::TensionConsistent { b: B },
-            v: Shape::Sine { amplitude: B },
-            w: Shape::Zero,
-        },
-        fluid: None,
-        solver: SolverOptions {
-            method: Method::Cvode,
-            rtol: 1e-6,
-            atol_q: 1e-9,
-            atol_p: 1e-7,
-            t_end,
-            max_steps: 50_000_000,
-            max_order: 5,
-            initial_step: 0.0,
-            max_step: 0.0,
-            stab_lim_det: false,
-        },
-        output: Output {
-            interval: 0.005,
-            probes: vec![],
-        },
-    }
+struct Args {
+    mode: String,
+    case: PathBuf,
+    sets: Vec<String>,
+    xi: f64,
+    rtols: Vec<f64>,
+    orders: Vec<u32>,
+    reps: usize,
+    methods: Vec<Method>,
 }
 
-fn run(
-    model: &CableModel,
-    integrator: &mut dyn Integrator,
-    opts: &SolverOptions,
-) -> (Vec<f64>, Stats, f64, Option<String>) {
+fn list<T: std::str::FromStr>(s: &str) -> Vec<T> {
+    s.split(',').filter_map(|x| x.trim().parse().ok()).collect()
+}
+
+fn parse_args() -> Args {
+    let mut it = std::env::args().skip(1);
+    let usage = "usage: stiff_bench study|wall CASE.toml [--set K=V]... [options]";
+    let mode = it.next().expect(usage);
+    let case = PathBuf::from(it.next().expect(usage));
+    let mut a = Args {
+        mode,
+        case,
+        sets: vec![],
+        xi: 0.5,
+        rtols: vec![1e-4, 1e-5, 1e-6, 1e-7],
+        orders: vec![2, 3, 4, 5],
+        reps: 5,
+        methods: vec![Method::Rk45, Method::Cvode, Method::Ida],
+    };
+    while let Some(flag) = it.next() {
+        let v = it.next().unwrap_or_else(|| panic!("{flag} needs a value"));
+        match flag.as_str() {
+            "--set" => a.sets.push(v),
+            "--xi" => a.xi = v.parse().expect("--xi"),
+            "--rtols" => a.rtols = list(&v),
+            "--orders" => a.orders = list(&v),
+            "--reps" => a.reps = v.parse().expect("--reps"),
+            "--methods" => {
+                a.methods = v
+                    .split(',')
+                    .map(|m| match m {
+                        "rk45" => Method::Rk45,
+                        "cvode" => Method::Cvode,
+                        "ida" => Method::Ida,
+                        _ => panic!("unknown method {m}"),
+                    })
+                    .collect()
+            }
+            _ => panic!("unknown option {flag}; {usage}"),
+        }
+    }
+    a
+}
+
+/// One run: the transverse probe history, the statistics, the wall time, a failure.
+struct RunResult {
+    probe: Vec<f64>,
+    stats: Stats,
+    wall: f64,
+    failure: Option<String>,
+}
+
+fn run(model: &CableModel, opts: &SolverOptions, interval: f64, xi: f64) -> RunResult {
     let y0 = model.initial_state();
     let mut sys = FirstOrderSystem::new(model);
     let mut rec = Recorder::default();
+    let mut integrator: Box<dyn Integrator> = integrator_for(opts.method).expect("method available");
     let start = Instant::now();
-    let r = integrator.integrate(&mut sys, 0.0, &y0, opts, 0.005, &mut rec);
+    let r = integrator.integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec);
     let wall = start.elapsed().as_secs_f64();
     let nq = sys.nq();
-    let mid: Vec<f64> = rec
+    let probe = rec
         .y
         .iter()
-        .map(|y| model.displacement_at(&y[..nq], 0.5)[1])
+        .map(|y| model.displacement_at(&y[..nq], xi)[1])
         .collect();
     match r {
-        Ok(s) => (mid, s.stats, wall, None),
-        Err(e) => (mid, e.stats, wall, Some(e.to_string())),
+        Ok(s) => RunResult {
+            probe,
+            stats: s.stats,
+            wall,
+            failure: None,
+        },
+        Err(e) => RunResult {
+            probe,
+            stats: e.stats,
+            wall,
+            failure: Some(e.to_string()),
+        },
     }
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let elements = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(64);
-    let t_end = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.1);
-    let ea = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1e8);
-    let mut case = case(elements, t_end, ea);
-    // Tolerances of the implicit methods (RK45 is stability-limited: it runs at these too).
-    case.solver.rtol = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(1e-6);
-    case.solver.atol_q = args.get(5).and_then(|s| s.parse().ok()).unwrap_or(1e-9);
-    case.solver.atol_p = args.get(6).and_then(|s| s.parse().ok()).unwrap_or(1e-7);
-    case.solver.initial_step = args.get(7).and_then(|s| s.parse().ok()).unwrap_or(0.0);
-    let model = CableModel::new(&case).unwrap();
+/// The largest probe difference from the reference, over the common samples, in units of b
+/// (infinite when the run stopped early).
+fn error_in_b(r: &RunResult, reference: &[f64], b: f64) -> f64 {
+    if r.probe.len() < reference.len() {
+        return f64::INFINITY;
+    }
+    r.probe
+        .iter()
+        .zip(reference)
+        .map(|(a, c)| (a - c).abs())
+        .fold(0.0, f64::max)
+        / b
+}
+
+/// The amplitude of the transverse initial shape (the paper's `b`).
+fn amplitude(case: &Case) -> f64 {
+    match case.initial.v {
+        Shape::Sine { amplitude } | Shape::Linear { amplitude } => amplitude,
+        other => panic!("initial.v = {other:?} has no amplitude b"),
+    }
+}
+
+/// Absolute tolerances that go with a relative tolerance: displacements to `rtol b`,
+/// velocities to `rtol b omega` with omega = 1e3 rad/s (the transverse mode of the stiff
+/// Fig. 6 case is ~730 rad/s), so the absolute floor never dominates the b-scale signal.
+fn tolerances(opts: &mut SolverOptions, rtol: f64, b: f64) {
+    opts.rtol = rtol;
+    opts.atol_q = rtol * b;
+    opts.atol_p = rtol * b * 1e3;
+}
+
+fn stats_evals(s: &Stats) -> u64 {
+    s.rhs_evals + s.residual_evals
+}
+
+fn print_header() {
     println!(
-        "Fig. 6 setup, EA = {ea:e} N, {elements} elements, t_end = {t_end} s, rtol {:e}, \
-         atol_q {:e}, atol_p {:e}, SUNDIALS {}",
-        case.solver.rtol,
-        case.solver.atol_q,
-        case.solver.atol_p,
+        "{:<34} {:>9} {:>10} {:>9} {:>7} {:>10}",
+        "run", "wall [s]", "f evals", "steps", "J evals", "err / b"
+    );
+}
+
+fn print_row(name: &str, r: &RunResult, err: f64) {
+    println!(
+        "{name:<34} {:>9.3} {:>10} {:>9} {:>7} {err:>10.2e}{}",
+        r.wall,
+        stats_evals(&r.stats),
+        r.stats.steps,
+        r.stats.jacobian_evals,
+        r.failure
+            .as_ref()
+            .map(|e| format!("  FAILED: {}", e.lines().next().unwrap_or("")))
+            .unwrap_or_default()
+    );
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+fn main() {
+    let args = parse_args();
+    let case = drumline::case::load(&args.case, &args.sets).unwrap_or_else(|e| panic!("{e}"));
+    let model = CableModel::new(&case).unwrap_or_else(|e| panic!("{e}"));
+    let b = amplitude(&case);
+    let interval = case.output.interval;
+    println!(
+        "{}: {} elements, EA = {:e} N, t_end = {} s, samples every {} s, xi = {}, SUNDIALS {}",
+        case.title,
+        case.model.elements,
+        case.cable.axial_stiffness,
+        case.solver.t_end,
+        interval,
+        args.xi,
         drumline::sundials::version::linked()
     );
-
-    let mut reference_opts = case.solver;
-    reference_opts.rtol = 1e-10;
-    reference_opts.atol_q = 1e-13;
-    reference_opts.atol_p = 1e-11;
-    let (reference, ..) = run(&model, &mut Rk45::new(), &reference_opts);
-
+    // Reference: RK45 far tighter than any run compared with it (its own error at rtol
+    // 1e-11 is ~1e-9 b or less, three decades below the 1e-3 b criterion).
+    let mut ref_opts = case.solver;
+    ref_opts.method = Method::Rk45;
+    ref_opts.max_steps = u64::MAX / 2;
+    tolerances(&mut ref_opts, 1e-11, b);
+    let reference = run(&model, &ref_opts, interval, args.xi);
+    assert!(reference.failure.is_none(), "reference failed");
     println!(
-        "{:<28} {:>9} {:>10} {:>9} {:>8} {:>10}",
-        "method", "wall [s]", "f evals", "steps", "J evals", "err / b"
+        "reference rk45 rtol 1e-11: {} f evals, {:.2} s",
+        reference.stats.rhs_evals, reference.wall
     );
-    let report = |name: &str, r: (Vec<f64>, Stats, f64, Option<String>)| {
-        let (mid, s, wall, err) = r;
-        let dev = mid
-            .iter()
-            .zip(&reference)
-            .map(|(a, b)| (a - b).abs())
-            .fold(0.0, f64::max)
-            / B;
-        println!(
-            "{name:<28} {wall:>9.3} {:>10} {:>9} {:>8} {dev:>10.2e}{}",
-            s.rhs_evals + s.residual_evals,
-            s.steps,
-            s.jacobian_evals,
-            err.map(|e| format!("  FAILED: {e}")).unwrap_or_default()
-        );
-    };
-    let mut rk_opts = case.solver;
-    rk_opts.initial_step = 0.0;
-    report("rk45", run(&model, &mut Rk45::new(), &rk_opts));
-    let orders: Vec<u32> = args
-        .get(8)
-        .map(|s| s.split(',').filter_map(|o| o.parse().ok()).collect())
-        .unwrap_or_else(|| (2..=5).collect());
-    for stab in [false, true] {
-        for &order in &orders {
-            let mut opts = case.solver;
-            opts.max_order = order;
-            opts.stab_lim_det = stab;
-            let name = format!("cvode q<={order} stab_lim_det={stab}");
-            report(&name, run(&model, &mut Cvode::new(), &opts));
+    print_header();
+    match args.mode.as_str() {
+        "study" => {
+            for &rtol in &args.rtols {
+                let mut o = case.solver;
+                o.method = Method::Rk45;
+                o.max_steps = u64::MAX / 2;
+                tolerances(&mut o, rtol, b);
+                let r = run(&model, &o, interval, args.xi);
+                print_row(&format!("rk45 rtol {rtol:e}"), &r, error_in_b(&r, &reference.probe, b));
+            }
+            for stab in [false, true] {
+                for &order in &args.orders {
+                    for &rtol in &args.rtols {
+                        let mut o = case.solver;
+                        o.method = Method::Cvode;
+                        o.max_order = order;
+                        o.stab_lim_det = stab;
+                        tolerances(&mut o, rtol, b);
+                        let r = run(&model, &o, interval, args.xi);
+                        let name = format!("cvode q<={order} sld={} rtol {rtol:e}", stab as u8);
+                        print_row(&name, &r, error_in_b(&r, &reference.probe, b));
+                    }
+                }
+            }
         }
-    }
-    for order in [2, 5] {
-        let mut opts = case.solver;
-        opts.max_order = order;
-        report(
-            &format!("ida q<={order}"),
-            run(&model, &mut Ida::new(), &opts),
-        );
+        "wall" => {
+            for &method in &args.methods {
+                let mut o = case.solver;
+                o.method = method;
+                let warm = run(&model, &o, interval, args.xi);
+                let walls: Vec<f64> = (0..args.reps)
+                    .map(|_| run(&model, &o, interval, args.xi).wall)
+                    .collect();
+                let med = median(walls);
+                let r = RunResult { wall: med, ..warm };
+                let name = format!("{method:?} (median of {})", args.reps);
+                print_row(&name, &r, error_in_b(&r, &reference.probe, b));
+            }
+        }
+        m => panic!("unknown mode {m}"),
     }
 }

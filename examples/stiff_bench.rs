@@ -14,6 +14,8 @@
 //! - `study`: RK45 at each `--rtols` (atol_q = 1e-3 rtol * b-scale, see `tolerances`), then
 //!   CVODE at each `--rtols`, max order in `--orders`, stab_lim_det off/on: RHS evaluations,
 //!   steps, Jacobian evaluations, error / b, wall time (single run).
+//! - `grid`: CVODE at every `--orders` x `--rtols` x `--atol-q` x `--atol-p`
+//!   (stab_lim_det as in the case).
 //! - `wall`: each of `--methods` at the case's own `[solver]` settings, `--reps` repetitions
 //!   after one warm-up: median wall time, RHS (or residual) evaluations, steps, error / b.
 
@@ -33,6 +35,11 @@ struct Args {
     orders: Vec<u32>,
     reps: usize,
     methods: Vec<Method>,
+    /// Absolute tolerances for the study (empty: derived from rtol, see `tolerances`).
+    atol_q: Vec<f64>,
+    atol_p: Vec<f64>,
+    /// Overrides for the traced run only (`trace` mode).
+    psets: Vec<String>,
 }
 
 fn list<T: std::str::FromStr>(s: &str) -> Vec<T> {
@@ -53,14 +60,20 @@ fn parse_args() -> Args {
         orders: vec![2, 3, 4, 5],
         reps: 5,
         methods: vec![Method::Rk45, Method::Cvode, Method::Ida],
+        atol_q: vec![],
+        atol_p: vec![],
+        psets: vec![],
     };
     while let Some(flag) = it.next() {
         let v = it.next().unwrap_or_else(|| panic!("{flag} needs a value"));
         match flag.as_str() {
             "--set" => a.sets.push(v),
+            "--pset" => a.psets.push(v),
             "--xi" => a.xi = v.parse().expect("--xi"),
             "--rtols" => a.rtols = list(&v),
             "--orders" => a.orders = list(&v),
+            "--atol-q" => a.atol_q = list(&v),
+            "--atol-p" => a.atol_p = list(&v),
             "--reps" => a.reps = v.parse().expect("--reps"),
             "--methods" => {
                 a.methods = v
@@ -230,6 +243,40 @@ fn main() {
                         print_row(&name, &r, error_in_b(&r, &reference.probe, b));
                     }
                 }
+            }
+        }
+        "grid" => {
+            // CVODE at every (order, rtol, atol_q, atol_p); stab_lim_det as in the case.
+            for &order in &args.orders {
+                for &rtol in &args.rtols {
+                    for &aq in &args.atol_q {
+                        for &ap in &args.atol_p {
+                            let mut o = case.solver;
+                            o.method = Method::Cvode;
+                            o.max_order = order;
+                            o.rtol = rtol;
+                            o.atol_q = aq;
+                            o.atol_p = ap;
+                            let r = run(&model, &o, interval, args.xi);
+                            let name = format!("cvode q<={order} {rtol:.0e} {aq:.0e} {ap:.0e}");
+                            print_row(&name, &r, error_in_b(&r, &reference.probe, b));
+                        }
+                    }
+                }
+            }
+        }
+        "trace" => {
+            // The case's own [solver] settings: the probe error / b at every sample; the
+            // traced run's case takes the `--pset` overrides too (e.g. a perturbed initial
+            // amplitude, to measure how the dynamics amplifies a perturbation).
+            let mut sets = args.sets.clone();
+            sets.extend(args.psets.iter().cloned());
+            let pcase = drumline::case::load(&args.case, &sets).unwrap_or_else(|e| panic!("{e}"));
+            let pmodel = CableModel::new(&pcase).unwrap_or_else(|e| panic!("{e}"));
+            let r = run(&pmodel, &pcase.solver, interval, args.xi);
+            print_row("case settings", &r, error_in_b(&r, &reference.probe, b));
+            for (k, (a, c)) in r.probe.iter().zip(&reference.probe).enumerate() {
+                println!("{:.5} {:+.3e} {:+.3e}", k as f64 * interval, (a - c) / b, c / b);
             }
         }
         "wall" => {

@@ -1,0 +1,163 @@
+//! Issue #3, item 8: on the EA = 1e8 N cases CVODE needs at least 20 times fewer RHS
+//! evaluations than RK45 for transverse results within 1e-3 b (counts, not time).
+//!
+//! Each case file of `cases/stiff/` is run at 16 elements for 0.05 s (about 6 periods of
+//! the stretched Fig. 6 cable's transverse mode, 116 Hz) with `initial.u = "static"`.
+//! Accuracy is the largest difference of the transverse midpoint displacement from a tight
+//! RK45 reference (rtol 1e-10; RK45 at rtol 1e-5 is already within ~3e-6 b of it, so the
+//! reference error is three decades below the 1e-3 b criterion), over samples every 1 ms.
+//!
+//! Settings and why (measured in BENCHMARKS.md, "order and stability-limit study"):
+//! - RK45 at rtol 1e-5: its step is bound by the axial stability limit, so every tolerance
+//!   from 1e-5 to 1e-8 costs the same evaluations; 1e-5 is its cheapest tolerance that
+//!   reaches 1e-3 b.
+//! - CVODE BDF with max_order = 2: orders 3-5 are not A-stable and crawl on the undamped
+//!   axial and high transverse modes (with or without stab_lim_det).
+//! - On Fig. 6, `solver.max_step = 4e-6 s` (omega h = 3e-3 for the 730 rad/s transverse
+//!   mode): CVODE's local error estimate lets the step grow where the transverse result
+//!   then drifts (free-step runs at rtol 1e-5..1e-8 reach only 1e-2..2e-3 b over 0.1 s);
+//!   with the cap the result is within 5e-4 b at rtol 1e-5.
+//!
+//! The ratio is asserted on counts with the accuracy asserted first: a method that cut its
+//! evaluations by losing accuracy fails the accuracy assertion.
+
+use drumline::config::{Case, Method, Shape, SolverOptions};
+use drumline::model::CableModel;
+use drumline::problem::FirstOrderSystem;
+use drumline::solver::{integrator_for, Recorder, Stats};
+use std::path::Path;
+
+/// The issue's criterion: transverse agreement within 1e-3 b.
+const ACCURACY_IN_B: f64 = 1e-3;
+/// The issue's target ratio of RHS evaluations (RK45 / CVODE).
+const TARGET_RATIO: f64 = 20.0;
+
+fn load(file: &str, extra: &[&str]) -> Case {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/stiff").join(file);
+    let mut sets: Vec<String> = [
+        "initial.u=\"static\"",
+        "model.elements=16",
+        "solver.t_end=0.05",
+        "output.interval=1e-3",
+        "solver.max_steps=10000000",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    sets.extend(extra.iter().map(|s| s.to_string()));
+    drumline::case::load(&path, &sets).expect("stiff case loads")
+}
+
+/// Transverse midpoint displacement at every sample, and the statistics.
+fn run(model: &CableModel, opts: &SolverOptions, interval: f64) -> (Vec<f64>, Stats) {
+    let y0 = model.initial_state();
+    let mut sys = FirstOrderSystem::new(model);
+    let mut rec = Recorder::default();
+    let mut integrator = integrator_for(opts.method).expect("method available");
+    let sol = integrator
+        .integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec)
+        .unwrap_or_else(|e| panic!("{:?} failed: {e}", opts.method));
+    let nq = sys.nq();
+    let mid = rec
+        .y
+        .iter()
+        .map(|y| model.displacement_at(&y[..nq], 0.5)[1])
+        .collect();
+    (mid, sol.stats)
+}
+
+fn max_diff(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Runs RK45 and CVODE (with `cvode_sets` on top of the case) against the reference;
+/// returns (RK45 evaluations, CVODE evaluations).
+fn measure(file: &str, cvode_sets: &[&str]) -> (u64, u64) {
+    let case = load(file, &[]);
+    let b = match case.initial.v {
+        Shape::Sine { amplitude } | Shape::Linear { amplitude } => amplitude,
+        other => panic!("{other:?}"),
+    };
+    let model = CableModel::new(&case).unwrap();
+    let interval = case.output.interval;
+    let mut reference = case.solver;
+    reference.method = Method::Rk45;
+    reference.max_step = 0.0;
+    reference.rtol = 1e-10;
+    reference.atol_q = 1e-10 * b;
+    reference.atol_p = 1e-7 * b;
+    let (ref_mid, _) = run(&model, &reference, interval);
+
+    let mut rk = reference;
+    rk.rtol = 1e-5;
+    rk.atol_q = 1e-5 * b;
+    rk.atol_p = 1e-2 * b;
+    let (rk_mid, rk_stats) = run(&model, &rk, interval);
+    let rk_err = max_diff(&rk_mid, &ref_mid) / b;
+
+    let cv_case = load(file, cvode_sets);
+    let cv_model = CableModel::new(&cv_case).unwrap();
+    let mut cv = cv_case.solver;
+    cv.method = Method::Cvode;
+    let (cv_mid, cv_stats) = run(&cv_model, &cv, interval);
+    let cv_err = max_diff(&cv_mid, &ref_mid) / b;
+    eprintln!(
+        "{file}: rk45 {} f evals, err {rk_err:.2e} b; cvode {} f evals ({} steps, {} J evals), \
+         err {cv_err:.2e} b; ratio {:.1}",
+        rk_stats.rhs_evals,
+        cv_stats.rhs_evals,
+        cv_stats.steps,
+        cv_stats.jacobian_evals,
+        rk_stats.rhs_evals as f64 / cv_stats.rhs_evals as f64
+    );
+    assert!(rk_err <= ACCURACY_IN_B, "{file}: rk45 error {rk_err:e} b");
+    assert!(cv_err <= ACCURACY_IN_B, "{file}: cvode error {cv_err:e} b");
+    (rk_stats.rhs_evals, cv_stats.rhs_evals)
+}
+
+fn assert_ratio(file: &str, (rk, cv): (u64, u64)) {
+    let ratio = rk as f64 / cv as f64;
+    assert!(
+        ratio >= TARGET_RATIO,
+        "{file}: RK45 {rk} / CVODE {cv} RHS evaluations = {ratio:.1} < {TARGET_RATIO}"
+    );
+}
+
+/// BDF2, rtol 1e-5, atol_q 1e-8 m, atol_p 1e-5 m/s, max_step 4e-6 s (see the module docs).
+const FIG06_CVODE: [&str; 5] = [
+    "solver.max_order=2",
+    "solver.rtol=1e-5",
+    "solver.atol_q=1e-8",
+    "solver.atol_p=1e-5",
+    "solver.max_step=4e-6",
+];
+
+#[test]
+fn fig06_payout_ea1e8_cvode_needs_20x_fewer_rhs() {
+    let file = "fig06_payout_ea1e8.toml";
+    assert_ratio(file, measure(file, &FIG06_CVODE));
+}
+
+#[test]
+fn fig06_retract_ea1e8_cvode_needs_20x_fewer_rhs() {
+    let file = "fig06_retract_ea1e8.toml";
+    assert_ratio(file, measure(file, &FIG06_CVODE));
+}
+
+#[test]
+fn fig09_payout_ea1e8_cvode_needs_20x_fewer_rhs() {
+    // The free end does not stretch the cable: the transverse motion is the slow pendulum,
+    // no step cap is needed.
+    let file = "fig09_payout_ea1e8.toml";
+    let sets = [
+        "solver.max_order=2",
+        "solver.rtol=1e-6",
+        "solver.atol_q=1e-8",
+        "solver.atol_p=1e-5",
+    ];
+    assert_ratio(file, measure(file, &sets));
+}

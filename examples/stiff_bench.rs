@@ -104,7 +104,8 @@ fn run(model: &CableModel, opts: &SolverOptions, interval: f64, xi: f64) -> RunR
     let y0 = model.initial_state();
     let mut sys = FirstOrderSystem::new(model);
     let mut rec = Recorder::default();
-    let mut integrator: Box<dyn Integrator> = integrator_for(opts.method).expect("method available");
+    let mut integrator: Box<dyn Integrator> =
+        integrator_for(opts.method).expect("method available");
     let start = Instant::now();
     let r = integrator.integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec);
     let wall = start.elapsed().as_secs_f64();
@@ -228,7 +229,11 @@ fn main() {
                 o.max_steps = u64::MAX / 2;
                 tolerances(&mut o, rtol, b);
                 let r = run(&model, &o, interval, args.xi);
-                print_row(&format!("rk45 rtol {rtol:e}"), &r, error_in_b(&r, &reference.probe, b));
+                print_row(
+                    &format!("rk45 rtol {rtol:e}"),
+                    &r,
+                    error_in_b(&r, &reference.probe, b),
+                );
             }
             for stab in [false, true] {
                 for &order in &args.orders {
@@ -276,7 +281,12 @@ fn main() {
             let r = run(&pmodel, &pcase.solver, interval, args.xi);
             print_row("case settings", &r, error_in_b(&r, &reference.probe, b));
             for (k, (a, c)) in r.probe.iter().zip(&reference.probe).enumerate() {
-                println!("{:.5} {:+.3e} {:+.3e}", k as f64 * interval, (a - c) / b, c / b);
+                println!(
+                    "{:.5} {:+.3e} {:+.3e}",
+                    k as f64 * interval,
+                    (a - c) / b,
+                    c / b
+                );
             }
         }
         "wall" => {

@@ -33,7 +33,9 @@ const ACCURACY_IN_B: f64 = 1e-3;
 const TARGET_RATIO: f64 = 20.0;
 
 fn load(file: &str, extra: &[&str]) -> Case {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/stiff").join(file);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases/stiff")
+        .join(file);
     let mut sets: Vec<String> = [
         "initial.u=\"static\"",
         "model.elements=16",

@@ -16,6 +16,7 @@
 //!   steps, Jacobian evaluations, error / b, wall time (single run).
 //! - `grid`: CVODE at every `--orders` x `--rtols` x `--atol-q` x `--atol-p`
 //!   (stab_lim_det as in the case).
+//! - `once`: one run at the case's settings, without the reference (for callgrind).
 //! - `wall`: each of `--methods` at the case's own `[solver]` settings, `--reps` repetitions
 //!   after one warm-up: median wall time, RHS (or residual) evaluations, steps, error / b.
 
@@ -168,15 +169,15 @@ fn stats_evals(s: &Stats) -> u64 {
 
 fn print_header() {
     println!(
-        "{:<34} {:>9} {:>10} {:>9} {:>7} {:>10}",
-        "run", "wall [s]", "f evals", "steps", "J evals", "err / b"
+        "{:<34} {:>10} {:>10} {:>9} {:>7} {:>10}",
+        "run", "wall [ms]", "f evals", "steps", "J evals", "err / b"
     );
 }
 
 fn print_row(name: &str, r: &RunResult, err: f64) {
     println!(
-        "{name:<34} {:>9.3} {:>10} {:>9} {:>7} {err:>10.2e}{}",
-        r.wall,
+        "{name:<34} {:>10.2} {:>10} {:>9} {:>7} {err:>10.2e}{}",
+        r.wall * 1e3,
         stats_evals(&r.stats),
         r.stats.steps,
         r.stats.jacobian_evals,
@@ -208,6 +209,17 @@ fn main() {
         args.xi,
         drumline::sundials::version::linked()
     );
+    if args.mode == "once" {
+        // One run at the case's settings, no reference (for callgrind instruction counts).
+        let r = run(&model, &case.solver, interval, args.xi);
+        print_header();
+        print_row(
+            &format!("{:?} (no reference)", case.solver.method),
+            &r,
+            f64::NAN,
+        );
+        return;
+    }
     // Reference: RK45 far tighter than any run compared with it (its own error at rtol
     // 1e-11 is ~1e-9 b or less, three decades below the 1e-3 b criterion).
     let mut ref_opts = case.solver;

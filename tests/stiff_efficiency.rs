@@ -7,10 +7,14 @@
 //! RK45 reference (rtol 1e-10; RK45 at rtol 1e-5 is already within ~3e-6 b of it, so the
 //! reference error is three decades below the 1e-3 b criterion), over samples every 1 ms.
 //!
+//! The counts are deterministic; measured with SUNDIALS 6.4.1 (Debian) at 0.05 s:
+//! Fig. 6 pay-out RK45 368k / CVODE 12.6k (29x), retraction 412k / 13.6k (30x),
+//! Fig. 9 pay-out 367k / 63 (~5800x). BENCHMARKS.md has the tables.
+//!
 //! Settings and why (measured in BENCHMARKS.md, "order and stability-limit study"):
-//! - RK45 at rtol 1e-5: its step is bound by the axial stability limit, so every tolerance
-//!   from 1e-5 to 1e-8 costs the same evaluations; 1e-5 is its cheapest tolerance that
-//!   reaches 1e-3 b.
+//! - RK45 at rtol 1e-4: its step is bound by the axial stability limit, so every tolerance
+//!   from 1e-4 to 1e-8 costs the same evaluations (within 1%); 1e-4 is its cheapest
+//!   tolerance that reaches 1e-3 b (1.4e-4 b on Fig. 6; at 1e-3 the result is off by ~b).
 //! - CVODE BDF with max_order = 2: orders 3-5 are not A-stable and crawl on the undamped
 //!   axial and high transverse modes (with or without stab_lim_det).
 //! - On Fig. 6, `solver.max_step = 4e-6 s` (omega h = 3e-3 for the 730 rad/s transverse
@@ -95,9 +99,9 @@ fn measure(file: &str, cvode_sets: &[&str]) -> (u64, u64) {
     let (ref_mid, _) = run(&model, &reference, interval);
 
     let mut rk = reference;
-    rk.rtol = 1e-5;
-    rk.atol_q = 1e-5 * b;
-    rk.atol_p = 1e-2 * b;
+    rk.rtol = 1e-4;
+    rk.atol_q = 1e-4 * b;
+    rk.atol_p = 1e-1 * b;
     let (rk_mid, rk_stats) = run(&model, &rk, interval);
     let rk_err = max_diff(&rk_mid, &ref_mid) / b;
 

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Install what building drumline needs on Debian/Ubuntu: SUNDIALS, libclang for
 # bindgen (with its stddef.h: without libclang-common-14-dev, sundials-sys silently falls
-# back to building its bundled SUNDIALS), pkg-config, and a Rust toolchain.
+# back to building its bundled SUNDIALS), pkg-config, valgrind (memory checks of the
+# SUNDIALS bindings, scripts/valgrind.sh) and a Rust toolchain.
 # Idempotent and non-interactive: safe to run again, in CI, without a terminal.
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 
-packages=(libsundials-dev libclang-dev libclang-common-14-dev pkg-config)
+packages=(libsundials-dev libclang-dev libclang-common-14-dev pkg-config valgrind)
 
 as_root() {
     if [ "$(id -u)" -eq 0 ]; then

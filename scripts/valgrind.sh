@@ -10,8 +10,9 @@ cd "$(dirname "$0")/.."
 command -v valgrind >/dev/null || { echo "valgrind not found (apt-get install -y valgrind)" >&2; exit 2; }
 
 export RUST_BACKTRACE=0  # the deliberate panic prints one line, not a backtrace
-cargo build --example sundials_smoke "$@"
-bin=target/debug/examples/sundials_smoke
+# Release (with debug info, see Cargo.toml): the profile CI builds anyway.
+cargo build --release --example sundials_smoke "$@"
+bin=target/release/examples/sundials_smoke
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 

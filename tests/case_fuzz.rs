@@ -418,3 +418,41 @@ fn corners_of_the_accepted_envelope_evaluate() {
     }
     assert_eq!(evaluated, 32 * 18);
 }
+
+/// The corners of the accepted fluid envelope (density, viscosity, diameter, current,
+/// coefficient law) on the lightest and heaviest cables, 2-D and 3-D, with motion.
+#[test]
+fn corners_of_the_accepted_fluid_envelope_evaluate() {
+    let mut evaluated = 0;
+    for rho in [1e-9, 1e6] {
+        for density in [1e-6, 1e5] {
+            for viscosity in [1e-12, 1e6] {
+                for d in [1e-6, 1e2] {
+                    for current in ["[0, 0, 0]", "[1e3, -1e3, 1e3]"] {
+                        for coefficients in [
+                            "\"webster\"",
+                            "{ normal = 1e3, tangential = 1e3, added_mass = 1e3 }",
+                        ] {
+                            for dim in [2, 3] {
+                                let text = format!(
+                                    "[cable]\nlength = 0.5\nmass_per_length = {rho:e}\naxial_stiffness = 1e4\ndiameter = {d:e}\n\
+                                     [end]\ncondition = \"free\"\nweight = 100\n\
+                                     [motion]\nlaw = \"constant-speed\"\nv0 = -1e4\n\
+                                     [model]\ndimension = {dim}\n\
+                                     [initial]\nv = {{ shape = \"linear\", amplitude = 0.5 }}\nu = {{ shape = \"tension-consistent\" }}\n\
+                                     [fluid]\ndensity = {density:e}\nviscosity = {viscosity:e}\ncurrent = {current}\ncoefficients = {coefficients}\n\
+                                     [solver]\nt_end = 1e-5\n"
+                                );
+                                parse(&text, &[]).unwrap_or_else(|e| panic!("{e}\n{text}"));
+                                accepted_case_evaluates(&text, &[])
+                                    .unwrap_or_else(|e| panic!("{e}\n{text}"));
+                                evaluated += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(evaluated, 128);
+}

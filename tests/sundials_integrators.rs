@@ -2,11 +2,11 @@
 
 mod sundials_common;
 
-use sundials_common::*;
 use drumline::config::Method;
 use drumline::problem::{EvalError, FirstOrderSystem};
 use drumline::solver::{integrator_for, FailureKind, Recorder, Solution, SolveError};
 use drumline::sundials::version;
+use sundials_common::*;
 
 fn toy() -> Oscillators {
     // omega = 2 rad/s (lightly damped) and 5 rad/s (undamped).

@@ -17,7 +17,6 @@
 
 mod sundials_common;
 
-use sundials_common::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::{FirstOrderSystem, SecondOrderProblem};
@@ -26,6 +25,7 @@ use faer::prelude::*;
 use faer::Mat;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+use sundials_common::*;
 
 /// Dense `I - gamma J` from the blocks.
 fn dense_cvode(m: &Mat<f64>, c: &Mat<f64>, k: &Mat<f64>, gamma: f64) -> Mat<f64> {

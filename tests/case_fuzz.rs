@@ -456,3 +456,66 @@ fn corners_of_the_accepted_fluid_envelope_evaluate() {
     }
     assert_eq!(evaluated, 128);
 }
+
+/// Discards samples, counting them.
+struct Count(usize);
+
+impl drumline::solver::SampleSink for Count {
+    fn sample(&mut self, _t: f64, _y: &[f64]) -> std::io::Result<()> {
+        self.0 += 1;
+        Ok(())
+    }
+}
+
+/// Issue #5: a case that `check` accepts either runs or fails with a clear error. Each
+/// accepted mutated case is integrated by its own method for at most 40 steps (enough to
+/// exercise start-up, step control and sampling; a full run is the CLI's business):
+/// the integrator must return, and a failure must say what happened.
+#[test]
+fn accepted_cases_run_or_fail_with_a_message() {
+    let mut runner = TestRunner::new(config(1024));
+    let ran = std::cell::Cell::new(0u32);
+    let failed = std::cell::Cell::new(0u32);
+    let strategy = (0..SEEDS.len(), prop::collection::vec(mutation(), 1..3));
+    let started = std::time::Instant::now();
+    let result = runner.run(&strategy, |(seed, mutations)| {
+        let (text, sets) = apply(SEEDS[seed], &mutations);
+        let Ok(case) = parse(&text, &sets) else {
+            return Ok(());
+        };
+        let model = CableModel::new(&case).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let mut system = FirstOrderSystem::new(&model);
+        let y0 = model.initial_state();
+        let mut opts = case.solver;
+        opts.max_steps = opts.max_steps.min(40);
+        let mut integrator = drumline::solver::integrator_for(opts.method)
+            .map_err(|e| TestCaseError::fail(format!("no integrator: {e}")))?;
+        let mut sink = Count(0);
+        ran.set(ran.get() + 1);
+        match integrator.integrate(
+            &mut system,
+            0.0,
+            &y0,
+            &opts,
+            case.output.interval,
+            &mut sink,
+        ) {
+            Ok(s) => prop_assert!(s.y_end.iter().all(|v| v.is_finite())),
+            Err(e) => {
+                failed.set(failed.get() + 1);
+                prop_assert!(e.to_string().len() > 20, "terse failure: {e}");
+                prop_assert!(sink.0 >= 1, "no sample before failing: {e}");
+            }
+        }
+        Ok(())
+    });
+    eprintln!(
+        "accepted mutated cases integrated: {} ({} stopped with an error, mostly the 40-step cap), {:.2} s",
+        ran.get(),
+        failed.get(),
+        started.elapsed().as_secs_f64()
+    );
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+}

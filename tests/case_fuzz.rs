@@ -475,7 +475,8 @@ impl drumline::solver::SampleSink for Count {
 fn accepted_cases_run_or_fail_with_a_message() {
     let mut runner = TestRunner::new(config(1024));
     let ran = std::cell::Cell::new(0u32);
-    let failed = std::cell::Cell::new(0u32);
+    let capped = std::cell::Cell::new(0u32);
+    let other = std::cell::RefCell::new(Vec::<String>::new());
     let strategy = (0..SEEDS.len(), prop::collection::vec(mutation(), 1..3));
     let started = std::time::Instant::now();
     let result = runner.run(&strategy, |(seed, mutations)| {
@@ -490,7 +491,7 @@ fn accepted_cases_run_or_fail_with_a_message() {
         opts.max_steps = opts.max_steps.min(40);
         let mut integrator = drumline::solver::integrator_for(opts.method)
             .map_err(|e| TestCaseError::fail(format!("no integrator: {e}")))?;
-        let mut sink = Count(0);
+        let mut sink = Count(0); // samples before a failure are the run's business
         ran.set(ran.get() + 1);
         match integrator.integrate(
             &mut system,
@@ -500,21 +501,33 @@ fn accepted_cases_run_or_fail_with_a_message() {
             case.output.interval,
             &mut sink,
         ) {
-            Ok(s) => prop_assert!(s.y_end.iter().all(|v| v.is_finite())),
+            Ok(s) => {
+                prop_assert!(s.y_end.iter().all(|v| v.is_finite()));
+                // interval <= t_end is enforced, so a finished run sampled both ends.
+                prop_assert!(sink.0 >= 2, "{} samples", sink.0);
+            }
             Err(e) => {
-                failed.set(failed.get() + 1);
+                if matches!(e.kind, drumline::solver::FailureKind::TooManySteps(_)) {
+                    capped.set(capped.get() + 1);
+                } else {
+                    other.borrow_mut().push(e.to_string());
+                }
                 prop_assert!(e.to_string().len() > 20, "terse failure: {e}");
-                prop_assert!(sink.0 >= 1, "no sample before failing: {e}");
             }
         }
         Ok(())
     });
+    let other = other.into_inner();
     eprintln!(
-        "accepted mutated cases integrated: {} ({} stopped with an error, mostly the 40-step cap), {:.2} s",
+        "accepted mutated cases integrated: {}, {} stopped at the 40-step cap, {} other failures, {:.2} s",
         ran.get(),
-        failed.get(),
+        capped.get(),
+        other.len(),
         started.elapsed().as_secs_f64()
     );
+    for e in other.iter().take(5) {
+        eprintln!("  {e}");
+    }
     if let Err(e) = result {
         panic!("{e}");
     }

@@ -277,7 +277,7 @@ fn solver_keys_resolve_with_their_defaults() {
     let c = with(&[
         "solver.initial_step=1e-6",
         "solver.max_step=1e-3",
-        "solver.max_steps=10",
+        "solver.max_steps=1000",
         "solver.stab_lim_det=false",
         "output.interval=0.01",
     ]);
@@ -288,7 +288,7 @@ fn solver_keys_resolve_with_their_defaults() {
             c.solver.max_steps,
             c.solver.stab_lim_det
         ),
-        (1e-6, 1e-3, 10, false)
+        (1e-6, 1e-3, 1000, false)
     );
     assert_eq!(c.output.interval, 0.01);
 }

@@ -21,6 +21,9 @@ const SPEED: Range = Range::magnitude(1e4, "m/s");
 const OMEGA: Range = Range::positive(1e9, "rad/s");
 const OMEGA_RATIO: Range = Range::positive(1e6, "");
 const TIME: Range = Range::positive(1e9, "s");
+/// A run shorter than a nanosecond is below every time scale of a cable, and CVODE and
+/// IDA refuse spans within round-off of `t = 0` (found by `tests/case_fuzz.rs`).
+const DURATION: Range = Range::size(1e-9, 1e9, "s");
 const STEP: Range = Range::non_negative(1e9, "s");
 const TOLERANCE: Range = Range::positive(1e300, "");
 const FLUID_DENSITY: Range = Range::size(1e-6, 1e5, "kg/m^3");
@@ -591,7 +594,7 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
     let atol = number(s, "atol", TOLERANCE)?.unwrap_or(DEFAULT_ATOL);
     let atol_q = number(s, "atol_q", TOLERANCE)?.unwrap_or(atol);
     let atol_p = number(s, "atol_p", TOLERANCE)?.unwrap_or(atol);
-    let t_end = required_number(s, "t_end", TIME)?;
+    let t_end = required_number(s, "t_end", DURATION)?;
     let max_steps = s.integer("max_steps")?.unwrap_or(DEFAULT_MAX_STEPS);
     if max_steps < 1 {
         return Err(CaseError::new(
@@ -628,6 +631,17 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
             ),
         ));
     }
+    if max_step > 0.0 && t_end / max_step > max_steps as f64 {
+        return Err(CaseError::new(
+            "solver.max_step",
+            format!(
+                "{} s over solver.t_end = {} s needs at least {} steps, more than solver.max_steps = {max_steps}",
+                short(max_step),
+                short(t_end),
+                short((t_end / max_step).ceil())
+            ),
+        ));
+    }
     let stab_lim_det = s.boolean("stab_lim_det")?.unwrap_or(true);
     Ok(SolverOptions {
         method,
@@ -645,6 +659,16 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
 
 fn output(s: &Section, t_end: f64) -> Result<Output, CaseError> {
     let interval = number(s, "interval", TIME)?.unwrap_or(t_end / 1000.0);
+    if interval > t_end {
+        return Err(CaseError::new(
+            "output.interval",
+            format!(
+                "{} s is longer than the run (solver.t_end = {} s): only its two ends would be sampled",
+                short(interval),
+                short(t_end)
+            ),
+        ));
+    }
     let samples = t_end / interval;
     if samples > MAX_SAMPLES {
         return Err(CaseError::new(

@@ -418,3 +418,117 @@ fn corners_of_the_accepted_envelope_evaluate() {
     }
     assert_eq!(evaluated, 32 * 18);
 }
+
+/// The corners of the accepted fluid envelope (density, viscosity, diameter, current,
+/// coefficient law) on the lightest and heaviest cables, 2-D and 3-D, with motion.
+#[test]
+fn corners_of_the_accepted_fluid_envelope_evaluate() {
+    let mut evaluated = 0;
+    for rho in [1e-9, 1e6] {
+        for density in [1e-6, 1e5] {
+            for viscosity in [1e-12, 1e6] {
+                for d in [1e-6, 1e2] {
+                    for current in ["[0, 0, 0]", "[1e3, -1e3, 1e3]"] {
+                        for coefficients in [
+                            "\"webster\"",
+                            "{ normal = 1e3, tangential = 1e3, added_mass = 1e3 }",
+                        ] {
+                            for dim in [2, 3] {
+                                let text = format!(
+                                    "[cable]\nlength = 0.5\nmass_per_length = {rho:e}\naxial_stiffness = 1e4\ndiameter = {d:e}\n\
+                                     [end]\ncondition = \"free\"\nweight = 100\n\
+                                     [motion]\nlaw = \"constant-speed\"\nv0 = -1e4\n\
+                                     [model]\ndimension = {dim}\n\
+                                     [initial]\nv = {{ shape = \"linear\", amplitude = 0.5 }}\nu = {{ shape = \"tension-consistent\" }}\n\
+                                     [fluid]\ndensity = {density:e}\nviscosity = {viscosity:e}\ncurrent = {current}\ncoefficients = {coefficients}\n\
+                                     [solver]\nt_end = 1e-5\n"
+                                );
+                                parse(&text, &[]).unwrap_or_else(|e| panic!("{e}\n{text}"));
+                                accepted_case_evaluates(&text, &[])
+                                    .unwrap_or_else(|e| panic!("{e}\n{text}"));
+                                evaluated += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(evaluated, 128);
+}
+
+/// Discards samples, counting them.
+struct Count(usize);
+
+impl drumline::solver::SampleSink for Count {
+    fn sample(&mut self, _t: f64, _y: &[f64]) -> std::io::Result<()> {
+        self.0 += 1;
+        Ok(())
+    }
+}
+
+/// Issue #5: a case that `check` accepts either runs or fails with a clear error. Each
+/// accepted mutated case is integrated by its own method for at most 40 steps (enough to
+/// exercise start-up, step control and sampling; a full run is the CLI's business):
+/// the integrator must return, and a failure must say what happened.
+#[test]
+fn accepted_cases_run_or_fail_with_a_message() {
+    let mut runner = TestRunner::new(config(1024));
+    let ran = std::cell::Cell::new(0u32);
+    let capped = std::cell::Cell::new(0u32);
+    let other = std::cell::RefCell::new(Vec::<String>::new());
+    let strategy = (0..SEEDS.len(), prop::collection::vec(mutation(), 1..3));
+    let started = std::time::Instant::now();
+    let result = runner.run(&strategy, |(seed, mutations)| {
+        let (text, sets) = apply(SEEDS[seed], &mutations);
+        let Ok(case) = parse(&text, &sets) else {
+            return Ok(());
+        };
+        let model = CableModel::new(&case).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let mut system = FirstOrderSystem::new(&model);
+        let y0 = model.initial_state();
+        let mut opts = case.solver;
+        opts.max_steps = opts.max_steps.min(40);
+        let mut integrator = drumline::solver::integrator_for(opts.method)
+            .map_err(|e| TestCaseError::fail(format!("no integrator: {e}")))?;
+        let mut sink = Count(0); // samples before a failure are the run's business
+        ran.set(ran.get() + 1);
+        match integrator.integrate(
+            &mut system,
+            0.0,
+            &y0,
+            &opts,
+            case.output.interval,
+            &mut sink,
+        ) {
+            Ok(s) => {
+                prop_assert!(s.y_end.iter().all(|v| v.is_finite()));
+                // interval <= t_end is enforced, so a finished run sampled both ends.
+                prop_assert!(sink.0 >= 2, "{} samples", sink.0);
+            }
+            Err(e) => {
+                if matches!(e.kind, drumline::solver::FailureKind::TooManySteps(_)) {
+                    capped.set(capped.get() + 1);
+                } else {
+                    other.borrow_mut().push(e.to_string());
+                }
+                prop_assert!(e.to_string().len() > 20, "terse failure: {e}");
+            }
+        }
+        Ok(())
+    });
+    let other = other.into_inner();
+    eprintln!(
+        "accepted mutated cases integrated: {}, {} stopped at the 40-step cap, {} other failures, {:.2} s",
+        ran.get(),
+        capped.get(),
+        other.len(),
+        started.elapsed().as_secs_f64()
+    );
+    for e in other.iter().take(5) {
+        eprintln!("  {e}");
+    }
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+}

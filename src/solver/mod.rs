@@ -72,7 +72,8 @@ pub fn sample_times(t0: f64, t_end: f64, interval: f64) -> impl Iterator<Item = 
     let last_is_end = (t0 + n as f64 * interval - t_end).abs() <= 1e-9 * interval;
     (0..=n)
         .map(move |k| {
-            if k == n && last_is_end {
+            // The first sample is t0 itself, even for a run shorter than 1e-9 intervals.
+            if k == n && k > 0 && last_is_end {
                 t_end
             } else {
                 t0 + k as f64 * interval
@@ -158,6 +159,8 @@ mod tests {
         let t: Vec<f64> = sample_times(0.0, 0.3, 0.1).collect();
         assert_eq!(t.len(), 4);
         assert_eq!(*t.last().unwrap(), 0.3);
+        let t: Vec<f64> = sample_times(1.0, 1.0 + 1e-12, 0.1).collect();
+        assert_eq!(t, vec![1.0]);
         let t: Vec<f64> = sample_times(0.0, 0.35, 0.1).collect();
         assert_eq!(t.len(), 5);
         assert_eq!(*t.last().unwrap(), 0.35);

@@ -39,7 +39,7 @@ const DEFAULT_ELEMENTS: i64 = 16;
 const DEFAULT_RTOL: f64 = 1e-6;
 const DEFAULT_ATOL: f64 = 1e-10;
 const DEFAULT_MAX_STEPS: i64 = 1_000_000;
-const DEFAULT_MAX_ORDER: i64 = 5;
+const DEFAULT_MAX_ORDER: i64 = 2;
 /// Default probes, as written in a case file.
 const DEFAULT_PROBES: [(&str, f64); 4] =
     [("0.25", 0.25), ("0.5", 0.5), ("0.75", 0.75), ("1.0", 1.0)];

@@ -66,7 +66,7 @@ fn defaults_fill_every_optional_key() {
             atol_p: 1e-10,
             t_end: 0.3,
             max_steps: 1_000_000,
-            max_order: 5,
+            max_order: 2,
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: true,

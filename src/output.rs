@@ -22,3 +22,33 @@ pub const PROBES_CSV: &str = "probes.csv";
 pub const PROBES_SVG: &str = "probes.svg";
 pub const SUMMARY_JSON: &str = "summary.json";
 pub const STATE_JSON: &str = "state.json";
+
+/// Write `value` as JSON (pretty or compact) with a final newline. serde_json prints
+/// floats in shortest round-trip form, so [`read_json`] gives back the same bits.
+pub(crate) fn write_json<T: serde::Serialize>(
+    value: &T,
+    path: &std::path::Path,
+    pretty: bool,
+) -> std::io::Result<()> {
+    let text = if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    };
+    let mut text = text.map_err(std::io::Error::other)?;
+    text.push('\n');
+    std::fs::write(path, text)
+}
+
+/// Read a JSON file written by [`write_json`], naming the file in a parse error.
+pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
+    path: &std::path::Path,
+) -> std::io::Result<T> {
+    let text = std::fs::read_to_string(path)?;
+    serde_json::from_str(&text).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("{}: {e}", path.display()),
+        )
+    })
+}

@@ -14,22 +14,13 @@ pub struct State {
 }
 
 impl State {
-    /// serde_json prints floats in shortest round-trip form, so `read` gives back the
-    /// same bits.
+    /// Compact JSON; `read` gives back the same bits.
     pub fn write(&self, path: &Path) -> io::Result<()> {
-        let mut text = serde_json::to_string(self).map_err(io::Error::other)?;
-        text.push('\n');
-        std::fs::write(path, text)
+        super::write_json(self, path, false)
     }
 
     pub fn read(path: &Path) -> io::Result<Self> {
-        let text = std::fs::read_to_string(path)?;
-        serde_json::from_str(&text).map_err(|e| {
-            io::Error::new(
-                io::ErrorKind::InvalidData,
-                format!("{}: {e}", path.display()),
-            )
-        })
+        super::read_json(path)
     }
 }
 

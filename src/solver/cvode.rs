@@ -3,15 +3,18 @@
 //! [`FirstOrderSystem::solve_cvode`] by a matrix-embedded linear solver (`O(n)` per solve,
 //! `M^{-1}` never formed).
 
-use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
+use super::sundials_driver::{
+    configure_error, preflight, sample, set_step_limits, setup_error, stats_from, SolverCounters,
+    SundialsHandle,
+};
+use super::{FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
 use crate::config::SolverOptions;
-use crate::problem::{EvalError, FirstOrderSystem};
+use crate::problem::{EvalCounts, EvalError, FirstOrderSystem};
 use crate::sundials::callback::{wide, JacobianPolicy, Outcome};
-use crate::sundials::failure::{self, Source};
+use crate::sundials::failure::Source;
 use crate::sundials::nvector::{slice, slice_mut};
 use crate::sundials::{
-    check_flag, version, Context, CvodeMemory, EmbeddedSolve, MatrixEmbeddedSolver, RawBox,
-    SerialVector,
+    check_flag, Context, CvodeMemory, EmbeddedSolve, MatrixEmbeddedSolver, RawBox, SerialVector,
 };
 use std::ffi::{c_int, c_long, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -110,37 +113,100 @@ impl EmbeddedSolve for CvodeData<'_, '_> {
 }
 
 /// CVODE's counters, plus the adapter's evaluation counts since `counts0`.
-fn collect_stats(
-    mem: *mut c_void,
-    sys: &FirstOrderSystem,
-    counts0: crate::problem::EvalCounts,
-) -> Stats {
-    let (mut nst, mut netf, mut nni, mut ncfn): (c_long, c_long, c_long, c_long) = (0, 0, 0, 0);
-    let mut qlast: c_int = 0;
-    let mut hlast: sunrealtype = 0.0;
+fn collect_stats(mem: *mut c_void, sys: &FirstOrderSystem, counts0: EvalCounts) -> Stats {
+    let (mut steps, mut netf, mut nni, mut ncfn): (c_long, c_long, c_long, c_long) = (0, 0, 0, 0);
+    let mut last_order: c_int = 0;
+    let mut last_step: sunrealtype = 0.0;
     // SAFETY: `mem` is a live CVODE memory and no CVode call is running; out-pointers valid.
     unsafe {
-        sundials_sys::CVodeGetNumSteps(mem, &mut nst);
+        sundials_sys::CVodeGetNumSteps(mem, &mut steps);
         sundials_sys::CVodeGetNumErrTestFails(mem, &mut netf);
         sundials_sys::CVodeGetNonlinSolvStats(mem, &mut nni, &mut ncfn);
-        sundials_sys::CVodeGetLastOrder(mem, &mut qlast);
-        sundials_sys::CVodeGetLastStep(mem, &mut hlast);
+        sundials_sys::CVodeGetLastOrder(mem, &mut last_order);
+        sundials_sys::CVodeGetLastStep(mem, &mut last_step);
     }
-    let c = sys.counts;
-    Stats {
-        steps: nst as u64,
-        rejected_steps: (netf + ncfn) as u64,
-        rhs_evals: c.rhs_evals - counts0.rhs_evals,
-        residual_evals: c.residual_evals - counts0.residual_evals,
-        jacobian_evals: c.jacobian_evals - counts0.jacobian_evals,
-        linear_setups: c.linear_setups - counts0.linear_setups,
-        linear_solves: c.linear_solves - counts0.linear_solves,
-        nonlinear_iterations: nni as u64,
-        nonlinear_convergence_failures: ncfn as u64,
-        error_test_failures: netf as u64,
-        last_order: qlast.max(0) as u32,
-        last_step: hlast,
-        stiffness_detected: false,
+    let counters = SolverCounters {
+        steps,
+        error_test_failures: netf,
+        nonlinear_iterations: nni,
+        nonlinear_convergence_failures: ncfn,
+        last_order,
+        last_step,
+    };
+    stats_from(counters, sys, counts0)
+}
+
+/// A live CVODE run between `CVode` calls, for the shared sampling loop.
+struct CvodeHandle<'h, 'c, 's, 'a> {
+    ctx: &'h Context,
+    mem: &'h CvodeMemory<'c>,
+    y: &'h mut SerialVector<'c>,
+    data: &'h mut RawBox<CvodeData<'s, 'a>>,
+    counts0: EvalCounts,
+}
+
+impl SundialsHandle for CvodeHandle<'_, '_, '_, '_> {
+    const METHOD: &'static str = "cvode";
+    const SOURCE: Source = Source::Cvode;
+    const TOO_MUCH_WORK: c_int = sundials_sys::CV_TOO_MUCH_WORK;
+
+    fn num_steps(&self) -> c_long {
+        let mut steps: c_long = 0;
+        // SAFETY: the memory is live and no CVode call is running; out-pointer valid.
+        unsafe { sundials_sys::CVodeGetNumSteps(self.mem.as_raw(), &mut steps) };
+        steps
+    }
+
+    fn current_time(&self) -> sunrealtype {
+        let mut tcur: sunrealtype = 0.0;
+        // SAFETY: as in `num_steps`.
+        unsafe { sundials_sys::CVodeGetCurrentTime(self.mem.as_raw(), &mut tcur) };
+        tcur
+    }
+
+    fn set_max_num_steps(&mut self, steps: c_long) {
+        // SAFETY: the memory is live and no CVode call is running.
+        unsafe { sundials_sys::CVodeSetMaxNumSteps(self.mem.as_raw(), steps) };
+    }
+
+    fn advance(&mut self, tout: sunrealtype, t_reached: &mut sunrealtype) -> c_int {
+        // SAFETY: the memory is live; `y` is a live vector of length n that CVode writes the
+        // solution into, exclusively borrowed here; the callbacks' `data` outlives the call
+        // and the Rust side does not touch it meanwhile (`&mut self`).
+        unsafe {
+            sundials_sys::CVode(
+                self.mem.as_raw(),
+                tout,
+                self.y.as_raw(),
+                t_reached,
+                sundials_sys::CV_NORMAL,
+            )
+        }
+    }
+
+    fn interpolate(&mut self, tout: sunrealtype) -> c_int {
+        // SAFETY: the memory is live and idle; `y` is a live vector of length n,
+        // exclusively borrowed here; tout is within the last step.
+        unsafe { sundials_sys::CVodeGetDky(self.mem.as_raw(), tout, 0, self.y.as_raw()) }
+    }
+
+    fn solution(&self) -> &[f64] {
+        self.y.as_slice()
+    }
+
+    fn outcome(&mut self) -> &Outcome {
+        // SAFETY: no CVode call is running (`advance` needs `&mut self`).
+        &unsafe { self.data.get() }.outcome
+    }
+
+    fn stats(&mut self) -> Stats {
+        // SAFETY: no CVode call is running (`advance` needs `&mut self`).
+        let sys = &*unsafe { self.data.get() }.sys;
+        collect_stats(self.mem.as_raw(), sys, self.counts0)
+    }
+
+    fn take_message(&self) -> Option<String> {
+        self.ctx.take_message()
     }
 }
 
@@ -216,21 +282,14 @@ impl Integrator for Cvode {
         sink: &mut dyn SampleSink,
     ) -> Result<Solution, SolveError> {
         let counts0 = sys.counts;
-        let setup_error = |kind: FailureKind, hint: &str| SolveError {
-            method: "cvode",
-            t: t0,
-            kind,
-            hint: hint.to_string(),
-            stats: Stats::default(),
-        };
-        version::ensure().map_err(|e| setup_error(FailureKind::Other(e), "Rebuild drumline."))?;
-        validate(sys, t0, y0, opts, interval)
-            .map_err(|e| setup_error(FailureKind::Input(e), "Fix the case file."))?;
-        let internal = |e: String| setup_error(FailureKind::Other(e), "SUNDIALS set-up failed.");
+        let method = "cvode";
+        preflight(method, sys, t0, y0, opts, interval)?;
+        let internal =
+            |e: String| setup_error(method, t0, FailureKind::Other(e), "SUNDIALS set-up failed.");
 
         let n = y0.len();
         let ctx = Context::new().map_err(internal)?;
-        let y = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
+        let mut y = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
         let mut atol = SerialVector::new(&ctx, n).map_err(internal)?;
         fill_abs_tolerances(atol.as_mut_slice(), opts);
         // Declared before the memory and solver that hold its pointer: dropped after them.
@@ -249,7 +308,7 @@ impl Integrator for Cvode {
         let m = mem.as_raw();
         // SAFETY: `m` is live; `y`, `atol` are live vectors of length n (CVODE copies them);
         // the user data and the linear solver outlive `mem`; a matrix-embedded solver is
-        // attached with a NULL matrix, as CVLS requires.
+        // attached with a NULL matrix, as CVLS requires; the step-limit setters are CVODE's.
         let configured = unsafe {
             (*data.as_ptr()).mem = m;
             check_flag(
@@ -287,124 +346,29 @@ impl Integrator for Cvode {
                 )
             })
             .and_then(|_| {
-                check_flag(
-                    sundials_sys::CVodeSetStopTime(m, opts.t_end),
-                    "CVodeSetStopTime",
+                set_step_limits(
+                    m,
+                    opts,
+                    (sundials_sys::CVodeSetStopTime, "CVodeSetStopTime"),
+                    (sundials_sys::CVodeSetInitStep, "CVodeSetInitStep"),
+                    (sundials_sys::CVodeSetMaxStep, "CVodeSetMaxStep"),
                 )
-            })
-            .and_then(|_| {
-                if opts.initial_step > 0.0 {
-                    check_flag(
-                        sundials_sys::CVodeSetInitStep(m, opts.initial_step),
-                        "CVodeSetInitStep",
-                    )
-                } else {
-                    Ok(())
-                }
-            })
-            .and_then(|_| {
-                if opts.max_step > 0.0 {
-                    check_flag(
-                        sundials_sys::CVodeSetMaxStep(m, opts.max_step),
-                        "CVodeSetMaxStep",
-                    )
-                } else {
-                    Ok(())
-                }
             })
         };
         if let Err(e) = configured {
-            let msg = ctx.take_message().unwrap_or_default();
-            return Err(setup_error(
-                FailureKind::Input(format!("{e}: {msg}")),
-                "Check [solver].",
-            ));
+            return Err(configure_error(method, t0, e, &ctx));
         }
 
-        let stats_now = |data: &mut RawBox<CvodeData>| {
-            // SAFETY: called only between CVode calls.
-            collect_stats(m, unsafe { data.get() }.sys, counts0)
+        let mut handle = CvodeHandle {
+            ctx: &ctx,
+            mem: &mem,
+            y: &mut y,
+            data: &mut data,
+            counts0,
         };
-        let mut t_reached = t0;
-        for tout in sample_times(t0, opts.t_end, interval) {
-            if tout > t0 {
-                let mut steps: c_long = 0;
-                let mut tcur: sunrealtype = t0;
-                // SAFETY: `m` is live, no CVode call is running.
-                unsafe {
-                    sundials_sys::CVodeGetNumSteps(m, &mut steps);
-                    sundials_sys::CVodeGetCurrentTime(m, &mut tcur);
-                }
-                let remaining = opts.max_steps.saturating_sub(steps as u64);
-                let flag = if remaining == 0 && tout > tcur {
-                    sundials_sys::CV_TOO_MUCH_WORK
-                } else if remaining == 0 {
-                    // Within the last step: interpolate, as CVode itself would.
-                    t_reached = tout;
-                    // SAFETY: `y` is a live vector of length n; tout is within the last step.
-                    unsafe { sundials_sys::CVodeGetDky(m, tout, 0, y.as_raw()) }
-                } else {
-                    // The step budget is for the whole run; CVODE's own limit is per call.
-                    // SAFETY: `m` live; `y` a live vector CVode writes the solution into;
-                    // the Rust side does not touch `data` during the call.
-                    unsafe {
-                        sundials_sys::CVodeSetMaxNumSteps(
-                            m,
-                            remaining.min(c_long::MAX as u64) as c_long,
-                        );
-                        sundials_sys::CVode(
-                            m,
-                            tout,
-                            y.as_raw(),
-                            &mut t_reached,
-                            sundials_sys::CV_NORMAL,
-                        )
-                    }
-                };
-                if flag < 0 {
-                    // SAFETY: between CVode calls.
-                    let outcome = &unsafe { data.get() }.outcome;
-                    let message = ctx.take_message();
-                    let (kind, hint) = failure::describe(
-                        Source::Cvode,
-                        flag,
-                        outcome,
-                        opts.max_steps,
-                        message.as_deref(),
-                    );
-                    let stats = stats_now(&mut data);
-                    return Err(SolveError {
-                        method: "cvode",
-                        t: t_reached,
-                        kind,
-                        hint,
-                        stats,
-                    });
-                }
-            }
-            let (t, values) = if tout > t0 {
-                (t_reached, y.as_slice())
-            } else {
-                (t0, y0)
-            };
-            if let Err(e) = sink.sample(t, values) {
-                return Err(SolveError {
-                    method: "cvode",
-                    t,
-                    kind: FailureKind::Output(e.to_string()),
-                    hint: "Check the output directory (space, permissions).".into(),
-                    stats: stats_now(&mut data),
-                });
-            }
-        }
-        let stats = stats_now(&mut data);
-        let y_end = y.as_slice().to_vec();
+        let result = sample(&mut handle, t0, y0, opts, interval, sink);
         drop(mem);
         drop(solver);
-        Ok(Solution {
-            t_end: t_reached,
-            y_end,
-            stats,
-        })
+        result
     }
 }

@@ -3,16 +3,19 @@
 //! `K + cj C + cj^2 M` of [`FirstOrderSystem::solve_ida`] by a matrix-embedded linear
 //! solver. The initial `y'` is the consistent one, `(p, -M^{-1} h)`.
 
-use super::cvode::{fill_abs_tolerances, validate};
-use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
+use super::cvode::fill_abs_tolerances;
+use super::sundials_driver::{
+    configure_error, preflight, sample, set_step_limits, setup_error, stats_from, SolverCounters,
+    SundialsHandle,
+};
+use super::{FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
 use crate::config::SolverOptions;
 use crate::problem::{EvalCounts, EvalError, FirstOrderSystem};
 use crate::sundials::callback::{wide, JacobianPolicy, Outcome};
-use crate::sundials::failure::{self, Source};
+use crate::sundials::failure::Source;
 use crate::sundials::nvector::{slice, slice_mut};
 use crate::sundials::{
-    check_flag, version, Context, EmbeddedSolve, IdaMemory, MatrixEmbeddedSolver, RawBox,
-    SerialVector,
+    check_flag, Context, EmbeddedSolve, IdaMemory, MatrixEmbeddedSolver, RawBox, SerialVector,
 };
 use std::ffi::{c_int, c_long, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -128,34 +131,112 @@ impl EmbeddedSolve for IdaData<'_, '_> {
     }
 }
 
+/// IDA's counters, plus the adapter's evaluation counts since `counts0`.
 fn collect_stats(mem: *mut c_void, sys: &FirstOrderSystem, counts0: EvalCounts) -> Stats {
-    let (mut nst, mut netf, mut nni, mut ncfn): (c_long, c_long, c_long, c_long) = (0, 0, 0, 0);
-    let mut qlast: c_int = 0;
-    let mut hlast: sunrealtype = 0.0;
+    let (mut steps, mut netf, mut nni, mut ncfn): (c_long, c_long, c_long, c_long) = (0, 0, 0, 0);
+    let mut last_order: c_int = 0;
+    let mut last_step: sunrealtype = 0.0;
     // SAFETY: `mem` is a live IDA memory and no IDASolve call is running.
     unsafe {
-        sundials_sys::IDAGetNumSteps(mem, &mut nst);
+        sundials_sys::IDAGetNumSteps(mem, &mut steps);
         sundials_sys::IDAGetNumErrTestFails(mem, &mut netf);
         sundials_sys::IDAGetNumNonlinSolvIters(mem, &mut nni);
         sundials_sys::IDAGetNumNonlinSolvConvFails(mem, &mut ncfn);
-        sundials_sys::IDAGetLastOrder(mem, &mut qlast);
-        sundials_sys::IDAGetLastStep(mem, &mut hlast);
+        sundials_sys::IDAGetLastOrder(mem, &mut last_order);
+        sundials_sys::IDAGetLastStep(mem, &mut last_step);
     }
-    let c = sys.counts;
-    Stats {
-        steps: nst as u64,
-        rejected_steps: (netf + ncfn) as u64,
-        rhs_evals: c.rhs_evals - counts0.rhs_evals,
-        residual_evals: c.residual_evals - counts0.residual_evals,
-        jacobian_evals: c.jacobian_evals - counts0.jacobian_evals,
-        linear_setups: c.linear_setups - counts0.linear_setups,
-        linear_solves: c.linear_solves - counts0.linear_solves,
-        nonlinear_iterations: nni as u64,
-        nonlinear_convergence_failures: ncfn as u64,
-        error_test_failures: netf as u64,
-        last_order: qlast.max(0) as u32,
-        last_step: hlast,
-        stiffness_detected: false,
+    let counters = SolverCounters {
+        steps,
+        error_test_failures: netf,
+        nonlinear_iterations: nni,
+        nonlinear_convergence_failures: ncfn,
+        last_order,
+        last_step,
+    };
+    stats_from(counters, sys, counts0)
+}
+
+/// A live IDA run between `IDASolve` calls, for the shared sampling loop.
+struct IdaHandle<'h, 'c, 's, 'a> {
+    ctx: &'h Context,
+    mem: &'h IdaMemory<'c>,
+    yy: &'h mut SerialVector<'c>,
+    yp: &'h mut SerialVector<'c>,
+    data: &'h mut RawBox<IdaData<'s, 'a>>,
+    counts0: EvalCounts,
+}
+
+impl SundialsHandle for IdaHandle<'_, '_, '_, '_> {
+    const METHOD: &'static str = "ida";
+    const SOURCE: Source = Source::Ida;
+    const TOO_MUCH_WORK: c_int = sundials_sys::IDA_TOO_MUCH_WORK;
+
+    fn num_steps(&self) -> c_long {
+        let mut steps: c_long = 0;
+        // SAFETY: the memory is live and no IDASolve call is running; out-pointer valid.
+        unsafe { sundials_sys::IDAGetNumSteps(self.mem.as_raw(), &mut steps) };
+        steps
+    }
+
+    fn current_time(&self) -> sunrealtype {
+        let mut tcur: sunrealtype = 0.0;
+        // SAFETY: as in `num_steps`.
+        unsafe { sundials_sys::IDAGetCurrentTime(self.mem.as_raw(), &mut tcur) };
+        tcur
+    }
+
+    fn set_max_num_steps(&mut self, steps: c_long) {
+        // SAFETY: the memory is live and no IDASolve call is running.
+        unsafe { sundials_sys::IDASetMaxNumSteps(self.mem.as_raw(), steps) };
+    }
+
+    fn advance(&mut self, tout: sunrealtype, t_reached: &mut sunrealtype) -> c_int {
+        // SAFETY: the memory is live; `yy`, `yp` are live vectors of length n that IDASolve
+        // writes into, exclusively borrowed here; the callbacks' `data` outlives the call and
+        // the Rust side does not touch it meanwhile (`&mut self`).
+        unsafe {
+            sundials_sys::IDASolve(
+                self.mem.as_raw(),
+                tout,
+                t_reached,
+                self.yy.as_raw(),
+                self.yp.as_raw(),
+                sundials_sys::IDA_NORMAL,
+            )
+        }
+    }
+
+    fn interpolate(&mut self, tout: sunrealtype) -> c_int {
+        let m = self.mem.as_raw();
+        // SAFETY: the memory is live and idle; `yy`, `yp` are live vectors of length n,
+        // exclusively borrowed here; tout is within the last step.
+        unsafe {
+            let f = sundials_sys::IDAGetDky(m, tout, 0, self.yy.as_raw());
+            if f < 0 {
+                f
+            } else {
+                sundials_sys::IDAGetDky(m, tout, 1, self.yp.as_raw())
+            }
+        }
+    }
+
+    fn solution(&self) -> &[f64] {
+        self.yy.as_slice()
+    }
+
+    fn outcome(&mut self) -> &Outcome {
+        // SAFETY: no IDASolve call is running (`advance` needs `&mut self`).
+        &unsafe { self.data.get() }.outcome
+    }
+
+    fn stats(&mut self) -> Stats {
+        // SAFETY: no IDASolve call is running (`advance` needs `&mut self`).
+        let sys = &*unsafe { self.data.get() }.sys;
+        collect_stats(self.mem.as_raw(), sys, self.counts0)
+    }
+
+    fn take_message(&self) -> Option<String> {
+        self.ctx.take_message()
     }
 }
 
@@ -174,21 +255,14 @@ impl Integrator for Ida {
         sink: &mut dyn SampleSink,
     ) -> Result<Solution, SolveError> {
         let counts0 = sys.counts;
-        let setup_error = |kind: FailureKind, hint: &str| SolveError {
-            method: "ida",
-            t: t0,
-            kind,
-            hint: hint.to_string(),
-            stats: Stats::default(),
-        };
-        version::ensure().map_err(|e| setup_error(FailureKind::Other(e), "Rebuild drumline."))?;
-        validate(sys, t0, y0, opts, interval)
-            .map_err(|e| setup_error(FailureKind::Input(e), "Fix the case file."))?;
-        let internal = |e: String| setup_error(FailureKind::Other(e), "SUNDIALS set-up failed.");
+        let method = "ida";
+        preflight(method, sys, t0, y0, opts, interval)?;
+        let internal =
+            |e: String| setup_error(method, t0, FailureKind::Other(e), "SUNDIALS set-up failed.");
 
         let n = y0.len();
         let ctx = Context::new().map_err(internal)?;
-        let yy = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
+        let mut yy = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
         let mut yp = SerialVector::new(&ctx, n).map_err(internal)?;
         sys.consistent_rates(t0, y0, yp.as_mut_slice())
             .map_err(|e| SolveError {
@@ -216,7 +290,8 @@ impl Integrator for Ida {
         let mem = IdaMemory::new(&ctx).map_err(internal)?;
         let m = mem.as_raw();
         // SAFETY: `m` is live; the vectors are live and of length n (IDA copies them); the
-        // user data and solver outlive `mem`; matrix-embedded means a NULL matrix.
+        // user data and solver outlive `mem`; matrix-embedded means a NULL matrix; the
+        // step-limit setters are IDA's.
         let configured = unsafe {
             (*data.as_ptr()).mem = m;
             check_flag(
@@ -248,132 +323,30 @@ impl Integrator for Ida {
                 )
             })
             .and_then(|_| {
-                check_flag(
-                    sundials_sys::IDASetStopTime(m, opts.t_end),
-                    "IDASetStopTime",
+                set_step_limits(
+                    m,
+                    opts,
+                    (sundials_sys::IDASetStopTime, "IDASetStopTime"),
+                    (sundials_sys::IDASetInitStep, "IDASetInitStep"),
+                    (sundials_sys::IDASetMaxStep, "IDASetMaxStep"),
                 )
-            })
-            .and_then(|_| {
-                if opts.initial_step > 0.0 {
-                    check_flag(
-                        sundials_sys::IDASetInitStep(m, opts.initial_step),
-                        "IDASetInitStep",
-                    )
-                } else {
-                    Ok(())
-                }
-            })
-            .and_then(|_| {
-                if opts.max_step > 0.0 {
-                    check_flag(
-                        sundials_sys::IDASetMaxStep(m, opts.max_step),
-                        "IDASetMaxStep",
-                    )
-                } else {
-                    Ok(())
-                }
             })
         };
         if let Err(e) = configured {
-            let msg = ctx.take_message().unwrap_or_default();
-            return Err(setup_error(
-                FailureKind::Input(format!("{e}: {msg}")),
-                "Check [solver].",
-            ));
+            return Err(configure_error(method, t0, e, &ctx));
         }
 
-        let stats_now = |data: &mut RawBox<IdaData>| {
-            // SAFETY: called only between IDASolve calls.
-            collect_stats(m, unsafe { data.get() }.sys, counts0)
+        let mut handle = IdaHandle {
+            ctx: &ctx,
+            mem: &mem,
+            yy: &mut yy,
+            yp: &mut yp,
+            data: &mut data,
+            counts0,
         };
-        let mut t_reached = t0;
-        for tout in sample_times(t0, opts.t_end, interval) {
-            if tout > t0 {
-                let mut steps: c_long = 0;
-                let mut tcur: sunrealtype = t0;
-                // SAFETY: `m` is live, no IDASolve call is running.
-                unsafe {
-                    sundials_sys::IDAGetNumSteps(m, &mut steps);
-                    sundials_sys::IDAGetCurrentTime(m, &mut tcur);
-                }
-                let remaining = opts.max_steps.saturating_sub(steps as u64);
-                let flag = if remaining == 0 && tout > tcur {
-                    sundials_sys::IDA_TOO_MUCH_WORK
-                } else if remaining == 0 {
-                    // Within the last step: interpolate, as IDASolve itself would.
-                    t_reached = tout;
-                    // SAFETY: live vectors of length n; tout within the last step.
-                    unsafe {
-                        let f = sundials_sys::IDAGetDky(m, tout, 0, yy.as_raw());
-                        if f < 0 {
-                            f
-                        } else {
-                            sundials_sys::IDAGetDky(m, tout, 1, yp.as_raw())
-                        }
-                    }
-                } else {
-                    // The step budget is for the whole run; IDA's own limit is per call.
-                    // SAFETY: `m` live; `yy`, `yp` live vectors IDASolve writes into; the
-                    // Rust side does not touch `data` during the call.
-                    unsafe {
-                        sundials_sys::IDASetMaxNumSteps(
-                            m,
-                            remaining.min(c_long::MAX as u64) as c_long,
-                        );
-                        sundials_sys::IDASolve(
-                            m,
-                            tout,
-                            &mut t_reached,
-                            yy.as_raw(),
-                            yp.as_raw(),
-                            sundials_sys::IDA_NORMAL,
-                        )
-                    }
-                };
-                if flag < 0 {
-                    // SAFETY: between IDASolve calls.
-                    let outcome = &unsafe { data.get() }.outcome;
-                    let message = ctx.take_message();
-                    let (kind, hint) = failure::describe(
-                        Source::Ida,
-                        flag,
-                        outcome,
-                        opts.max_steps,
-                        message.as_deref(),
-                    );
-                    let stats = stats_now(&mut data);
-                    return Err(SolveError {
-                        method: "ida",
-                        t: t_reached,
-                        kind,
-                        hint,
-                        stats,
-                    });
-                }
-            }
-            let (t, values) = if tout > t0 {
-                (t_reached, yy.as_slice())
-            } else {
-                (t0, y0)
-            };
-            if let Err(e) = sink.sample(t, values) {
-                return Err(SolveError {
-                    method: "ida",
-                    t,
-                    kind: FailureKind::Output(e.to_string()),
-                    hint: "Check the output directory (space, permissions).".into(),
-                    stats: stats_now(&mut data),
-                });
-            }
-        }
-        let stats = stats_now(&mut data);
-        let y_end = yy.as_slice().to_vec();
+        let result = sample(&mut handle, t0, y0, opts, interval, sink);
         drop(mem);
         drop(solver);
-        Ok(Solution {
-            t_end: t_reached,
-            y_end,
-            stats,
-        })
+        result
     }
 }

@@ -5,6 +5,7 @@
 pub mod cvode;
 pub mod ida;
 pub mod rk45;
+mod sundials_driver;
 
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};

@@ -9,20 +9,21 @@ pub struct Layout {
     elements: usize,
     /// `index[node][c]`, nodes `0..=elements`, components `c` = 0 (u), 1 (v), 2 (w).
     index: Vec<[Option<usize>; 3]>,
-    nq: usize,
     half_bandwidth: usize,
+    /// `(node, component)` of each unknown: the inverse of `index`.
+    owner: Vec<(usize, usize)>,
 }
 
 impl Layout {
     pub fn new(elements: usize, dimension: Dimension, end: EndCondition) -> Self {
         let comps = dimension.components();
         let mut index = vec![[None; 3]; elements + 1];
-        let mut next = 0;
+        let mut owner = Vec::new();
         for (node, slots) in index.iter_mut().enumerate().skip(1) {
             for &c in comps {
                 if node < elements || end.is_free(c) {
-                    slots[c] = Some(next);
-                    next += 1;
+                    slots[c] = Some(owner.len());
+                    owner.push((node, c));
                 }
             }
         }
@@ -37,8 +38,8 @@ impl Layout {
         Self {
             elements,
             index,
-            nq: next,
             half_bandwidth,
+            owner,
         }
     }
 
@@ -46,7 +47,7 @@ impl Layout {
         self.elements
     }
     pub fn nq(&self) -> usize {
-        self.nq
+        self.owner.len()
     }
     pub fn half_bandwidth(&self) -> usize {
         self.half_bandwidth
@@ -67,14 +68,7 @@ impl Layout {
 
     /// `(node, component)` of unknown `i`.
     pub fn locate(&self, i: usize) -> (usize, usize) {
-        for (node, ix) in self.index.iter().enumerate() {
-            for (c, slot) in ix.iter().enumerate() {
-                if *slot == Some(i) {
-                    return (node, c);
-                }
-            }
-        }
-        panic!("unknown {i} outside the layout of {} unknowns", self.nq)
+        self.owner[i]
     }
 }
 

@@ -15,7 +15,7 @@ pub mod layout;
 pub mod motion;
 
 use crate::banded::Banded;
-use crate::config::{Case, RateConvention, Shape, Strain, Tension};
+use crate::config::{Case, RateConvention, Shape, Tension};
 use crate::problem::{JacobianBlocks, SecondOrderProblem};
 use element::{ElementConstants, ElementKinematics, GAUSS2};
 use fluid::FluidModel;
@@ -424,12 +424,5 @@ impl SecondOrderProblem for CableModel {
         let (node, c) = self.layout.locate(i);
         let xi = node as f64 / self.layout.elements() as f64;
         format!("{} at node {node} (x/l = {xi:.4})", ["u", "v", "w"][c])
-    }
-}
-
-impl CableModel {
-    /// Is the strain law non-linear?
-    pub fn is_nonlinear(&self) -> bool {
-        self.case.model.strain == Strain::Nonlinear
     }
 }

@@ -225,21 +225,15 @@ pub(crate) fn validate(
     opts: &SolverOptions,
     interval: f64,
 ) -> Result<(), String> {
-    if y0.len() != sys.len() {
-        return Err(format!(
-            "y0 has length {}, the system {}",
-            y0.len(),
-            sys.len()
-        ));
-    }
+    super::check_common_inputs(sys, y0, opts, interval)?;
     if y0.is_empty() {
         return Err("the system has no unknowns".into());
     }
+    // SUNDIALS also needs finite tolerances and a positive rtol.
     let positive = [
         ("solver.rtol", opts.rtol),
         ("solver.atol_q", opts.atol_q),
         ("solver.atol_p", opts.atol_p),
-        ("output.interval", interval),
     ];
     for (name, v) in positive {
         if !(v.is_finite() && v > 0.0) {

@@ -126,6 +126,36 @@ pub struct Solution {
     pub stats: Stats,
 }
 
+/// Checks every method makes of its inputs (a validated case never fails them): the
+/// initial state fits the system, and the sampling interval and absolute tolerances are
+/// positive. Each method adds its own (time span, `rtol`, BDF order, ...).
+pub(crate) fn check_common_inputs(
+    sys: &FirstOrderSystem,
+    y0: &[f64],
+    opts: &SolverOptions,
+    interval: f64,
+) -> Result<(), String> {
+    if y0.len() != sys.len() {
+        return Err(format!(
+            "the initial state has {} entries, the system {}",
+            y0.len(),
+            sys.len()
+        ));
+    }
+    if !(interval > 0.0 && interval.is_finite()) {
+        return Err(format!("output.interval = {interval} must be positive"));
+    }
+    for (name, v) in [
+        ("solver.atol_q", opts.atol_q),
+        ("solver.atol_p", opts.atol_p),
+    ] {
+        if v.is_nan() || v <= 0.0 {
+            return Err(format!("{name} = {v} must be positive"));
+        }
+    }
+    Ok(())
+}
+
 /// One interface for all methods.
 pub trait Integrator {
     fn name(&self) -> &'static str;

@@ -403,21 +403,12 @@ fn check_inputs(
     opts: &SolverOptions,
     interval: f64,
 ) -> Result<(), String> {
-    if y0.len() != sys.len() {
-        return Err(format!(
-            "initial state has {} entries, the system {}",
-            y0.len(),
-            sys.len()
-        ));
-    }
+    super::check_common_inputs(sys, y0, opts, interval)?;
     if !(t0.is_finite() && opts.t_end.is_finite() && opts.t_end >= t0) {
         return Err(format!("t_end = {} before t0 = {t0}", opts.t_end));
     }
-    if !(interval > 0.0 && interval.is_finite()) {
-        return Err(format!("output interval {interval} is not positive"));
-    }
-    if !(opts.rtol >= 0.0 && opts.atol_q > 0.0 && opts.atol_p > 0.0) {
-        return Err("rtol must be >= 0 and atol > 0".into());
+    if opts.rtol.is_nan() || opts.rtol < 0.0 {
+        return Err(format!("solver.rtol = {} must be >= 0", opts.rtol));
     }
     Ok(())
 }

@@ -22,7 +22,7 @@ const OMEGA: Range = Range::positive(1e9, "rad/s");
 const OMEGA_RATIO: Range = Range::positive(1e6, "");
 const TIME: Range = Range::positive(1e9, "s");
 /// A run shorter than a nanosecond is below every time scale of a cable, and CVODE and
-/// IDA refuse spans within round-off of `t = 0` (found by `tests/case_fuzz.rs`).
+/// IDA refuse spans within round-off of `t = 0` (found by `tests/case/fuzz.rs`).
 const DURATION: Range = Range::size(1e-9, 1e9, "s");
 const STEP: Range = Range::non_negative(1e9, "s");
 const TOLERANCE: Range = Range::positive(1e300, "");

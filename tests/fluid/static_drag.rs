@@ -4,13 +4,11 @@
 //! The static equations `h(t, q, p = 0) = 0` are solved by Newton's method with the `K`
 //! block of the Jacobian (no time integration): `K dq = -h`.
 
-mod fluid_support;
-
+use crate::support::{constant, fluid_case, water, RHO_F};
 use drumline::banded::BandedLu;
 use drumline::config::{Case, Current, Dimension, EndCondition, Motion, Strain};
 use drumline::model::CableModel;
 use drumline::problem::{JacobianBlocks, SecondOrderProblem};
-use fluid_support::{case, constant, water, RHO_F};
 use nalgebra::Vector3;
 
 const D: f64 = 0.01;
@@ -55,7 +53,7 @@ fn drag_case(
     c_t: f64,
 ) -> Case {
     let fluid = water(Current::Uniform(current), constant(C_N, c_t, 1.0));
-    let mut c = case(
+    let mut c = fluid_case(
         dimension,
         EndCondition::Fixed,
         strain,

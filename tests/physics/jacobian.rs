@@ -2,8 +2,7 @@
 //! residual `R_p(q, p, p') = M(q) p' + h(t, q, p)`, at random states, for every model
 //! variant and every motion law (MODEL.md section 7).
 
-mod common;
-use common::*;
+use crate::support::*;
 use drumline::banded::Banded;
 use drumline::config::*;
 use drumline::model::CableModel;

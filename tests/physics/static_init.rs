@@ -1,7 +1,6 @@
 //! The `static` axial initial state starts a stiff cable on its slow manifold.
 
-mod common;
-use common::*;
+use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;

@@ -1,8 +1,7 @@
 //! Time-domain physics: energy conservation at constant length, exact planarity, and the
 //! moving-length string against its exact d'Alembert solution (MODEL.md section 6).
 
-mod common;
-use common::*;
+use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;

@@ -1,7 +1,6 @@
 //! Bad input: exit status 2, `error: ...` naming the key, no outputs written.
 
-mod cli_support;
-use cli_support::*;
+use crate::support::*;
 
 #[test]
 fn a_bad_key_value_exits_2_and_names_the_key() {

@@ -1,7 +1,6 @@
 //! `drumline compare` and `drumline plot`.
 
-mod cli_support;
-use cli_support::*;
+use crate::support::*;
 
 #[test]
 fn compare_writes_each_method_a_json_and_a_table() {

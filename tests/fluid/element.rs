@@ -1,12 +1,10 @@
 //! Element-level fluid forces: the exact Jacobian against central finite differences,
 //! the drag's power, the added-mass inertia and the structure of the 2-D case.
 
-mod fluid_support;
-
+use crate::support::{constant, water, Stream};
 use drumline::config::{Coefficients, Current};
 use drumline::model::element::ElementKinematics;
 use drumline::model::fluid::FluidModel;
-use fluid_support::{constant, water, Stream};
 use nalgebra::Vector3;
 
 const D: f64 = 0.01;

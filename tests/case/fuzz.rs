@@ -16,15 +16,15 @@ use proptest::test_runner::{FileFailurePersistence, TestRunner};
 
 /// Valid starting points: the catalogue base and every paper figure's kind of case.
 const SEEDS: &[&str] = &[
-    include_str!("bad-cases/base.toml.ok"),
-    include_str!("../cases/paper/fig04_2d_tension_consistent.toml"),
-    include_str!("../cases/paper/fig07_pendulum.toml"),
-    include_str!("../cases/paper/fig08_guided.toml"),
-    include_str!("../cases/paper/fig09_retract.toml"),
-    include_str!("../cases/paper/fig10_current_z.toml"),
-    include_str!("../cases/paper/fig12_payout.toml"),
-    include_str!("../cases/paper/fig13_underwater.toml"),
-    include_str!("../cases/stiff/fig06_retract_ea1e10.toml"),
+    include_str!("../bad-cases/base.toml.ok"),
+    include_str!("../../cases/paper/fig04_2d_tension_consistent.toml"),
+    include_str!("../../cases/paper/fig07_pendulum.toml"),
+    include_str!("../../cases/paper/fig08_guided.toml"),
+    include_str!("../../cases/paper/fig09_retract.toml"),
+    include_str!("../../cases/paper/fig10_current_z.toml"),
+    include_str!("../../cases/paper/fig12_payout.toml"),
+    include_str!("../../cases/paper/fig13_underwater.toml"),
+    include_str!("../../cases/stiff/fig06_retract_ea1e10.toml"),
 ];
 
 /// Every valid key path, and a few invalid ones.
@@ -290,7 +290,7 @@ fn accepted_case_evaluates(text: &str, sets: &[String]) -> Result<(), TestCaseEr
 }
 
 /// `default` cases, or `PROPTEST_CASES` if set; failures are kept in
-/// `tests/case_fuzz.proptest-regressions` and replayed first.
+/// `tests/case/fuzz.proptest-regressions` and replayed first.
 fn config(default: u32) -> ProptestConfig {
     let cases = std::env::var("PROPTEST_CASES")
         .ok()
@@ -299,7 +299,7 @@ fn config(default: u32) -> ProptestConfig {
     ProptestConfig {
         cases,
         failure_persistence: Some(Box::new(FileFailurePersistence::Direct(
-            "tests/case_fuzz.proptest-regressions",
+            "tests/case/fuzz.proptest-regressions",
         ))),
         ..ProptestConfig::default()
     }

@@ -1,8 +1,7 @@
 //! Time integration with fluid forces (RK45): energy in still water, and the out-of-plane
 //! response to a current (the paper's Fig. 10(c)).
 
-mod fluid_support;
-
+use crate::support::{fluid_case, water, RHO_F};
 use drumline::config::{
     Case, Coefficients, Current, Dimension, EndCondition, Motion, Shape, Strain, Tension,
 };
@@ -10,7 +9,6 @@ use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;
 use drumline::solver::rk45::Rk45;
 use drumline::solver::{Integrator, Recorder};
-use fluid_support::{case, water, RHO_F};
 
 const B: f64 = 0.05;
 
@@ -18,7 +16,7 @@ const B: f64 = 0.05;
 /// `v = b sin(pi s)`, `u` tension-consistent, `d = 0.01 m`, Webster's coefficients.
 fn paper_cable(dimension: Dimension, current: [f64; 3], elements: usize, t_end: f64) -> Case {
     let fluid = water(Current::Uniform(current), Coefficients::Webster);
-    let mut c = case(
+    let mut c = fluid_case(
         dimension,
         EndCondition::Fixed,
         Strain::Nonlinear,
@@ -144,9 +142,9 @@ fn current_along_z_drives_out_of_plane_motion() {
 fn energy_spread_without_drag(c_m: f64, b: f64) -> f64 {
     let fluid = water(
         Current::Uniform([0.0; 3]),
-        fluid_support::constant(0.0, 0.0, c_m),
+        crate::support::constant(0.0, 0.0, c_m),
     );
-    let mut c = case(
+    let mut c = fluid_case(
         Dimension::Two,
         EndCondition::Fixed,
         Strain::Nonlinear,

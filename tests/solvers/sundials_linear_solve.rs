@@ -15,8 +15,7 @@
 //! `||x_structured - x_dense|| <= u (kappa(A) ||x|| + (1 + s) kappa(S) ||x_half||)`,
 //! `s` = `gamma` or `cj`, `x_half` the half solved through `S`.
 
-mod sundials_common;
-
+use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::{FirstOrderSystem, SecondOrderProblem};
@@ -25,7 +24,6 @@ use faer::prelude::*;
 use faer::Mat;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-use sundials_common::*;
 
 /// Dense `I - gamma J` from the blocks.
 fn dense_cvode(m: &Mat<f64>, c: &Mat<f64>, k: &Mat<f64>, gamma: f64) -> Mat<f64> {

@@ -1,7 +1,6 @@
 //! `drumline run`: outputs, failure handling, determinism, exit codes.
 
-mod cli_support;
-use cli_support::*;
+use crate::support::*;
 
 #[test]
 fn a_tiny_run_writes_csv_summary_state_and_plot() {

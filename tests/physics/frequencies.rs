@@ -1,8 +1,7 @@
 //! Natural frequencies of the discrete model against string and pendulum theory
 //! (MODEL.md section 10), from the linearised generalised eigenproblem at constant length.
 
-mod common;
-use common::*;
+use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use std::f64::consts::PI;

@@ -2,13 +2,10 @@
 //! transverse frequencies of the fixed-fixed string by `sqrt(rho / (rho + C_M rho_f pi d^2/4))`
 //! and leaves the axial ones alone (the projection `I - t t^T` removes the tangent).
 
-mod common;
-mod fluid_support;
-
-use common::{component_fraction, modes};
+use crate::support::{component_fraction, modes};
+use crate::support::{constant, fluid_case, water, RHO_F};
 use drumline::config::{Case, Dimension, EndCondition, Motion, Strain};
 use drumline::model::CableModel;
-use fluid_support::{case, constant, water, RHO_F};
 use std::f64::consts::PI;
 
 const D: f64 = 0.01;
@@ -22,7 +19,7 @@ fn string(dimension: Dimension, wet: bool) -> Case {
             constant(0.0, 0.0, 1.0),
         )
     });
-    case(
+    fluid_case(
         dimension,
         EndCondition::Fixed,
         Strain::Linear,

@@ -2,12 +2,10 @@
 //! differences of `R_p = M(q) p' + h(q, p)`, in 2-D and 3-D, with and without current,
 //! with a moving length and an end mass.
 
-mod fluid_support;
-
+use crate::support::{constant, fluid_case, residual, water, Stream};
 use drumline::config::{Coefficients, Current, Dimension, EndCondition, Motion, Strain};
 use drumline::model::CableModel;
 use drumline::problem::{JacobianBlocks, SecondOrderProblem};
-use fluid_support::{case, constant, residual, water, Stream};
 
 /// Natural scales of `q` [m] and `p` [m/s].
 const X_Q: f64 = 0.02;
@@ -81,7 +79,7 @@ fn check(
     current: Current,
     coefficients: Coefficients,
 ) {
-    let mut c = case(
+    let mut c = fluid_case(
         dimension,
         end,
         Strain::Nonlinear,

@@ -1,12 +1,10 @@
 //! CVODE and IDA on toy problems: exact solutions, failures, panics, the version guard.
 
-mod sundials_common;
-
+use crate::support::*;
 use drumline::config::Method;
 use drumline::problem::{EvalError, FirstOrderSystem};
 use drumline::solver::{integrator_for, FailureKind, Recorder, Solution, SolveError};
 use drumline::sundials::version;
-use sundials_common::*;
 
 fn toy() -> Oscillators {
     // omega = 2 rad/s (lightly damped) and 5 rad/s (undamped).

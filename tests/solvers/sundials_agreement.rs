@@ -12,8 +12,7 @@
 //! `l_max / l0` (energy / frequency is an adiabatic invariant), which multiplies the bound.
 //! The reference's own error (same bound with its tolerances) is added.
 
-mod sundials_common;
-
+use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;
@@ -21,7 +20,6 @@ use drumline::solver::cvode::Cvode;
 use drumline::solver::ida::Ida;
 use drumline::solver::rk45::Rk45;
 use drumline::solver::{Integrator, Recorder, Stats};
-use sundials_common::*;
 
 const T_END: f64 = 0.05;
 const INTERVAL: f64 = 0.005;

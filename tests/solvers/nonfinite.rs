@@ -1,7 +1,6 @@
 //! A non-finite state stops a run at once, naming the time and the unknown.
 
-mod common;
-use common::*;
+use crate::support::*;
 use drumline::model::CableModel;
 use drumline::problem::{EvalError, FirstOrderSystem};
 use drumline::solver::{integrator_for, FailureKind, Recorder};

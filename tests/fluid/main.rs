@@ -1,0 +1,12 @@
+//! Fluid forces: Webster's coefficients, element and global Jacobians, static drag, added
+//! mass, and time integration in still water and in a current.
+
+#[path = "../support/mod.rs"]
+mod support;
+
+mod added_mass;
+mod dynamics;
+mod element;
+mod jacobian;
+mod static_drag;
+mod webster;

@@ -1,0 +1,494 @@
+//! Shared by every integration-test binary (`physics`, `fluid`, `solvers`, `case`, `cli`):
+//! cases built in code (no case-file parsing needed), toy problems with known solutions,
+//! deterministic random streams, linear-algebra and finite-difference helpers, and the
+//! helpers that run the `drumline` executable.
+//!
+//! Each binary uses only part of it, hence `allow(dead_code)`.
+#![allow(dead_code)]
+
+use drumline::banded::Banded;
+use drumline::config::*;
+use drumline::model::CableModel;
+use drumline::problem::{JacobianBlocks, SecondOrderProblem};
+use std::path::{Path, PathBuf};
+use std::process::{self, Command};
+
+// --------------------------------------------------------------------------------------
+// The paper's cable, model variants and modal analysis (physics tests).
+// --------------------------------------------------------------------------------------
+
+pub const L0: f64 = 0.5;
+pub const RHO: f64 = 1.0;
+pub const EA: f64 = 1.0e4;
+pub const G: f64 = 9.81;
+/// `m g = 100 N`.
+pub const END_MASS: f64 = 100.0 / G;
+
+/// The paper's cable: fixed ends, gravity tension, no motion, 2-D nonlinear, n = 16,
+/// zero initial shapes, RK45 at tight tolerances.
+pub fn paper_case() -> Case {
+    Case {
+        title: "test".into(),
+        cable: Cable {
+            length: L0,
+            mass_per_length: RHO,
+            axial_stiffness: EA,
+            diameter: None,
+        },
+        end: End {
+            condition: EndCondition::Fixed,
+            mass: END_MASS,
+        },
+        tension: Tension::Gravity,
+        gravity: G,
+        motion: Motion::Fixed,
+        min_length: 0.0,
+        model: Discretisation {
+            dimension: Dimension::Two,
+            strain: Strain::Nonlinear,
+            elements: 16,
+        },
+        initial: Initial {
+            rate: RateConvention::FixedX,
+            u: Shape::Zero,
+            v: Shape::Zero,
+            w: Shape::Zero,
+        },
+        fluid: None,
+        solver: SolverOptions {
+            method: Method::Rk45,
+            rtol: 1e-10,
+            atol_q: 1e-13,
+            atol_p: 1e-11,
+            t_end: 0.1,
+            max_steps: 10_000_000,
+            max_order: 5,
+            initial_step: 0.0,
+            max_step: 0.0,
+            stab_lim_det: true,
+        },
+        output: Output {
+            interval: 1e-3,
+            probes: vec![Probe {
+                label: "0.5".into(),
+                xi: 0.5,
+            }],
+        },
+    }
+}
+
+/// Every model variant: dimension x strain x end condition.
+pub fn variants() -> Vec<(Dimension, Strain, EndCondition)> {
+    let mut v = Vec::new();
+    for d in [Dimension::One, Dimension::Two, Dimension::Three] {
+        for s in [Strain::Linear, Strain::Nonlinear] {
+            for e in [
+                EndCondition::Fixed,
+                EndCondition::Free,
+                EndCondition::Guided,
+            ] {
+                v.push((d, s, e));
+            }
+        }
+    }
+    v
+}
+
+/// A deterministic pseudo-random number in `[-0.5, 0.5)`.
+pub fn lcg(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+}
+
+/// Linearised generalised eigenproblem `K x = omega^2 M x` at `q = p = 0`, constant
+/// length: returns `(omega, mode)` sorted by `omega`. `M` is SPD, so the problem is
+/// reduced to the symmetric `M^{-1/2} K M^{-1/2}`.
+pub fn modes(model: &CableModel) -> Vec<(f64, Vec<f64>)> {
+    let n = model.nq();
+    let z = vec![0.0; n];
+    let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
+    model.jacobian(0.0, &z, &z, &z, &mut jac);
+    let m = jac.m.to_dense();
+    let k = jac.k.to_dense();
+    // Symmetrise against round-off only (both are symmetric at constant length).
+    let k = faer::Mat::from_fn(n, n, |i, j| 0.5 * (k[(i, j)] + k[(j, i)]));
+    let em = m.self_adjoint_eigen(faer::Side::Lower).unwrap();
+    let (qm, lm) = (em.U(), em.S());
+    let inv_sqrt = faer::Mat::from_fn(n, n, |i, j| {
+        (0..n)
+            .map(|r| qm[(i, r)] * qm[(j, r)] / lm[r].sqrt())
+            .sum::<f64>()
+    });
+    let a = &inv_sqrt * &k * &inv_sqrt;
+    let a = faer::Mat::from_fn(n, n, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
+    let ea = a.self_adjoint_eigen(faer::Side::Lower).unwrap();
+    let vecs = &inv_sqrt * ea.U();
+    (0..n)
+        .map(|r| {
+            (
+                ea.S()[r].max(0.0).sqrt(),
+                (0..n).map(|i| vecs[(i, r)]).collect(),
+            )
+        })
+        .collect()
+}
+
+/// Fraction of a mode's squared amplitude in component `c` (0 = u, 1 = v, 2 = w).
+pub fn component_fraction(model: &CableModel, mode: &[f64], c: usize) -> f64 {
+    let total: f64 = mode.iter().map(|x| x * x).sum();
+    let mut part = 0.0;
+    for (i, x) in mode.iter().enumerate() {
+        let (_, comp) = model.layout().locate(i);
+        if comp == c {
+            part += x * x;
+        }
+    }
+    part / total
+}
+
+/// Lowest natural frequency [Hz] of a mode dominated by component `c`.
+pub fn first_frequency_hz(model: &CableModel, c: usize) -> f64 {
+    modes(model)
+        .into_iter()
+        .find(|(w, m)| *w > 0.0 && component_fraction(model, m, c) > 0.5)
+        .map(|(w, _)| w / (2.0 * std::f64::consts::PI))
+        .expect("no mode of that component")
+}
+
+// --------------------------------------------------------------------------------------
+// Cable cases and toy problems for the integrators (solver tests).
+// --------------------------------------------------------------------------------------
+
+pub fn solver_options(method: Method, t_end: f64) -> SolverOptions {
+    SolverOptions {
+        method,
+        rtol: 1e-6,
+        atol_q: 1e-9,
+        atol_p: 1e-8,
+        t_end,
+        max_steps: 100_000,
+        max_order: 5,
+        initial_step: 0.0,
+        max_step: 0.0,
+        stab_lim_det: false,
+    }
+}
+
+/// A cable case: `length` l0, `ea`, gravity tension from an end weight of 100 N, sine
+/// initial transverse shape of amplitude `b` (and `w` in 3-D), the given motion.
+pub fn cable_case(
+    dimension: Dimension,
+    strain: Strain,
+    end: EndCondition,
+    motion: Motion,
+    elements: usize,
+    ea: f64,
+) -> Case {
+    let gravity = 9.81;
+    let b = 0.005;
+    Case {
+        title: "test".into(),
+        cable: Cable {
+            length: 0.5,
+            mass_per_length: 1.0,
+            axial_stiffness: ea,
+            diameter: None,
+        },
+        end: End {
+            condition: end,
+            mass: 100.0 / gravity,
+        },
+        tension: Tension::Gravity,
+        gravity,
+        motion,
+        min_length: 0.0,
+        model: Discretisation {
+            dimension,
+            strain,
+            elements,
+        },
+        initial: Initial {
+            rate: RateConvention::FixedX,
+            u: match dimension {
+                Dimension::One => Shape::Zero,
+                _ => Shape::TensionConsistent { b },
+            },
+            v: Shape::Sine { amplitude: b },
+            w: match dimension {
+                Dimension::Three => Shape::Sine { amplitude: 0.5 * b },
+                _ => Shape::Zero,
+            },
+        },
+        fluid: None,
+        solver: solver_options(Method::Cvode, 0.1),
+        output: Output {
+            interval: 0.01,
+            probes: vec![],
+        },
+    }
+}
+
+/// Uncoupled damped oscillators `m_i q'' + c_i q' + k_i q = 0` (diagonal `M`, `C`, `K`),
+/// with their exact solution.
+pub struct Oscillators {
+    pub m: Vec<f64>,
+    pub c: Vec<f64>,
+    pub k: Vec<f64>,
+    /// Panic in `forces` once `t` exceeds this.
+    pub panic_after: f64,
+    /// Return NaN forces once `t` exceeds this.
+    pub nan_after: f64,
+}
+
+impl Oscillators {
+    pub fn new(m: Vec<f64>, c: Vec<f64>, k: Vec<f64>) -> Self {
+        Self {
+            m,
+            c,
+            k,
+            panic_after: f64::INFINITY,
+            nan_after: f64::INFINITY,
+        }
+    }
+
+    /// `(q, p)` at `t` from `q(0) = q0`, `p(0) = 0` (underdamped).
+    pub fn exact(&self, t: f64, q0: &[f64]) -> Vec<f64> {
+        let n = self.m.len();
+        let mut y = vec![0.0; 2 * n];
+        for i in 0..n {
+            let zeta_w = self.c[i] / (2.0 * self.m[i]);
+            let w0sq = self.k[i] / self.m[i];
+            let wd = (w0sq - zeta_w * zeta_w).sqrt();
+            let (s, c) = (wd * t).sin_cos();
+            let e = (-zeta_w * t).exp();
+            // q = e (A cos + B sin), A = q0, B = zeta_w q0 / wd (so that p(0) = 0).
+            let a = q0[i];
+            let b = zeta_w * q0[i] / wd;
+            y[i] = e * (a * c + b * s);
+            y[n + i] = e * ((-zeta_w * a + wd * b) * c + (-zeta_w * b - wd * a) * s);
+        }
+        y
+    }
+}
+
+impl SecondOrderProblem for Oscillators {
+    fn nq(&self) -> usize {
+        self.m.len()
+    }
+    fn half_bandwidth(&self) -> usize {
+        0
+    }
+    fn forces(&self, t: f64, q: &[f64], p: &[f64], h: &mut [f64]) {
+        if t > self.panic_after {
+            panic!("deliberate test panic at t = {t}");
+        }
+        for i in 0..q.len() {
+            h[i] = if t > self.nan_after {
+                f64::NAN
+            } else {
+                self.c[i] * p[i] + self.k[i] * q[i]
+            };
+        }
+    }
+    fn mass(&self, _t: f64, _q: &[f64], m: &mut Banded) {
+        for (i, v) in self.m.iter().enumerate() {
+            m.set(i, i, *v);
+        }
+    }
+    fn jacobian(&self, t: f64, q: &[f64], _p: &[f64], _pd: &[f64], jac: &mut JacobianBlocks) {
+        jac.set_zero();
+        self.mass(t, q, &mut jac.m);
+        for i in 0..q.len() {
+            jac.c.set(i, i, self.c[i]);
+            jac.k.set(i, i, self.k[i]);
+        }
+    }
+}
+
+/// The max-norm of a slice.
+pub fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |a, x| a.max(x.abs()))
+}
+
+// --------------------------------------------------------------------------------------
+// Fluid forces: water, coefficients, a cable case with a fluid, the residual.
+// --------------------------------------------------------------------------------------
+
+/// Sea water (MODEL.md section 5's default).
+pub const RHO_F: f64 = 1025.0;
+pub const MU: f64 = 1.08e-3;
+
+pub fn water(current: Current, coefficients: Coefficients) -> Fluid {
+    Fluid {
+        density: RHO_F,
+        viscosity: MU,
+        current,
+        coefficients,
+    }
+}
+
+pub fn constant(normal: f64, tangential: f64, added_mass: f64) -> Coefficients {
+    Coefficients::Constant {
+        normal,
+        tangential,
+        added_mass,
+    }
+}
+
+/// A case with the paper's cable data (`rho = 1 kg/m`, `EA = 1e4 N`, `l0 = 0.5 m`), a
+/// constant tension `tension`, `d = 0.01 m` and the given fluid.
+pub fn fluid_case(
+    dimension: Dimension,
+    end: EndCondition,
+    strain: Strain,
+    motion: Motion,
+    elements: usize,
+    tension: f64,
+    fluid: Option<Fluid>,
+) -> Case {
+    Case {
+        title: "fluid test".into(),
+        cable: Cable {
+            length: 0.5,
+            mass_per_length: 1.0,
+            axial_stiffness: 1.0e4,
+            diameter: Some(0.01),
+        },
+        end: End {
+            condition: end,
+            mass: if end == EndCondition::Fixed {
+                0.0
+            } else {
+                10.19
+            },
+        },
+        tension: Tension::Constant { value: tension },
+        gravity: 9.81,
+        motion,
+        min_length: 0.0,
+        model: Discretisation {
+            dimension,
+            strain,
+            elements,
+        },
+        initial: Initial {
+            rate: RateConvention::FixedX,
+            u: Shape::Zero,
+            v: Shape::Zero,
+            w: Shape::Zero,
+        },
+        fluid,
+        solver: SolverOptions {
+            method: Method::Rk45,
+            rtol: 1e-8,
+            atol_q: 1e-10,
+            atol_p: 1e-8,
+            t_end: 0.1,
+            max_steps: 1_000_000,
+            max_order: 5,
+            initial_step: 0.0,
+            max_step: 0.0,
+            stab_lim_det: false,
+        },
+        output: Output {
+            interval: 0.01,
+            probes: vec![],
+        },
+    }
+}
+
+/// `R_p = M(q) p' + h(q, p)` of the whole model.
+pub fn residual(model: &CableModel, t: f64, q: &[f64], p: &[f64], pdot: &[f64]) -> Vec<f64> {
+    let n = model.nq();
+    let b = model.half_bandwidth();
+    let mut r = vec![0.0; n];
+    model.forces(t, q, p, &mut r);
+    let mut m = Banded::zeros(n, b, b);
+    model.mass(t, q, &mut m);
+    m.mul_add(1.0, pdot, &mut r);
+    r
+}
+
+/// A deterministic pseudo-random stream (xorshift64*), so tests need no seeding policy.
+pub struct Stream(u64);
+
+impl Stream {
+    pub fn new(seed: u64) -> Self {
+        Self(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+    }
+    /// Uniform in `[-1, 1)`.
+    pub fn signed(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        let x = self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11;
+        2.0 * (x as f64 / (1u64 << 53) as f64) - 1.0
+    }
+    pub fn vec(&mut self, n: usize, scale: f64) -> Vec<f64> {
+        (0..n).map(|_| scale * self.signed()).collect()
+    }
+}
+
+// --------------------------------------------------------------------------------------
+// Running the `drumline` executable (CLI tests).
+// --------------------------------------------------------------------------------------
+
+/// A small, cheap case: 1-D taut string (H = 100 N, rho = 1 kg/m, l = 0.5 m, first
+/// transverse period 0.1 s), 4 elements, 0.01 s sampled every 1 ms (11 rows).
+pub const TINY: &str = r#"
+title = "tiny string"
+[cable]
+length = 0.5
+mass_per_length = 1.0
+axial_stiffness = 1.0e4
+[end]
+condition = "fixed"
+mass = 10.194
+[tension]
+model = "constant"
+value = 100.0
+[motion]
+law = "fixed"
+[model]
+dimension = 1
+strain = "linear"
+elements = 4
+[initial]
+v = { shape = "sine", amplitude = 0.005 }
+[solver]
+method = "rk45"
+rtol = 1e-8
+atol = 1e-10
+t_end = 0.01
+[output]
+interval = 1e-3
+probes = [0.25, 0.5, 1.0]
+"#;
+
+pub fn write_case(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+pub fn drumline(args: &[&str], cwd: &Path) -> process::Output {
+    Command::new(env!("CARGO_BIN_EXE_drumline"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("drumline runs")
+}
+
+pub fn stderr(o: &process::Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn stdout(o: &process::Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+pub fn json(path: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}

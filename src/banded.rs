@@ -1,6 +1,6 @@
 //! Banded matrices and their LU factorisation with partial pivoting.
 //!
-//! Every global matrix of the model (`M`, `C`, `K` of MODEL.md section 7, and the Newton
+//! Every global matrix of the model (`M`, `C`, `K` of docs/model.md section 8, and the Newton
 //! matrices `M + gamma C + gamma^2 K`) is banded because the unknowns are ordered node by
 //! node. Storage is LAPACK's band layout (`dgbtrf`): column `j` holds rows
 //! `j - ku ..= j + kl` plus `kl` extra rows on top for the fill-in of row interchanges,

@@ -7,7 +7,7 @@
 
 use serde::{Deserialize, Serialize};
 
-/// Which displacement components the model keeps (MODEL.md section 2).
+/// Which displacement components the model keeps (docs/model.md section 4.1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Dimension {
     /// `v` only.
@@ -37,7 +37,7 @@ pub enum Strain {
     Linear,
 }
 
-/// Lower-end configuration (MODEL.md section 3).
+/// Lower-end configuration (docs/model.md section 4.2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum EndCondition {
     /// `u = v = w = 0` at `x = l`.
@@ -68,7 +68,7 @@ pub enum Tension {
     Constant { value: f64 },
 }
 
-/// Prescribed axial motion (MODEL.md section 4). `omega` is resolved to rad/s.
+/// Prescribed axial motion (docs/model.md section 5). `omega` is resolved to rad/s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Motion {
     Fixed,
@@ -76,7 +76,7 @@ pub enum Motion {
     Sinusoidal { v0: f64, v1: f64, omega: f64 },
 }
 
-/// An initial displacement shape in terms of `s = x / l0` (MODEL.md section 8).
+/// An initial displacement shape in terms of `s = x / l0` (docs/model.md section 10.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Shape {
     Zero,
@@ -139,7 +139,7 @@ pub enum Current {
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Coefficients {
-    /// Webster's Reynolds-number laws (MODEL.md section 5), `C_M = 1`.
+    /// Webster's Reynolds-number laws (docs/model.md section 9.3), `C_M = 1`.
     Webster,
     Constant {
         normal: f64,

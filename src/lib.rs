@@ -1,7 +1,7 @@
 //! drumline: dynamics of an underwater cable whose length changes in time.
 //!
-//! The physics is specified in `MODEL.md` (shared with the project) after Wang, Fung &
-//! Lee, J. Sound Vib. 1998. Layers, from the bottom:
+//! The model (equations, as implemented, and the corrections to the paper of Wang, Fung
+//! & Lee, J. Sound Vib. 1998) is `docs/model.md`. Layers, from the bottom:
 //!
 //! - [`banded`]: banded matrices and LU (all global linear algebra is banded);
 //! - [`config`]: the validated description of a run (what `case` produces);

@@ -1,7 +1,7 @@
 //! The interface between physics and integrators.
 //!
 //! A mechanical model is a second-order system `M(t, q) q'' + h(t, q, q') = 0` with banded
-//! `M` (MODEL.md section 7). [`SecondOrderProblem`] is all a model provides: forces, mass,
+//! `M` (docs/model.md sections 7.2 and 8). [`SecondOrderProblem`] is all a model provides: forces, mass,
 //! and the three Jacobian blocks. [`FirstOrderSystem`] turns it into the first-order forms
 //! every integrator consumes, with `y = (q, p)`, `p = q'`:
 //!

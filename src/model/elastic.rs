@@ -1,4 +1,4 @@
-//! Incremental strain energy per unit length of P (MODEL.md section 2) as a function of
+//! Incremental strain energy per unit length of P (docs/model.md section 3) as a function of
 //! the displacement gradient `s = d_x = (u_x, v_x, w_x)`, with the element means of the
 //! prestress `H` and of `k = EA lambda0^3`.
 

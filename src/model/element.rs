@@ -1,4 +1,4 @@
-//! One linear element on the fixed mesh in `xi = x / l(t)` (MODEL.md section 6).
+//! One linear element on the fixed mesh in `xi = x / l(t)` (docs/model.md section 6).
 //!
 //! The inertia integrals `M0 = Int N N^T`, `G1 = Int (1 - xi) N N_xi^T`,
 //! `K2 = Int (1 - xi)^2 N_xi N_xi^T`, `f0 = Int N` are polynomials in `xi` and are

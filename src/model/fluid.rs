@@ -1,4 +1,4 @@
-//! Fluid forces on one element (MODEL.md section 5; the paper's section 2.2.1 and
+//! Fluid forces on one element (docs/model.md section 9; the paper's section 2.2.1 and
 //! Appendix), with their exact Jacobians.
 //!
 //! Per unit length of P, with `m_a = C_M rho_f pi d^2 / 4` and `c_d = rho_f d / 2`:
@@ -20,7 +20,7 @@
 //! `D^2 d = d_tt + 2 beta d_xi,t + (beta_t + beta beta_xi) d_xi + beta^2 d_xixi`, where
 //! `beta_t = (1 - xi)(l''/l - l'^2/l^2)` and `beta beta_xi = -(1 - xi) l'^2 / l^2`, so
 //! `A = l'' e_x + d_tt + 2 beta d_xi,t + (1 - xi)(l''/l - 2 l'^2/l^2) d_xi + beta^2 d_xixi`.
-//! (Check at fixed `x`: `c = l'`, `d_x = d_xi / l`, this is MODEL.md section 1's
+//! (Check at fixed `x`: `c = l'`, `d_x = d_xi / l`, this is docs/model.md section 2.3's
 //! `c' e_x + d_tt + 2c d_xt + c^2 d_xx + c' d_x` rewritten with `d/dt|x = d/dt|xi -
 //! xi (l'/l) d/dxi`.) Inside a linear element `d_xixi = 0`, so the last term is dropped
 //! for the added mass: the element sees its nodes' accelerations and the transport terms

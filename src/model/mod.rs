@@ -1,4 +1,4 @@
-//! The variable-domain finite-element cable (MODEL.md sections 1-8).
+//! The variable-domain finite-element cable (docs/model.md sections 2-11).
 //!
 //! `n` linear elements on the fixed mesh `xi = x / l(t)` in `[0, 1]`; per component, the
 //! Lagrange equations are
@@ -205,7 +205,7 @@ impl CableModel {
         self.case.end.condition.is_free(0)
     }
 
-    /// The initial state `y0 = (q0, p0)` (MODEL.md section 8).
+    /// The initial state `y0 = (q0, p0)` (docs/model.md section 10).
     pub fn initial_state(&self) -> Vec<f64> {
         self.initial.clone()
     }

@@ -1,4 +1,4 @@
-//! Prescribed axial motion `l(t)` (MODEL.md section 4).
+//! Prescribed axial motion `l(t)` (docs/model.md section 5).
 
 use crate::config::Motion;
 

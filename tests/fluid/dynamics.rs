@@ -173,7 +173,7 @@ fn energy_spread_without_drag(c_m: f64, b: f64) -> f64 {
     (hi - lo) / e[0]
 }
 
-/// The added-mass force `-m_a (I - t t^T) A` (MODEL.md section 5, the paper's and Morison's
+/// The added-mass force `-m_a (I - t t^T) A` (docs/model.md section 9.4, the paper's and Morison's
 /// form) is not derived from a potential: with the entrained kinetic energy
 /// `T_f = m_a |v_N|^2 / 2`, `d(T + T_f + U)/dt = P_drag - m_a Int (V . t)(V . t') dx`, and the
 /// second term, from the rotation of the tangent, has no sign. Its relative size is that of

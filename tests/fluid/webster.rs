@@ -1,4 +1,4 @@
-//! Webster's coefficient table (MODEL.md section 5): values at and around every
+//! Webster's coefficient table (docs/model.md section 9.3): values at and around every
 //! breakpoint, continuity where the table is continuous, and `dC/dRe` against finite
 //! differences.
 

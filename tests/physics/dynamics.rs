@@ -1,5 +1,5 @@
 //! Time-domain physics: energy conservation at constant length, exact planarity, and the
-//! moving-length string against its exact d'Alembert solution (MODEL.md section 6).
+//! moving-length string against its exact d'Alembert solution (docs/model.md sections 7.1 and 13).
 
 use crate::support::*;
 use drumline::config::*;

@@ -1,5 +1,5 @@
 //! Natural frequencies of the discrete model against string and pendulum theory
-//! (MODEL.md section 10), from the linearised generalised eigenproblem at constant length.
+//! (docs/model.md section 13), from the linearised generalised eigenproblem at constant length.
 
 use crate::support::*;
 use drumline::config::*;

@@ -1,6 +1,6 @@
 //! Every Jacobian block of the cable model against central finite differences of the
 //! residual `R_p(q, p, p') = M(q) p' + h(t, q, p)`, at random states, for every model
-//! variant and every motion law (MODEL.md section 7).
+//! variant and every motion law (docs/model.md section 8.1).
 
 use crate::support::*;
 use drumline::banded::Banded;

@@ -316,7 +316,7 @@ pub fn max_abs(v: &[f64]) -> f64 {
 // Fluid forces: water, coefficients, a cable case with a fluid, the residual.
 // --------------------------------------------------------------------------------------
 
-/// Sea water (MODEL.md section 5's default).
+/// Sea water (docs/model.md section 12, item 10).
 pub const RHO_F: f64 = 1025.0;
 pub const MU: f64 = 1.08e-3;
 

@@ -159,8 +159,8 @@ fn amplitude(case: &Case) -> f64 {
 /// Fig. 6 case is ~730 rad/s), so the absolute floor never dominates the b-scale signal.
 fn tolerances(opts: &mut SolverOptions, rtol: f64, b: f64) {
     opts.rtol = rtol;
-    opts.atol_q = rtol * b;
-    opts.atol_p = rtol * b * 1e3;
+    opts.atol_q = (rtol * b).into();
+    opts.atol_p = (rtol * b * 1e3).into();
 }
 
 fn stats_evals(s: &Stats) -> u64 {
@@ -272,8 +272,8 @@ fn main() {
                             o.method = Method::Cvode;
                             o.max_order = order;
                             o.rtol = rtol;
-                            o.atol_q = aq;
-                            o.atol_p = ap;
+                            o.atol_q = (aq).into();
+                            o.atol_p = (ap).into();
                             let r = run(&model, &o, interval, args.xi);
                             let name = format!("cvode q<={order} {rtol:.0e} {aq:.0e} {ap:.0e}");
                             print_row(&name, &r, error_in_b(&r, &reference.probe, b));

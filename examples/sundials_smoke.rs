@@ -69,8 +69,8 @@ fn case(method: Method) -> Case {
         solver: SolverOptions {
             method,
             rtol: 1e-6,
-            atol_q: 1e-9,
-            atol_p: 1e-8,
+            atol_q: (1e-9).into(),
+            atol_p: (1e-8).into(),
             t_end: 0.02,
             max_steps: 100_000,
             max_order: 5,

@@ -160,6 +160,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             let json = serde_json::to_string_pretty(&resolved)
                 .map_err(|e| bad_input(format!("cannot print the case: {e}")))?;
             println!("{json}");
+            eprint!("{}", case::tolerance::describe(&resolved));
             Ok(())
         }
         Command::Compare {

@@ -191,15 +191,53 @@ impl Method {
     }
 }
 
+/// An absolute tolerance: one value for every component, or scales per displacement
+/// component `(u, v, w)` that the relative tolerance multiplies (`atol = rtol * scale`,
+/// derived from the case, `crate::case::tolerance`), so that a changed `rtol` keeps the
+/// tolerances consistent.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AbsTolerance {
+    Value(f64),
+    Scaled([f64; 3]),
+}
+
+impl AbsTolerance {
+    /// The tolerance of component `c` (0 = u, 1 = v, 2 = w) under `rtol`.
+    pub fn of(self, c: usize, rtol: f64) -> f64 {
+        match self {
+            AbsTolerance::Value(v) => v,
+            AbsTolerance::Scaled(s) => rtol * s[c],
+        }
+    }
+}
+
+impl AbsTolerance {
+    /// A value or scale that is not finite and positive, if any.
+    pub fn first_invalid(self) -> Option<f64> {
+        let values = match self {
+            AbsTolerance::Value(v) => vec![v],
+            AbsTolerance::Scaled(s) => s.to_vec(),
+        };
+        values.into_iter().find(|v| !(v.is_finite() && *v > 0.0))
+    }
+}
+
+impl From<f64> for AbsTolerance {
+    fn from(v: f64) -> Self {
+        AbsTolerance::Value(v)
+    }
+}
+
 /// Integrator settings shared by every method (each ignores what it has no use for).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SolverOptions {
     pub method: Method,
     pub rtol: f64,
     /// Absolute tolerance on displacements `q` [m].
-    pub atol_q: f64,
+    pub atol_q: AbsTolerance,
     /// Absolute tolerance on velocities `p` [m/s].
-    pub atol_p: f64,
+    pub atol_p: AbsTolerance,
     pub t_end: f64,
     pub max_steps: u64,
     /// BDF maximum order (CVODE, IDA).

@@ -52,6 +52,11 @@ pub trait SecondOrderProblem {
     fn mass(&self, t: f64, q: &[f64], m: &mut Banded);
     /// The three blocks at `(t, q, p, p')`. Overwrites `jac`.
     fn jacobian(&self, t: f64, q: &[f64], p: &[f64], pdot: &[f64], jac: &mut JacobianBlocks);
+    /// Which displacement component (0 = u, 1 = v, 2 = w) unknown `i` of `q` is: selects
+    /// its absolute tolerance. Problems with one kind of unknown keep the default.
+    fn component(&self, _i: usize) -> usize {
+        0
+    }
     /// A human-readable name of unknown `i` of `q` (for error messages).
     fn coordinate_name(&self, i: usize) -> String {
         format!("q[{i}]")

@@ -274,8 +274,8 @@ pub(crate) mod fixtures {
             solver: SolverOptions {
                 method: Method::Rk45,
                 rtol: 1e-8,
-                atol_q: 1e-10,
-                atol_p: 1e-8,
+                atol_q: (1e-10).into(),
+                atol_p: (1e-8).into(),
                 t_end: 0.01,
                 max_steps: 100_000,
                 max_order: 5,

@@ -57,13 +57,32 @@ fn defaults_fill_every_optional_key() {
         }
     );
     assert_eq!(c.fluid, None);
+    // Absolute tolerances from the case's scales (src/case/tolerance.rs): nothing moves
+    // transversely, so the axial static stretch `Hbar L / EA` (Hbar = rho g l / 2 with no
+    // end mass) sets the scale, the transverse ones are 1e-3 of it, and the rates scale
+    // with the taut string's `(pi / l) sqrt(Hbar / rho)`.
+    let hbar: f64 = 9.81 * 0.5 / 2.0;
+    let s = hbar * 0.5 / 1.0e4;
+    let omega = PI / 0.5 * hbar.sqrt();
+    let expect_q = [s, 1e-3 * s, 1e-3 * s];
+    let (AbsTolerance::Scaled(q), AbsTolerance::Scaled(p)) = (c.solver.atol_q, c.solver.atol_p)
+    else {
+        panic!("derived tolerances expected, got {:?}", c.solver);
+    };
+    for k in 0..3 {
+        assert!((q[k] - expect_q[k]).abs() <= 1e-12 * expect_q[k], "{q:?}");
+        assert!(
+            (p[k] - expect_q[k] * omega).abs() <= 1e-12 * expect_q[k] * omega,
+            "{p:?}"
+        );
+    }
     assert_eq!(
         c.solver,
         SolverOptions {
             method: Method::Cvode,
             rtol: 1e-6,
-            atol_q: 1e-10,
-            atol_p: 1e-10,
+            atol_q: c.solver.atol_q,
+            atol_p: c.solver.atol_p,
             t_end: 0.3,
             max_steps: 1_000_000,
             max_order: 2,
@@ -271,7 +290,10 @@ fn solver_keys_resolve_with_their_defaults() {
         "solver.method=ida",
         "solver.max_order=2",
     ]);
-    assert_eq!((c.solver.atol_q, c.solver.atol_p), (1e-8, 1e-6));
+    assert_eq!(
+        (c.solver.atol_q, c.solver.atol_p),
+        (1e-8.into(), 1e-6.into())
+    );
     assert_eq!(c.solver.method, Method::Ida);
     assert_eq!(c.solver.max_order, 2);
     let c = with(&[

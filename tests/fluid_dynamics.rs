@@ -33,8 +33,8 @@ fn paper_cable(dimension: Dimension, current: [f64; 3], elements: usize, t_end: 
     c.initial.u = Shape::TensionConsistent { b: B };
     c.solver.t_end = t_end;
     c.solver.rtol = 1e-9;
-    c.solver.atol_q = 1e-12;
-    c.solver.atol_p = 1e-10;
+    c.solver.atol_q = (1e-12).into();
+    c.solver.atol_p = (1e-10).into();
     c
 }
 
@@ -160,8 +160,8 @@ fn energy_spread_without_drag(c_m: f64, b: f64) -> f64 {
     c.initial.u = Shape::TensionConsistent { b };
     c.solver.t_end = 0.3;
     c.solver.rtol = 1e-10;
-    c.solver.atol_q = 1e-13;
-    c.solver.atol_p = 1e-11;
+    c.solver.atol_q = (1e-13).into();
+    c.solver.atol_p = (1e-11).into();
     let (model, rec) = integrate(&c, 0.001);
     let e: Vec<f64> = rec
         .t

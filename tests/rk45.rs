@@ -111,8 +111,8 @@ fn options(tol: f64, t_end: f64) -> SolverOptions {
     SolverOptions {
         method: Method::Rk45,
         rtol: tol,
-        atol_q: tol,
-        atol_p: tol,
+        atol_q: (tol).into(),
+        atol_p: (tol).into(),
         t_end,
         max_steps: 100_000,
         max_order: 5,
@@ -244,8 +244,8 @@ fn fixed_step_error_converges_at_fifth_order() {
         let h = T_END / n as f64;
         let opts = SolverOptions {
             rtol: 0.0,
-            atol_q: 1e6,
-            atol_p: 1e6,
+            atol_q: (1e6).into(),
+            atol_p: (1e6).into(),
             initial_step: h,
             max_step: h,
             ..options(1.0, T_END)

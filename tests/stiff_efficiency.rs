@@ -94,14 +94,14 @@ fn measure(file: &str, cvode_sets: &[&str]) -> (u64, u64) {
     reference.method = Method::Rk45;
     reference.max_step = 0.0;
     reference.rtol = 1e-10;
-    reference.atol_q = 1e-10 * b;
-    reference.atol_p = 1e-7 * b;
+    reference.atol_q = (1e-10 * b).into();
+    reference.atol_p = (1e-7 * b).into();
     let (ref_mid, _) = run(&model, &reference, interval);
 
     let mut rk = reference;
     rk.rtol = 1e-4;
-    rk.atol_q = 1e-4 * b;
-    rk.atol_p = 1e-1 * b;
+    rk.atol_q = (1e-4 * b).into();
+    rk.atol_p = (1e-1 * b).into();
     let (rk_mid, rk_stats) = run(&model, &rk, interval);
     let rk_err = max_diff(&rk_mid, &ref_mid) / b;
 

@@ -51,7 +51,11 @@ fn run(model: &CableModel, integrator: &mut dyn Integrator, opts: &SolverOptions
     let l_max = model.motion().at(T_END).l.max(case.cable.length);
     let omega_min = std::f64::consts::PI / l_max * (100.0 / case.cable.mass_per_length).sqrt();
     let per_step = n.sqrt()
-        * (opts.rtol * ymax.max(pmax / omega_min) + opts.atol_q.max(opts.atol_p / omega_min))
+        * (opts.rtol * ymax.max(pmax / omega_min)
+            + opts
+                .atol_q
+                .of(0, opts.rtol)
+                .max(opts.atol_p.of(0, opts.rtol) / omega_min))
         * (l_max / case.cable.length);
     Run {
         mid: rec
@@ -84,13 +88,13 @@ fn check(dimension: Dimension, motion: Motion) {
     let model = CableModel::new(&case).unwrap();
     let mut tight = case.solver;
     tight.rtol = 1e-11;
-    tight.atol_q = 1e-14;
-    tight.atol_p = 1e-12;
+    tight.atol_q = (1e-14).into();
+    tight.atol_p = (1e-12).into();
     let reference = run(&model, &mut Rk45::new(), &tight);
     let mut opts = case.solver;
     opts.rtol = 1e-7;
-    opts.atol_q = 1e-10;
-    opts.atol_p = 1e-8;
+    opts.atol_q = (1e-10).into();
+    opts.atol_p = (1e-8).into();
     let methods: [(&str, Box<dyn Integrator>); 3] = [
         ("cvode", Box::new(Cvode::new())),
         ("ida", Box::new(Ida::new())),

@@ -41,8 +41,8 @@ fn run_with(
 ) -> (Result<Solution, SolveError>, Recorder) {
     let mut opts = solver_options(method, t_end);
     opts.rtol = rtol;
-    opts.atol_q = rtol * 1e-3;
-    opts.atol_p = rtol * 1e-3;
+    opts.atol_q = (rtol * 1e-3).into();
+    opts.atol_p = (rtol * 1e-3).into();
     opts.max_steps = max_steps;
     opts.initial_step = initial_step;
     let mut sys = FirstOrderSystem::new(problem);

@@ -4,6 +4,7 @@
 use super::limits::{self, MEMORY_LIMIT_BYTES};
 use super::ranges::{check, short, Range};
 use super::reader::{value_number, value_vector3, wrong_type, wrong_value_type, Section};
+use super::tolerance;
 use super::CaseError;
 use crate::config::*;
 use toml_edit::{TableLike, Value};
@@ -37,7 +38,6 @@ const MAX_SAMPLES: f64 = 1e8;
 pub(crate) const DEFAULT_GRAVITY: f64 = 9.81;
 const DEFAULT_ELEMENTS: i64 = 16;
 const DEFAULT_RTOL: f64 = 1e-6;
-const DEFAULT_ATOL: f64 = 1e-10;
 const DEFAULT_MAX_STEPS: i64 = 1_000_000;
 const DEFAULT_MAX_ORDER: i64 = 2;
 /// Default probes, as written in a case file.
@@ -113,7 +113,7 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
 
     limits::check_length(cable.length, motion, min_length, solver.t_end)?;
 
-    Ok(Case {
+    let mut case = Case {
         title,
         cable,
         end,
@@ -126,7 +126,21 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
         fluid,
         solver,
         output,
-    })
+    };
+    resolve_tolerances(&mut case);
+    Ok(case)
+}
+
+/// Replace the absolute tolerances the case did not set by the case's scales.
+fn resolve_tolerances(case: &mut Case) {
+    let scales = tolerance::derive(case, case.solver.rtol);
+    let solver = &mut case.solver;
+    if let AbsTolerance::Scaled(_) = solver.atol_q {
+        solver.atol_q = AbsTolerance::Scaled(scales.scale_q);
+    }
+    if let AbsTolerance::Scaled(_) = solver.atol_p {
+        solver.atol_p = AbsTolerance::Scaled(scales.scale_p);
+    }
 }
 
 fn cable(s: &Section) -> Result<Cable, CaseError> {
@@ -608,9 +622,16 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
             ),
         ));
     }
-    let atol = number(s, "atol", TOLERANCE)?.unwrap_or(DEFAULT_ATOL);
-    let atol_q = number(s, "atol_q", TOLERANCE)?.unwrap_or(atol);
-    let atol_p = number(s, "atol_p", TOLERANCE)?.unwrap_or(atol);
+    // Explicit absolute tolerances; the others are derived from the case's scales once
+    // the whole case is known (`resolve_tolerances`), NaN scales until then.
+    let atol = number(s, "atol", TOLERANCE)?;
+    let unset = AbsTolerance::Scaled([f64::NAN; 3]);
+    let atol_q = number(s, "atol_q", TOLERANCE)?
+        .or(atol)
+        .map_or(unset, AbsTolerance::Value);
+    let atol_p = number(s, "atol_p", TOLERANCE)?
+        .or(atol)
+        .map_or(unset, AbsTolerance::Value);
     let t_end = required_number(s, "t_end", DURATION)?;
     let max_steps = s.integer("max_steps")?.unwrap_or(DEFAULT_MAX_STEPS);
     if max_steps < 1 {

@@ -17,6 +17,7 @@ mod overrides;
 mod ranges;
 mod reader;
 mod schema;
+pub mod tolerance;
 
 use crate::config::Case;
 use std::path::Path;

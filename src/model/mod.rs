@@ -420,6 +420,10 @@ impl SecondOrderProblem for CableModel {
         }
     }
 
+    fn component(&self, i: usize) -> usize {
+        self.layout.locate(i).1
+    }
+
     fn coordinate_name(&self, i: usize) -> String {
         let (node, c) = self.layout.locate(i);
         let xi = node as f64 / self.layout.elements() as f64;

@@ -210,11 +210,9 @@ impl SundialsHandle for CvodeHandle<'_, '_, '_, '_> {
     }
 }
 
-/// The absolute-tolerance vector: `atol_q` on the `q` half, `atol_p` on the `p` half.
-pub(crate) fn fill_abs_tolerances(atol: &mut [f64], opts: &SolverOptions) {
-    let nq = atol.len() / 2;
-    atol[..nq].fill(opts.atol_q);
-    atol[nq..].fill(opts.atol_p);
+/// The absolute-tolerance vector ([`super::abs_tolerances`]).
+pub(crate) fn fill_abs_tolerances(atol: &mut [f64], sys: &FirstOrderSystem, opts: &SolverOptions) {
+    atol.copy_from_slice(&super::abs_tolerances(sys, opts));
 }
 
 /// Refuse options SUNDIALS would reject with a less helpful message.
@@ -230,12 +228,7 @@ pub(crate) fn validate(
         return Err("the system has no unknowns".into());
     }
     // SUNDIALS also needs finite tolerances and a positive rtol.
-    let positive = [
-        ("solver.rtol", opts.rtol),
-        ("solver.atol_q", opts.atol_q),
-        ("solver.atol_p", opts.atol_p),
-    ];
-    for (name, v) in positive {
+    for (name, v) in [("solver.rtol", opts.rtol)] {
         if !(v.is_finite() && v > 0.0) {
             return Err(format!("{name} = {v} must be positive"));
         }
@@ -285,7 +278,7 @@ impl Integrator for Cvode {
         let ctx = Context::new().map_err(internal)?;
         let mut y = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
         let mut atol = SerialVector::new(&ctx, n).map_err(internal)?;
-        fill_abs_tolerances(atol.as_mut_slice(), opts);
+        fill_abs_tolerances(atol.as_mut_slice(), sys, opts);
         // Declared before the memory and solver that hold its pointer: dropped after them.
         let mut data = RawBox::new(CvodeData {
             sys,

@@ -274,7 +274,7 @@ impl Integrator for Ida {
                 stats: Stats::default(),
             })?;
         let mut atol = SerialVector::new(&ctx, n).map_err(internal)?;
-        fill_abs_tolerances(atol.as_mut_slice(), opts);
+        fill_abs_tolerances(atol.as_mut_slice(), sys, opts);
         // Declared before the solver and memory that hold its pointer: dropped after them.
         let mut data = RawBox::new(IdaData {
             sys,

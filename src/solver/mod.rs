@@ -126,6 +126,17 @@ pub struct Solution {
     pub stats: Stats,
 }
 
+/// The absolute tolerance of every unknown of `y = (q, p)`: the `q` half from
+/// `opts.atol_q`, the `p` half from `opts.atol_p`, each for the displacement component
+/// of its unknown ([`crate::problem::SecondOrderProblem::component`]).
+pub fn abs_tolerances(sys: &FirstOrderSystem, opts: &SolverOptions) -> Vec<f64> {
+    let nq = sys.nq();
+    let problem = sys.problem();
+    let q = (0..nq).map(|i| opts.atol_q.of(problem.component(i), opts.rtol));
+    let p = (0..nq).map(|i| opts.atol_p.of(problem.component(i), opts.rtol));
+    q.chain(p).collect()
+}
+
 /// Checks every method makes of its inputs (a validated case never fails them): the
 /// initial state fits the system, and the sampling interval and absolute tolerances are
 /// positive. Each method adds its own (time span, `rtol`, BDF order, ...).
@@ -149,8 +160,8 @@ pub(crate) fn check_common_inputs(
         ("solver.atol_q", opts.atol_q),
         ("solver.atol_p", opts.atol_p),
     ] {
-        if v.is_nan() || v <= 0.0 {
-            return Err(format!("{name} = {v} must be positive"));
+        if let Some(bad) = v.first_invalid() {
+            return Err(format!("{name} = {bad} must be positive"));
         }
     }
     Ok(())

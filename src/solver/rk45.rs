@@ -115,7 +115,7 @@ struct Workspace {
 }
 
 impl Workspace {
-    fn new(n: usize, nq: usize, opts: &SolverOptions) -> Self {
+    fn new(n: usize, atol: Vec<f64>) -> Self {
         let z = vec![0.0; n];
         Self {
             y: z.clone(),
@@ -130,9 +130,7 @@ impl Workspace {
             k5: z.clone(),
             k6: z.clone(),
             k7: z,
-            atol: (0..n)
-                .map(|i| if i < nq { opts.atol_q } else { opts.atol_p })
-                .collect(),
+            atol,
         }
     }
 
@@ -436,7 +434,7 @@ impl Integrator for Rk45 {
         }
         let t_end = opts.t_end;
         let output = |e: std::io::Error| FailureKind::Output(e.to_string());
-        let mut w = Workspace::new(sys.len(), sys.nq(), opts);
+        let mut w = Workspace::new(sys.len(), super::abs_tolerances(sys, opts));
         w.y.copy_from_slice(y0);
         let mut samples = sample_times(t0, t_end, interval).peekable();
         while samples.next_if(|&ts| ts <= t0).is_some() {
@@ -620,19 +618,7 @@ mod tests {
         for deg in 0..=3 {
             let f = |t: f64| (deg + 1) as f64 * t.powi(deg);
             let exact = |t: f64| t.powi(deg + 1);
-            let opts = SolverOptions {
-                method: crate::config::Method::Rk45,
-                rtol: 0.0,
-                atol_q: 1.0,
-                atol_p: 1.0,
-                t_end: h,
-                max_steps: 1,
-                max_order: 5,
-                initial_step: 0.0,
-                max_step: 0.0,
-                stab_lim_det: false,
-            };
-            let mut w = Workspace::new(1, 1, &opts);
+            let mut w = Workspace::new(1, vec![1.0]);
             // y(0) = 0; the stages of a time-only RHS are f(c_i h).
             let k: Vec<f64> = c.iter().map(|ci| f(ci * h)).collect();
             w.y[0] = 0.0;

@@ -47,8 +47,8 @@ pub fn paper_case() -> Case {
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-10,
-            atol_q: 1e-13,
-            atol_p: 1e-11,
+            atol_q: (1e-13).into(),
+            atol_p: (1e-11).into(),
             t_end: 0.1,
             max_steps: 10_000_000,
             max_order: 5,

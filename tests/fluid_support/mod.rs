@@ -74,8 +74,8 @@ pub fn case(
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-8,
-            atol_q: 1e-10,
-            atol_p: 1e-8,
+            atol_q: (1e-10).into(),
+            atol_p: (1e-8).into(),
             t_end: 0.1,
             max_steps: 1_000_000,
             max_order: 5,

@@ -10,8 +10,8 @@ pub fn solver_options(method: Method, t_end: f64) -> SolverOptions {
     SolverOptions {
         method,
         rtol: 1e-6,
-        atol_q: 1e-9,
-        atol_p: 1e-8,
+        atol_q: (1e-9).into(),
+        atol_p: (1e-8).into(),
         t_end,
         max_steps: 100_000,
         max_order: 5,

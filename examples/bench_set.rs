@@ -1,0 +1,287 @@
+//! The benchmark set of BENCHMARKS.md: every case at its *default* solver settings (the
+//! case file's `[solver]` section reduced to `t_end` and `max_steps`, so the method's
+//! defaults and the tolerances derived from the case's scales apply) with each method:
+//! wall time, steps, RHS / residual evaluations, and the error against a tight reference
+//! of the same case, in units of the case's amplitude (the largest displacement of the
+//! reference over all probes and components).
+//!
+//! ```sh
+//! cargo run --release --example bench_set                       # the whole set
+//! cargo run --release --example bench_set -- --methods cvode,rk45 --cases fig10
+//! cargo run --release --example bench_set -- --set solver.rtol=1e-5 --cases deploy
+//! ```
+//!
+//! References are computed once and cached in `out/bench-ref/` (delete to recompute):
+//! RK45 at rtol 1e-11 where its stability limit allows, else CVODE BDF5 at rtol 1e-10
+//! (`REFERENCES` below states which for each case). Options: `--methods a,b`, `--cases
+//! substr,...` (file-name substrings), `--set key=value` (applied to the runs, not the
+//! reference), `--skip-slow` (skip method/case pairs marked slow: RK45 on the stiff and
+//! ocean cases, whose stability limit makes it take minutes).
+
+use drumline::case;
+use drumline::config::{Case, Method};
+use drumline::model::CableModel;
+use drumline::problem::FirstOrderSystem;
+use drumline::solver::{integrator_for, Integrator, Recorder, Stats};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A case of the set, its reference method and relative tolerance, and whether RK45 is
+/// slow on it (axial stability limit).
+struct BenchCase {
+    file: &'static str,
+    reference: (Method, f64),
+    rk45_slow: bool,
+}
+
+const REFERENCES: &[BenchCase] = &[
+    BenchCase {
+        file: "cases/paper/fig06_payout_nonlinear_gravity.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: false,
+    },
+    BenchCase {
+        file: "cases/paper/fig09_payout.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: false,
+    },
+    BenchCase {
+        file: "cases/paper/fig10_current_z.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: false,
+    },
+    BenchCase {
+        file: "cases/paper/fig13_nonlinear.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: false,
+    },
+    BenchCase {
+        file: "cases/paper/fig13_underwater.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: false,
+    },
+    BenchCase {
+        file: "cases/stiff/fig06_payout_ea1e6.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: false,
+    },
+    BenchCase {
+        file: "cases/stiff/fig06_payout_ea1e8.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: true,
+    },
+    BenchCase {
+        file: "cases/stiff/fig06_payout_ea1e10.toml",
+        reference: (Method::Rk45, 1e-11),
+        rk45_slow: true,
+    },
+    BenchCase {
+        file: "cases/ocean/deploy-1000m.toml",
+        reference: (Method::Cvode, 1e-10),
+        rk45_slow: true,
+    },
+];
+
+/// `[solver]` keys kept from the case file: everything else takes its default.
+const KEPT_SOLVER_KEYS: &[&str] = &["t_end", "max_steps"];
+
+struct Args {
+    methods: Vec<Method>,
+    cases: Vec<String>,
+    sets: Vec<String>,
+    skip_slow: bool,
+    ref_dir: PathBuf,
+}
+
+fn parse_args() -> Args {
+    let mut a = Args {
+        methods: vec![Method::Rk45, Method::Cvode, Method::Ida],
+        cases: vec![],
+        sets: vec![],
+        skip_slow: false,
+        ref_dir: PathBuf::from("out/bench-ref"),
+    };
+    let mut it = std::env::args().skip(1);
+    while let Some(k) = it.next() {
+        match k.as_str() {
+            "--skip-slow" => a.skip_slow = true,
+            _ => {
+                let v = it.next().unwrap_or_else(|| panic!("{k} needs a value"));
+                match k.as_str() {
+                    "--methods" => a.methods = v.split(',').map(parse_method).collect(),
+                    "--cases" => a.cases = v.split(',').map(str::to_string).collect(),
+                    "--set" => a.sets.push(v),
+                    "--ref-dir" => a.ref_dir = PathBuf::from(v),
+                    _ => panic!("unknown option {k}"),
+                }
+            }
+        }
+    }
+    a
+}
+
+/// The case text with its `[solver]` section reduced to [`KEPT_SOLVER_KEYS`].
+fn default_settings(path: &str) -> String {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut doc: toml_edit::DocumentMut = text.parse().expect("valid TOML");
+    if let Some(solver) = doc.get_mut("solver").and_then(|s| s.as_table_like_mut()) {
+        let keys: Vec<String> = solver.iter().map(|(k, _)| k.to_string()).collect();
+        for k in keys {
+            if !KEPT_SOLVER_KEYS.contains(&k.as_str()) {
+                solver.remove(&k);
+            }
+        }
+    }
+    doc.to_string()
+}
+
+/// Displacements of every probe and component at every sample, and the counters.
+struct Run {
+    t: Vec<f64>,
+    /// `channels[k][s]`: channel `k` (probe-major, u v w) at sample `s`.
+    channels: Vec<Vec<f64>>,
+    stats: Stats,
+    wall: f64,
+    failure: Option<String>,
+}
+
+fn run(case: &Case) -> Run {
+    let model = CableModel::new(case).unwrap_or_else(|e| panic!("{e}"));
+    let y0 = model.initial_state();
+    let mut sys = FirstOrderSystem::new(&model);
+    let mut rec = Recorder::default();
+    let mut integrator: Box<dyn Integrator> = integrator_for(case.solver.method).expect("method");
+    let start = Instant::now();
+    let r = integrator.integrate(
+        &mut sys,
+        0.0,
+        &y0,
+        &case.solver,
+        case.output.interval,
+        &mut rec,
+    );
+    let wall = start.elapsed().as_secs_f64();
+    let nq = sys.nq();
+    let mut channels = vec![];
+    for p in &case.output.probes {
+        for c in 0..3 {
+            channels.push(
+                rec.y
+                    .iter()
+                    .map(|y| model.displacement_at(&y[..nq], p.xi)[c])
+                    .collect(),
+            );
+        }
+    }
+    let (stats, failure) = match r {
+        Ok(s) => (s.stats, None),
+        Err(e) => (e.stats, Some(e.to_string())),
+    };
+    Run {
+        t: rec.t,
+        channels,
+        stats,
+        wall,
+        failure,
+    }
+}
+
+/// The reference run of a case, from the cache or computed (and cached).
+fn reference(bench: &BenchCase, text: &str, dir: &Path) -> (Vec<f64>, Vec<Vec<f64>>) {
+    let (method, rtol) = bench.reference;
+    let method = method.name();
+    let stem = Path::new(bench.file).file_stem().unwrap().to_string_lossy();
+    let path = dir.join(format!("{stem}-{method}-{rtol:e}.json"));
+    if let Ok(s) = std::fs::read_to_string(&path) {
+        if let Ok(v) = serde_json::from_str::<(Vec<f64>, Vec<Vec<f64>>)>(&s) {
+            return v;
+        }
+    }
+    let sets = [
+        format!("solver.method=\"{method}\""),
+        format!("solver.rtol={rtol:e}"),
+        "solver.max_order=5".to_string(),
+        "solver.max_steps=100000000".to_string(),
+    ];
+    let case = case::parse(text, &sets).unwrap_or_else(|e| panic!("{}: {e}", bench.file));
+    eprintln!(
+        "computing the reference of {} ({method}, rtol {rtol:e}) ...",
+        bench.file
+    );
+    let r = run(&case);
+    if let Some(f) = &r.failure {
+        panic!("reference of {} failed: {f}", bench.file);
+    }
+    eprintln!("  done in {:.1} s", r.wall);
+    std::fs::create_dir_all(dir).expect("reference directory");
+    let v = (r.t, r.channels);
+    std::fs::write(&path, serde_json::to_string(&v).unwrap()).expect("write reference");
+    v
+}
+
+/// The largest difference from the reference over the common samples, in units of the
+/// reference's largest displacement (infinite if the run stopped early).
+fn error(run: &Run, reference: &(Vec<f64>, Vec<Vec<f64>>)) -> f64 {
+    let (t_ref, ch_ref) = reference;
+    if run.t.len() < t_ref.len() {
+        return f64::INFINITY;
+    }
+    let amplitude = ch_ref.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
+    let diff = run
+        .channels
+        .iter()
+        .zip(ch_ref)
+        .flat_map(|(a, b)| a.iter().zip(b).map(|(x, y)| (x - y).abs()))
+        .fold(0.0f64, f64::max);
+    diff / amplitude
+}
+
+fn parse_method(s: &str) -> Method {
+    match s {
+        "rk45" => Method::Rk45,
+        "cvode" => Method::Cvode,
+        "ida" => Method::Ida,
+        _ => panic!("unknown method {s}"),
+    }
+}
+
+fn main() {
+    let args = parse_args();
+    println!(
+        "| case | method | wall [s] | steps | RHS + residual evals | Jacobians | error / amplitude | status |"
+    );
+    println!("|---|---|---:|---:|---:|---:|---:|---|");
+    for bench in REFERENCES {
+        if !args.cases.is_empty() && !args.cases.iter().any(|c| bench.file.contains(c.as_str())) {
+            continue;
+        }
+        let text = default_settings(bench.file);
+        let reference = reference(bench, &text, &args.ref_dir);
+        let stem = Path::new(bench.file).file_stem().unwrap().to_string_lossy();
+        for &method in &args.methods {
+            let method_enum = method;
+            let method = method.name();
+            if args.skip_slow && method_enum == Method::Rk45 && bench.rk45_slow {
+                println!("| {stem} | {method} | | | | | | skipped (slow) |");
+                continue;
+            }
+            let mut sets = vec![format!("solver.method=\"{method}\"")];
+            sets.extend(args.sets.iter().cloned());
+            let case = case::parse(&text, &sets).unwrap_or_else(|e| panic!("{}: {e}", bench.file));
+            let r = run(&case);
+            let s = &r.stats;
+            println!(
+                "| {stem} | {method} | {:.3} | {} | {} | {} | {:.2e} | {} |",
+                r.wall,
+                s.steps,
+                s.rhs_evals + s.residual_evals,
+                s.jacobian_evals,
+                error(&r, &reference),
+                r.failure
+                    .as_deref()
+                    .map(|f| f.lines().next().unwrap_or("failed").to_string())
+                    .unwrap_or_else(|| "ok".into())
+            );
+        }
+    }
+}

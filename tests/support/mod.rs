@@ -58,8 +58,8 @@ pub fn paper_case() -> Case {
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-10,
-            atol_q: 1e-13,
-            atol_p: 1e-11,
+            atol_q: (1e-13).into(),
+            atol_p: (1e-11).into(),
             t_end: 0.1,
             max_steps: 10_000_000,
             max_order: 5,
@@ -165,8 +165,8 @@ pub fn solver_options(method: Method, t_end: f64) -> SolverOptions {
     SolverOptions {
         method,
         rtol: 1e-6,
-        atol_q: 1e-9,
-        atol_p: 1e-8,
+        atol_q: (1e-9).into(),
+        atol_p: (1e-8).into(),
         t_end,
         max_steps: 100_000,
         max_order: 5,
@@ -383,8 +383,8 @@ pub fn fluid_case(
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-8,
-            atol_q: 1e-10,
-            atol_p: 1e-8,
+            atol_q: (1e-10).into(),
+            atol_p: (1e-8).into(),
             t_end: 0.1,
             max_steps: 1_000_000,
             max_order: 5,

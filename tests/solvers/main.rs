@@ -10,3 +10,4 @@ mod stiff_efficiency;
 mod sundials_agreement;
 mod sundials_integrators;
 mod sundials_linear_solve;
+mod tolerances;

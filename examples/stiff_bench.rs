@@ -105,8 +105,7 @@ fn run(model: &CableModel, opts: &SolverOptions, interval: f64, xi: f64) -> RunR
     let y0 = model.initial_state();
     let mut sys = FirstOrderSystem::new(model);
     let mut rec = Recorder::default();
-    let mut integrator: Box<dyn Integrator> =
-        integrator_for(opts.method).expect("method available");
+    let mut integrator: Box<dyn Integrator> = integrator_for(opts.method);
     let start = Instant::now();
     let r = integrator.integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec);
     let wall = start.elapsed().as_secs_f64();

@@ -1,4 +1,4 @@
-//! Short CVODE and IDA runs for `scripts/valgrind.sh`: a cable case with each method, a
+//! Short CVODE, IDA and ARKODE runs for `scripts/valgrind.sh`: a cable case with each method, a
 //! run that fails (`max_steps = 5`), and a callback that panics. Exits non-zero if any of
 //! them does not behave as expected, so that memcheck sees every path: success, SUNDIALS
 //! failure, and a panic carried out of a callback.
@@ -74,9 +74,7 @@ fn case(method: Method) -> Case {
             t_end: 0.02,
             max_steps: 100_000,
             max_order: 5,
-            initial_step: 0.0,
-            max_step: 0.0,
-            stab_lim_det: true,
+            ..SolverOptions::default()
         },
         output: Output {
             interval: 0.005,
@@ -87,14 +85,14 @@ fn case(method: Method) -> Case {
 
 fn main() {
     let mut failures = 0;
-    for method in [Method::Cvode, Method::Ida] {
+    for method in [Method::Cvode, Method::Ida, Method::Arkode] {
         let case = case(method);
         let model = CableModel::new(&case).expect("model");
         let y0 = model.initial_state();
 
         let mut sys = FirstOrderSystem::new(&model);
         let mut rec = Recorder::default();
-        let mut integrator = integrator_for(method).expect("integrator");
+        let mut integrator = integrator_for(method);
         match integrator.integrate(&mut sys, 0.0, &y0, &case.solver, 0.005, &mut rec) {
             Ok(sol) => println!(
                 "{}: ok, {} samples, {} steps, {} evaluations",
@@ -129,7 +127,7 @@ fn main() {
         let mut opts = case.solver;
         opts.t_end = 1.0;
         match integrator.integrate(&mut sys, 0.0, &[1.0, 0.0], &opts, 0.1, &mut rec) {
-            Err(e) if matches!(&e.kind, FailureKind::Other(m) if m.contains("deliberate panic")) => {
+            Err(e) if matches!(&e.kind, FailureKind::Panic(m) if m.contains("deliberate panic")) => {
                 println!("{}: panic reported as an error: {e}", method.name())
             }
             other => {

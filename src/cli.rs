@@ -9,7 +9,9 @@ use crate::compare::Comparison;
 use crate::config::{Case, Method};
 use crate::output::{ProbeTable, Summary, PROBES_CSV, PROBES_SVG, SUMMARY_JSON};
 use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport};
-use clap::{Args, Parser, Subcommand};
+use clap::builder::{PossibleValue, TypedValueParser};
+use clap::error::ErrorKind;
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
@@ -49,9 +51,9 @@ pub enum Command {
     Run {
         #[command(flatten)]
         case: CaseArgs,
-        /// Integration method (rk45, cvode, ida); overrides solver.method.
-        #[arg(long)]
-        method: Option<String>,
+        /// Integration method; overrides solver.method.
+        #[arg(long, value_parser = MethodParser)]
+        method: Option<Method>,
         /// Output directory [default: out/<case file stem>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -68,8 +70,8 @@ pub enum Command {
         #[command(flatten)]
         case: CaseArgs,
         /// Comma-separated methods, e.g. cvode,rk45.
-        #[arg(long, value_delimiter = ',', required = true)]
-        methods: Vec<String>,
+        #[arg(long, value_delimiter = ',', required = true, value_parser = MethodParser)]
+        methods: Vec<Method>,
         /// Output directory [default: out/<case file stem>-compare].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -146,11 +148,10 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             out,
             display,
         } => {
-            let mut overrides = case.overrides.clone();
+            let mut resolved = case::load(&case.case, &case.overrides)?;
             if let Some(m) = method {
-                overrides.push(method_override(parse_method(&m)?));
+                resolved.solver.method = m;
             }
-            let resolved = case::load(&case.case, &overrides)?;
             let out = out.unwrap_or_else(|| default_out(&case.case, ""));
             let report = run_case(&resolved, &out, &run_options(&display, ""));
             finish_run(report, &display)
@@ -227,16 +228,33 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
     }
 }
 
-pub fn parse_method(name: &str) -> Result<Method, Failure> {
-    [Method::Rk45, Method::Cvode, Method::Ida]
-        .into_iter()
-        .find(|m| m.name() == name.trim().to_ascii_lowercase())
-        .ok_or_else(|| bad_input(format!("unknown method `{name}` (rk45, cvode, ida)")))
-}
+/// Parses a method name with [`Method`]'s `FromStr` (so the message is the one every
+/// other place gives) and lists [`Method::ALL`] as the possible values in `--help`.
+#[derive(Debug, Clone, Copy)]
+struct MethodParser;
 
-/// The `--set` that selects a method (validated by the case layer like any key).
-fn method_override(m: Method) -> String {
-    format!("solver.method=\"{}\"", m.name())
+impl TypedValueParser for MethodParser {
+    type Value = Method;
+
+    fn parse_ref(
+        &self,
+        cmd: &clap::Command,
+        _arg: Option<&clap::Arg>,
+        value: &std::ffi::OsStr,
+    ) -> Result<Method, clap::Error> {
+        value
+            .to_string_lossy()
+            .parse()
+            .map_err(|e: String| clap::Error::raw(ErrorKind::InvalidValue, e + "\n").with_cmd(cmd))
+    }
+
+    fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
+        Some(Box::new(
+            Method::value_variants()
+                .iter()
+                .filter_map(ValueEnum::to_possible_value),
+        ))
+    }
 }
 
 fn default_out(case: &Path, suffix: &str) -> PathBuf {
@@ -248,13 +266,12 @@ fn default_out(case: &Path, suffix: &str) -> PathBuf {
 
 fn compare(
     args: &CaseArgs,
-    names: &[String],
+    names: &[Method],
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
     let mut methods: Vec<Method> = Vec::new();
-    for n in names.iter().filter(|n| !n.trim().is_empty()) {
-        let m = parse_method(n)?;
+    for &m in names {
         if methods.contains(&m) {
             return Err(bad_input(format!("method `{}` given twice", m.name())));
         }
@@ -265,15 +282,16 @@ fn compare(
             "--methods needs at least two methods, e.g. cvode,rk45",
         ));
     }
-    // Validate every variant before running any, so bad input costs nothing.
+    // The case is read once, before any run, so bad input costs nothing.
+    let case = case::load(&args.case, &args.overrides)?;
     let cases: Vec<Case> = methods
         .iter()
-        .map(|&m| {
-            let mut o = args.overrides.clone();
-            o.push(method_override(m));
-            case::load(&args.case, &o)
+        .map(|&method| {
+            let mut c = case.clone();
+            c.solver.method = method;
+            c
         })
-        .collect::<Result<_, _>>()?;
+        .collect();
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
     let mut runs: Vec<(Summary, ProbeTable)> = Vec::new();
     let mut failed = Vec::new();

@@ -174,20 +174,61 @@ pub struct Initial {
     pub w: Shape,
 }
 
+/// An integration method: the one place its name is written (case files, `--method`,
+/// `summary.json`, messages all go through [`Method::name`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Method {
     Rk45,
     Cvode,
     Ida,
+    Arkode,
 }
 
 impl Method {
+    /// Every method, in the order they are listed to the user.
+    pub const ALL: [Method; 4] = [Method::Rk45, Method::Cvode, Method::Ida, Method::Arkode];
+
     pub fn name(self) -> &'static str {
         match self {
             Method::Rk45 => "rk45",
             Method::Cvode => "cvode",
             Method::Ida => "ida",
+            Method::Arkode => "arkode",
         }
+    }
+
+    /// The names, for messages: `rk45, cvode, ida, arkode`.
+    pub fn names() -> String {
+        Self::ALL.map(Method::name).join(", ")
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+
+    /// A method by name (case and surrounding blanks ignored).
+    fn from_str(s: &str) -> Result<Self, String> {
+        let wanted = s.trim().to_ascii_lowercase();
+        Self::ALL
+            .into_iter()
+            .find(|m| m.name() == wanted)
+            .ok_or_else(|| format!("unknown method `{s}` ({})", Self::names()))
+    }
+}
+
+impl clap::ValueEnum for Method {
+    fn value_variants<'a>() -> &'a [Self] {
+        &Self::ALL
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()))
     }
 }
 
@@ -204,12 +245,152 @@ pub struct SolverOptions {
     pub max_steps: u64,
     /// BDF maximum order (CVODE, IDA).
     pub max_order: u32,
+    /// The order of ARKODE's ESDIRK table (3, 4 or 5; see `crate::sundials::arkode`).
+    pub order: u32,
     /// 0 = let the method choose.
     pub initial_step: f64,
     /// 0 = unlimited.
     pub max_step: f64,
     /// CVODE's BDF stability-limit detection.
     pub stab_lim_det: bool,
+}
+
+impl Default for SolverOptions {
+    /// The shipped defaults: what a case file gets for every `[solver]` key it leaves out.
+    /// `t_end` has none (the case must give it); 1 s here.
+    fn default() -> Self {
+        Self {
+            method: Method::Cvode,
+            rtol: 1e-6,
+            atol_q: 1e-10,
+            atol_p: 1e-10,
+            t_end: 1.0,
+            max_steps: 1_000_000,
+            max_order: 2,
+            order: 4,
+            initial_step: 0.0,
+            max_step: 0.0,
+            stab_lim_det: true,
+        }
+    }
+}
+
+/// A solver setting out of range: the case key and the reason.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{key}: {reason}")]
+pub struct OptionError {
+    pub key: &'static str,
+    pub reason: String,
+}
+
+impl SolverOptions {
+    /// The one check of the settings, made by the case builder (whose messages name the
+    /// key) and by every integrator before it starts.
+    pub fn check(&self) -> Result<(), OptionError> {
+        let refuse = |key, reason: String| Err(OptionError { key, reason });
+        if !(f64::EPSILON..1.0).contains(&self.rtol) {
+            return refuse(
+                "solver.rtol",
+                format!(
+                    "must lie between the machine precision {:.1e} and 1, got {}",
+                    f64::EPSILON,
+                    shown(self.rtol)
+                ),
+            );
+        }
+        for (key, v) in [
+            ("solver.atol_q", self.atol_q),
+            ("solver.atol_p", self.atol_p),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return refuse(
+                    key,
+                    format!("must be positive and finite, got {}", shown(v)),
+                );
+            }
+        }
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return refuse(
+                "solver.t_end",
+                format!("must be positive and finite, got {}", shown(self.t_end)),
+            );
+        }
+        if self.max_steps < 1 {
+            return refuse(
+                "solver.max_steps",
+                format!("must be at least 1, got {}", self.max_steps),
+            );
+        }
+        if !(1..=5).contains(&self.max_order) {
+            return refuse(
+                "solver.max_order",
+                format!("the BDF order must be 1 to 5, got {}", self.max_order),
+            );
+        }
+        if !(3..=5).contains(&self.order) {
+            return refuse(
+                "solver.order",
+                format!(
+                    "the order of ARKODE's ESDIRK method must be 3, 4 or 5, got {}",
+                    self.order
+                ),
+            );
+        }
+        for (key, v) in [
+            ("solver.initial_step", self.initial_step),
+            ("solver.max_step", self.max_step),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return refuse(
+                    key,
+                    format!("must be >= 0 (0: the method chooses), got {}", shown(v)),
+                );
+            }
+        }
+        if self.initial_step > self.t_end {
+            return refuse(
+                "solver.initial_step",
+                format!(
+                    "{} s is longer than the run (solver.t_end = {} s)",
+                    shown(self.initial_step),
+                    shown(self.t_end)
+                ),
+            );
+        }
+        if self.max_step > 0.0 && self.initial_step > self.max_step {
+            return refuse(
+                "solver.initial_step",
+                format!(
+                    "{} s exceeds solver.max_step = {} s",
+                    shown(self.initial_step),
+                    shown(self.max_step)
+                ),
+            );
+        }
+        if self.max_step > 0.0 && self.t_end / self.max_step > self.max_steps as f64 {
+            return refuse(
+                "solver.max_step",
+                format!(
+                    "{} s over solver.t_end = {} s needs at least {} steps, more than \
+                     solver.max_steps = {}",
+                    shown(self.max_step),
+                    shown(self.t_end),
+                    shown((self.t_end / self.max_step).ceil()),
+                    self.max_steps
+                ),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A number in a message: plain for moderate magnitudes, with an exponent otherwise.
+fn shown(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -244,4 +425,58 @@ pub struct Case {
     pub fluid: Option<Fluid>,
     pub solver: SolverOptions,
     pub output: Output,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn method_names_round_trip() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+            assert_eq!(m.to_string(), m.name());
+        }
+        assert_eq!(" CVODE ".parse::<Method>(), Ok(Method::Cvode));
+        let e = "euler".parse::<Method>().unwrap_err();
+        assert_eq!(e, "unknown method `euler` (rk45, cvode, ida, arkode)");
+    }
+
+    #[test]
+    fn the_defaults_pass_the_check_and_each_bad_value_names_its_key() {
+        let d = SolverOptions::default();
+        assert_eq!(d.check(), Ok(()));
+        let key = |o: SolverOptions| o.check().unwrap_err().key;
+        assert_eq!(key(SolverOptions { rtol: 1.0, ..d }), "solver.rtol");
+        assert_eq!(
+            key(SolverOptions {
+                atol_p: f64::NAN,
+                ..d
+            }),
+            "solver.atol_p"
+        );
+        assert_eq!(key(SolverOptions { max_steps: 0, ..d }), "solver.max_steps");
+        assert_eq!(key(SolverOptions { max_order: 6, ..d }), "solver.max_order");
+        assert_eq!(key(SolverOptions { order: 2, ..d }), "solver.order");
+        assert_eq!(
+            key(SolverOptions {
+                max_step: -1.0,
+                ..d
+            }),
+            "solver.max_step"
+        );
+        let long_first = SolverOptions {
+            initial_step: 2.0,
+            ..d
+        };
+        assert_eq!(key(long_first), "solver.initial_step");
+        let e = SolverOptions {
+            max_step: 1e-7,
+            ..d
+        }
+        .check()
+        .unwrap_err();
+        assert_eq!(e.key, "solver.max_step");
+        assert!(e.reason.contains("needs at least 1e7 steps"), "{e}");
+    }
 }

@@ -5,14 +5,14 @@
 //! keeps every row written before the stop, and `state.json` holds the last good state.
 
 use crate::case::CaseError;
-use crate::config::Case;
+use crate::config::{Case, Method};
 use crate::model::CableModel;
 use crate::output::{
     ProbeWriter, State, Status, Summary, PROBES_CSV, PROBES_SVG, STATE_JSON, SUMMARY_JSON,
 };
-use crate::problem::FirstOrderSystem;
+use crate::problem::{EvalError, FirstOrderSystem};
 use crate::progress::Progress;
-use crate::solver::{integrator_for, Integrator, SampleSink, Solution, SolveError};
+use crate::solver::{integrator_for, FailureKind, Integrator, SampleSink, Solution, SolveError};
 use std::io;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -82,7 +82,7 @@ impl RunError {
 
 /// Run `case` with its configured method, writing into `out_dir` (created if needed).
 pub fn run_case(case: &Case, out_dir: &Path, options: &RunOptions) -> Result<RunReport, RunError> {
-    let mut integrator = integrator_for(case.solver.method).map_err(RunError::Input)?;
+    let mut integrator = integrator_for(case.solver.method);
     run_with(case, integrator.as_mut(), out_dir, options)
 }
 
@@ -102,7 +102,7 @@ impl SampleSink for Tee<'_, '_> {
     }
 }
 
-/// Run `case` with a given integrator (its `name()` is what `summary.json` reports).
+/// Run `case` with a given integrator (`summary.json` reports the case's method).
 pub fn run_with(
     case: &Case,
     integrator: &mut dyn Integrator,
@@ -153,7 +153,7 @@ pub fn run_with(
     let mut summary = Summary {
         title: case.title.clone(),
         drumline_version: env!("CARGO_PKG_VERSION").to_string(),
-        method: integrator.name().to_string(),
+        method: case.solver.method.to_string(),
         status: Status::Ok,
         reason: None,
         t_end: case.solver.t_end,
@@ -231,9 +231,95 @@ pub fn run_with(
     }
 }
 
-/// The reason recorded for a solver failure: what, where, what to try.
-fn describe(e: &SolveError) -> String {
-    e.to_string().trim_end_matches(". ").trim().to_string()
+/// The reason recorded for a solver failure: what, where, what to try, and what the
+/// solver library said.
+pub fn describe(e: &SolveError) -> String {
+    let mut reason = format!("{e}. {}", failure_hint(e));
+    if let Some(detail) = &e.detail {
+        reason.push_str(&format!(" (SUNDIALS: {detail})"));
+    }
+    reason
+}
+
+/// What to try after a failure, in terms of the case file's keys.
+pub fn failure_hint(e: &SolveError) -> String {
+    let explicit = e.method == Method::Rk45;
+    let smaller_steps = "Try a smaller solver.initial_step or solver.max_step, or tighter \
+        tolerances (solver.rtol)";
+    let last = |r: &Option<EvalError>| {
+        r.as_ref()
+            .map(|e| format!(" The last recoverable evaluation failure was: {e}."))
+            .unwrap_or_default()
+    };
+    let order = match e.method {
+        Method::Arkode => "; a lower solver.order can help",
+        _ => "; for CVODE a lower solver.max_order or solver.stab_lim_det = true can help",
+    };
+    match &e.kind {
+        FailureKind::TooManySteps(_) if explicit && e.stats.stiffness_detected => {
+            "The problem is stiff: use method = \"cvode\" (or raise solver.max_steps).".into()
+        }
+        FailureKind::TooManySteps(_) if explicit => {
+            "Raise solver.max_steps, or use method = \"cvode\" if the problem is stiff.".into()
+        }
+        FailureKind::TooManySteps(_) => "Raise solver.max_steps, or loosen the tolerances \
+            (solver.rtol, solver.atol_q, solver.atol_p) if the run is needlessly accurate."
+            .into(),
+        FailureKind::StepTooSmall(_) => "The solution may be singular near this time, or the \
+             tolerances too tight for double precision: check the case, or loosen \
+             solver.rtol / solver.atol."
+            .into(),
+        FailureKind::TooMuchAccuracy => {
+            "Loosen the tolerances (solver.rtol, solver.atol_q, solver.atol_p).".into()
+        }
+        FailureKind::ErrorTest { last_recoverable } => format!(
+            "The local error test failed repeatedly at the minimum step: the solution is not \
+             smooth here. {smaller_steps}{order}.{}",
+            last(last_recoverable)
+        ),
+        FailureKind::Convergence { last_recoverable } => format!(
+            "Newton's iteration failed repeatedly at the minimum step. {smaller_steps}.{}",
+            last(last_recoverable)
+        ),
+        FailureKind::LinearSolver { last_recoverable } => {
+            format!("{smaller_steps}.{}", last(last_recoverable))
+        }
+        FailureKind::RepeatedEval { .. } => {
+            format!("The model could not be evaluated repeatedly. {smaller_steps}.")
+        }
+        FailureKind::Eval(EvalError::NonFinite { .. }) if explicit => "The solution diverged: \
+            check the case's physical parameters; an explicit method blowing up can also \
+            mean stiffness (try method = \"cvode\")."
+            .into(),
+        FailureKind::Eval(EvalError::NonFinite { .. }) => "The solution diverged \
+            (unrecoverable). Try tighter tolerances (smaller solver.rtol, solver.atol_q, \
+            solver.atol_p), a smaller solver.max_step, or a smaller solver.initial_step; check \
+            the case for a physically unstable setup."
+            .into(),
+        FailureKind::Eval(EvalError::Singular { what, .. }) if *what == "mass matrix" => {
+            "The mass matrix is singular: check cable.mass_per_length, the end mass and the \
+             cable length (model.min_length)."
+                .into()
+        }
+        FailureKind::Eval(EvalError::Singular { .. }) => "The Newton matrix stayed singular \
+            even for small steps. Try a smaller solver.max_step or solver.initial_step."
+            .into(),
+        FailureKind::Initial(_) => {
+            "The initial state cannot be evaluated; check the case's initial shapes.".into()
+        }
+        FailureKind::Panic(_) => {
+            "This is a bug in drumline; please report it with the case file.".into()
+        }
+        FailureKind::Output(_) => {
+            "Check that the output directory is writable and the disk not full.".into()
+        }
+        FailureKind::Input(_) => "Check the [solver] and [output] settings of the case.".into(),
+        FailureKind::Library(_) => "Rebuild drumline (see vendor-notes.md).".into(),
+        FailureKind::Setup(_) => "SUNDIALS set-up failed.".into(),
+        FailureKind::Unknown(_) => {
+            "Unexpected SUNDIALS failure; please report it with the case file.".into()
+        }
+    }
 }
 
 #[cfg(test)]
@@ -274,14 +360,10 @@ pub(crate) mod fixtures {
             solver: SolverOptions {
                 method: Method::Rk45,
                 rtol: 1e-8,
-                atol_q: 1e-10,
                 atol_p: 1e-8,
                 t_end: 0.01,
                 max_steps: 100_000,
-                max_order: 5,
-                initial_step: 0.0,
-                max_step: 0.0,
-                stab_lim_det: false,
+                ..SolverOptions::default()
             },
             output: Output {
                 interval: 1e-3,
@@ -308,9 +390,6 @@ mod tests {
     struct Euler;
 
     impl Integrator for Euler {
-        fn name(&self) -> &'static str {
-            "euler-test"
-        }
         fn integrate(
             &mut self,
             sys: &mut FirstOrderSystem,
@@ -325,13 +404,7 @@ mod tests {
             let mut f = vec![0.0; y.len()];
             let mut stats = Stats::default();
             let mut t = t0;
-            let fail = |t, kind, stats| SolveError {
-                method: "euler-test",
-                t,
-                kind,
-                hint: "raise solver.max_steps".into(),
-                stats,
-            };
+            let fail = |t, kind, stats| SolveError::new(opts.method, t, kind, stats);
             for ts in sample_times(t0, opts.t_end, interval) {
                 let h = (ts - t) / 20.0;
                 for k in 0..20 {
@@ -382,7 +455,8 @@ mod tests {
         assert_eq!(table.rows(), 11);
         let s = Summary::read(&out.join(SUMMARY_JSON)).unwrap();
         assert_eq!(s.status, Status::Ok);
-        assert_eq!(s.method, "euler-test");
+        // The case's method, whichever integrator ran it.
+        assert_eq!(s.method, "rk45");
         assert_eq!(s.t_reached, 0.01);
         assert_eq!(s.unknowns, 6); // 3 interior nodes, v and its rate
         let state = State::read(&out.join(STATE_JSON)).unwrap();

@@ -489,8 +489,7 @@ fn accepted_cases_run_or_fail_with_a_message() {
         let y0 = model.initial_state();
         let mut opts = case.solver;
         opts.max_steps = opts.max_steps.min(40);
-        let mut integrator = drumline::solver::integrator_for(opts.method)
-            .map_err(|e| TestCaseError::fail(format!("no integrator: {e}")))?;
+        let mut integrator = drumline::solver::integrator_for(opts.method);
         let mut sink = Count(0); // samples before a failure are the run's business
         ran.set(ran.get() + 1);
         match integrator.integrate(

@@ -18,7 +18,6 @@ fn nan_in_the_state_stops_rk45_and_names_the_unknown() {
     let mut sys = FirstOrderSystem::new(&model);
     let mut rec = Recorder::default();
     let err = integrator_for(c.solver.method)
-        .unwrap()
         .integrate(&mut sys, 0.0, &y0, &c.solver, 1e-3, &mut rec)
         .unwrap_err();
     match &err.kind {

@@ -12,7 +12,7 @@ fn integrate(model: &CableModel, y0: &[f64], interval: f64) -> Recorder {
     let case = model.case();
     let mut sys = FirstOrderSystem::new(model);
     let mut rec = Recorder::default();
-    let mut method = integrator_for(case.solver.method).unwrap();
+    let mut method = integrator_for(case.solver.method);
     method
         .integrate(&mut sys, 0.0, y0, &case.solver, interval, &mut rec)
         .unwrap();

@@ -115,10 +115,7 @@ fn options(tol: f64, t_end: f64) -> SolverOptions {
         atol_p: tol,
         t_end,
         max_steps: 100_000,
-        max_order: 5,
-        initial_step: 0.0,
-        max_step: 0.0,
-        stab_lim_det: false,
+        ..SolverOptions::default()
     }
 }
 
@@ -243,7 +240,8 @@ fn fixed_step_error_converges_at_fifth_order() {
     for n in [50_u64, 100, 200] {
         let h = T_END / n as f64;
         let opts = SolverOptions {
-            rtol: 0.0,
+            // The smallest rtol there is: with atol = 1e6 no error reaches the tolerance.
+            rtol: f64::EPSILON,
             atol_q: 1e6,
             atol_p: 1e6,
             initial_step: h,
@@ -312,11 +310,11 @@ fn too_many_steps_reports_the_time_reached_and_keeps_the_samples() {
     let (r, rec) = run(&oscillator(), &[1.0, 0.0], &opts, interval);
     let e = r.expect_err("5 steps cannot reach t_end");
     println!("{e}");
-    assert_eq!(e.method, "rk45");
+    assert_eq!(e.method, Method::Rk45);
     assert_eq!(e.kind, FailureKind::TooManySteps(5));
     assert_eq!(e.stats.steps + e.stats.rejected_steps, 5);
     assert!(e.t > 0.0 && e.t < T_END);
-    assert!(e.hint.contains("max_steps"));
+    assert!(drumline::run::failure_hint(&e).contains("max_steps"));
     // Every sample up to the time reached was delivered, none after it.
     let expected: Vec<f64> = sample_times(0.0, T_END, interval)
         .take_while(|&t| t <= e.t)

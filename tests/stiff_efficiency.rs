@@ -59,7 +59,7 @@ fn run(model: &CableModel, opts: &SolverOptions, interval: f64) -> (Vec<f64>, St
     let y0 = model.initial_state();
     let mut sys = FirstOrderSystem::new(model);
     let mut rec = Recorder::default();
-    let mut integrator = integrator_for(opts.method).expect("method available");
+    let mut integrator = integrator_for(opts.method);
     let sol = integrator
         .integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec)
         .unwrap_or_else(|e| panic!("{:?} failed: {e}", opts.method));

@@ -1,4 +1,4 @@
-//! CVODE, IDA and RK45 agree on the paper's cable (EA = 1e4 N, fixed ends, 100 N end
+//! CVODE, IDA, ARKODE and RK45 agree on the paper's cable (EA = 1e4 N, fixed ends, 100 N end
 //! weight, b = 0.005 sine) at constant length and paid out at 1 m/s, in 1-D, 2-D and 3-D.
 //!
 //! Each method is compared with a tight RK45 reference (rtol 1e-11) on the transverse
@@ -17,10 +17,8 @@ mod sundials_common;
 use drumline::config::*;
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;
-use drumline::solver::cvode::Cvode;
-use drumline::solver::ida::Ida;
 use drumline::solver::rk45::Rk45;
-use drumline::solver::{Integrator, Recorder, Stats};
+use drumline::solver::{integrator_for, Integrator, Recorder, Stats};
 use sundials_common::*;
 
 const T_END: f64 = 0.05;
@@ -40,7 +38,7 @@ fn run(model: &CableModel, integrator: &mut dyn Integrator, opts: &SolverOptions
     let mut rec = Recorder::default();
     let sol = integrator
         .integrate(&mut sys, 0.0, &y0, opts, INTERVAL, &mut rec)
-        .unwrap_or_else(|e| panic!("{}: {e}", integrator.name()));
+        .unwrap_or_else(|e| panic!("{e}"));
     let nq = sys.nq();
     let n = (2 * nq) as f64;
     let ymax = rec.y.iter().map(|y| max_abs(&y[..nq])).fold(0.0, f64::max);
@@ -91,13 +89,8 @@ fn check(dimension: Dimension, motion: Motion) {
     opts.rtol = 1e-7;
     opts.atol_q = 1e-10;
     opts.atol_p = 1e-8;
-    let methods: [(&str, Box<dyn Integrator>); 3] = [
-        ("cvode", Box::new(Cvode::new())),
-        ("ida", Box::new(Ida::new())),
-        ("rk45", Box::new(Rk45::new())),
-    ];
-    for (name, mut integrator) in methods {
-        let r = run(&model, integrator.as_mut(), &opts);
+    for name in [Method::Cvode, Method::Ida, Method::Arkode, Method::Rk45] {
+        let r = run(&model, integrator_for(name).as_mut(), &opts);
         assert_eq!(r.mid.len(), reference.mid.len());
         let diff = r
             .mid

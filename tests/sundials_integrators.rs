@@ -1,9 +1,11 @@
-//! CVODE and IDA on toy problems: exact solutions, failures, panics, the version guard.
+//! CVODE, IDA and ARKODE on toy problems: exact solutions, failures, panics, the version
+//! guard.
 
 mod sundials_common;
 
 use drumline::config::Method;
 use drumline::problem::{EvalError, FirstOrderSystem};
+use drumline::run::describe;
 use drumline::solver::{integrator_for, FailureKind, Recorder, Solution, SolveError};
 use drumline::sundials::version;
 use sundials_common::*;
@@ -47,7 +49,7 @@ fn run_with(
     opts.initial_step = initial_step;
     let mut sys = FirstOrderSystem::new(problem);
     let mut rec = Recorder::default();
-    let mut integrator = integrator_for(method).unwrap();
+    let mut integrator = integrator_for(method);
     let r = integrator.integrate(&mut sys, 0.0, &y0(), &opts, interval, &mut rec);
     (r, rec)
 }
@@ -99,17 +101,20 @@ fn check_exact(method: Method) {
             "{method:?} rtol {rtol:e}: error {err:e} > {bound:e}"
         );
         // A linear problem with the exact Newton matrix converges in one iteration; CVODE
-        // and IDA take at most one more to confirm convergence.
+        // and IDA take at most one more to confirm convergence, per step; ARKODE per
+        // implicit stage (5 in its default order-4 table, ARK436L2SA_DIRK_6_3_4).
+        let solves_per_step = if method == Method::Arkode { 5 } else { 1 };
         assert!(
-            s.nonlinear_iterations <= 2 * (s.steps + s.rejected_steps),
+            s.nonlinear_iterations <= 2 * solves_per_step * (s.steps + s.rejected_steps),
             "{s:?}"
         );
         assert!(s.jacobian_evals >= 1 && s.linear_solves >= s.nonlinear_iterations / 2);
         assert!(s.last_order >= 1 && s.last_order <= 5 && s.last_step > 0.0);
         errors.push(err);
     }
-    // 1000x tighter tolerances: for BDF of any order q >= 1 the error scales at least like
-    // tol^(q/(q+1)) >= tol^(1/2), so it must fall by more than sqrt(1000) = 31.
+    // 1000x tighter tolerances: for a method of any order q >= 1 with error control per
+    // step the error scales at least like tol^(q/(q+1)) >= tol^(1/2), so it must fall by
+    // more than sqrt(1000) = 31.
     assert!(
         errors[0] > 31.0 * errors[1],
         "{method:?}: errors {errors:?} do not converge with the tolerance"
@@ -126,6 +131,11 @@ fn ida_matches_exact_oscillators() {
     check_exact(Method::Ida);
 }
 
+#[test]
+fn arkode_matches_exact_oscillators() {
+    check_exact(Method::Arkode);
+}
+
 fn check_too_many_steps(method: Method) {
     let p = toy();
     // An initial step of 1e-3 (CVODE may cut it a few times at order 1), samples every
@@ -134,7 +144,7 @@ fn check_too_many_steps(method: Method) {
     let e = r.unwrap_err();
     assert_eq!(e.kind, FailureKind::TooManySteps(5), "{e}");
     assert_eq!(e.stats.steps, 5);
-    let msg = e.to_string();
+    let msg = describe(&e);
     assert!(
         msg.contains("solver.max_steps") && msg.contains("t = "),
         "{msg}"
@@ -154,16 +164,29 @@ fn ida_max_steps_fails_clearly_and_keeps_samples() {
     check_too_many_steps(Method::Ida);
 }
 
+#[test]
+fn arkode_max_steps_fails_clearly_and_keeps_samples() {
+    check_too_many_steps(Method::Arkode);
+}
+
 fn check_panic(method: Method) {
     let mut p = toy();
     p.panic_after = 0.3;
     let (r, rec) = run(method, &p, 1e-6, 100_000, 1.0, 0.1);
     let e = r.unwrap_err();
     match &e.kind {
-        FailureKind::Other(m) => assert!(m.contains("deliberate test panic"), "{e}"),
+        FailureKind::Panic(m) => assert!(m.contains("deliberate test panic"), "{e}"),
         k => panic!("unexpected {k:?}"),
     }
-    assert!(e.t <= 0.3 + 1e-12 && e.t > 0.0, "{e}");
+    // CVODE and IDA report the end of their last successful step; ARKODE the time of
+    // the stage whose evaluation panicked (its `tcur`).
+    if method == Method::Arkode {
+        assert!(e.t > 0.3, "{e}");
+    } else {
+        assert!(e.t <= 0.3 + 1e-12 && e.t > 0.0, "{e}");
+    }
+    // No sample past the panic: nothing beyond t = 0.3 could be computed.
+    assert!(rec.t.iter().all(|&t| t <= 0.3 + 1e-12), "{:?}", rec.t);
     assert!(rec.t.len() >= 3, "{:?}", rec.t);
 }
 
@@ -177,6 +200,11 @@ fn ida_callback_panic_is_an_error_not_an_abort() {
     check_panic(Method::Ida);
 }
 
+#[test]
+fn arkode_callback_panic_is_an_error_not_an_abort() {
+    check_panic(Method::Arkode);
+}
+
 fn check_nan(method: Method) {
     let mut p = toy();
     p.nan_after = 0.3;
@@ -186,7 +214,7 @@ fn check_nan(method: Method) {
         matches!(e.kind, FailureKind::Eval(EvalError::NonFinite { .. })),
         "{e}"
     );
-    let msg = e.to_string();
+    let msg = describe(&e);
     assert!(
         msg.contains("non-finite") && msg.contains("diverged"),
         "{msg}"
@@ -204,9 +232,18 @@ fn ida_non_finite_state_is_unrecoverable_and_named() {
 }
 
 #[test]
-fn registry_returns_the_sundials_integrators() {
-    assert_eq!(integrator_for(Method::Cvode).unwrap().name(), "cvode");
-    assert_eq!(integrator_for(Method::Ida).unwrap().name(), "ida");
+fn arkode_non_finite_state_is_unrecoverable_and_named() {
+    check_nan(Method::Arkode);
+}
+
+#[test]
+fn every_method_reports_its_own_name() {
+    for method in Method::ALL {
+        let (r, _) = run(method, &toy(), 1e-6, 3, 5.0, 0.5);
+        let e = r.unwrap_err();
+        assert_eq!(e.method, method);
+        assert!(describe(&e).starts_with(method.name()), "{e}");
+    }
 }
 
 #[test]

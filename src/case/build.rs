@@ -36,10 +36,6 @@ const MAX_SAMPLES: f64 = 1e8;
 
 pub(crate) const DEFAULT_GRAVITY: f64 = 9.81;
 const DEFAULT_ELEMENTS: i64 = 16;
-const DEFAULT_RTOL: f64 = 1e-6;
-const DEFAULT_ATOL: f64 = 1e-10;
-const DEFAULT_MAX_STEPS: i64 = 1_000_000;
-const DEFAULT_MAX_ORDER: i64 = 2;
 /// Default probes, as written in a case file.
 const DEFAULT_PROBES: [(&str, f64); 4] =
     [("0.25", 0.25), ("0.5", 0.5), ("0.75", 0.75), ("1.0", 1.0)];
@@ -588,90 +584,41 @@ fn profile(s: &Section) -> Result<Current, CaseError> {
 }
 
 fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
-    let method = s.choice(
-        "method",
-        &[
-            ("rk45", Method::Rk45),
-            ("cvode", Method::Cvode),
-            ("ida", Method::Ida),
-        ],
-        Some(Method::Cvode),
-    )?;
-    let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(DEFAULT_RTOL);
-    if !(f64::EPSILON..1.0).contains(&rtol) {
-        return Err(CaseError::new(
-            "solver.rtol",
-            format!(
-                "must lie between the machine precision {:.1e} and 1, got {}",
-                f64::EPSILON,
-                short(rtol)
-            ),
-        ));
-    }
-    let atol = number(s, "atol", TOLERANCE)?.unwrap_or(DEFAULT_ATOL);
-    let atol_q = number(s, "atol_q", TOLERANCE)?.unwrap_or(atol);
-    let atol_p = number(s, "atol_p", TOLERANCE)?.unwrap_or(atol);
+    let d = SolverOptions::default();
+    let methods = Method::ALL.map(|m| (m.name(), m));
+    let method = s.choice("method", &methods, Some(d.method))?;
+    let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(d.rtol);
+    let atol = number(s, "atol", TOLERANCE)?;
+    let atol_q = number(s, "atol_q", TOLERANCE)?.or(atol).unwrap_or(d.atol_q);
+    let atol_p = number(s, "atol_p", TOLERANCE)?.or(atol).unwrap_or(d.atol_p);
     let t_end = required_number(s, "t_end", DURATION)?;
-    let max_steps = s.integer("max_steps")?.unwrap_or(DEFAULT_MAX_STEPS);
-    if max_steps < 1 {
-        return Err(CaseError::new(
-            "solver.max_steps",
-            format!("must be at least 1, got {max_steps}"),
-        ));
-    }
-    let max_order = s.integer("max_order")?.unwrap_or(DEFAULT_MAX_ORDER);
-    if !(1..=5).contains(&max_order) {
-        return Err(CaseError::new(
-            "solver.max_order",
-            format!("the BDF order must be 1 to 5, got {max_order}"),
-        ));
-    }
-    let initial_step = number(s, "initial_step", STEP)?.unwrap_or(0.0);
-    let max_step = number(s, "max_step", STEP)?.unwrap_or(0.0);
-    if initial_step > t_end {
-        return Err(CaseError::new(
-            "solver.initial_step",
-            format!(
-                "{} s is longer than the run (solver.t_end = {} s)",
-                short(initial_step),
-                short(t_end)
-            ),
-        ));
-    }
-    if max_step > 0.0 && initial_step > max_step {
-        return Err(CaseError::new(
-            "solver.initial_step",
-            format!(
-                "{} s exceeds solver.max_step = {} s",
-                short(initial_step),
-                short(max_step)
-            ),
-        ));
-    }
-    if max_step > 0.0 && t_end / max_step > max_steps as f64 {
-        return Err(CaseError::new(
-            "solver.max_step",
-            format!(
-                "{} s over solver.t_end = {} s needs at least {} steps, more than solver.max_steps = {max_steps}",
-                short(max_step),
-                short(t_end),
-                short((t_end / max_step).ceil())
-            ),
-        ));
-    }
-    let stab_lim_det = s.boolean("stab_lim_det")?.unwrap_or(true);
-    Ok(SolverOptions {
+    // Out-of-range integers become 0 (or the largest value), which `check` refuses.
+    let count = |key, default: u64| -> Result<u64, CaseError> {
+        Ok(s.integer(key)?
+            .map_or(default, |n| u64::try_from(n).unwrap_or(0)))
+    };
+    let max_steps = count("max_steps", d.max_steps)?;
+    let small = |n: u64| u32::try_from(n).unwrap_or(u32::MAX);
+    let max_order = small(count("max_order", d.max_order.into())?);
+    let order = small(count("order", d.order.into())?);
+    let initial_step = number(s, "initial_step", STEP)?.unwrap_or(d.initial_step);
+    let max_step = number(s, "max_step", STEP)?.unwrap_or(d.max_step);
+    let stab_lim_det = s.boolean("stab_lim_det")?.unwrap_or(d.stab_lim_det);
+    let opts = SolverOptions {
         method,
         rtol,
         atol_q,
         atol_p,
         t_end,
-        max_steps: max_steps as u64,
-        max_order: max_order as u32,
+        max_steps,
+        max_order,
+        order,
         initial_step,
         max_step,
         stab_lim_det,
-    })
+    };
+    opts.check().map_err(|e| CaseError::new(e.key, e.reason))?;
+    Ok(opts)
 }
 
 fn output(s: &Section, t_end: f64) -> Result<Output, CaseError> {

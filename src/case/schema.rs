@@ -90,6 +90,7 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("t_end"),
             leaf("max_steps"),
             leaf("max_order"),
+            leaf("order"),
             leaf("initial_step"),
             leaf("max_step"),
             leaf("stab_lim_det"),

@@ -2,10 +2,11 @@
 //! requested times through a [`SampleSink`] as soon as they are computed, and fills the
 //! same [`Stats`].
 
+pub mod arkode;
 pub mod cvode;
 pub mod ida;
 pub mod rk45;
-mod sundials_driver;
+mod sundials_run;
 
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};
@@ -83,39 +84,85 @@ pub fn sample_times(t0: f64, t_end: f64, interval: f64) -> impl Iterator<Item = 
         .chain((!last_is_end).then_some(t_end))
 }
 
-/// What went wrong in a run.
+/// What went wrong in a run, with its data. What to try is decided by the run layer,
+/// which knows the case (`crate::run`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FailureKind {
+    /// A model evaluation failed in a way no smaller step can cure.
     #[error("{0}")]
     Eval(#[from] EvalError),
+    /// The initial state cannot be evaluated.
+    #[error("{0}")]
+    Initial(EvalError),
+    #[error("a callback panicked: {0}")]
+    Panic(String),
     #[error("maximum number of steps ({0}) reached")]
     TooManySteps(u64),
     #[error("step size {0:.3e} s fell below the round-off limit")]
     StepTooSmall(f64),
+    #[error("the requested accuracy is beyond machine precision")]
+    TooMuchAccuracy,
     #[error("error test failed repeatedly")]
-    ErrorTest,
+    ErrorTest { last_recoverable: Option<EvalError> },
     #[error("Newton iteration failed to converge repeatedly")]
-    Convergence,
+    Convergence { last_recoverable: Option<EvalError> },
     #[error("the linear solver failed")]
-    LinearSolver,
+    LinearSolver { last_recoverable: Option<EvalError> },
+    /// The model failed repeatedly, each time recoverably (the last error, if any).
+    #[error("{}", repeated_eval(.last_recoverable, *.flag))]
+    RepeatedEval {
+        last_recoverable: Option<EvalError>,
+        flag: i32,
+    },
     #[error("writing a sample failed: {0}")]
     Output(String),
     #[error("invalid solver input: {0}")]
     Input(String),
+    /// The linked solver library is not the intended one.
     #[error("{0}")]
-    Other(String),
+    Library(String),
+    /// Creating the solver's objects failed.
+    #[error("{0}")]
+    Setup(String),
+    #[error("SUNDIALS flag {0}")]
+    Unknown(i32),
 }
 
-/// A failed run: what, when, what to try, and the statistics up to the failure.
-/// Samples already handed to the [`SampleSink`] stay where the sink put them.
+fn repeated_eval(last: &Option<EvalError>, flag: i32) -> String {
+    match last {
+        Some(e) => e.to_string(),
+        None => format!("the model evaluation failed (flag {flag})"),
+    }
+}
+
+/// A failed run: what, when, and the statistics up to the failure. Samples already
+/// handed to the [`SampleSink`] stay where the sink put them.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{method} failed at t = {t:.6e} s: {kind}. {hint}")]
+#[error("{method} failed at t = {t:.6e} s: {kind}")]
 pub struct SolveError {
-    pub method: &'static str,
+    pub method: Method,
     pub t: f64,
     pub kind: FailureKind,
-    pub hint: String,
     pub stats: Stats,
+    /// What the solver library itself last said, if anything.
+    pub detail: Option<String>,
+}
+
+impl SolveError {
+    pub fn new(method: Method, t: f64, kind: FailureKind, stats: Stats) -> Self {
+        Self {
+            method,
+            t,
+            kind,
+            stats,
+            detail: None,
+        }
+    }
+
+    /// A failure before the first step.
+    pub(crate) fn at_start(method: Method, t0: f64, kind: FailureKind) -> Self {
+        Self::new(method, t0, kind, Stats::default())
+    }
 }
 
 /// A successful run.
@@ -126,39 +173,47 @@ pub struct Solution {
     pub stats: Stats,
 }
 
-/// Checks every method makes of its inputs (a validated case never fails them): the
-/// initial state fits the system, and the sampling interval and absolute tolerances are
-/// positive. Each method adds its own (time span, `rtol`, BDF order, ...).
-pub(crate) fn check_common_inputs(
+/// The absolute tolerance of every unknown of `sys`: the `q` part (displacements, `nq`
+/// entries), then the `p` part (velocities). Used by every method.
+pub fn abs_tolerances(sys: &FirstOrderSystem, opts: &SolverOptions) -> Vec<f64> {
+    let nq = sys.nq();
+    let mut atol = vec![opts.atol_q; 2 * nq];
+    atol[nq..].fill(opts.atol_p);
+    atol
+}
+
+/// The checks every method makes of its inputs before it starts (a validated case never
+/// fails them): the options ([`SolverOptions::check`]), the initial state against the
+/// system, the time span and the sampling interval.
+pub(crate) fn check_inputs(
     sys: &FirstOrderSystem,
+    t0: f64,
     y0: &[f64],
     opts: &SolverOptions,
     interval: f64,
 ) -> Result<(), String> {
-    if y0.len() != sys.len() {
+    opts.check().map_err(|e| e.to_string())?;
+    if y0.is_empty() || y0.len() != sys.len() {
         return Err(format!(
             "the initial state has {} entries, the system {}",
             y0.len(),
             sys.len()
         ));
     }
+    if !(t0.is_finite() && opts.t_end > t0) {
+        return Err(format!(
+            "solver.t_end = {} must exceed t0 = {t0}",
+            opts.t_end
+        ));
+    }
     if !(interval > 0.0 && interval.is_finite()) {
         return Err(format!("output.interval = {interval} must be positive"));
-    }
-    for (name, v) in [
-        ("solver.atol_q", opts.atol_q),
-        ("solver.atol_p", opts.atol_p),
-    ] {
-        if v.is_nan() || v <= 0.0 {
-            return Err(format!("{name} = {v} must be positive"));
-        }
     }
     Ok(())
 }
 
 /// One interface for all methods.
 pub trait Integrator {
-    fn name(&self) -> &'static str;
     /// Integrate from `(t0, y0)` to `opts.t_end`, sampling every `interval` (the first
     /// sample is `t0`, the last `t_end`).
     fn integrate(
@@ -173,11 +228,12 @@ pub trait Integrator {
 }
 
 /// The integrator for a method.
-pub fn integrator_for(method: Method) -> Result<Box<dyn Integrator>, String> {
+pub fn integrator_for(method: Method) -> Box<dyn Integrator> {
     match method {
-        Method::Rk45 => Ok(Box::new(rk45::Rk45::new())),
-        Method::Cvode => Ok(Box::new(cvode::Cvode::new())),
-        Method::Ida => Ok(Box::new(ida::Ida::new())),
+        Method::Rk45 => Box::new(rk45::Rk45::new()),
+        Method::Cvode => Box::new(cvode::Cvode::new()),
+        Method::Ida => Box::new(ida::Ida::new()),
+        Method::Arkode => Box::new(arkode::Arkode::new()),
     }
 }
 

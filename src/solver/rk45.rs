@@ -12,8 +12,11 @@
 //!
 //! It consumes only [`FirstOrderSystem::rhs`]. All vectors are allocated once per call.
 
-use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
-use crate::config::SolverOptions;
+use super::{
+    abs_tolerances, check_inputs, sample_times, FailureKind, Integrator, SampleSink, Solution,
+    SolveError, Stats,
+};
+use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};
 use std::iter::Peekable;
 
@@ -110,12 +113,13 @@ struct Workspace {
     k5: Vec<f64>,
     k6: Vec<f64>,
     k7: Vec<f64>,
-    /// Absolute tolerance per component: `atol_q` on `q`, `atol_p` on `p`.
+    /// Absolute tolerance per component ([`abs_tolerances`]).
     atol: Vec<f64>,
 }
 
 impl Workspace {
-    fn new(n: usize, nq: usize, opts: &SolverOptions) -> Self {
+    fn new(atol: Vec<f64>) -> Self {
+        let n = atol.len();
         let z = vec![0.0; n];
         Self {
             y: z.clone(),
@@ -130,9 +134,7 @@ impl Workspace {
             k5: z.clone(),
             k6: z.clone(),
             k7: z,
-            atol: (0..n)
-                .map(|i| if i < nq { opts.atol_q } else { opts.atol_p })
-                .collect(),
+            atol,
         }
     }
 
@@ -359,65 +361,12 @@ fn emit_samples(
     Ok(())
 }
 
-fn hint_for(kind: &FailureKind, stats: &Stats) -> String {
-    match kind {
-        FailureKind::TooManySteps(_) if stats.stiffness_detected => {
-            "The problem is stiff: use method = \"cvode\" (or raise solver.max_steps).".into()
-        }
-        FailureKind::TooManySteps(_) => {
-            "Raise solver.max_steps, or use method = \"cvode\" if the problem is stiff.".into()
-        }
-        FailureKind::StepTooSmall(_) => "The solution may be singular near this time, or the \
-             tolerances too tight for double precision: check the case, or loosen \
-             solver.rtol / solver.atol."
-            .into(),
-        FailureKind::Eval(EvalError::NonFinite { .. }) => "The solution diverged: check the \
-             case's physical parameters; an explicit method blowing up can also mean \
-             stiffness (try method = \"cvode\")."
-            .into(),
-        FailureKind::Eval(_) => "Check the end mass and the cable parameters.".into(),
-        FailureKind::Output(_) => {
-            "Check that the output directory is writable and the disk not full.".into()
-        }
-        FailureKind::Input(_) => "Check the [solver] and [output] settings of the case.".into(),
-        _ => String::new(),
-    }
-}
-
 fn failure(sys: &FirstOrderSystem, mut stats: Stats, t: f64, kind: FailureKind) -> SolveError {
     stats.absorb_counts(sys);
-    SolveError {
-        method: "rk45",
-        t,
-        hint: hint_for(&kind, &stats),
-        kind,
-        stats,
-    }
-}
-
-/// Inputs a validated case never produces, refused rather than looping or dividing by 0.
-fn check_inputs(
-    sys: &FirstOrderSystem,
-    t0: f64,
-    y0: &[f64],
-    opts: &SolverOptions,
-    interval: f64,
-) -> Result<(), String> {
-    super::check_common_inputs(sys, y0, opts, interval)?;
-    if !(t0.is_finite() && opts.t_end.is_finite() && opts.t_end >= t0) {
-        return Err(format!("t_end = {} before t0 = {t0}", opts.t_end));
-    }
-    if opts.rtol.is_nan() || opts.rtol < 0.0 {
-        return Err(format!("solver.rtol = {} must be >= 0", opts.rtol));
-    }
-    Ok(())
+    SolveError::new(Method::Rk45, t, kind, stats)
 }
 
 impl Integrator for Rk45 {
-    fn name(&self) -> &'static str {
-        "rk45"
-    }
-
     fn integrate(
         &mut self,
         sys: &mut FirstOrderSystem,
@@ -436,7 +385,7 @@ impl Integrator for Rk45 {
         }
         let t_end = opts.t_end;
         let output = |e: std::io::Error| FailureKind::Output(e.to_string());
-        let mut w = Workspace::new(sys.len(), sys.nq(), opts);
+        let mut w = Workspace::new(abs_tolerances(sys, opts));
         w.y.copy_from_slice(y0);
         let mut samples = sample_times(t0, t_end, interval).peekable();
         while samples.next_if(|&ts| ts <= t0).is_some() {
@@ -620,19 +569,7 @@ mod tests {
         for deg in 0..=3 {
             let f = |t: f64| (deg + 1) as f64 * t.powi(deg);
             let exact = |t: f64| t.powi(deg + 1);
-            let opts = SolverOptions {
-                method: crate::config::Method::Rk45,
-                rtol: 0.0,
-                atol_q: 1.0,
-                atol_p: 1.0,
-                t_end: h,
-                max_steps: 1,
-                max_order: 5,
-                initial_step: 0.0,
-                max_step: 0.0,
-                stab_lim_det: false,
-            };
-            let mut w = Workspace::new(1, 1, &opts);
+            let mut w = Workspace::new(vec![1.0]);
             // y(0) = 0; the stages of a time-only RHS are f(c_i h).
             let k: Vec<f64> = c.iter().map(|ci| f(ci * h)).collect();
             w.y[0] = 0.0;

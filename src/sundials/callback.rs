@@ -1,33 +1,42 @@
 //! What the callbacks share: panic and error capture, and when to re-evaluate the
 //! Jacobian.
 
-use crate::problem::EvalError;
+use super::system::CallbackError;
 use std::any::Any;
 use std::ffi::c_int;
 
 /// Why a callback told SUNDIALS to stop.
 #[derive(Debug, Clone, PartialEq)]
-pub enum CallbackFailure {
+pub enum CallbackFailure<E> {
     /// A Rust panic, caught at the FFI boundary (its message).
     Panic(String),
-    /// An evaluation error no smaller step can cure.
-    Eval(EvalError),
+    /// An error no smaller step can cure.
+    Error(E),
 }
 
 /// The record of callback failures during one solve; read after SUNDIALS returns.
-#[derive(Debug, Default)]
-pub struct Outcome {
+#[derive(Debug)]
+pub struct Outcome<E> {
     /// The first unrecoverable failure (SUNDIALS stops right after it).
-    pub failure: Option<CallbackFailure>,
+    pub failure: Option<CallbackFailure<E>>,
     /// The last recoverable error (SUNDIALS retried with a smaller step).
-    pub recoverable: Option<EvalError>,
+    pub recoverable: Option<E>,
 }
 
-impl Outcome {
+impl<E> Default for Outcome<E> {
+    fn default() -> Self {
+        Self {
+            failure: None,
+            recoverable: None,
+        }
+    }
+}
+
+impl<E: CallbackError> Outcome<E> {
     /// The SUNDIALS return code for a callback's result (from `catch_unwind`): 0 on
-    /// success, 1 (recoverable: retry with a smaller step) for a singular Newton matrix,
-    /// -1 (unrecoverable) for anything else, including a panic.
-    pub fn code(&mut self, result: std::thread::Result<Result<(), EvalError>>) -> c_int {
+    /// success, 1 (retry with a smaller step) for a recoverable error, -1 (stop) for
+    /// anything else, including a panic.
+    pub fn code(&mut self, result: std::thread::Result<Result<(), E>>) -> c_int {
         match result {
             Ok(Ok(())) => 0,
             Ok(Err(e)) if e.is_recoverable() => {
@@ -35,7 +44,7 @@ impl Outcome {
                 1
             }
             Ok(Err(e)) => {
-                self.failure.get_or_insert(CallbackFailure::Eval(e));
+                self.failure.get_or_insert(CallbackFailure::Error(e));
                 -1
             }
             Err(payload) => {

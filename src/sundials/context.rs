@@ -1,7 +1,7 @@
 //! The SUNDIALS context, and where SUNDIALS' own error messages go.
 //!
 //! SUNDIALS prints its error messages to stderr by default. The integrators turn every
-//! failure into a Rust [`SolveError`](crate::solver::SolveError), so the messages are
+//! failure into a Rust error, so the messages are
 //! captured instead (the last one is kept and quoted in the error) and nothing is printed.
 //! The mechanism differs between SUNDIALS 6 (a handler per integrator memory, installed by
 //! [`Context::error_handler`]) and 7 (a handler stack on the context, installed here).

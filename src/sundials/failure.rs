@@ -1,158 +1,149 @@
-//! SUNDIALS failure flags as [`FailureKind`]s with a hint of what to try.
+//! Why a SUNDIALS run stopped, as data: the callbacks' own failures first, then the
+//! integrator's return flag. What to tell the user is decided by the caller, who knows
+//! the case (the layer does not).
 
+use super::arkode_ffi as ark;
 use super::callback::{CallbackFailure, Outcome};
-use crate::problem::EvalError;
-use crate::solver::FailureKind;
 use std::ffi::c_int;
+use sundials_sys as s;
 
-/// The integrator a flag came from (the flag values of CVODE and IDA differ).
+/// What stopped a run. `E` is the system's callback error.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure<E> {
+    /// A callback panicked (its message); caught at the FFI boundary.
+    Panic(String),
+    /// A callback failed in a way no smaller step can cure.
+    Callback(E),
+    /// The step budget is spent.
+    TooMuchWork,
+    /// The requested accuracy is beyond machine precision.
+    TooMuchAccuracy,
+    /// The local error test failed repeatedly at the minimum step.
+    ErrorTest { last_recoverable: Option<E> },
+    /// Newton's iteration failed repeatedly at the minimum step.
+    Convergence { last_recoverable: Option<E> },
+    /// The linear solver failed unrecoverably.
+    LinearSolver { last_recoverable: Option<E> },
+    /// The right-hand side or residual failed repeatedly (recoverably each time).
+    Evaluation {
+        last_recoverable: Option<E>,
+        flag: c_int,
+    },
+    /// SUNDIALS refused an input (a time or a tolerance).
+    Input { flag: c_int },
+    /// A flag this table does not know.
+    Unknown { flag: c_int },
+    /// The sample sink failed (its message).
+    Output(String),
+    /// The linked SUNDIALS is not the intended one.
+    Library(String),
+    /// Creating a SUNDIALS object failed.
+    Setup(String),
+    /// A set-call refused its value (the call, its flag and SUNDIALS' message).
+    Configure(String),
+}
+
+/// The integrator a flag came from: the column of [`FLAGS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Source {
-    Cvode,
-    Ida,
+pub enum Column {
+    Cvode = 0,
+    Ida = 1,
+    Arkode = 2,
 }
 
-/// What went wrong and what to try, for a negative return of `CVode`/`IDASolve`.
-///
-/// A failure recorded by a callback takes precedence over the flag: the flag then only
-/// says that SUNDIALS gave up because of it. `max_steps` is the step budget of the run.
-pub fn describe(
-    source: Source,
-    flag: c_int,
-    outcome: &Outcome,
-    max_steps: u64,
-    sundials_message: Option<&str>,
-) -> (FailureKind, String) {
-    let (kind, mut hint) = match &outcome.failure {
-        Some(CallbackFailure::Panic(msg)) => (
-            FailureKind::Other(format!("a callback panicked: {msg}")),
-            "This is a bug in drumline; please report it with the case file.".to_string(),
-        ),
-        Some(CallbackFailure::Eval(e)) => (FailureKind::Eval(e.clone()), eval_hint(e)),
-        None => from_flag(source, flag, outcome, max_steps),
-    };
-    if let Some(msg) = sundials_message {
-        hint.push_str(&format!(" (SUNDIALS: {})", msg.trim()));
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    Work,
+    Accuracy,
+    ErrorTest,
+    Convergence,
+    Linear,
+    Evaluation,
+    Input,
+}
+
+/// Each failure class with its flags in CVODE, IDA and ARKODE (a flag an integrator
+/// lacks repeats one it has).
+#[rustfmt::skip]
+const FLAGS: [(Class, [c_int; 3]); 14] = {
+    use Class::*;
+    [
+        (Work, [s::CV_TOO_MUCH_WORK, s::IDA_TOO_MUCH_WORK, ark::ARK_TOO_MUCH_WORK]),
+        (Accuracy, [s::CV_TOO_MUCH_ACC, s::IDA_TOO_MUCH_ACC, ark::ARK_TOO_MUCH_ACC]),
+        (ErrorTest, [s::CV_ERR_FAILURE, s::IDA_ERR_FAIL, ark::ARK_ERR_FAILURE]),
+        (Convergence, [s::CV_CONV_FAILURE, s::IDA_CONV_FAIL, ark::ARK_CONV_FAILURE]),
+        (Linear, [s::CV_LINIT_FAIL, s::IDA_LINIT_FAIL, ark::ARK_LINIT_FAIL]),
+        (Linear, [s::CV_LSETUP_FAIL, s::IDA_LSETUP_FAIL, ark::ARK_LSETUP_FAIL]),
+        (Linear, [s::CV_LSOLVE_FAIL, s::IDA_LSOLVE_FAIL, ark::ARK_LSOLVE_FAIL]),
+        (Evaluation, [s::CV_RHSFUNC_FAIL, s::IDA_RES_FAIL, ark::ARK_RHSFUNC_FAIL]),
+        (Evaluation, [s::CV_FIRST_RHSFUNC_ERR, s::IDA_FIRST_RES_FAIL, ark::ARK_FIRST_RHSFUNC_ERR]),
+        (Evaluation, [s::CV_REPTD_RHSFUNC_ERR, s::IDA_REP_RES_ERR, ark::ARK_REPTD_RHSFUNC_ERR]),
+        (Evaluation, [s::CV_UNREC_RHSFUNC_ERR, s::IDA_RES_FAIL, ark::ARK_UNREC_RHSFUNC_ERR]),
+        (Input, [s::CV_ILL_INPUT, s::IDA_ILL_INPUT, ark::ARK_ILL_INPUT]),
+        (Input, [s::CV_BAD_T, s::IDA_BAD_T, ark::ARK_BAD_T]),
+        (Input, [s::CV_TOO_CLOSE, s::IDA_BAD_EWT, ark::ARK_TOO_CLOSE]),
+    ]
+};
+
+/// What a negative return flag of the integrator in `column` means. A failure recorded
+/// by a callback takes precedence: the flag then only says that SUNDIALS gave up
+/// because of it.
+pub fn classify<E: Clone>(column: Column, flag: c_int, outcome: &Outcome<E>) -> Failure<E> {
+    match &outcome.failure {
+        Some(CallbackFailure::Panic(msg)) => return Failure::Panic(msg.clone()),
+        Some(CallbackFailure::Error(e)) => return Failure::Callback(e.clone()),
+        None => {}
     }
-    (kind, hint)
-}
-
-fn eval_hint(e: &EvalError) -> String {
-    match e {
-        EvalError::NonFinite { .. } => "The solution diverged (unrecoverable). Try tighter \
-            tolerances (smaller solver.rtol, solver.atol_q, solver.atol_p), a smaller \
-            solver.max_step, or a smaller solver.initial_step; check the case for a \
-            physically unstable setup."
-            .to_string(),
-        EvalError::Singular { what, .. } if *what == "mass matrix" => "The mass matrix is \
-            singular: check cable.mass_per_length, the end mass and the cable length \
-            (model.min_length)."
-            .to_string(),
-        EvalError::Singular { .. } => "The Newton matrix stayed singular even for small \
-            steps. Try a smaller solver.max_step or solver.initial_step."
-            .to_string(),
+    let last_recoverable = outcome.recoverable.clone();
+    let class = FLAGS
+        .iter()
+        .find(|(_, flags)| flags[column as usize] == flag)
+        .map(|(class, _)| *class);
+    match class {
+        Some(Class::Work) => Failure::TooMuchWork,
+        Some(Class::Accuracy) => Failure::TooMuchAccuracy,
+        Some(Class::ErrorTest) => Failure::ErrorTest { last_recoverable },
+        Some(Class::Convergence) => Failure::Convergence { last_recoverable },
+        Some(Class::Linear) => Failure::LinearSolver { last_recoverable },
+        Some(Class::Evaluation) => Failure::Evaluation {
+            last_recoverable,
+            flag,
+        },
+        Some(Class::Input) => Failure::Input { flag },
+        None => Failure::Unknown { flag },
     }
 }
 
-fn from_flag(
-    source: Source,
-    flag: c_int,
-    outcome: &Outcome,
-    max_steps: u64,
-) -> (FailureKind, String) {
-    use sundials_sys as s;
-    let last_recoverable = outcome
-        .recoverable
-        .as_ref()
-        .map(|e| format!(" The last recoverable evaluation failure was: {e}."))
-        .unwrap_or_default();
-    let too_much_work = match source {
-        Source::Cvode => s::CV_TOO_MUCH_WORK,
-        Source::Ida => s::IDA_TOO_MUCH_WORK,
-    };
-    let too_much_acc = match source {
-        Source::Cvode => s::CV_TOO_MUCH_ACC,
-        Source::Ida => s::IDA_TOO_MUCH_ACC,
-    };
-    let err_fail = match source {
-        Source::Cvode => s::CV_ERR_FAILURE,
-        Source::Ida => s::IDA_ERR_FAIL,
-    };
-    let conv_fail = match source {
-        Source::Cvode => s::CV_CONV_FAILURE,
-        Source::Ida => s::IDA_CONV_FAIL,
-    };
-    let linear = match source {
-        Source::Cvode => [s::CV_LINIT_FAIL, s::CV_LSETUP_FAIL, s::CV_LSOLVE_FAIL],
-        Source::Ida => [s::IDA_LINIT_FAIL, s::IDA_LSETUP_FAIL, s::IDA_LSOLVE_FAIL],
-    };
-    let eval = match source {
-        Source::Cvode => vec![
-            s::CV_RHSFUNC_FAIL,
-            s::CV_FIRST_RHSFUNC_ERR,
-            s::CV_REPTD_RHSFUNC_ERR,
-            s::CV_UNREC_RHSFUNC_ERR,
-        ],
-        Source::Ida => vec![s::IDA_RES_FAIL, s::IDA_REP_RES_ERR, s::IDA_FIRST_RES_FAIL],
-    };
-    let input = match source {
-        Source::Cvode => vec![s::CV_ILL_INPUT, s::CV_TOO_CLOSE, s::CV_BAD_T],
-        Source::Ida => vec![s::IDA_ILL_INPUT, s::IDA_BAD_T, s::IDA_BAD_EWT],
-    };
-    let smaller_steps = "Try a smaller solver.initial_step or solver.max_step, or tighter \
-        tolerances (solver.rtol)";
-    if flag == too_much_work {
-        (
-            FailureKind::TooManySteps(max_steps),
-            "Raise solver.max_steps, or loosen the tolerances (solver.rtol, solver.atol_q, \
-             solver.atol_p) if the run is needlessly accurate."
-                .into(),
-        )
-    } else if flag == too_much_acc {
-        (
-            FailureKind::Other("the requested accuracy is beyond machine precision".into()),
-            "Loosen the tolerances (solver.rtol, solver.atol_q, solver.atol_p).".into(),
-        )
-    } else if flag == err_fail {
-        (
-            FailureKind::ErrorTest,
-            format!(
-                "The local error test failed repeatedly at the minimum step: the solution is \
-                 not smooth here. {smaller_steps}; for CVODE a lower solver.max_order or \
-                 solver.stab_lim_det = true can help.{last_recoverable}"
-            ),
-        )
-    } else if flag == conv_fail {
-        (
-            FailureKind::Convergence,
-            format!(
-                "Newton's iteration failed repeatedly at the minimum step. {smaller_steps}.\
-                 {last_recoverable}"
-            ),
-        )
-    } else if linear.contains(&flag) {
-        (
-            FailureKind::LinearSolver,
-            format!("{smaller_steps}.{last_recoverable}"),
-        )
-    } else if eval.contains(&flag) {
-        let kind = match &outcome.recoverable {
-            Some(e) => FailureKind::Eval(e.clone()),
-            None => FailureKind::Other(format!("the model evaluation failed (flag {flag})")),
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(Debug, Clone, PartialEq)]
+    struct Oops;
+
+    #[test]
+    fn flags_map_to_their_class_in_each_column() {
+        let none = Outcome::<Oops>::default();
+        for column in [Column::Cvode, Column::Ida, Column::Arkode] {
+            let flag = FLAGS[0].1[column as usize];
+            assert_eq!(classify(column, flag, &none), Failure::TooMuchWork);
+            let flag = FLAGS[3].1[column as usize];
+            assert!(matches!(
+                classify(column, flag, &none),
+                Failure::Convergence { .. }
+            ));
+        }
+        assert_eq!(
+            classify(Column::Ida, -12345, &none),
+            Failure::Unknown { flag: -12345 }
+        );
+        let panicked = Outcome::<Oops> {
+            failure: Some(CallbackFailure::Panic("boom".into())),
+            recoverable: Some(Oops),
         };
-        (
-            kind,
-            format!("The model could not be evaluated repeatedly. {smaller_steps}."),
-        )
-    } else if input.contains(&flag) {
-        (
-            FailureKind::Input(format!("flag {flag}")),
-            "Check solver.t_end, output.interval and the tolerances (all must be positive).".into(),
-        )
-    } else {
-        (
-            FailureKind::Other(format!("SUNDIALS flag {flag}")),
-            "Unexpected SUNDIALS failure; please report it with the case file.".into(),
-        )
+        assert_eq!(
+            classify(Column::Cvode, s::CV_TOO_MUCH_WORK, &panicked),
+            Failure::Panic("boom".into())
+        );
     }
 }

@@ -1,15 +1,17 @@
 //! A custom matrix-embedded `SUNLinearSolver` (`SUNLINEARSOLVER_MATRIX_EMBEDDED`).
 //!
-//! The Newton systems of CVODE (`I - gamma J`) and IDA (`dR/dy + cj dR/dy'`) are solved by
-//! the banded machinery of [`crate::problem::FirstOrderSystem`], not by a SUNDIALS matrix:
-//! the solver "embeds" its matrix, so it is attached with a NULL `SUNMatrix`.
+//! The Newton systems of CVODE and ARKODE (`I - gamma J`) and IDA (`dR/dy + cj dR/dy'`)
+//! are solved by the system itself ([`super::system::NewtonSystem`]), not by a SUNDIALS
+//! matrix: the solver "embeds" its matrix, so it is attached with a NULL `SUNMatrix`.
 //!
-//! What CVLS/IDALS do with such a solver (read in the SUNDIALS 6.1-7.1 sources,
-//! `cvLsInitialize`/`cvLsSolve`, `idaLsInitialize`/`idaLsSolve`):
+//! What CVLS/IDALS/ARKLS do with such a solver (read in the SUNDIALS 6.1-7.1 sources,
+//! `cvLsInitialize`/`cvLsSolve`, `idaLsInitialize`/`idaLsSolve`,
+//! `arkLsInitialize`/`arkLsSetup`/`arkLsSolve`):
 //! - `lsetup` is disabled: `SUNLinSolSetup` is never called, so the solve itself must
-//!   decide when to re-evaluate the Jacobian (see [`crate::sundials::callback::JacobianPolicy`])
+//!   decide when to re-evaluate the Jacobian (see [`super::callback::JacobianPolicy`])
 //!   and fetch `t`, the predicted state and `gamma`/`cj` with
-//!   `CVodeGetNonlinearSystemData`/`IDAGetNonlinearSystemData`;
+//!   `CVodeGetNonlinearSystemData`/`IDAGetNonlinearSystemData`/
+//!   `ARKStepGetNonlinearSystemData`;
 //! - the solution is *not* scaled by `2/(1 + gamrat)` (`scalesol` is switched off), so the
 //!   solve must use the current `gamma`/`cj` exactly (refactor when it changed);
 //! - it is treated as an iterative solver: `tol` is a 2-norm tolerance on the residual

@@ -1,32 +1,41 @@
-//! Owned CVODE and IDA integrator memories (freed on drop, before their context).
+//! Owned integrator memories (freed on drop, before their context) and the boxes whose
+//! pointers SUNDIALS holds for the length of a solve.
 
+use super::integrator::Calls;
 use super::Context;
 use std::ffi::c_void;
 use std::marker::PhantomData;
 
-/// An owned `CVodeCreate(CV_BDF)` memory.
-pub struct CvodeMemory<'c> {
+/// An owned integrator memory (`CVodeCreate`, `IDACreate`, `ARKStepCreate`), freed with
+/// the integrator's own `*Free`.
+pub struct Memory<'c> {
     raw: *mut c_void,
+    free: unsafe extern "C" fn(*mut *mut c_void),
     _ctx: PhantomData<&'c Context>,
 }
 
-impl<'c> CvodeMemory<'c> {
-    /// A BDF integrator (Newton iteration is CVODE's default nonlinear solver) whose
-    /// error messages go to `ctx`'s log instead of stderr.
-    pub fn new_bdf(ctx: &'c Context) -> Result<Self, String> {
-        // SAFETY: a live context; CVodeCreate returns NULL on failure.
-        let raw = unsafe { sundials_sys::CVodeCreate(sundials_sys::CV_BDF, ctx.as_raw()) };
+impl<'c> Memory<'c> {
+    /// Take ownership of `raw` (refused if NULL: the create call failed), and on
+    /// SUNDIALS 6 send its error messages to `ctx`'s log instead of stderr.
+    ///
+    /// # Safety
+    /// `raw` is NULL or a memory made in `ctx` by the integrator of `calls`, owned by no
+    /// one else.
+    pub unsafe fn new(ctx: &'c Context, raw: *mut c_void, calls: &Calls) -> Result<Self, String> {
         if raw.is_null() {
-            return Err("CVodeCreate failed".into());
+            return Err(format!("{}Create failed", calls.prefix));
         }
         #[cfg(drumline_sundials = "6")]
         {
-            let (handler, data) = ctx.error_handler();
+            let (handler, log) = ctx.error_handler();
             // SAFETY: `raw` is live; the log outlives it (the context outlives 'c).
-            unsafe { sundials_sys::CVodeSetErrHandlerFn(raw, handler, data) };
+            unsafe { (calls.set_err_handler_fn)(raw, handler, log) };
         }
+        #[cfg(drumline_sundials = "7")]
+        let _ = ctx;
         Ok(Self {
             raw,
+            free: calls.free,
             _ctx: PhantomData,
         })
     }
@@ -36,48 +45,12 @@ impl<'c> CvodeMemory<'c> {
     }
 }
 
-impl Drop for CvodeMemory<'_> {
+impl Drop for Memory<'_> {
     fn drop(&mut self) {
-        // SAFETY: created by CVodeCreate, freed exactly once (CVodeFree frees CVODE's own
-        // vectors and its linear-solver interface, not our linear solver or vectors).
-        unsafe { sundials_sys::CVodeFree(&mut self.raw) }
-    }
-}
-
-/// An owned `IDACreate` memory.
-pub struct IdaMemory<'c> {
-    raw: *mut c_void,
-    _ctx: PhantomData<&'c Context>,
-}
-
-impl<'c> IdaMemory<'c> {
-    pub fn new(ctx: &'c Context) -> Result<Self, String> {
-        // SAFETY: a live context; IDACreate returns NULL on failure.
-        let raw = unsafe { sundials_sys::IDACreate(ctx.as_raw()) };
-        if raw.is_null() {
-            return Err("IDACreate failed".into());
-        }
-        #[cfg(drumline_sundials = "6")]
-        {
-            let (handler, data) = ctx.error_handler();
-            // SAFETY: as for CVODE; IDAErrHandlerFn has the same signature.
-            unsafe { sundials_sys::IDASetErrHandlerFn(raw, handler, data) };
-        }
-        Ok(Self {
-            raw,
-            _ctx: PhantomData,
-        })
-    }
-
-    pub fn as_raw(&self) -> *mut c_void {
-        self.raw
-    }
-}
-
-impl Drop for IdaMemory<'_> {
-    fn drop(&mut self) {
-        // SAFETY: created by IDACreate, freed exactly once.
-        unsafe { sundials_sys::IDAFree(&mut self.raw) }
+        // SAFETY: `raw` is ours and freed exactly once by its integrator's `*Free` (which
+        // frees the integrator's own vectors and linear-solver interface, not our linear
+        // solver or vectors).
+        unsafe { (self.free)(&mut self.raw) }
     }
 }
 

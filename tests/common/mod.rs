@@ -55,6 +55,7 @@ pub fn paper_case() -> Case {
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: true,
+            ..SolverOptions::default()
         },
         output: Output {
             interval: 1e-3,

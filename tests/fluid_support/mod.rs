@@ -82,6 +82,7 @@ pub fn case(
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: false,
+            ..SolverOptions::default()
         },
         output: Output {
             interval: 0.01,

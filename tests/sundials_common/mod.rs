@@ -18,6 +18,7 @@ pub fn solver_options(method: Method, t_end: f64) -> SolverOptions {
         initial_step: 0.0,
         max_step: 0.0,
         stab_lim_det: false,
+        ..SolverOptions::default()
     }
 }
 

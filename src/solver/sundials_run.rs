@@ -1,0 +1,239 @@
+//! The crate's side of the SUNDIALS layer: the first-order system as the layer's
+//! [`OdeSystem`] (CVODE, ARKODE: `I - gamma J` through `M + gamma C + gamma^2 K`) and
+//! [`DaeSystem`] (IDA: `K + cj C + cj^2 M`), and one run of a layer integrator turned into
+//! this module's [`Solution`] / [`SolveError`].
+
+use super::{
+    abs_tolerances, check_inputs, sample_times, FailureKind, Integrator, SampleSink, Solution,
+    SolveError, Stats,
+};
+use crate::config::{Method, SolverOptions};
+use crate::problem::{EvalCounts, EvalError, FirstOrderSystem};
+use crate::sundials::{
+    self, CallbackError, Counters, DaeSystem, Failure, NewtonPoint, NewtonSystem, OdeSystem,
+    Settings,
+};
+
+impl CallbackError for EvalError {
+    fn is_recoverable(&self) -> bool {
+        EvalError::is_recoverable(self)
+    }
+}
+
+/// A view of the first-order system with one of its Newton solves, for the layer.
+macro_rules! newton_view {
+    ($(#[$doc:meta])* $name:ident: $setup:ident($($yp:ident)?), $refactor:ident, $factored:ident,
+     $solve:ident) => {
+        $(#[$doc])*
+        pub(super) struct $name<'s, 'a>(pub &'s mut FirstOrderSystem<'a>);
+
+        impl NewtonSystem for $name<'_, '_> {
+            type Error = EvalError;
+            fn setup_newton(&mut self, p: &NewtonPoint<'_>) -> Result<(), EvalError> {
+                self.0.$setup(p.t, p.y, $(p.$yp,)? p.gamma)
+            }
+            fn refactor_newton(&mut self, t: f64, gamma: f64) -> Result<(), EvalError> {
+                self.0.$refactor(t, gamma)
+            }
+            fn factored_gamma(&self) -> Option<f64> {
+                self.0.$factored()
+            }
+            fn solve_newton(&mut self, b: &mut [f64]) {
+                self.0.$solve(b)
+            }
+        }
+
+        impl Wraps for $name<'_, '_> {
+            fn system(&self) -> &FirstOrderSystem<'_> {
+                self.0
+            }
+        }
+    };
+}
+
+newton_view! {
+    /// The first-order system with the Newton solve of CVODE and ARKODE, `I - gamma J`.
+    Ode: setup_cvode(), refactor_cvode, cvode_gamma, solve_cvode
+}
+newton_view! {
+    /// The first-order system with the Newton solve of IDA, `dR/dy + cj dR/dy'`.
+    Dae: setup_ida(yp), refactor_ida, ida_cj, solve_ida
+}
+
+impl OdeSystem for Ode<'_, '_> {
+    fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), EvalError> {
+        self.0.rhs(t, y, ydot)
+    }
+}
+
+impl DaeSystem for Dae<'_, '_> {
+    fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64]) -> Result<(), EvalError> {
+        self.0.residual(t, y, yp, r)
+    }
+}
+
+/// Gives the layer's systems back their first-order system.
+pub(super) trait Wraps {
+    fn system(&self) -> &FirstOrderSystem<'_>;
+}
+
+/// The arguments of [`Integrator::integrate`] but the system.
+pub(super) struct Call<'c> {
+    pub t0: f64,
+    pub y0: &'c [f64],
+    pub opts: &'c SolverOptions,
+    pub interval: f64,
+    pub sink: &'c mut dyn SampleSink,
+}
+
+/// The public integrator types, each handing its call to its module's `integrate`.
+macro_rules! integrators {
+    ($($(#[$doc:meta])* $name:ident => $integrate:path;)*) => {$(
+        $(#[$doc])*
+        #[derive(Debug, Default, Clone, Copy)]
+        pub struct $name;
+
+        impl $name {
+            pub fn new() -> Self {
+                Self
+            }
+        }
+
+        impl Integrator for $name {
+            fn integrate(
+                &mut self,
+                sys: &mut FirstOrderSystem,
+                t0: f64,
+                y0: &[f64],
+                opts: &SolverOptions,
+                interval: f64,
+                sink: &mut dyn SampleSink,
+            ) -> Result<Solution, SolveError> {
+                let call = Call { t0, y0, opts, interval, sink };
+                $integrate(sys, call)
+            }
+        }
+    )*};
+}
+
+integrators! {
+    /// SUNDIALS CVODE (see [`super::cvode`]).
+    Cvode => super::cvode::integrate;
+    /// SUNDIALS IDA (see [`super::ida`]).
+    Ida => super::ida::integrate;
+    /// SUNDIALS ARKODE (see [`super::arkode`]).
+    Arkode => super::arkode::integrate;
+}
+
+/// Check the inputs, then integrate `sys` with the layer's `integrator`. `rates` gives
+/// the initial `y'` for an integrator that carries it (IDA), and is not called otherwise.
+pub(super) fn run<S, I>(
+    method: Method,
+    integrator: &I,
+    sys: &mut S,
+    rates: impl FnOnce(&mut S) -> Result<Vec<f64>, EvalError>,
+    call: Call<'_>,
+) -> Result<Solution, SolveError>
+where
+    S: NewtonSystem<Error = EvalError> + Wraps,
+    I: sundials::Integrator<S>,
+{
+    let Call {
+        t0,
+        y0,
+        opts,
+        interval,
+        sink,
+    } = call;
+    let start = |kind| SolveError::at_start(method, t0, kind);
+    check_inputs(sys.system(), t0, y0, opts, interval).map_err(|e| start(FailureKind::Input(e)))?;
+    let counts0 = sys.system().counts;
+    let yp0 = if I::RATES {
+        rates(sys).map_err(|e| start(FailureKind::Initial(e)))?
+    } else {
+        Vec::new()
+    };
+    let atol = abs_tolerances(sys.system(), opts);
+    let settings = Settings {
+        rtol: opts.rtol,
+        atol: &atol,
+        t_end: opts.t_end,
+        max_steps: opts.max_steps,
+        initial_step: opts.initial_step,
+        max_step: opts.max_step,
+    };
+    let samples = sample_times(t0, opts.t_end, interval);
+    let mut to_sink = |t: f64, y: &[f64]| sink.sample(t, y).map_err(|e| e.to_string());
+    let result = sundials::solve(
+        integrator,
+        sys,
+        t0,
+        y0,
+        &yp0,
+        &settings,
+        samples,
+        &mut to_sink,
+    );
+    let counts = sys.system().counts;
+    match result {
+        Ok(done) => Ok(Solution {
+            t_end: done.t,
+            stats: stats_from(&done.counters, counts, counts0),
+            y_end: done.y,
+        }),
+        Err(stop) => {
+            let stats = stats_from(&stop.counters, counts, counts0);
+            let kind = kind_of(stop.failure, opts.max_steps);
+            let mut e = SolveError::new(method, stop.t, kind, stats);
+            e.detail = stop.message.map(|m| m.trim().to_string());
+            Err(e)
+        }
+    }
+}
+
+/// The layer's failure as this crate's [`FailureKind`].
+fn kind_of(failure: Failure<EvalError>, max_steps: u64) -> FailureKind {
+    match failure {
+        Failure::Panic(msg) => FailureKind::Panic(msg),
+        Failure::Callback(e) => FailureKind::Eval(e),
+        Failure::TooMuchWork => FailureKind::TooManySteps(max_steps),
+        Failure::TooMuchAccuracy => FailureKind::TooMuchAccuracy,
+        Failure::ErrorTest { last_recoverable } => FailureKind::ErrorTest { last_recoverable },
+        Failure::Convergence { last_recoverable } => FailureKind::Convergence { last_recoverable },
+        Failure::LinearSolver { last_recoverable } => {
+            FailureKind::LinearSolver { last_recoverable }
+        }
+        Failure::Evaluation {
+            last_recoverable,
+            flag,
+        } => FailureKind::RepeatedEval {
+            last_recoverable,
+            flag,
+        },
+        Failure::Input { flag } => FailureKind::Input(format!("flag {flag}")),
+        Failure::Configure(e) => FailureKind::Input(e),
+        Failure::Unknown { flag } => FailureKind::Unknown(flag),
+        Failure::Output(e) => FailureKind::Output(e),
+        Failure::Library(e) => FailureKind::Library(e),
+        Failure::Setup(e) => FailureKind::Setup(e),
+    }
+}
+
+/// The integrator's counters, plus the adapter's evaluation counts since `counts0`.
+fn stats_from(c: &Counters, e: EvalCounts, counts0: EvalCounts) -> Stats {
+    Stats {
+        steps: c.steps,
+        rejected_steps: c.error_test_failures + c.nonlinear_convergence_failures,
+        rhs_evals: e.rhs_evals - counts0.rhs_evals,
+        residual_evals: e.residual_evals - counts0.residual_evals,
+        jacobian_evals: e.jacobian_evals - counts0.jacobian_evals,
+        linear_setups: e.linear_setups - counts0.linear_setups,
+        linear_solves: e.linear_solves - counts0.linear_solves,
+        nonlinear_iterations: c.nonlinear_iterations,
+        nonlinear_convergence_failures: c.nonlinear_convergence_failures,
+        error_test_failures: c.error_test_failures,
+        last_order: c.last_order,
+        last_step: c.last_step,
+        stiffness_detected: false,
+    }
+}

@@ -1,0 +1,71 @@
+//! ARKODE's ARKStep, fully implicit (`fi = f`, `fe = NULL`), with an L-stable, stiffly
+//! accurate ESDIRK table of order 3, 4 or 5 (Kennedy & Carpenter's ARK*L2SA implicit
+//! parts: `ARK324L2SA_DIRK_4_2_3`, `ARK436L2SA_DIRK_6_3_4`, `ARK548L2SA_DIRK_8_4_5`; the
+//! same ones ARKStep uses for ImEx at those orders). Without a mass matrix the Newton
+//! matrix is `I - gamma J`, as in CVODE, with `gamma = h a_ii` the same for every
+//! implicit stage: the system's CVODE Newton solve serves unchanged.
+
+use super::arkode_ffi as ark;
+use super::check_flag;
+use super::driver::ode_rhs;
+use super::failure::Column;
+use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint};
+use super::system::OdeSystem;
+use std::ffi::{c_int, c_void};
+use std::ptr;
+use sundials_sys::N_Vector;
+
+/// ARKStep with the ESDIRK table of `order` (3, 4 or 5).
+#[derive(Debug, Clone, Copy)]
+pub struct Arkode {
+    pub order: u32,
+}
+
+impl Arkode {
+    /// The table of an order: `Err` for one without an L-stable ESDIRK table here.
+    pub fn table(order: u32) -> Result<c_int, String> {
+        match order {
+            3 => Ok(ark::ARKODE_ARK324L2SA_DIRK_4_2_3),
+            4 => Ok(ark::ARKODE_ARK436L2SA_DIRK_6_3_4),
+            5 => Ok(ark::ARKODE_ARK548L2SA_DIRK_8_4_5),
+            _ => Err(format!("no ESDIRK table of order {order} (3, 4 or 5)")),
+        }
+    }
+}
+
+impl<S: OdeSystem> Integrator<S> for Arkode {
+    // `f` is the implicit part; there is no explicit one.
+    const CALLS: Calls = calls! { ark, ARKStep; Column::Arkode,
+    Create::Implicit { create: ark::ARKStepCreate, fi: ode_rhs::<S> },
+    Advance::Ode(ark::ARKStepEvolve, ark::ARK_NORMAL), None };
+
+    unsafe fn configure(&self, mem: Mem) -> Result<(), String> {
+        let table = Self::table(self.order)?;
+        // SAFETY: per the trait's contract. No explicit table: purely implicit.
+        let flag = unsafe { ark::ARKStepSetTableNum(mem, table, ark::ARKODE_ERK_NONE) };
+        check_flag(flag, "ARKStepSetTableNum")
+    }
+
+    unsafe fn newton_point(mem: Mem) -> RawPoint {
+        let (mut t, mut gamma) = (0.0, 0.0);
+        let [mut zpred, mut z, mut fi, mut sdata]: [N_Vector; 4] = [ptr::null_mut(); 4];
+        let mut ud: *mut c_void = ptr::null_mut();
+        // SAFETY: per the trait's contract; out-pointers valid. `zpred` is the predicted
+        // stage at `t`, where ARKLS itself would evaluate the Jacobian.
+        unsafe {
+            ark::ARKStepGetNonlinearSystemData(
+                mem, &mut t, &mut zpred, &mut z, &mut fi, &mut gamma, &mut sdata, &mut ud,
+            )
+        };
+        RawPoint {
+            t,
+            gamma,
+            y: zpred,
+            yp: ptr::null_mut(),
+        }
+    }
+
+    fn fixed_order(&self) -> u32 {
+        self.order
+    }
+}

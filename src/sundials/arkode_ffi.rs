@@ -1,0 +1,100 @@
+//! The ARKStep functions and constants drumline uses, declared by hand: `sundials-sys`
+//! 0.6.2's `arkode` feature links `libsundials_arkode` but its `wrapper.h` includes no
+//! ARKODE header, so no bindings are generated for it (see `vendor-notes.md`).
+//!
+//! Every declaration is checked against `arkode/arkode_arkstep.h` of SUNDIALS 6.4.1
+//! (Debian) and 7.1.1 (bundled): the same signatures in both (`realtype` and
+//! `sunrealtype` are `double`, `long int` is `c_long`). In 7 the `ARKStep*` names are
+//! deprecated wrappers of the `ARKode*` ones but still exported; `ARKStepSetErrHandlerFn`
+//! exists only in 6 (7 reports errors through the context's handler stack).
+
+#![allow(non_snake_case, non_upper_case_globals)]
+
+use std::ffi::{c_int, c_long, c_void};
+use sundials_sys::{sunrealtype, N_Vector, SUNContext, SUNLinearSolver, SUNMatrix};
+
+/// `ARKRhsFn`: the same signature as `CVRhsFn`.
+pub type ARKRhsFn = sundials_sys::CVRhsFn;
+
+// arkode.h: return flags (the values CVODE uses for the same conditions).
+pub const ARK_NORMAL: c_int = 1;
+pub const ARK_TOO_MUCH_WORK: c_int = -1;
+pub const ARK_TOO_MUCH_ACC: c_int = -2;
+pub const ARK_ERR_FAILURE: c_int = -3;
+pub const ARK_CONV_FAILURE: c_int = -4;
+pub const ARK_LINIT_FAIL: c_int = -5;
+pub const ARK_LSETUP_FAIL: c_int = -6;
+pub const ARK_LSOLVE_FAIL: c_int = -7;
+pub const ARK_RHSFUNC_FAIL: c_int = -8;
+pub const ARK_FIRST_RHSFUNC_ERR: c_int = -9;
+pub const ARK_REPTD_RHSFUNC_ERR: c_int = -10;
+pub const ARK_UNREC_RHSFUNC_ERR: c_int = -11;
+pub const ARK_ILL_INPUT: c_int = -22;
+pub const ARK_BAD_T: c_int = -25;
+pub const ARK_TOO_CLOSE: c_int = -27;
+
+// arkode_butcher_dirk.h / arkode_butcher_erk.h: table ids (`ARKODE_DIRKTableID`, an int
+// enum; the same numbers in 6.4.1 and 7.1.1).
+pub const ARKODE_ERK_NONE: c_int = -1;
+pub const ARKODE_ARK324L2SA_DIRK_4_2_3: c_int = 104;
+pub const ARKODE_ARK436L2SA_DIRK_6_3_4: c_int = 109;
+pub const ARKODE_ARK548L2SA_DIRK_8_4_5: c_int = 111;
+
+extern "C" {
+    pub fn ARKStepCreate(
+        fe: ARKRhsFn,
+        fi: ARKRhsFn,
+        t0: sunrealtype,
+        y0: N_Vector,
+        sunctx: SUNContext,
+    ) -> *mut c_void;
+    pub fn ARKStepFree(arkode_mem: *mut *mut c_void);
+    pub fn ARKStepSVtolerances(
+        arkode_mem: *mut c_void,
+        reltol: sunrealtype,
+        abstol: N_Vector,
+    ) -> c_int;
+    pub fn ARKStepSetUserData(arkode_mem: *mut c_void, user_data: *mut c_void) -> c_int;
+    pub fn ARKStepSetLinearSolver(
+        arkode_mem: *mut c_void,
+        ls: SUNLinearSolver,
+        a: SUNMatrix,
+    ) -> c_int;
+    pub fn ARKStepSetTableNum(arkode_mem: *mut c_void, itable: c_int, etable: c_int) -> c_int;
+    pub fn ARKStepSetMaxNumSteps(arkode_mem: *mut c_void, mxsteps: c_long) -> c_int;
+    pub fn ARKStepSetStopTime(arkode_mem: *mut c_void, tstop: sunrealtype) -> c_int;
+    pub fn ARKStepSetInitStep(arkode_mem: *mut c_void, hin: sunrealtype) -> c_int;
+    pub fn ARKStepSetMaxStep(arkode_mem: *mut c_void, hmax: sunrealtype) -> c_int;
+    #[cfg(drumline_sundials = "6")]
+    pub fn ARKStepSetErrHandlerFn(
+        arkode_mem: *mut c_void,
+        ehfun: sundials_sys::CVErrHandlerFn,
+        eh_data: *mut c_void,
+    ) -> c_int;
+    pub fn ARKStepEvolve(
+        arkode_mem: *mut c_void,
+        tout: sunrealtype,
+        yout: N_Vector,
+        tret: *mut sunrealtype,
+        itask: c_int,
+    ) -> c_int;
+    pub fn ARKStepGetDky(arkode_mem: *mut c_void, t: sunrealtype, k: c_int, dky: N_Vector)
+        -> c_int;
+    pub fn ARKStepGetNumSteps(arkode_mem: *mut c_void, nsteps: *mut c_long) -> c_int;
+    pub fn ARKStepGetNumErrTestFails(arkode_mem: *mut c_void, netfails: *mut c_long) -> c_int;
+    pub fn ARKStepGetNumNonlinSolvIters(arkode_mem: *mut c_void, nniters: *mut c_long) -> c_int;
+    pub fn ARKStepGetNumNonlinSolvConvFails(arkode_mem: *mut c_void, nnfails: *mut c_long)
+        -> c_int;
+    pub fn ARKStepGetCurrentTime(arkode_mem: *mut c_void, tcur: *mut sunrealtype) -> c_int;
+    pub fn ARKStepGetLastStep(arkode_mem: *mut c_void, hlast: *mut sunrealtype) -> c_int;
+    pub fn ARKStepGetNonlinearSystemData(
+        arkode_mem: *mut c_void,
+        tcur: *mut sunrealtype,
+        zpred: *mut N_Vector,
+        z: *mut N_Vector,
+        fi: *mut N_Vector,
+        gamma: *mut sunrealtype,
+        sdata: *mut N_Vector,
+        user_data: *mut *mut c_void,
+    ) -> c_int;
+}

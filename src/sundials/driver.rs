@@ -1,0 +1,485 @@
+//! One run of any SUNDIALS integrator: the owners, the callbacks (panic-safe), the
+//! matrix-embedded Newton solve with its Jacobian policy, and the sampling loop that
+//! spends one step budget over the whole run. An [`Integrator`] supplies only the calls
+//! that differ.
+
+use super::callback::{wide, JacobianPolicy, Outcome};
+use super::failure::{classify, Failure};
+use super::integrator::{Advance, Calls, Create, GetLong, GetReal, Integrator, Mem, RawPoint};
+use super::linsol::{EmbeddedSolve, MatrixEmbeddedSolver};
+use super::memory::{Memory, RawBox};
+use super::nvector::{slice, slice_mut, SerialVector};
+use super::system::{DaeSystem, NewtonPoint, NewtonSystem, OdeSystem};
+use super::{check_flag, version, Context};
+use std::ffi::{c_int, c_long, c_void};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+use sundials_sys::{sunrealtype, N_Vector};
+
+/// The settings every integrator takes the same way.
+#[derive(Debug, Clone, Copy)]
+pub struct Settings<'a> {
+    pub rtol: f64,
+    /// One absolute tolerance per unknown.
+    pub atol: &'a [f64],
+    /// The end of the run (also the stop time: no step goes past it).
+    pub t_end: f64,
+    /// Steps over the whole run (SUNDIALS' own limit is per call).
+    pub max_steps: u64,
+    /// 0: the integrator's own choice.
+    pub initial_step: f64,
+    /// 0: unlimited.
+    pub max_step: f64,
+}
+
+/// The integrator's counters.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Counters {
+    pub steps: u64,
+    pub error_test_failures: u64,
+    pub nonlinear_iterations: u64,
+    pub nonlinear_convergence_failures: u64,
+    pub last_order: u32,
+    pub last_step: f64,
+}
+
+/// A run that reached `t_end`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Finished {
+    pub t: f64,
+    pub y: Vec<f64>,
+    pub counters: Counters,
+}
+
+/// A run that stopped early; the samples before `t` were delivered.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stopped<E> {
+    pub t: f64,
+    pub failure: Failure<E>,
+    pub counters: Counters,
+    /// The last message SUNDIALS logged, if any.
+    pub message: Option<String>,
+}
+
+/// Receives `(t, y)` at each sample time; an error stops the run.
+pub type Sink<'a> = dyn FnMut(f64, &[f64]) -> Result<(), String> + 'a;
+
+/// What the callbacks reach through the user-data pointer (one `Box`, see [`RawBox`]).
+struct UserData<'s, S: NewtonSystem> {
+    sys: &'s mut S,
+    /// The integrator memory (for the Newton point and counters in the solve).
+    mem: Mem,
+    n: usize,
+    outcome: Outcome<S::Error>,
+    policy: JacobianPolicy,
+    calls: Calls,
+    point: unsafe fn(Mem) -> RawPoint,
+}
+
+/// Run a callback on the user data behind `ud`, catching panics, and return its code.
+///
+/// # Safety
+/// `ud` is the `UserData<S>` given to `*SetUserData`; SUNDIALS runs callbacks one at a
+/// time and the Rust side does not touch the data while a solver call runs.
+unsafe fn callback<S: NewtonSystem>(
+    ud: *mut c_void,
+    f: impl FnOnce(&mut S, usize) -> Result<(), S::Error>,
+) -> c_int {
+    // SAFETY: per the contract.
+    let data = unsafe { &mut *(ud as *mut UserData<'_, S>) };
+    let (sys, n) = (&mut *data.sys, data.n);
+    let result = catch_unwind(AssertUnwindSafe(|| f(sys, n)));
+    data.outcome.code(result)
+}
+
+/// `CVRhsFn` = `ARKRhsFn`: `ydot = f(t, y)`.
+#[rustfmt::skip]
+pub(super) unsafe extern "C" fn ode_rhs<S: OdeSystem>(t: sunrealtype, y: N_Vector, ydot: N_Vector, ud: *mut c_void) -> c_int {
+    // SAFETY: `ud` is our user data; SUNDIALS passes two distinct serial vectors of
+    // length n.
+    unsafe { callback::<S>(ud, |sys, n| sys.rhs(t, slice(y, n), slice_mut(ydot, n))) }
+}
+
+/// `IDAResFn`: `r = R(t, y, y')`.
+#[rustfmt::skip]
+pub(super) unsafe extern "C" fn dae_residual<S: DaeSystem>(t: sunrealtype, y: N_Vector, yp: N_Vector, r: N_Vector, ud: *mut c_void) -> c_int {
+    // SAFETY: `ud` is our user data; IDA passes three distinct serial vectors of length n.
+    unsafe { callback::<S>(ud, |sys, n| sys.residual(t, slice(y, n), slice(yp, n), slice_mut(r, n))) }
+}
+
+/// A `long int` counter (negative, i.e. never, read as 0).
+///
+/// # Safety
+/// `mem` is a live memory of the integrator `get` belongs to.
+unsafe fn long(get: GetLong, mem: Mem) -> i64 {
+    let mut v: c_long = 0;
+    // SAFETY: per the contract; the out-pointer is valid.
+    unsafe { get(mem, &mut v) };
+    wide(v).max(0)
+}
+
+/// A real-valued quantity (see [`long`]).
+unsafe fn real(get: GetReal, mem: Mem) -> f64 {
+    let mut v: sunrealtype = 0.0;
+    // SAFETY: as in `long`.
+    unsafe { get(mem, &mut v) };
+    v
+}
+
+impl<S: NewtonSystem> EmbeddedSolve for UserData<'_, S> {
+    fn vector_len(&self) -> usize {
+        self.n
+    }
+
+    fn setup(&mut self) -> c_int {
+        // Not called for a matrix-embedded solver (see `linsol`); if a SUNDIALS version
+        // does call it, the Jacobian is re-evaluated at the next solve.
+        self.policy.invalidate();
+        0
+    }
+
+    fn solve(&mut self, x: &mut [f64], b: &[f64]) -> c_int {
+        let (mem, n, c, point) = (self.mem, self.n, self.calls, self.point);
+        let (sys, policy) = (&mut *self.sys, &mut self.policy);
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: `mem` is the live memory whose solver call is running this solve;
+            // the getters only read it.
+            let (p, steps, failures) = unsafe {
+                let failures = long(c.get_num_nonlin_solv_conv_fails, mem)
+                    + long(c.get_num_err_test_fails, mem);
+                (point(mem), long(c.get_num_steps, mem), failures)
+            };
+            if policy.needs_evaluation(steps, failures) {
+                policy.invalidate();
+                // SAFETY: the predicted state (and rates) are serial vectors of length n
+                // that SUNDIALS does not modify during the linear solve.
+                let (y, yp) = unsafe {
+                    let yp: &[f64] = if p.yp.is_null() { &[] } else { slice(p.yp, n) };
+                    (slice(p.y, n), yp)
+                };
+                let at = NewtonPoint {
+                    t: p.t,
+                    y,
+                    yp,
+                    gamma: p.gamma,
+                };
+                sys.setup_newton(&at)?;
+                policy.evaluated(steps, failures);
+            } else if sys.factored_gamma() != Some(p.gamma) {
+                // The solution is not rescaled for a stale gamma (`scalesol` is off for
+                // this solver type): refactor for the current one exactly.
+                sys.refactor_newton(p.t, p.gamma)?;
+            }
+            x.copy_from_slice(b);
+            sys.solve_newton(x);
+            Ok(())
+        }));
+        self.outcome.code(result)
+    }
+}
+
+/// Integrate `sys` with `integrator` from `(t0, y0)` (and `yp0` for an integrator with
+/// [`Integrator::RATES`]), handing `y` to `sink` at each of `samples` (increasing; the
+/// first is `t0`, the last `t_end`).
+///
+/// Every SUNDIALS object is created and freed here, once, on every path.
+#[allow(clippy::too_many_arguments)]
+pub fn solve<S: NewtonSystem, I: Integrator<S>>(
+    integrator: &I,
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64],
+    yp0: &[f64],
+    settings: &Settings,
+    samples: impl IntoIterator<Item = f64>,
+    sink: &mut Sink,
+) -> Result<Finished, Stopped<S::Error>> {
+    let early = |failure| Stopped {
+        t: t0,
+        failure,
+        counters: Counters::default(),
+        message: None,
+    };
+    version::ensure().map_err(|e| early(Failure::Library(e)))?;
+    let internal = |e: String| early(Failure::Setup(e));
+    let n = y0.len();
+    let ctx = Context::new().map_err(internal)?;
+    let mut y = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
+    let mut yp = match I::RATES {
+        true => Some(SerialVector::from_slice(&ctx, yp0).map_err(internal)?),
+        false => None,
+    };
+    let atol = SerialVector::from_slice(&ctx, settings.atol).map_err(internal)?;
+    // Declared before the solver and memory that hold its pointer: dropped after them.
+    let mut data = RawBox::new(UserData {
+        sys,
+        mem: ptr::null_mut(),
+        n,
+        outcome: Outcome::default(),
+        policy: JacobianPolicy::default(),
+        calls: I::CALLS,
+        point: I::newton_point,
+    });
+    // SAFETY: the content is the boxed data, valid until `data` drops (after `solver`
+    // and `mem`); only SUNDIALS uses it while a solver call runs.
+    let solver = unsafe { MatrixEmbeddedSolver::new(&ctx, data.as_ptr()) }.map_err(internal)?;
+    let yp_raw = yp.as_ref().map_or(ptr::null_mut(), |v| v.as_raw());
+    let configure_failed = |e: String| {
+        let msg = ctx.take_message().unwrap_or_default();
+        early(Failure::Configure(format!("{e}: {msg}")))
+    };
+    // Declared last, so freed first. SAFETY: a live context; the vectors are live and of
+    // length n (SUNDIALS copies them).
+    let mem =
+        unsafe { create(&I::CALLS, &ctx, t0, y.as_raw(), yp_raw) }.map_err(configure_failed)?;
+    let m = mem.as_raw();
+    // SAFETY: `m` is live and idle; the user data and solver outlive `mem`;
+    // matrix-embedded means a NULL matrix.
+    unsafe {
+        (*data.as_ptr()).mem = m;
+        configure(integrator, m, &atol, &data, &solver, settings)
+    }
+    .map_err(configure_failed)?;
+    let mut run = Run {
+        integrator,
+        mem: m,
+        y: &mut y,
+        yp: yp.as_mut(),
+        data: &mut data,
+    };
+    let result = sample(&mut run, &ctx, t0, y0, settings, samples, sink);
+    drop(mem);
+    drop(solver);
+    result
+}
+
+/// Create the memory as `c` says and give it the system and the initial state.
+///
+/// # Safety
+/// `y` (and `yp` for [`Create::Dae`]) are live serial vectors of the system's length;
+/// the callbacks in `c` are for the system behind the user data set later.
+unsafe fn create<'c>(
+    c: &Calls,
+    ctx: &'c Context,
+    t0: f64,
+    y: N_Vector,
+    yp: N_Vector,
+) -> Result<Memory<'c>, String> {
+    let init = |flag| check_flag(flag, &format!("{}Init", c.prefix));
+    // SAFETY: a live context; the create calls return NULL or a fresh memory of the
+    // integrator of `c` (which `Memory` then owns); SUNDIALS copies the vectors.
+    unsafe {
+        match c.create {
+            Create::Ode {
+                create,
+                lmm,
+                init: f,
+                rhs,
+            } => {
+                let mem = Memory::new(ctx, create(lmm, ctx.as_raw()), c)?;
+                init(f(mem.as_raw(), Some(rhs), t0, y)).map(|()| mem)
+            }
+            Create::Dae {
+                create,
+                init: f,
+                residual,
+            } => {
+                let mem = Memory::new(ctx, create(ctx.as_raw()), c)?;
+                init(f(mem.as_raw(), Some(residual), t0, y, yp)).map(|()| mem)
+            }
+            Create::Implicit { create, fi } => {
+                Memory::new(ctx, create(None, Some(fi), t0, y, ctx.as_raw()), c)
+            }
+        }
+    }
+}
+
+/// The set-calls, in order, stopping at the first failure.
+///
+/// # Safety
+/// As at the call in [`solve`].
+unsafe fn configure<S: NewtonSystem, I: Integrator<S>>(
+    integrator: &I,
+    m: Mem,
+    atol: &SerialVector,
+    data: &RawBox<UserData<S>>,
+    solver: &MatrixEmbeddedSolver,
+    settings: &Settings,
+) -> Result<(), String> {
+    let c = I::CALLS;
+    let call = |flag: c_int, name: &str| check_flag(flag, &format!("{}{name}", c.prefix));
+    // SAFETY: per the contract of this function.
+    unsafe {
+        call(
+            (c.sv_tolerances)(m, settings.rtol, atol.as_raw()),
+            "SVtolerances",
+        )?;
+        call(
+            (c.set_user_data)(m, data.as_ptr() as *mut c_void),
+            "SetUserData",
+        )?;
+        let ls = solver.as_raw();
+        call(
+            (c.set_linear_solver)(m, ls, ptr::null_mut()),
+            "SetLinearSolver",
+        )?;
+        integrator.configure(m)?;
+        call((c.set_stop_time)(m, settings.t_end), "SetStopTime")?;
+        if settings.initial_step > 0.0 {
+            call((c.set_init_step)(m, settings.initial_step), "SetInitStep")?;
+        }
+        if settings.max_step > 0.0 {
+            call((c.set_max_step)(m, settings.max_step), "SetMaxStep")?;
+        }
+    }
+    Ok(())
+}
+
+/// A live, configured run between solver calls. Every method takes `&mut self` or
+/// `&self`, and the solver call itself is [`Run::advance`] (`&mut self`), so no callback
+/// runs while another method reads the memory or the user data.
+struct Run<'r, 's, 'c, S: NewtonSystem, I> {
+    integrator: &'r I,
+    mem: Mem,
+    y: &'r mut SerialVector<'c>,
+    yp: Option<&'r mut SerialVector<'c>>,
+    data: &'r mut RawBox<UserData<'s, S>>,
+}
+
+impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
+    fn yp_raw(&self) -> N_Vector {
+        self.yp.as_ref().map_or(ptr::null_mut(), |v| v.as_raw())
+    }
+
+    fn counters(&self) -> Counters {
+        let (c, m) = (I::CALLS, self.mem);
+        // SAFETY: the memory is live and no solver call is running (see `Run`).
+        unsafe {
+            Counters {
+                steps: long(c.get_num_steps, m) as u64,
+                error_test_failures: long(c.get_num_err_test_fails, m) as u64,
+                nonlinear_iterations: long(c.get_num_nonlin_solv_iters, m) as u64,
+                nonlinear_convergence_failures: long(c.get_num_nonlin_solv_conv_fails, m) as u64,
+                last_order: match c.get_last_order {
+                    Some(get) => {
+                        let mut q: c_int = 0;
+                        get(m, &mut q);
+                        q.max(0) as u32
+                    }
+                    None => self.integrator.fixed_order(),
+                },
+                last_step: real(c.get_last_step, m),
+            }
+        }
+    }
+
+    fn advance(&mut self, tout: f64, t_reached: &mut f64) -> c_int {
+        let yp = self.yp_raw();
+        // SAFETY: the memory is live; the vectors are live, of length n, exclusively
+        // borrowed through `self`; the callbacks' data outlives the call and the Rust
+        // side does not touch it meanwhile (`&mut self`).
+        unsafe {
+            match I::CALLS.advance {
+                Advance::Ode(solve, itask) => {
+                    solve(self.mem, tout, self.y.as_raw(), t_reached, itask)
+                }
+                Advance::Dae(solve, itask) => {
+                    solve(self.mem, tout, t_reached, self.y.as_raw(), yp, itask)
+                }
+            }
+        }
+    }
+
+    /// `y` (and `y'`) at `tout`, which lies within the last step.
+    fn interpolate(&mut self, tout: f64) -> c_int {
+        let get_dky = I::CALLS.get_dky;
+        // SAFETY: the memory is live and idle; the vectors are live, of length n,
+        // exclusively borrowed through `self`.
+        unsafe {
+            let flag = get_dky(self.mem, tout, 0, self.y.as_raw());
+            match &self.yp {
+                Some(yp) if flag >= 0 => get_dky(self.mem, tout, 1, yp.as_raw()),
+                _ => flag,
+            }
+        }
+    }
+
+    fn set_max_num_steps(&mut self, steps: u64) {
+        let steps = steps.min(c_long::MAX as u64) as c_long;
+        // SAFETY: the memory is live and idle.
+        unsafe { (I::CALLS.set_max_num_steps)(self.mem, steps) };
+    }
+
+    fn outcome(&mut self) -> &Outcome<S::Error> {
+        // SAFETY: no solver call is running (`advance` needs `&mut self`).
+        &unsafe { self.data.get() }.outcome
+    }
+}
+
+/// Deliver `y0` at `t0`, then the solution at each later sample time, spending at most
+/// `settings.max_steps` steps over the whole run.
+fn sample<S: NewtonSystem, I: Integrator<S>>(
+    run: &mut Run<'_, '_, '_, S, I>,
+    ctx: &Context,
+    t0: f64,
+    y0: &[f64],
+    settings: &Settings,
+    samples: impl IntoIterator<Item = f64>,
+    sink: &mut Sink,
+) -> Result<Finished, Stopped<S::Error>> {
+    let mut t_reached = t0;
+    for tout in samples {
+        if tout > t0 {
+            let c = I::CALLS;
+            // SAFETY: the memory is live and idle.
+            let (steps, tcur) = unsafe {
+                (
+                    long(c.get_num_steps, run.mem),
+                    real(c.get_current_time, run.mem),
+                )
+            };
+            let remaining = settings.max_steps.saturating_sub(steps as u64);
+            let flag = if remaining == 0 && tout > tcur {
+                None
+            } else if remaining == 0 {
+                // Within the last step: interpolate, as the solver itself would.
+                t_reached = tout;
+                Some(run.interpolate(tout))
+            } else {
+                run.set_max_num_steps(remaining);
+                Some(run.advance(tout, &mut t_reached))
+            };
+            let failure = match flag {
+                None => Some(Failure::TooMuchWork),
+                Some(f) if f < 0 => Some(classify(I::CALLS.column, f, run.outcome())),
+                Some(_) => None,
+            };
+            if let Some(failure) = failure {
+                return Err(Stopped {
+                    t: t_reached,
+                    failure,
+                    counters: run.counters(),
+                    message: ctx.take_message(),
+                });
+            }
+        }
+        let (t, values) = if tout > t0 {
+            (t_reached, run.y.as_slice())
+        } else {
+            (t0, y0)
+        };
+        if let Err(e) = sink(t, values) {
+            return Err(Stopped {
+                t,
+                failure: Failure::Output(e),
+                counters: run.counters(),
+                message: None,
+            });
+        }
+    }
+    Ok(Finished {
+        t: t_reached,
+        y: run.y.as_slice().to_vec(),
+        counters: run.counters(),
+    })
+}

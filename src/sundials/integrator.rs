@@ -1,0 +1,186 @@
+//! The per-integrator trait: what CVODE, IDA and ARKODE do differently. Everything else
+//! (owners, callbacks, the embedded linear solve, failures, the sampling loop) is shared,
+//! in [`super::driver`].
+
+use super::failure::Column;
+use super::system::NewtonSystem;
+use std::ffi::{c_int, c_long, c_void};
+use sundials_sys::{sunrealtype, N_Vector, SUNContext, SUNLinearSolver, SUNMatrix};
+
+/// An integrator memory (`void *` in SUNDIALS).
+pub type Mem = *mut c_void;
+pub type GetLong = unsafe extern "C" fn(Mem, *mut c_long) -> c_int;
+pub type GetReal = unsafe extern "C" fn(Mem, *mut sunrealtype) -> c_int;
+pub type SetReal = unsafe extern "C" fn(Mem, sunrealtype) -> c_int;
+pub type GetInt = unsafe extern "C" fn(Mem, *mut c_int) -> c_int;
+
+/// `CVRhsFn` = `ARKRhsFn`, without the `Option`.
+pub type RhsFn = unsafe extern "C" fn(sunrealtype, N_Vector, N_Vector, *mut c_void) -> c_int;
+/// `IDAResFn`, without the `Option`.
+pub type ResFn =
+    unsafe extern "C" fn(sunrealtype, N_Vector, N_Vector, N_Vector, *mut c_void) -> c_int;
+
+/// How an integrator's memory is made and given the system and the initial state.
+#[derive(Clone, Copy)]
+pub enum Create {
+    /// `CVodeCreate(lmm, ctx)`, then `CVodeInit(mem, f, t0, y0)`.
+    Ode {
+        create: unsafe extern "C" fn(c_int, SUNContext) -> Mem,
+        lmm: c_int,
+        init: unsafe extern "C" fn(Mem, sundials_sys::CVRhsFn, sunrealtype, N_Vector) -> c_int,
+        rhs: RhsFn,
+    },
+    /// `IDACreate(ctx)`, then `IDAInit(mem, res, t0, yy0, yp0)`.
+    Dae {
+        create: unsafe extern "C" fn(SUNContext) -> Mem,
+        init: unsafe extern "C" fn(
+            Mem,
+            sundials_sys::IDAResFn,
+            sunrealtype,
+            N_Vector,
+            N_Vector,
+        ) -> c_int,
+        residual: ResFn,
+    },
+    /// `ARKStepCreate(fe, fi, t0, y0, ctx)` with an implicit part `fi` only.
+    Implicit {
+        create: unsafe extern "C" fn(
+            sundials_sys::CVRhsFn,
+            sundials_sys::CVRhsFn,
+            sunrealtype,
+            N_Vector,
+            SUNContext,
+        ) -> Mem,
+        fi: RhsFn,
+    },
+}
+
+/// An integrator's solve call (to `tout`, normal mode), with its normal-mode `itask`.
+#[derive(Clone, Copy)]
+pub enum Advance {
+    /// `CVode`, `ARKStepEvolve`: `(mem, tout, yout, &tret, itask)`.
+    Ode(
+        unsafe extern "C" fn(Mem, sunrealtype, N_Vector, *mut sunrealtype, c_int) -> c_int,
+        c_int,
+    ),
+    /// `IDASolve`: `(mem, tout, &tret, yy, yp, itask)`.
+    Dae(
+        unsafe extern "C" fn(
+            Mem,
+            sunrealtype,
+            *mut sunrealtype,
+            N_Vector,
+            N_Vector,
+            c_int,
+        ) -> c_int,
+        c_int,
+    ),
+}
+
+/// The calls every integrator has, with the same signature, under its own prefix
+/// (`CVode`, `IDA`, `ARKStep`): built by [`calls!`].
+#[derive(Clone, Copy)]
+pub struct Calls {
+    /// The prefix, for error messages (`CVodeSetMaxStep failed ...`).
+    pub prefix: &'static str,
+    pub sv_tolerances: unsafe extern "C" fn(Mem, sunrealtype, N_Vector) -> c_int,
+    pub set_user_data: unsafe extern "C" fn(Mem, *mut c_void) -> c_int,
+    pub set_linear_solver: unsafe extern "C" fn(Mem, SUNLinearSolver, SUNMatrix) -> c_int,
+    pub set_max_num_steps: unsafe extern "C" fn(Mem, c_long) -> c_int,
+    pub set_stop_time: SetReal,
+    pub set_init_step: SetReal,
+    pub set_max_step: SetReal,
+    pub get_num_steps: GetLong,
+    pub get_num_err_test_fails: GetLong,
+    pub get_num_nonlin_solv_iters: GetLong,
+    pub get_num_nonlin_solv_conv_fails: GetLong,
+    pub get_current_time: GetReal,
+    pub get_last_step: GetReal,
+    pub get_dky: unsafe extern "C" fn(Mem, sunrealtype, c_int, N_Vector) -> c_int,
+    pub free: unsafe extern "C" fn(*mut Mem),
+    /// Which column of the flag table its return flags are in.
+    pub column: Column,
+    /// Creating and initialising the memory.
+    pub create: Create,
+    /// The solve call.
+    pub advance: Advance,
+    /// `*GetLastOrder` of a variable-order method (`None`: a fixed order, see
+    /// [`Integrator::fixed_order`]).
+    pub get_last_order: Option<GetInt>,
+    /// SUNDIALS 6: the per-memory error handler (7 has one on the context).
+    #[cfg(drumline_sundials = "6")]
+    pub set_err_handler_fn:
+        unsafe extern "C" fn(Mem, sundials_sys::CVErrHandlerFn, *mut c_void) -> c_int,
+}
+
+/// The [`Calls`] of the integrator whose functions are `$module::$prefix*`, with the
+/// calls whose names do not follow the pattern.
+macro_rules! calls {
+    ($module:ident, $prefix:ident; $column:expr, $create:expr, $advance:expr, $last_order:expr) => {
+        paste::paste! {
+            $crate::sundials::integrator::Calls {
+                prefix: stringify!($prefix),
+                column: $column,
+                create: $create,
+                advance: $advance,
+                get_last_order: $last_order,
+                sv_tolerances: $module::[<$prefix SVtolerances>],
+                set_user_data: $module::[<$prefix SetUserData>],
+                set_linear_solver: $module::[<$prefix SetLinearSolver>],
+                set_max_num_steps: $module::[<$prefix SetMaxNumSteps>],
+                set_stop_time: $module::[<$prefix SetStopTime>],
+                set_init_step: $module::[<$prefix SetInitStep>],
+                set_max_step: $module::[<$prefix SetMaxStep>],
+                get_num_steps: $module::[<$prefix GetNumSteps>],
+                get_num_err_test_fails: $module::[<$prefix GetNumErrTestFails>],
+                get_num_nonlin_solv_iters: $module::[<$prefix GetNumNonlinSolvIters>],
+                get_num_nonlin_solv_conv_fails: $module::[<$prefix GetNumNonlinSolvConvFails>],
+                get_current_time: $module::[<$prefix GetCurrentTime>],
+                get_last_step: $module::[<$prefix GetLastStep>],
+                get_dky: $module::[<$prefix GetDky>],
+                free: $module::[<$prefix Free>],
+                #[cfg(drumline_sundials = "6")]
+                set_err_handler_fn: $module::[<$prefix SetErrHandlerFn>],
+            }
+        }
+    };
+}
+pub(crate) use calls;
+
+/// The Newton point as SUNDIALS hands it out (vectors it owns; `yp` NULL for an ODE).
+#[derive(Debug, Clone, Copy)]
+pub struct RawPoint {
+    pub t: sunrealtype,
+    pub gamma: sunrealtype,
+    pub y: N_Vector,
+    pub yp: N_Vector,
+}
+
+/// One SUNDIALS integrator for systems `S`, as the shared driver sees it.
+///
+/// The contract of every method (its `# Safety`): `mem` is a live memory of this
+/// integrator, made as [`Calls::create`] says; the vectors
+/// are live serial vectors of the system's length; no other call on `mem` is running
+/// except where a method says it is called from inside one (`newton_point`).
+pub trait Integrator<S: NewtonSystem> {
+    const CALLS: Calls;
+    /// Does it integrate `y'` alongside `y` (IDA)? Then the driver keeps a second vector.
+    const RATES: bool = matches!(Self::CALLS.advance, Advance::Dae(..));
+
+    /// The method's own settings (order, table, stability-limit detection).
+    ///
+    /// # Safety
+    /// See the trait.
+    unsafe fn configure(&self, mem: Mem) -> Result<(), String>;
+    /// The Newton point of the nonlinear solve in progress (called from inside the
+    /// linear solve).
+    ///
+    /// # Safety
+    /// See the trait.
+    unsafe fn newton_point(mem: Mem) -> RawPoint;
+
+    /// The order of a fixed-order method.
+    fn fixed_order(&self) -> u32 {
+        0
+    }
+}

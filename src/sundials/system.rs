@@ -1,0 +1,46 @@
+//! What the layer asks of the equations it integrates. The layer knows nothing of the
+//! cable: the crate's first-order system implements these traits (in the solver module).
+
+/// An error returned by a callback.
+pub trait CallbackError: Clone + std::fmt::Debug {
+    /// Can a smaller step cure it? SUNDIALS then retries the step (return code 1);
+    /// otherwise the run stops (-1).
+    fn is_recoverable(&self) -> bool;
+}
+
+/// Where the integrator asks for a Newton matrix: the predicted state (and rates, for
+/// IDA) at the time of the nonlinear solve, and `gamma` (CVODE, ARKODE: `I - gamma J`)
+/// or `cj` (IDA: `dR/dy + cj dR/dy'`).
+#[derive(Debug, Clone, Copy)]
+pub struct NewtonPoint<'a> {
+    pub t: f64,
+    pub y: &'a [f64],
+    /// The predicted `y'` (IDA); empty for an ODE.
+    pub yp: &'a [f64],
+    pub gamma: f64,
+}
+
+/// The Newton systems of an implicit method, solved by the system itself: the layer
+/// attaches a matrix-embedded linear solver that calls these.
+pub trait NewtonSystem {
+    type Error: CallbackError;
+    /// Evaluate the Jacobian at `point` and factor the Newton matrix for `point.gamma`.
+    fn setup_newton(&mut self, point: &NewtonPoint<'_>) -> Result<(), Self::Error>;
+    /// Refactor for a new `gamma` with the Jacobian of the last set-up.
+    fn refactor_newton(&mut self, t: f64, gamma: f64) -> Result<(), Self::Error>;
+    /// The `gamma` of the current factorisation, if any.
+    fn factored_gamma(&self) -> Option<f64>;
+    /// `b <- A^{-1} b` with the current factorisation.
+    fn solve_newton(&mut self, b: &mut [f64]);
+}
+
+/// An explicit ODE `y' = f(t, y)` (CVODE; ARKODE with `f` as its implicit part).
+pub trait OdeSystem: NewtonSystem {
+    fn rhs(&mut self, t: f64, y: &[f64], ydot: &mut [f64]) -> Result<(), Self::Error>;
+}
+
+/// An implicit system `R(t, y, y') = 0` (IDA).
+pub trait DaeSystem: NewtonSystem {
+    fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64])
+        -> Result<(), Self::Error>;
+}

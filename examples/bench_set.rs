@@ -95,7 +95,7 @@ struct Args {
 
 fn parse_args() -> Args {
     let mut a = Args {
-        methods: vec![Method::Rk45, Method::Cvode, Method::Ida],
+        methods: Method::ALL.to_vec(),
         cases: vec![],
         sets: vec![],
         skip_slow: false,
@@ -108,7 +108,12 @@ fn parse_args() -> Args {
             _ => {
                 let v = it.next().unwrap_or_else(|| panic!("{k} needs a value"));
                 match k.as_str() {
-                    "--methods" => a.methods = v.split(',').map(parse_method).collect(),
+                    "--methods" => {
+                        a.methods = v
+                            .split(',')
+                            .map(|m| m.parse().unwrap_or_else(|e| panic!("{e}")))
+                            .collect()
+                    }
                     "--cases" => a.cases = v.split(',').map(str::to_string).collect(),
                     "--set" => a.sets.push(v),
                     "--ref-dir" => a.ref_dir = PathBuf::from(v),
@@ -150,7 +155,7 @@ fn run(case: &Case) -> Run {
     let y0 = model.initial_state();
     let mut sys = FirstOrderSystem::new(&model);
     let mut rec = Recorder::default();
-    let mut integrator: Box<dyn Integrator> = integrator_for(case.solver.method).expect("method");
+    let mut integrator: Box<dyn Integrator> = integrator_for(case.solver.method);
     let start = Instant::now();
     let r = integrator.integrate(
         &mut sys,
@@ -189,7 +194,6 @@ fn run(case: &Case) -> Run {
 /// The reference run of a case, from the cache or computed (and cached).
 fn reference(bench: &BenchCase, text: &str, dir: &Path) -> (Vec<f64>, Vec<Vec<f64>>) {
     let (method, rtol) = bench.reference;
-    let method = method.name();
     let stem = Path::new(bench.file).file_stem().unwrap().to_string_lossy();
     let path = dir.join(format!("{stem}-{method}-{rtol:e}.json"));
     if let Ok(s) = std::fs::read_to_string(&path) {
@@ -236,15 +240,6 @@ fn error(run: &Run, reference: &(Vec<f64>, Vec<Vec<f64>>)) -> f64 {
     diff / amplitude
 }
 
-fn parse_method(s: &str) -> Method {
-    match s {
-        "rk45" => Method::Rk45,
-        "cvode" => Method::Cvode,
-        "ida" => Method::Ida,
-        _ => panic!("unknown method {s}"),
-    }
-}
-
 fn main() {
     let args = parse_args();
     println!(
@@ -259,9 +254,7 @@ fn main() {
         let reference = reference(bench, &text, &args.ref_dir);
         let stem = Path::new(bench.file).file_stem().unwrap().to_string_lossy();
         for &method in &args.methods {
-            let method_enum = method;
-            let method = method.name();
-            if args.skip_slow && method_enum == Method::Rk45 && bench.rk45_slow {
+            if args.skip_slow && method == Method::Rk45 && bench.rk45_slow {
                 println!("| {stem} | {method} | | | | | | skipped (slow) |");
                 continue;
             }

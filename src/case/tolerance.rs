@@ -235,7 +235,8 @@ pub fn derive(case: &Case, rtol: f64) -> DerivedTolerances {
     } else {
         (hbar / (l * (case.end.mass + rho * l / 3.0))).sqrt()
     };
-    let rate = omega + lengths.max_speed / lengths.min;
+    // A validated case keeps its length positive; the guard keeps the rate finite anyway.
+    let rate = omega + lengths.max_speed / lengths.min.max(f64::MIN_POSITIVE);
     reasons.push(format!(
         "rates: slowest transverse frequency {} rad/s ({}) + transport |l'| / l_min = {} 1/s",
         short(omega),

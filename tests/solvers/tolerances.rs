@@ -33,7 +33,6 @@ fn run(case: &Case) -> (Recorder, Stats, CableModel) {
     let mut sys = FirstOrderSystem::new(&model);
     let mut rec = Recorder::default();
     let stats = integrator_for(case.solver.method)
-        .expect("method")
         .integrate(
             &mut sys,
             0.0,

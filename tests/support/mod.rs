@@ -66,6 +66,7 @@ pub fn paper_case() -> Case {
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: true,
+            ..SolverOptions::default()
         },
         output: Output {
             interval: 1e-3,
@@ -173,6 +174,7 @@ pub fn solver_options(method: Method, t_end: f64) -> SolverOptions {
         initial_step: 0.0,
         max_step: 0.0,
         stab_lim_det: false,
+        ..SolverOptions::default()
     }
 }
 
@@ -391,6 +393,7 @@ pub fn fluid_case(
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: false,
+            ..SolverOptions::default()
         },
         output: Output {
             interval: 0.01,

@@ -12,7 +12,7 @@
 //!
 //! The adapter owns all scratch space, so no evaluation allocates.
 
-use crate::banded::{Banded, BandedLu, Singular};
+use crate::banded::{Banded, BandedLdl, BandedLu, Singular};
 
 /// The banded Jacobian blocks of `R_p = M p' + h`: `M = dR_p/dp'`, `C = dR_p/dp`,
 /// `K = dR_p/dq` (including `d(M p')/dq` when the mass depends on `q`).
@@ -39,6 +39,23 @@ impl JacobianBlocks {
     }
 }
 
+/// What the adapter may assume about `M` so that it factors it only when it changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MassStructure {
+    /// Non-singular, any dependence on `(t, q)`: assembled and LU-factored (with partial
+    /// pivoting) at every evaluation.
+    General,
+    /// Symmetric positive definite, any dependence on `(t, q)`: assembled and
+    /// `L D L^T`-factored at every evaluation.
+    SymmetricPositiveDefinite,
+    /// Symmetric positive definite and `M(t) = s(t) M_1 + E` with constant `M_1`, `E`
+    /// ([`SecondOrderProblem::mass_parts`]) and `s(t) > 0`
+    /// ([`SecondOrderProblem::mass_scale`]). The factorisation of `M_1 + E / s` is kept; when
+    /// `s` changes only its rows from the first non-zero row of `E` on are refactored (an end
+    /// mass is on the last unknowns), and solutions are divided by `s`.
+    Scaled,
+}
+
 /// A banded second-order mechanical system. Implementations are pure functions of their
 /// arguments (`&self`): no solver types, no hidden state.
 pub trait SecondOrderProblem {
@@ -52,6 +69,19 @@ pub trait SecondOrderProblem {
     fn mass(&self, t: f64, q: &[f64], m: &mut Banded);
     /// The three blocks at `(t, q, p, p')`. Overwrites `jac`.
     fn jacobian(&self, t: f64, q: &[f64], p: &[f64], pdot: &[f64], jac: &mut JacobianBlocks);
+    /// How `M` depends on `(t, q)` (the default assumes nothing).
+    fn mass_structure(&self) -> MassStructure {
+        MassStructure::General
+    }
+    /// `M_1` and `E` of [`MassStructure::Scaled`] (overwrites both; not called otherwise).
+    fn mass_parts(&self, m1: &mut Banded, e: &mut Banded) {
+        m1.set_zero();
+        e.set_zero();
+    }
+    /// `s(t)` of [`MassStructure::Scaled`] (not called otherwise).
+    fn mass_scale(&self, _t: f64) -> f64 {
+        1.0
+    }
     /// A human-readable name of unknown `i` of `q` (for error messages).
     fn coordinate_name(&self, i: usize) -> String {
         format!("q[{i}]")
@@ -108,12 +138,112 @@ enum Factored {
     },
 }
 
+/// The factorisation of `M` and what it is valid for.
+enum MassSolver {
+    /// Refactored at every evaluation.
+    General(BandedLu),
+    SymmetricPositiveDefinite(BandedLdl),
+    /// `M(t) = s (M_1 + E / s)`: `unit` holds `M_1 + E / s` for the factored `s`.
+    Scaled {
+        m1: Banded,
+        e: Banded,
+        /// First row in which `E` has a non-zero entry (`nq` if none).
+        tail: usize,
+        unit: Banded,
+        ldl: BandedLdl,
+        /// The `s` of the current factorisation (`None` before the first).
+        scale: Option<f64>,
+    },
+}
+
+impl MassSolver {
+    fn new(problem: &dyn SecondOrderProblem, template: &Banded) -> Self {
+        match problem.mass_structure() {
+            MassStructure::General => Self::General(BandedLu::new_for(template)),
+            MassStructure::SymmetricPositiveDefinite => {
+                Self::SymmetricPositiveDefinite(BandedLdl::new_for(template))
+            }
+            MassStructure::Scaled => {
+                let mut m1 = template.clone();
+                let mut e = template.clone();
+                problem.mass_parts(&mut m1, &mut e);
+                let (n, bw) = (template.n(), template.kl());
+                let tail = (0..n)
+                    .find(|&i| (i.saturating_sub(bw)..=i).any(|j| e.get(i, j) != 0.0))
+                    .unwrap_or(n);
+                Self::Scaled {
+                    unit: m1.clone(),
+                    m1,
+                    e,
+                    tail,
+                    ldl: BandedLdl::new_for(template),
+                    scale: None,
+                }
+            }
+        }
+    }
+
+    /// `b <- M(t, q)^{-1} b`, factoring only what changed (`m` is scratch for assembly).
+    fn solve(
+        &mut self,
+        problem: &dyn SecondOrderProblem,
+        t: f64,
+        q: &[f64],
+        m: &mut Banded,
+        b: &mut [f64],
+    ) -> Result<(), Singular> {
+        match self {
+            Self::General(lu) => {
+                problem.mass(t, q, m);
+                lu.factor(m)?;
+                lu.solve_in_place(b);
+            }
+            Self::SymmetricPositiveDefinite(ldl) => {
+                problem.mass(t, q, m);
+                ldl.factor(m)?;
+                ldl.solve_in_place(b);
+            }
+            Self::Scaled {
+                m1,
+                e,
+                tail,
+                unit,
+                ldl,
+                scale,
+            } => {
+                let s = problem.mass_scale(t);
+                if *scale != Some(s) {
+                    // Rows before `tail` do not depend on `s`: factor them once.
+                    let first = if scale.is_none() { 0 } else { *tail };
+                    let n = unit.n();
+                    let bw = unit.kl();
+                    // Only the lower band is read by the factorisation.
+                    for i in *tail..n {
+                        for j in i.saturating_sub(bw)..=i {
+                            unit.set(i, j, m1.get(i, j) + e.get(i, j) / s);
+                        }
+                    }
+                    *scale = None;
+                    ldl.factor_from(unit, first)?;
+                    *scale = Some(s);
+                }
+                ldl.solve_in_place(b);
+                for v in b.iter_mut() {
+                    *v /= s;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// First-order forms of a [`SecondOrderProblem`], with all scratch space.
 pub struct FirstOrderSystem<'a> {
     problem: &'a dyn SecondOrderProblem,
     nq: usize,
+    /// Scratch for assembling `M` (the residual, and the refactored mass structures).
     m: Banded,
-    m_lu: BandedLu,
+    mass_solver: MassSolver,
     jac: JacobianBlocks,
     newton: Banded,
     newton_lu: BandedLu,
@@ -129,14 +259,13 @@ impl<'a> FirstOrderSystem<'a> {
         let nq = problem.nq();
         let b = problem.half_bandwidth();
         let m = Banded::zeros(nq, b, b);
-        let m_lu = BandedLu::new_for(&m);
         Self {
             problem,
             nq,
             newton: m.clone(),
             newton_lu: BandedLu::new_for(&m),
+            mass_solver: MassSolver::new(problem, &m),
             m,
-            m_lu,
             jac: JacobianBlocks::zeros(nq, b),
             factored: Factored::None,
             h: vec![0.0; nq],
@@ -196,19 +325,16 @@ impl<'a> FirstOrderSystem<'a> {
         self.check_finite("state", t, p, self.nq)?;
         self.problem.forces(t, q, p, &mut self.h);
         self.check_finite("force", t, &self.h, 0)?;
-        self.problem.mass(t, q, &mut self.m);
-        self.m_lu
-            .factor(&self.m)
+        for (a, h) in self.pdot.iter_mut().zip(&self.h) {
+            *a = -h;
+        }
+        self.mass_solver
+            .solve(self.problem, t, q, &mut self.m, &mut self.pdot)
             .map_err(|source| EvalError::Singular {
                 what: "mass matrix",
                 t,
                 source,
-            })?;
-        for (a, h) in self.pdot.iter_mut().zip(&self.h) {
-            *a = -h;
-        }
-        self.m_lu.solve_in_place(&mut self.pdot);
-        Ok(())
+            })
     }
 
     /// `ydot = f(t, y) = (p, -M^{-1} h)`.

@@ -38,6 +38,19 @@ pub fn evaluate(strain: Strain, h: f64, k: f64, s: &Vector3<f64>) -> ElasticPoin
     }
 }
 
+/// The internal force `dphi/ds` alone (the right-hand side needs neither the energy nor the
+/// tangent): the same arithmetic as [`evaluate`]'s `force`.
+#[inline]
+pub fn force(strain: Strain, h: f64, k: f64, s: &Vector3<f64>) -> Vector3<f64> {
+    match strain {
+        Strain::Nonlinear => {
+            let eps = s.x + 0.5 * s.norm_squared();
+            h * s + k * eps * Vector3::new(1.0 + s.x, s.y, s.z)
+        }
+        Strain::Linear => h * s + Vector3::new(k * s.x, 0.0, 0.0),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -47,6 +60,7 @@ mod tests {
         let s = Vector3::new(0.013, -0.21, 0.07);
         for strain in [Strain::Nonlinear, Strain::Linear] {
             let p = evaluate(strain, 100.0, 1e4, &s);
+            assert_eq!(force(strain, 100.0, 1e4, &s), p.force);
             let d = 1e-6;
             for j in 0..3 {
                 let mut sp = s;

@@ -186,34 +186,49 @@ impl FluidModel {
         Vector3::new(ek.ddl, 0.0, 0.0) + (2.0 * pt.beta) * dp + pt.gamma * g.s
     }
 
-    /// Total drag per unit length `f_DN + f_DT` at a point.
-    #[inline]
-    fn drag_force(&self, g: &Tangent, vr: &Vector3<f64>) -> Vector3<f64> {
-        let vt = g.t * g.t.dot(vr);
-        let vn = vr - vt;
-        self.drag(&vn, Component::Normal).0 + self.drag(&vt, Component::Tangential).0
-    }
-
     /// Contribution to `R_p` of the element's nodes, everything except `M_f p'`
     /// (i.e. `-Q_drag` plus the added-mass terms that do not multiply `p'`).
+    ///
+    /// The hot loop of a fluid case: everything constant over the element is computed once,
+    /// and the projections use `a a^T / |a|^2` (`= t t^T`) so that no square root or
+    /// projector matrix is needed for the tangent.
     pub fn element_forces(&self, ek: &ElementKinematics) -> [Vector3<f64>; 2] {
-        let g = Tangent::of(ek);
+        let h = ek.width();
+        let s = ek.d_xi();
+        let a = Vector3::x() + s / ek.l;
+        let inv_a2 = 1.0 / a.norm_squared();
+        let dp = (ek.p[1] - ek.p[0]) / h;
+        let rate = ek.dl / ek.l;
+        let gamma_rate = ek.ddl / ek.l - 2.0 * ek.dl * ek.dl / (ek.l * ek.l);
         let mut r = [Vector3::zeros(); 2];
         for (tau, w) in GAUSS3 {
-            let pt = self.point(ek, tau, w);
-            let b = Self::transport_acceleration(ek, &g, &pt);
-            let load = self.added_mass * (g.proj * b) - self.drag_force(&g, &pt.vr);
-            r[0] += (pt.weight * pt.n[0]) * load;
-            r[1] += (pt.weight * pt.n[1]) * load;
+            let xi = ek.xi(tau);
+            let [na, nb] = ElementKinematics::shape(tau);
+            let beta = rate * (1.0 - xi);
+            let v = Vector3::new(ek.dl, 0.0, 0.0) + na * ek.p[0] + nb * ek.p[1] + beta * s;
+            let vr = self.current.at(xi * ek.l) - v;
+            // B = l'' e_x + 2 beta d_xi,t + gamma d_xi (see the module notes).
+            let b =
+                Vector3::new(ek.ddl, 0.0, 0.0) + (2.0 * beta) * dp + ((1.0 - xi) * gamma_rate) * s;
+            let pb = b - a * (a.dot(&b) * inv_a2);
+            let vt = a * (a.dot(&vr) * inv_a2);
+            let vn = vr - vt;
+            let drag =
+                self.drag(&vn, Component::Normal).0 + self.drag(&vt, Component::Tangential).0;
+            let load = self.added_mass * pb - drag;
+            let weight = w * h * ek.l;
+            r[0] += (weight * na) * load;
+            r[1] += (weight * nb) * load;
         }
         r
     }
 
-    /// Added-mass inertia `M_f[i][j] = m_a l P Int N_i N_j dxi` (exact: `P` is constant).
+    /// Added-mass inertia `M_f[i][j] = m_a l P Int N_i N_j dxi` (exact: `P` is constant),
+    /// with `P = I - a a^T / |a|^2`.
     pub fn element_mass(&self, ek: &ElementKinematics) -> ElementBlocks {
-        let g = Tangent::of(ek);
-        let h = ek.width();
-        let block = g.proj * (self.added_mass * ek.l * h);
+        let a = Vector3::x() + ek.d_xi() / ek.l;
+        let c = self.added_mass * ek.l * ek.width();
+        let block = Matrix3::from_diagonal_element(c) - a * a.transpose() * (c / a.norm_squared());
         [[block / 3.0, block / 6.0], [block / 6.0, block / 3.0]]
     }
 

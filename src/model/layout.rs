@@ -12,6 +12,9 @@ pub struct Layout {
     half_bandwidth: usize,
     /// `(node, component)` of each unknown: the inverse of `index`.
     owner: Vec<(usize, usize)>,
+    /// `Some(i)` where all three components of the node are unknowns `i, i+1, i+2` (every
+    /// inner node in 3-D): the fast path of [`Self::nodal`] and [`Self::store`].
+    full: Vec<Option<usize>>,
 }
 
 impl Layout {
@@ -35,11 +38,19 @@ impl Layout {
                 }
             }
         }
+        let full = index
+            .iter()
+            .map(|ix| match *ix {
+                [Some(a), Some(b), Some(c)] if b == a + 1 && c == a + 2 => Some(a),
+                _ => None,
+            })
+            .collect();
         Self {
             elements,
             index,
             half_bandwidth,
             owner,
+            full,
         }
     }
 
@@ -62,8 +73,36 @@ impl Layout {
     /// Nodal displacement vector (zeros where constrained).
     #[inline]
     pub fn nodal(&self, q: &[f64], node: usize) -> [f64; 3] {
-        let ix = &self.index[node];
-        [0, 1, 2].map(|c| ix[c].map_or(0.0, |i| q[i]))
+        if let Some(i) = self.full[node] {
+            return [q[i], q[i + 1], q[i + 2]];
+        }
+        let mut v = [0.0; 3];
+        for (vc, ix) in v.iter_mut().zip(&self.index[node]) {
+            if let Some(i) = ix {
+                *vc = q[*i];
+            }
+        }
+        v
+    }
+
+    /// Write the free components of `v` into `out` at `node` (the inverse of `nodal`).
+    #[inline]
+    pub fn store(&self, out: &mut [f64], node: usize, v: &[f64; 3]) {
+        if let Some(i) = self.full[node] {
+            out[i..i + 3].copy_from_slice(v);
+            return;
+        }
+        for (vc, ix) in v.iter().zip(&self.index[node]) {
+            if let Some(i) = ix {
+                out[*i] = *vc;
+            }
+        }
+    }
+
+    /// The first unknown of `node` if all three of its components are unknowns, in order.
+    #[inline]
+    pub fn full_node(&self, node: usize) -> Option<usize> {
+        self.full[node]
     }
 
     /// `(node, component)` of unknown `i`.

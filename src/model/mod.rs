@@ -13,15 +13,17 @@ pub mod fluid;
 pub mod initial;
 pub mod layout;
 pub mod motion;
+pub mod prestress;
 
 use crate::banded::Banded;
-use crate::config::{Case, RateConvention, Shape, Tension};
-use crate::problem::{JacobianBlocks, SecondOrderProblem};
+use crate::config::{Case, RateConvention, Shape};
+use crate::problem::{JacobianBlocks, MassStructure, SecondOrderProblem};
 use element::{ElementConstants, ElementKinematics, GAUSS2};
 use fluid::FluidModel;
 use layout::Layout;
 use motion::{AxialMotion, AxialState};
 use nalgebra::{Matrix3, Vector3};
+use prestress::Prestress;
 
 /// The cable of one case, discretised.
 #[derive(Debug, Clone)]
@@ -29,9 +31,9 @@ pub struct CableModel {
     case: Case,
     layout: Layout,
     elements: Vec<ElementConstants>,
+    prestress: Prestress,
     motion: AxialMotion,
     rho: f64,
-    ea: f64,
     end_mass: f64,
     fluid: Option<FluidModel>,
     /// `y0 = (q0, p0)`, computed once (it may need a solve).
@@ -54,7 +56,7 @@ impl CableModel {
             )));
         }
         let layout = Layout::new(n, case.model.dimension, case.end.condition);
-        let elements = (0..n)
+        let elements: Vec<ElementConstants> = (0..n)
             .map(|e| ElementConstants::new(e as f64 / n as f64, (e + 1) as f64 / n as f64))
             .collect();
         let fluid = match (&case.fluid, case.cable.diameter) {
@@ -68,10 +70,10 @@ impl CableModel {
         };
         let mut model = Self {
             layout,
+            prestress: Prestress::new(case, &elements),
             elements,
             motion: AxialMotion::new(case.cable.length, case.motion),
             rho: case.cable.mass_per_length,
-            ea: case.cable.axial_stiffness,
             end_mass: case.end.mass,
             fluid,
             case: case.clone(),
@@ -101,29 +103,13 @@ impl CableModel {
     /// Static tension `H` at `xi` when the length is `l`.
     #[inline]
     pub fn prestress(&self, xi: f64, l: f64) -> f64 {
-        match self.case.tension {
-            Tension::Gravity => self.case.gravity * (self.end_mass + self.rho * l * (1.0 - xi)),
-            Tension::Constant { value } => value,
-        }
+        self.prestress.at(xi, l)
     }
 
     /// `k = EA (1 + H/EA)^3`.
     #[inline]
     pub fn axial_modulus(&self, h: f64) -> f64 {
-        self.ea * (1.0 + h / self.ea).powi(3)
-    }
-
-    /// Element means of `H` and `k` (2-point Gauss: exact, `k` is cubic in `xi`).
-    #[inline]
-    fn element_prestress(&self, e: &ElementConstants, l: f64) -> (f64, f64) {
-        let mut hbar = 0.0;
-        let mut kbar = 0.0;
-        for (tau, w) in GAUSS2 {
-            let h = self.prestress(e.xi_a + tau * e.width(), l);
-            hbar += w * h;
-            kbar += w * self.axial_modulus(h);
-        }
-        (hbar, kbar)
+        self.prestress.modulus(h)
     }
 
     fn kinematics(&self, e: usize, ax: &AxialState, q: &[f64], p: &[f64]) -> ElementKinematics {
@@ -148,29 +134,26 @@ impl CableModel {
     /// Elastic energy, force and tangent of element `e` (w.r.t. its node-`b` displacement).
     fn element_elastic(
         &self,
-        e: &ElementConstants,
+        e: usize,
         l: f64,
         qa: &[f64; 3],
         qb: &[f64; 3],
     ) -> elastic::ElasticPoint {
-        let (hbar, kbar) = self.element_prestress(e, l);
-        let s = (Vector3::from(*qb) - Vector3::from(*qa)) / (e.width() * l);
+        let (hbar, kbar) = self.prestress.element_means(e, l);
+        let s = (Vector3::from(*qb) - Vector3::from(*qa)) / (self.elements[e].width() * l);
         elastic::evaluate(self.case.model.strain, hbar, kbar, &s)
     }
 
-    /// Scatter a 3-vector into `out` at the free components of `node`.
-    #[inline]
-    fn scatter_vec(&self, out: &mut [f64], node: usize, v: &Vector3<f64>) {
-        for c in 0..3 {
-            if let Some(i) = self.layout.dof(node, c) {
-                out[i] += v[c];
-            }
-        }
-    }
-
     /// Scatter a 3x3 block coupling `row_node` and `col_node`.
-    #[inline]
+    #[inline(always)]
     fn scatter_block(&self, out: &mut Banded, row_node: usize, col_node: usize, b: &Matrix3<f64>) {
+        if let (Some(i0), Some(j0)) = (
+            self.layout.full_node(row_node),
+            self.layout.full_node(col_node),
+        ) {
+            out.add_block3(i0, j0, b.as_slice());
+            return;
+        }
         for r in 0..3 {
             let Some(i) = self.layout.dof(row_node, r) else {
                 continue;
@@ -196,6 +179,16 @@ impl CableModel {
                         out.add(gi, gj, factor * v);
                     }
                 }
+            }
+        }
+    }
+
+    /// The end mass on the diagonal of the last node's free components.
+    fn add_end_mass(&self, m: &mut Banded) {
+        let n = self.layout.elements();
+        for comp in 0..3 {
+            if let Some(i) = self.layout.dof(n, comp) {
+                m.add(i, i, self.end_mass);
             }
         }
     }
@@ -267,7 +260,7 @@ impl CableModel {
                 kinetic += f.element_kinetic_energy(&ek);
             }
             let pt = self.element_elastic(
-                c,
+                e,
                 ax.l,
                 &self.layout.nodal(q, e),
                 &self.layout.nodal(q, e + 1),
@@ -320,70 +313,129 @@ impl SecondOrderProblem for CableModel {
     }
 
     fn forces(&self, t: f64, q: &[f64], p: &[f64], h: &mut [f64]) {
-        h.fill(0.0);
         let ax = self.motion.at(t);
         let rho = self.rho;
+        let moving = ax.dl != 0.0 || ax.ddl != 0.0;
         let cg = rho * ax.dl; // gyroscopic/transport factor on p
         let ck = rho * ax.ddl; // on G1 q
         let ck2 = -rho * ax.dl * ax.dl / ax.l; // on K2 q
+        let strain = self.case.model.strain;
+        let layout = &self.layout;
+        // Walk the elements carrying the shared node: each node is gathered once, and its
+        // force (the previous element's share plus this one's) is stored once, so `h`
+        // needs no clearing. The sums are in the same order as element by element.
+        let mut qa = Vector3::from(layout.nodal(q, 0));
+        let mut pa = Vector3::from(layout.nodal(p, 0));
+        let mut fa = Vector3::zeros();
         for (e, c) in self.elements.iter().enumerate() {
-            let (qa, qb) = (self.layout.nodal(q, e), self.layout.nodal(q, e + 1));
-            let (pa, pb) = (self.layout.nodal(p, e), self.layout.nodal(p, e + 1));
-            let qn = [qa, qb];
-            let pn = [pa, pb];
+            let qb = Vector3::from(layout.nodal(q, e + 1));
+            let pb = Vector3::from(layout.nodal(p, e + 1));
             let mut fe = [Vector3::zeros(); 2];
-            for (i, f) in fe.iter_mut().enumerate() {
-                for j in 0..2 {
-                    let a = cg * c.gyro[i][j];
-                    let b = ck * c.g1[i][j] + ck2 * c.k2[i][j];
-                    for comp in 0..3 {
-                        f[comp] += a * pn[j][comp] + b * qn[j][comp];
+            // At constant length every transport term is an exact zero.
+            if moving {
+                let qn = [qa, qb];
+                let pn = [pa, pb];
+                for (i, f) in fe.iter_mut().enumerate() {
+                    for j in 0..2 {
+                        let a = cg * c.gyro[i][j];
+                        let b = ck * c.g1[i][j] + ck2 * c.k2[i][j];
+                        for comp in 0..3 {
+                            f[comp] += a * pn[j][comp] + b * qn[j][comp];
+                        }
                     }
+                    f.x += rho * ax.l * ax.ddl * c.f0[i];
                 }
-                f.x += rho * ax.l * ax.ddl * c.f0[i];
             }
-            let pt = self.element_elastic(c, ax.l, &qa, &qb);
-            fe[0] -= pt.force;
-            fe[1] += pt.force;
+            let (hbar, kbar) = self.prestress.element_means(e, ax.l);
+            let force = elastic::force(strain, hbar, kbar, &((qb - qa) / (c.width() * ax.l)));
+            fe[0] -= force;
+            fe[1] += force;
             if let Some(f) = &self.fluid {
-                let r = f.element_forces(&self.kinematics(e, &ax, q, p));
+                let ek = ElementKinematics {
+                    xi_a: c.xi_a,
+                    xi_b: c.xi_b,
+                    l: ax.l,
+                    dl: ax.dl,
+                    ddl: ax.ddl,
+                    q: [qa, qb],
+                    p: [pa, pb],
+                };
+                let r = f.element_forces(&ek);
                 fe[0] += r[0];
                 fe[1] += r[1];
             }
-            self.scatter_vec(h, e, &fe[0]);
-            self.scatter_vec(h, e + 1, &fe[1]);
+            fa += fe[0];
+            layout.store(h, e, &fa.into());
+            fa = fe[1];
+            qa = qb;
+            pa = pb;
         }
+        let n = layout.elements();
+        layout.store(h, n, &fa.into());
         if self.end_free_axially() {
-            if let Some(i) = self.layout.dof(self.layout.elements(), 0) {
+            if let Some(i) = layout.dof(n, 0) {
                 h[i] += self.end_mass * ax.ddl;
             }
         }
     }
 
+    /// Without added mass `M(t) = l(t) M_1 + E`: `M_1 = rho M0` on every component, `E` the
+    /// end mass on the last node's free components. With added mass `M` depends on the
+    /// tangent (still SPD: `m_a l P` is positive semi-definite).
+    fn mass_structure(&self) -> MassStructure {
+        match &self.fluid {
+            Some(f) if f.added_mass != 0.0 => MassStructure::SymmetricPositiveDefinite,
+            _ => MassStructure::Scaled,
+        }
+    }
+
+    fn mass_parts(&self, m1: &mut Banded, e: &mut Banded) {
+        m1.set_zero();
+        e.set_zero();
+        for (el, c) in self.elements.iter().enumerate() {
+            self.scatter_scalar_matrix(m1, el, self.rho, &c.m0);
+        }
+        self.add_end_mass(e);
+    }
+
+    fn mass_scale(&self, t: f64) -> f64 {
+        self.motion.at(t).l
+    }
+
     fn mass(&self, t: f64, q: &[f64], m: &mut Banded) {
         m.set_zero();
         let ax = self.motion.at(t);
-        for (e, c) in self.elements.iter().enumerate() {
-            self.scatter_scalar_matrix(m, e, self.rho * ax.l, &c.m0);
-        }
-        let n = self.layout.elements();
-        for comp in 0..3 {
-            if let Some(i) = self.layout.dof(n, comp) {
-                m.add(i, i, self.end_mass);
+        let Some(f) = &self.fluid else {
+            for (e, c) in self.elements.iter().enumerate() {
+                self.scatter_scalar_matrix(m, e, self.rho * ax.l, &c.m0);
             }
-        }
-        if let Some(f) = &self.fluid {
-            for e in 0..self.elements.len() {
-                // Added mass depends on the tangent only, not on the rates: pass `q` as
-                // the rates (ignored) rather than allocating zeros.
-                let blocks = f.element_mass(&self.kinematics(e, &ax, q, q));
-                for (i, row) in blocks.iter().enumerate() {
-                    for (j, b) in row.iter().enumerate() {
-                        self.scatter_block(m, e + i, e + j, b);
-                    }
+            self.add_end_mass(m);
+            return;
+        };
+        // Cable and added mass together, element by element: one 3x3 block per node pair.
+        let mut qa = Vector3::from(self.layout.nodal(q, 0));
+        for (e, c) in self.elements.iter().enumerate() {
+            let qb = Vector3::from(self.layout.nodal(q, e + 1));
+            // Added mass depends on the tangent only, not on the rates.
+            let ek = ElementKinematics {
+                xi_a: c.xi_a,
+                xi_b: c.xi_b,
+                l: ax.l,
+                dl: ax.dl,
+                ddl: ax.ddl,
+                q: [qa, qb],
+                p: [Vector3::zeros(); 2],
+            };
+            let blocks = f.element_mass(&ek);
+            for (i, row) in blocks.iter().enumerate() {
+                for (j, b) in row.iter().enumerate() {
+                    let cable = Matrix3::from_diagonal_element(self.rho * ax.l * c.m0[i][j]);
+                    self.scatter_block(m, e + i, e + j, &(cable + b));
                 }
             }
+            qa = qb;
         }
+        self.add_end_mass(m);
     }
 
     fn jacobian(&self, t: f64, q: &[f64], p: &[f64], pdot: &[f64], jac: &mut JacobianBlocks) {
@@ -391,12 +443,16 @@ impl SecondOrderProblem for CableModel {
         self.mass(t, q, &mut jac.m);
         let ax = self.motion.at(t);
         let rho = self.rho;
+        let moving = ax.dl != 0.0 || ax.ddl != 0.0;
         for (e, c) in self.elements.iter().enumerate() {
-            self.scatter_scalar_matrix(&mut jac.c, e, rho * ax.dl, &c.gyro);
-            self.scatter_scalar_matrix(&mut jac.k, e, rho * ax.ddl, &c.g1);
-            self.scatter_scalar_matrix(&mut jac.k, e, -rho * ax.dl * ax.dl / ax.l, &c.k2);
+            // At constant length the transport blocks are exact zeros.
+            if moving {
+                self.scatter_scalar_matrix(&mut jac.c, e, rho * ax.dl, &c.gyro);
+                self.scatter_scalar_matrix(&mut jac.k, e, rho * ax.ddl, &c.g1);
+                self.scatter_scalar_matrix(&mut jac.k, e, -rho * ax.dl * ax.dl / ax.l, &c.k2);
+            }
             let (qa, qb) = (self.layout.nodal(q, e), self.layout.nodal(q, e + 1));
-            let pt = self.element_elastic(c, ax.l, &qa, &qb);
+            let pt = self.element_elastic(e, ax.l, &qa, &qb);
             // s = (q_b - q_a) / (h l): d(force_b)/dq_b = tangent / (h l), and so on.
             let kt = pt.tangent / (c.width() * ax.l);
             self.scatter_block(&mut jac.k, e, e, &kt);

@@ -1,0 +1,91 @@
+//! The static tension `H(xi, l)` and the axial modulus `k = EA (1 + H/EA)^3` (MODEL.md
+//! section 2), and their element means, cached where they do not change.
+//!
+//! `H` depends on the length `l(t)` (gravity tension: `H = g (m + rho l (1 - xi))`), not on
+//! the state. The element means (2-point Gauss: exact, `k` is cubic in `xi`) are therefore
+//! constants of the run when the tension is constant or the length fixed, and are computed
+//! once; otherwise they are evaluated per call from `1 - xi` at the Gauss points, which are
+//! kept. Either way the arithmetic is the same as evaluating [`Prestress::at`] at the Gauss
+//! points, so cached and uncached means agree bit for bit.
+
+use super::element::{ElementConstants, GAUSS2};
+use crate::config::{Motion, Tension};
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prestress {
+    tension: Tension,
+    gravity: f64,
+    end_mass: f64,
+    rho: f64,
+    ea: f64,
+    /// `1 - xi` at the two Gauss points of each element.
+    one_minus_xi: Vec<[f64; 2]>,
+    /// `(mean H, mean k)` of each element when they do not depend on `l`.
+    fixed: Option<Vec<(f64, f64)>>,
+}
+
+impl Prestress {
+    pub fn new(case: &crate::config::Case, elements: &[ElementConstants]) -> Self {
+        let mut p = Self {
+            tension: case.tension,
+            gravity: case.gravity,
+            end_mass: case.end.mass,
+            rho: case.cable.mass_per_length,
+            ea: case.cable.axial_stiffness,
+            one_minus_xi: elements
+                .iter()
+                .map(|e| GAUSS2.map(|(tau, _)| 1.0 - (e.xi_a + tau * e.width())))
+                .collect(),
+            fixed: None,
+        };
+        let constant = matches!(case.motion, Motion::Fixed)
+            || matches!(case.tension, Tension::Constant { .. });
+        if constant {
+            let l0 = case.cable.length;
+            p.fixed = Some((0..elements.len()).map(|e| p.compute(e, l0)).collect());
+        }
+        p
+    }
+
+    /// Static tension `H` at `xi` when the length is `l`.
+    #[inline]
+    pub fn at(&self, xi: f64, l: f64) -> f64 {
+        self.at_complement(1.0 - xi, l)
+    }
+
+    /// `H` from `1 - xi`.
+    #[inline]
+    fn at_complement(&self, one_minus_xi: f64, l: f64) -> f64 {
+        match self.tension {
+            Tension::Gravity => self.gravity * (self.end_mass + self.rho * l * one_minus_xi),
+            Tension::Constant { value } => value,
+        }
+    }
+
+    /// `k = EA (1 + H/EA)^3`.
+    #[inline]
+    pub fn modulus(&self, h: f64) -> f64 {
+        self.ea * (1.0 + h / self.ea).powi(3)
+    }
+
+    /// Element means of `H` and `k` of element `e` at length `l`.
+    #[inline]
+    pub fn element_means(&self, e: usize, l: f64) -> (f64, f64) {
+        match &self.fixed {
+            Some(means) => means[e],
+            None => self.compute(e, l),
+        }
+    }
+
+    #[inline]
+    fn compute(&self, e: usize, l: f64) -> (f64, f64) {
+        let mut hbar = 0.0;
+        let mut kbar = 0.0;
+        for (omx, (_, w)) in self.one_minus_xi[e].iter().zip(GAUSS2) {
+            let h = self.at_complement(*omx, l);
+            hbar += w * h;
+            kbar += w * self.modulus(h);
+        }
+        (hbar, kbar)
+    }
+}

@@ -1,17 +1,23 @@
-//! The `drumline` command line: `run`, `check`, `compare`, `plot`.
+//! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`.
 //!
 //! Exit status: 0 success; 1 a run failed (its outputs up to the failure are on disk);
-//! 2 bad input refused before any work (case file, options). Errors are printed as
-//! `error: ...` on stderr.
+//! 2 bad input refused before any work (case file, options, checkpoint); 130 a run
+//! stopped by Ctrl-C (SIGINT; its outputs and a checkpoint are on disk). Errors are
+//! printed as `error: ...` on stderr.
 
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
 use crate::config::{Case, Method};
-use crate::output::{ProbeTable, Summary, PROBES_CSV, PROBES_SVG, SUMMARY_JSON};
-use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport};
+use crate::output::{
+    ProbeTable, Summary, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
+    SUMMARY_JSON,
+};
+use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport, EXIT_INTERRUPTED};
 use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 
 #[derive(Debug, Parser)]
 #[command(
@@ -41,11 +47,16 @@ pub struct DisplayArgs {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Write DIR/checkpoint.json every SECONDS of simulated time (`drumline resume`
+    /// continues from it). Ctrl-C always leaves one.
+    #[arg(long, value_name = "SECONDS")]
+    pub checkpoint_every: Option<f64>,
 }
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run a case: writes DIR/probes.csv, summary.json, state.json, probes.svg.
+    /// Run a case: writes DIR/probes.csv, shape.csv, summary.json, state.json, probes.svg,
+    /// shape.svg (and checkpoint.json with --checkpoint-every or on Ctrl-C).
     Run {
         #[command(flatten)]
         case: CaseArgs,
@@ -55,6 +66,19 @@ pub enum Command {
         /// Output directory [default: out/<case file stem>].
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        display: DisplayArgs,
+    },
+    /// Continue a run from its checkpoint, appending to the outputs beside it.
+    Resume {
+        /// A checkpoint.json written by `drumline run`.
+        checkpoint: PathBuf,
+        /// The case file, checked against the checkpoint's (only `solver.t_end` may
+        /// differ: a later one runs further).
+        case: Option<PathBuf>,
+        /// Override a key of CASE, e.g. `--set solver.t_end=7200`.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE", requires = "case")]
+        overrides: Vec<String>,
         #[command(flatten)]
         display: DisplayArgs,
     },
@@ -76,7 +100,8 @@ pub enum Command {
         #[command(flatten)]
         display: DisplayArgs,
     },
-    /// Re-plot a run directory (DIR/probes.csv to DIR/probes.svg) or a comparison.
+    /// Re-plot a run directory (DIR/probes.csv to probes.svg, DIR/shape.csv to shape.svg)
+    /// or a comparison.
     Plot {
         /// A directory written by `drumline run` or `drumline compare`.
         dir: PathBuf,
@@ -152,7 +177,22 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             }
             let resolved = case::load(&case.case, &overrides)?;
             let out = out.unwrap_or_else(|| default_out(&case.case, ""));
-            let report = run_case(&resolved, &out, &run_options(&display, ""));
+            let options = run_options(&display, "")?;
+            let report = run_case(&resolved, &out, &options);
+            finish_run(report, &display)
+        }
+        Command::Resume {
+            checkpoint,
+            case,
+            overrides,
+            display,
+        } => {
+            let given = match &case {
+                Some(path) => Some(case::load(path, &overrides)?),
+                None => None,
+            };
+            let options = run_options(&display, "")?;
+            let report = crate::run::resume(&checkpoint, given.as_ref(), &options);
             finish_run(report, &display)
         }
         Command::Check { case } => {
@@ -172,7 +212,35 @@ pub fn execute(command: Command) -> Result<(), Failure> {
     }
 }
 
-fn run_options(display: &DisplayArgs, label: &str) -> RunOptions {
+/// The flag the SIGINT handler sets (installed on first use). A second Ctrl-C while the
+/// run is stopping exits at once.
+fn stop_flag() -> Arc<AtomicBool> {
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let handler_flag = flag.clone();
+        let installed = ctrlc::set_handler(move || {
+            if handler_flag.swap(true, Ordering::SeqCst) {
+                std::process::exit(EXIT_INTERRUPTED);
+            }
+            eprintln!("\nstopping after the current step (Ctrl-C again to quit at once)");
+        });
+        if let Err(e) = installed {
+            eprintln!("warning: Ctrl-C will not stop the run cleanly: {e}");
+        }
+        flag
+    })
+    .clone()
+}
+
+fn run_options(display: &DisplayArgs, label: &str) -> Result<RunOptions, Failure> {
+    if let Some(every) = display.checkpoint_every {
+        if !(every > 0.0 && every.is_finite()) {
+            return Err(bad_input(format!(
+                "--checkpoint-every {every}: a positive number of seconds of simulated time"
+            )));
+        }
+    }
     let progress = if display.quiet {
         ProgressMode::Off
     } else if std::io::stderr().is_terminal() {
@@ -182,18 +250,23 @@ fn run_options(display: &DisplayArgs, label: &str) -> RunOptions {
     } else {
         ProgressMode::Off
     };
-    RunOptions {
+    Ok(RunOptions {
         progress,
         label: label.to_string(),
         plot: true,
-    }
+        checkpoint_every: display.checkpoint_every,
+        stop: Some(stop_flag()),
+    })
 }
 
 /// Print what a run produced (or why it failed) and map it to the exit status.
 fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Result<(), Failure> {
     let (report, error) = match report {
         Ok(r) => (r, None),
-        Err(RunError::Failed { report, reason }) => (*report, Some(reason)),
+        Err(RunError::Failed { report, reason }) => (*report, Some((1, reason))),
+        Err(RunError::Interrupted { report, reason }) => {
+            (*report, Some((EXIT_INTERRUPTED, reason)))
+        }
         Err(e) => return Err(e.into()),
     };
     if !display.quiet {
@@ -205,7 +278,11 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
         println!(
             "{} {}: t = {} of {} s, {} samples, {} steps, {} rhs + {} residual evals, {:.3} s wall",
             s.method,
-            if error.is_none() { "ok" } else { "FAILED" },
+            match error {
+                None => "ok",
+                Some((EXIT_INTERRUPTED, _)) => "INTERRUPTED",
+                Some(_) => "FAILED",
+            },
             s.t_reached,
             s.t_end,
             s.samples,
@@ -217,11 +294,15 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
         println!(
             "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/state.json, {dir}/{PROBES_SVG}"
         );
+        println!("wrote {dir}/{SHAPE_CSV}, {dir}/{SHAPE_SVG}");
+        if report.dir.join(CHECKPOINT_JSON).exists() {
+            println!("checkpoint: {dir}/{CHECKPOINT_JSON}");
+        }
     }
     match error {
         None => Ok(()),
-        Some(reason) => Err(Failure {
-            code: 1,
+        Some((code, reason)) => Err(Failure {
+            code,
             message: reason,
         }),
     }
@@ -279,7 +360,7 @@ fn compare(
     let mut failed = Vec::new();
     for (m, c) in methods.iter().zip(&cases) {
         let dir = out.join(m.name());
-        let report = match run_case(c, &dir, &run_options(display, m.name())) {
+        let report = match run_case(c, &dir, &run_options(display, m.name())?) {
             Ok(r) => r,
             Err(RunError::Failed { report, reason }) => {
                 failed.push(format!("{}: {reason}", m.name()));
@@ -353,6 +434,12 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         let svg = dir.join(PROBES_SVG);
         crate::plot::plot_probes(&csv, &svg, &title).map_err(io_failure(&csv))?;
         println!("wrote {}", svg.display());
+        let shape = dir.join(SHAPE_CSV);
+        if shape.exists() {
+            let svg = dir.join(SHAPE_SVG);
+            crate::plot::plot_shape(&shape, &svg, &title).map_err(io_failure(&shape))?;
+            println!("wrote {}", svg.display());
+        }
         return Ok(());
     }
     let json_path = dir.join("comparison.json");

@@ -2,7 +2,7 @@
 //! difference between each pair, that difference relative to the channel's amplitude,
 //! and each result's dominant frequency; per method, the cost.
 
-use crate::output::{ProbeTable, Status, Summary};
+use crate::output::{Channel, ProbeTable, Status, Summary};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
@@ -193,7 +193,12 @@ impl Comparison {
             } else {
                 0.0
             };
-            for name in first.names.iter().skip(1).filter(|n| *n != "l") {
+            // Every column but the time and the prescribed length.
+            let compared = first
+                .names
+                .iter()
+                .filter(|n| !matches!(Channel::parse(n), Channel::Time | Channel::Length));
+            for name in compared {
                 let cols: Vec<&[f64]> = runs
                     .iter()
                     .filter_map(|(_, t)| t.column(name).map(|c| &c[..samples]))
@@ -245,7 +250,7 @@ impl Comparison {
                 .filter_map(|p| p.relative)
                 .fold(f64::NEG_INFINITY, f64::max)
         };
-        let is_displacement = |c: &&ChannelComparison| c.channel.contains('@');
+        let is_displacement = |c: &&ChannelComparison| Channel::parse(&c.channel).is_displacement();
         let pick = |displacements: bool| {
             self.channels
                 .iter()
@@ -279,6 +284,7 @@ impl Comparison {
                 match m.status {
                     Status::Ok => "ok",
                     Status::Failed => "FAILED",
+                    Status::Interrupted => "STOPPED",
                 },
                 m.wall_seconds,
                 m.steps,
@@ -422,6 +428,7 @@ mod tests {
                 unknowns: 6,
                 stats: Default::default(),
                 wall_seconds: 0.0,
+                columns: Default::default(),
             };
             (summary, ProbeTable::parse(&text).unwrap())
         };

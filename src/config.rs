@@ -225,6 +225,8 @@ pub struct Output {
     /// Sampling interval [s].
     pub interval: f64,
     pub probes: Vec<Probe>,
+    /// Interval between the snapshots of the whole cable in `shape.csv` [s].
+    pub shape_interval: f64,
 }
 
 /// A complete, validated case.

@@ -1,19 +1,35 @@
 //! Run outputs, written as they are computed so that a long or failing run leaves
 //! everything it got to on disk:
 //!
-//! - `probes.csv`: one row per sample ([`ProbeWriter`], a [`SampleSink`](crate::solver::SampleSink));
-//! - `summary.json`: what ran, how it ended, the solver statistics ([`Summary`]);
-//! - `state.json`: the last good state with its case ([`State`]), for a later restart.
+//! - `probes.csv`: one row per sample ([`ProbeWriter`], a [`SampleSink`](crate::solver::SampleSink)),
+//!   one typed column per [`Channel`](channels::Channel);
+//! - `shape.csv`: every node at intervals, long format ([`ShapeWriter`]);
+//! - `summary.json`: what ran, how it ended, the solver statistics, the columns and their
+//!   units ([`Summary`]);
+//! - `state.json`: the last good state with its case ([`State`]);
+//! - `checkpoint.json`: what `drumline resume` continues from ([`Checkpoint`]).
+//!
+//! The CSV files hold whole rows only, also after a full disk or a `kill -9`
+//! ([`rows::RowFile`]).
 //!
 //! Numbers are printed in Rust's shortest round-trip form ([`format::push_f64`]): the files
 //! read back bit for bit, and identical runs give identical bytes.
 
+pub mod channels;
+pub mod checkpoint;
 pub mod format;
+pub mod physics;
 pub mod probes;
+pub mod rows;
+pub mod shape;
 pub mod state;
 pub mod summary;
 
+pub use channels::Channel;
+pub use checkpoint::Checkpoint;
+pub use physics::Physics;
 pub use probes::{ProbeTable, ProbeWriter};
+pub use shape::ShapeWriter;
 pub use state::State;
 pub use summary::{Status, Summary};
 
@@ -22,6 +38,9 @@ pub const PROBES_CSV: &str = "probes.csv";
 pub const PROBES_SVG: &str = "probes.svg";
 pub const SUMMARY_JSON: &str = "summary.json";
 pub const STATE_JSON: &str = "state.json";
+pub const SHAPE_CSV: &str = "shape.csv";
+pub const SHAPE_SVG: &str = "shape.svg";
+pub const CHECKPOINT_JSON: &str = "checkpoint.json";
 
 /// Write `value` as JSON (pretty or compact) with a final newline. serde_json prints
 /// floats in shortest round-trip form, so [`read_json`] gives back the same bits.

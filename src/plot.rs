@@ -1,14 +1,16 @@
 //! Dependency-free SVG plots of the run outputs.
 //!
 //! [`plot_probes`]: one panel per displacement component that is not identically zero
-//! (`u`, `v`, `w`), the length when it varies, and the energy; time on x, one line per
-//! probe. [`plot_comparison`]: one channel from several methods overlaid, and their
-//! differences from the first. Axes carry SI units with a prefix chosen so that tick
+//! (`u`, `v`, `w`), the tension (at the drum and at every probe), the length when it
+//! varies, and the energy; time on x, one line per probe. [`plot_shape`]: the cable's
+//! profile (depth against horizontal offset) at a few times, from `shape.csv`.
+//! [`plot_comparison`]: one channel from several methods overlaid, and their
+//! differences from the first. Columns are found by their typed [`Channel`]. Axes carry SI units with a prefix chosen so that tick
 //! labels stay short (`v [mm]`). Long series are reduced per pixel column to their
 //! first, smallest, largest and last values, which keeps the envelope exact and the file
 //! small. The output depends only on the data, so identical runs give identical files.
 
-use crate::output::ProbeTable;
+use crate::output::{Channel, ProbeTable};
 use std::fmt::Write;
 use std::io;
 use std::path::Path;
@@ -59,30 +61,61 @@ pub fn plot_probes(csv: &Path, svg: &Path, title: &str) -> io::Result<()> {
 /// The figure for a probe table (see the module documentation).
 pub fn probes_figure<'a>(table: &'a ProbeTable, title: &str) -> Figure<'a> {
     let t = table.time();
-    let labels = table.probe_labels();
+    let channels = table.channels();
+    let probes = table.probes();
     let mut panels = Vec::new();
-    for c in ["u", "v", "w"] {
-        let series: Vec<Series> = labels
+    for (c, name) in crate::output::channels::COMPONENTS.iter().enumerate() {
+        let series: Vec<Series> = channels
             .iter()
-            .enumerate()
-            .filter_map(|(i, label)| {
-                let y = table.column(&format!("{c}@{label}"))?;
-                Some(Series {
-                    label: format!("x/l = {label}"),
-                    t,
-                    y: y.to_vec(),
-                    color: i,
-                })
+            .zip(&table.columns)
+            .filter_map(|(ch, y)| match ch {
+                Channel::Displacement { component, at } if *component == c => {
+                    let color = probes.iter().position(|p| p.label == at.label)?;
+                    Some(Series {
+                        label: format!("x/l = {}", at.label),
+                        t,
+                        y: y.clone(),
+                        color,
+                    })
+                }
+                _ => None,
             })
             .collect();
         if series.iter().any(|s| s.y.iter().any(|&v| v != 0.0)) {
             panels.push(Panel {
-                quantity: c.to_string(),
+                quantity: name.to_string(),
                 unit: "m",
                 series,
                 note: None,
             });
         }
+    }
+    let tensions: Vec<Series> = channels
+        .iter()
+        .zip(&table.columns)
+        .filter_map(|(ch, y)| match ch {
+            Channel::Tension { at } => Some((at, y)),
+            _ => None,
+        })
+        .enumerate()
+        .map(|(color, (at, y))| Series {
+            label: if at.xi == 0.0 {
+                "drum (x/l = 0)".to_string()
+            } else {
+                format!("x/l = {}", at.label)
+            },
+            t,
+            y: y.clone(),
+            color,
+        })
+        .collect();
+    if !tensions.is_empty() {
+        panels.push(Panel {
+            quantity: "tension N".to_string(),
+            unit: "N",
+            series: tensions,
+            note: None,
+        });
     }
     if let Some(l) = table.column("l") {
         if l.iter().any(|&v| v != l[0]) {
@@ -203,17 +236,146 @@ pub fn comparison_figure<'a>(
     }
 }
 
-/// The SI unit of a `probes.csv` column.
-pub fn unit_of(column: &str) -> &'static str {
-    match column {
-        "t" => "s",
-        "energy" => "J",
-        _ => "m",
+/// Snapshots drawn by [`plot_shape`] at most (evenly spread, first and last included).
+pub const PROFILES: usize = 6;
+
+/// `shape.csv` read back for plotting: per snapshot, the depth `x` and the horizontal
+/// offset of every node.
+pub struct Profiles {
+    /// `(t, first row, rows)` per snapshot.
+    snapshots: Vec<(f64, usize, usize)>,
+    depth: Vec<f64>,
+    offset: Vec<f64>,
+    /// What `offset` is: `y` when the cable stays in the x-y plane, else `sqrt(y^2 + z^2)`.
+    offset_name: &'static str,
+}
+
+impl Profiles {
+    pub fn read(csv: &Path) -> io::Result<Self> {
+        let table = ProbeTable::read(csv)?;
+        let col = |name: &str| {
+            table.column(name).ok_or_else(|| {
+                io::Error::new(
+                    io::ErrorKind::InvalidData,
+                    format!("{}: no column `{name}`", csv.display()),
+                )
+            })
+        };
+        let (t, x, y, z) = (col("t")?, col("x")?, col("y")?, col("z")?);
+        let planar = z.iter().all(|&v| v == 0.0);
+        let offset = if planar {
+            y.to_vec()
+        } else {
+            y.iter().zip(z).map(|(a, b)| a.hypot(*b)).collect()
+        };
+        let mut snapshots: Vec<(f64, usize, usize)> = Vec::new();
+        for (i, &ti) in t.iter().enumerate() {
+            match snapshots.last_mut() {
+                Some((t0, _, n)) if *t0 == ti => *n += 1,
+                _ => snapshots.push((ti, i, 1)),
+            }
+        }
+        Ok(Self {
+            snapshots,
+            depth: x.to_vec(),
+            offset,
+            offset_name: if planar {
+                "horizontal offset y"
+            } else {
+                "horizontal offset sqrt(y^2 + z^2)"
+            },
+        })
+    }
+
+    /// The figure: depth (downwards) against the offset, one line per chosen snapshot.
+    pub fn figure(&self, title: &str) -> Figure<'_> {
+        let m = self.snapshots.len();
+        let mut chosen: Vec<usize> = (0..m.min(PROFILES))
+            .map(|i| {
+                if m <= PROFILES {
+                    i
+                } else {
+                    (i * (m - 1) + (PROFILES - 1) / 2) / (PROFILES - 1)
+                }
+            })
+            .collect();
+        chosen.dedup();
+        let series = chosen
+            .iter()
+            .enumerate()
+            .map(|(color, &k)| {
+                let (t, start, n) = self.snapshots[k];
+                let mut label = String::from("t = ");
+                crate::output::format::push_f64(&mut label, t);
+                label.push_str(" s");
+                Series {
+                    label,
+                    t: &self.offset[start..start + n],
+                    y: self.depth[start..start + n].to_vec(),
+                    color,
+                }
+            })
+            .collect();
+        Figure {
+            title: title.to_string(),
+            subtitle: format!("the cable's profile at {} of {m} snapshots", chosen.len()),
+            panels: vec![Panel {
+                quantity: "depth x".to_string(),
+                unit: "m",
+                series,
+                note: None,
+            }],
+        }
+    }
+
+    pub fn axes(&self) -> Axes<'static> {
+        Axes {
+            x_quantity: self.offset_name,
+            x_unit: "m",
+            y_down: true,
+            time_series: false,
+        }
     }
 }
 
-/// The SVG text of a figure.
+/// Plot a `shape.csv` (the profile at a few times) into an SVG file.
+pub fn plot_shape(csv: &Path, svg: &Path, title: &str) -> io::Result<()> {
+    let profiles = Profiles::read(csv)?;
+    std::fs::write(svg, render_on(&profiles.figure(title), &profiles.axes()))
+}
+
+/// The SI unit of a `probes.csv` column.
+pub fn unit_of(column: &str) -> &'static str {
+    Channel::parse(column).unit()
+}
+
+/// How a figure's horizontal axis and vertical direction are drawn.
+#[derive(Debug, Clone, Copy)]
+pub struct Axes<'s> {
+    /// Quantity and SI unit on the horizontal axis (common to every panel).
+    pub x_quantity: &'s str,
+    pub x_unit: &'static str,
+    /// Values grow downwards (a depth).
+    pub y_down: bool,
+    /// The series are time series: reduce long ones per pixel column.
+    pub time_series: bool,
+}
+
+/// Time on the horizontal axis, values upwards: the time-series plots.
+pub const TIME_AXES: Axes<'static> = Axes {
+    x_quantity: "t",
+    x_unit: "s",
+    y_down: false,
+    time_series: true,
+};
+
+/// The SVG text of a figure of time series.
 pub fn render(fig: &Figure) -> String {
+    render_on(fig, &TIME_AXES)
+}
+
+/// The SVG text of a figure whose series' `t` are drawn on the axis `axes` describes.
+pub fn render_on(fig: &Figure, axes: &Axes) -> String {
     let height = TOP + fig.panels.len() as f64 * (PANEL_H + PANEL_GAP) + 10.0;
     let mut s = String::new();
     let _ = writeln!(
@@ -237,18 +399,32 @@ pub fn render(fig: &Figure) -> String {
     let (t_lo, t_hi) = widen(t_range.unwrap_or((0.0, 1.0)), false);
     for (k, panel) in fig.panels.iter().enumerate() {
         let top = TOP + k as f64 * (PANEL_H + PANEL_GAP);
-        draw_panel(&mut s, panel, k, top, (t_lo, t_hi));
+        draw_panel(&mut s, panel, k, top, (t_lo, t_hi), axes);
     }
     s.push_str("</svg>\n");
     s
 }
 
-fn draw_panel(s: &mut String, panel: &Panel, index: usize, top: f64, (t_lo, t_hi): (f64, f64)) {
+fn draw_panel(
+    s: &mut String,
+    panel: &Panel,
+    index: usize,
+    top: f64,
+    (t_lo, t_hi): (f64, f64),
+    axes: &Axes,
+) {
     let y_range = finite_range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
     let (y_lo, y_hi) = widen(y_range.unwrap_or((-1.0, 1.0)), true);
     let bottom = top + PANEL_H;
     let px = |t: f64| LEFT + (t - t_lo) / (t_hi - t_lo) * PLOT_W;
-    let py = |y: f64| bottom - (y - y_lo) / (y_hi - y_lo) * PANEL_H;
+    let py = |y: f64| {
+        let up = (y - y_lo) / (y_hi - y_lo) * PANEL_H;
+        if axes.y_down {
+            top + up
+        } else {
+            bottom - up
+        }
+    };
 
     let _ = writeln!(
         s,
@@ -292,10 +468,12 @@ fn draw_panel(s: &mut String, panel: &Panel, index: usize, top: f64, (t_lo, t_hi
     let _ = writeln!(
         s,
         r#"<rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{PANEL_H}" fill="none" stroke="black"/>
-<text x="{:.1}" y="{:.1}" text-anchor="middle">t [{x_prefix}s]</text>
+<text x="{:.1}" y="{:.1}" text-anchor="middle">{} [{x_prefix}{}]</text>
 <text x="22" y="{:.1}" text-anchor="middle" transform="rotate(-90 22 {:.1})">{} [{y_prefix}{}]</text>"#,
         LEFT + PLOT_W / 2.0,
         bottom + 34.0,
+        esc(axes.x_quantity),
+        axes.x_unit,
         top + PANEL_H / 2.0,
         top + PANEL_H / 2.0,
         esc(&panel.quantity),
@@ -309,7 +487,14 @@ fn draw_panel(s: &mut String, panel: &Panel, index: usize, top: f64, (t_lo, t_hi
             r#"<polyline clip-path="url(#clip{index})" fill="none" stroke="{color}" stroke-width="1.3" stroke-linejoin="round" points=""#
         );
         let n = series.y.len().min(series.t.len());
-        for i in reduce(&series.t[..n], &series.y[..n], PLOT_W as usize) {
+        let points = if axes.time_series {
+            reduce(&series.t[..n], &series.y[..n], PLOT_W as usize)
+        } else {
+            (0..n)
+                .filter(|&i| series.t[i].is_finite() && series.y[i].is_finite())
+                .collect()
+        };
+        for i in points {
             let _ = write!(s, "{:.2},{:.2} ", px(series.t[i]), py(series.y[i]));
         }
         s.push_str("\"/>\n");
@@ -549,6 +734,53 @@ pub(crate) mod tests {
             .unwrap();
         assert!(longest <= 4 * PLOT_W as usize + 4, "{longest}");
         assert!(longest > 2 * PLOT_W as usize / 2, "{longest}");
+    }
+
+    #[test]
+    fn tension_panel_and_profiles() {
+        let mut text = String::from("t,l,energy,u@1,v@1,w@1,N@0,N@1,x@end,y@end,z@end,speed@end\n");
+        for k in 0..=100 {
+            let t = k as f64 * 0.1;
+            let _ = writeln!(text, "{t},10,1,0,0.1,0,{},900,10,0.1,0,0", 1000.0 + t);
+        }
+        let t = ProbeTable::parse(&text).unwrap();
+        let svg = render(&probes_figure(&t, "tension"));
+        elements(&svg).unwrap();
+        assert!(svg.contains("tension N [N]"), "{svg}");
+        assert!(svg.contains("drum (x/l = 0)"));
+        // shape.csv: 8 snapshots of a 2-element cable swinging out along y.
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("shape.csv");
+        let mut text = String::from("t,node,xi,x,y,z,tension\n");
+        for k in 0..8 {
+            for node in 0..=2 {
+                let xi = node as f64 / 2.0;
+                let _ = writeln!(
+                    text,
+                    "{k},{node},{xi},{},{},0,100",
+                    10.0 * xi,
+                    0.1 * k as f64 * xi
+                );
+            }
+        }
+        std::fs::write(&csv, text).unwrap();
+        let svg_path = dir.path().join("shape.svg");
+        plot_shape(&csv, &svg_path, "profile").unwrap();
+        let svg = std::fs::read_to_string(&svg_path).unwrap();
+        let names = elements(&svg).unwrap();
+        assert_eq!(names.iter().filter(|n| *n == "polyline").count(), PROFILES);
+        assert!(svg.contains("horizontal offset y [m]"));
+        assert!(svg.contains("t = 0 s") && svg.contains("t = 7 s"));
+        // Depth grows downwards: the drum (x = 0) is drawn above the lower end (x = 10).
+        let line = svg.lines().find(|l| l.starts_with("<polyline")).unwrap();
+        let ys: Vec<f64> = line
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .split_whitespace()
+            .filter_map(|p| p.split(',').nth(1)?.trim_end_matches('"').parse().ok())
+            .collect();
+        assert!(ys[0] < ys[2], "{ys:?}");
     }
 
     #[test]

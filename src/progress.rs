@@ -1,14 +1,29 @@
-//! A progress line on stderr for long runs: simulated time against `t_end`, percent,
-//! wall time and an estimate of the time left. Redrawn at most [`REDRAW_EVERY`] on a
-//! terminal; as plain lines, at most once per [`LINE_EVERY`], when stderr is a file or
-//! pipe (so logs stay readable).
+//! A progress line on stderr for long runs: simulated time against `t_end`, the cable
+//! length, the tension at the drum, wall time and an estimate of the time left.
+//!
+//! On a terminal the line is drawn by `indicatif`, which fits it to the terminal width
+//! and redraws it in place (at most every [`REDRAW_EVERY`]); when stderr is a file or
+//! pipe (`--progress`), plain lines are printed at most once per [`LINE_EVERY`], so logs
+//! stay readable. Runs that finish within the first interval print nothing on a terminal.
 
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::Write;
 use std::time::{Duration, Instant};
 
 pub const REDRAW_EVERY: Duration = Duration::from_millis(200);
 pub const LINE_EVERY: Duration = Duration::from_secs(1);
-const BAR_WIDTH: usize = 28;
+/// Bar positions: the fraction of simulated time done, in these units.
+const TICKS: u64 = 10_000;
+
+/// What the progress line shows of the run's current state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snapshot {
+    pub t: f64,
+    /// Cable length [m].
+    pub length: f64,
+    /// Tension at the drum [N].
+    pub drum_tension: f64,
+}
 
 pub struct Progress {
     label: String,
@@ -17,11 +32,12 @@ pub struct Progress {
     start: Instant,
     last_draw: Option<Instant>,
     terminal: bool,
+    bar: Option<ProgressBar>,
     drawn: bool,
 }
 
 impl Progress {
-    /// `terminal`: redraw in place with `\r` (otherwise print whole lines).
+    /// `terminal`: redraw in place (otherwise print whole lines).
     pub fn new(label: &str, t0: f64, t_end: f64, terminal: bool) -> Self {
         Self {
             label: label.to_string(),
@@ -30,12 +46,13 @@ impl Progress {
             start: Instant::now(),
             last_draw: None,
             terminal,
+            bar: None,
             drawn: false,
         }
     }
 
-    /// Report that the integration has reached `t` (drawn only if the throttle allows).
-    pub fn update(&mut self, t: f64) {
+    /// Report the run's state (drawn only if the throttle allows).
+    pub fn update(&mut self, s: Snapshot) {
         let every = if self.terminal {
             REDRAW_EVERY
         } else {
@@ -50,54 +67,92 @@ impl Progress {
             return;
         }
         self.last_draw = Some(now);
-        self.draw(t);
+        self.draw(s);
     }
 
     /// Draw the final state and end the line. On a terminal a run too short to have
     /// drawn anything stays silent; a requested line-mode progress always ends with one.
-    pub fn finish(&mut self, t: f64) {
+    pub fn finish(&mut self, s: Snapshot) {
         if self.drawn || !self.terminal {
-            self.draw(t);
-            if self.terminal {
-                eprintln!();
-            }
+            self.draw(s);
+        }
+        if let Some(bar) = self.bar.take() {
+            bar.finish();
         }
     }
 
-    fn draw(&mut self, t: f64) {
-        let line = render(
-            &self.label,
-            t,
-            self.t0,
-            self.t_end,
-            self.start.elapsed().as_secs_f64(),
-        );
-        let mut err = std::io::stderr().lock();
-        // Progress is advisory: a closed stderr must not stop the run.
-        let _ = if self.terminal {
-            write!(err, "\r{line}\x1b[K")
+    fn fraction(&self, t: f64) -> f64 {
+        let span = self.t_end - self.t0;
+        if span > 0.0 {
+            ((t - self.t0) / span).clamp(0.0, 1.0)
         } else {
-            writeln!(err, "{line}")
-        };
-        let _ = err.flush();
+            1.0
+        }
+    }
+
+    fn draw(&mut self, s: Snapshot) {
+        let wall = self.start.elapsed().as_secs_f64();
+        if self.terminal {
+            let frac = self.fraction(s.t);
+            let message = format!("{}  {}", state_text(s, self.t_end), eta_text(frac, wall));
+            let label = &self.label;
+            let bar = self.bar.get_or_insert_with(|| new_bar(label));
+            bar.set_position((frac * TICKS as f64).round() as u64);
+            bar.set_message(message);
+        } else {
+            let line = render(&self.label, s, self.t0, self.t_end, wall);
+            // Progress is advisory: a closed stderr must not stop the run.
+            let mut err = std::io::stderr().lock();
+            let _ = writeln!(err, "{line}");
+            let _ = err.flush();
+        }
         self.drawn = true;
     }
 }
 
-/// One progress line, e.g. `rk45 [#######.....] t = 0.15/0.3 s  50.0%  wall 1.2 s  ETA 1.2 s`.
-pub fn render(label: &str, t: f64, t0: f64, t_end: f64, wall: f64) -> String {
-    let span = t_end - t0;
-    let frac = if span > 0.0 {
-        ((t - t0) / span).clamp(0.0, 1.0)
+/// A bar whose message carries the numbers: `indicatif` shortens the bar (`wide_bar`)
+/// to keep the line within the terminal width.
+fn new_bar(label: &str) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(Some(TICKS), ProgressDrawTarget::stderr());
+    let template = if label.is_empty() {
+        "[{wide_bar}] {msg}"
     } else {
-        1.0
+        "{prefix} [{wide_bar}] {msg}"
     };
-    let filled = (frac * BAR_WIDTH as f64).round() as usize;
-    let bar: String = "#".repeat(filled) + &".".repeat(BAR_WIDTH - filled);
+    if let Ok(style) = ProgressStyle::with_template(template) {
+        bar.set_style(style.progress_chars("#>."));
+    }
+    bar.set_prefix(label.to_string());
+    bar
+}
+
+/// `t = 1.50e2/3.60e3 s  l = 160 m  N0 = 7.68 kN`.
+fn state_text(s: Snapshot, t_end: f64) -> String {
+    format!(
+        "t = {:.3e}/{t_end:.3e} s  l = {} m  N0 = {}N",
+        s.t,
+        short(s.length),
+        si(s.drum_tension)
+    )
+}
+
+fn eta_text(frac: f64, wall: f64) -> String {
     let eta = if frac > 0.0 {
         format_duration(wall * (1.0 - frac) / frac)
     } else {
         "?".into()
+    };
+    format!("ETA {eta}")
+}
+
+/// One plain progress line (no bar: these go to logs), e.g.
+/// `rk45  50.0%  t = 1.500e-1/3.000e-1 s  l = 0.500 m  N0 = 105 N  wall 1.2 s  ETA 1.2 s`.
+pub fn render(label: &str, s: Snapshot, t0: f64, t_end: f64, wall: f64) -> String {
+    let span = t_end - t0;
+    let frac = if span > 0.0 {
+        ((s.t - t0) / span).clamp(0.0, 1.0)
+    } else {
+        1.0
     };
     let prefix = if label.is_empty() {
         String::new()
@@ -105,10 +160,38 @@ pub fn render(label: &str, t: f64, t0: f64, t_end: f64, wall: f64) -> String {
         format!("{label} ")
     };
     format!(
-        "{prefix}[{bar}] t = {t:.4e}/{t_end:.4e} s {:5.1}%  wall {}  ETA {eta}",
+        "{prefix}{:5.1}%  {}  wall {}  {}",
         100.0 * frac,
-        format_duration(wall)
+        state_text(s, t_end),
+        format_duration(wall),
+        eta_text(frac, wall)
     )
+}
+
+/// Three significant digits, no exponent for everyday magnitudes.
+fn short(x: f64) -> String {
+    let a = x.abs();
+    if a == 0.0 || !a.is_finite() {
+        format!("{x}")
+    } else if !(1e-3..1e6).contains(&a) {
+        format!("{x:.2e}")
+    } else {
+        let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    }
+}
+
+/// A force with an SI prefix: `105 `, `7.68 k`, `1.20 M` (the caller appends the unit).
+fn si(x: f64) -> String {
+    let a = x.abs();
+    let (scale, prefix) = if a >= 1e6 {
+        (1e6, "M")
+    } else if a >= 1e3 {
+        (1e3, "k")
+    } else {
+        (1.0, "")
+    };
+    format!("{} {prefix}", short(x / scale))
 }
 
 fn format_duration(s: f64) -> String {
@@ -130,16 +213,33 @@ mod tests {
     use super::*;
 
     #[test]
-    fn line_shows_fraction_wall_and_eta() {
-        let l = render("rk45", 0.15, 0.0, 0.3, 2.0);
-        assert!(l.starts_with("rk45 ["), "{l}");
+    fn line_shows_time_length_tension_wall_and_eta() {
+        let s = Snapshot {
+            t: 0.15,
+            length: 0.5,
+            drum_tension: 104.9,
+        };
+        let l = render("rk45", s, 0.0, 0.3, 2.0);
+        assert!(l.starts_with("rk45  50.0%  t = 1.500e-1/3.000e-1 s"), "{l}");
         assert!(l.contains(" 50.0%"), "{l}");
+        assert!(l.contains("l = 0.500 m"), "{l}");
+        assert!(l.contains("N0 = 105 N"), "{l}");
         assert!(l.contains("wall 2.0 s"), "{l}");
         // Half done in 2 s: 2 s to go.
         assert!(l.contains("ETA 2.0 s"), "{l}");
-        assert_eq!(l.matches('#').count(), BAR_WIDTH / 2);
-        assert!(render("", 0.0, 0.0, 1.0, 0.0).contains("ETA ?"));
+        // An ocean run: kN, and the line still fits an 80-column terminal.
+        let ocean = Snapshot {
+            t: 1234.5,
+            length: 1010.0,
+            drum_tension: 16_543.0,
+        };
+        let l = render("cvode", ocean, 0.0, 3600.0, 125.0);
+        assert!(l.contains("N0 = 16.5 kN"), "{l}");
+        assert!(l.chars().count() <= 90, "{} {l}", l.len());
+        let start = Snapshot { t: 0.0, ..s };
+        assert!(render("", start, 0.0, 1.0, 0.0).contains("ETA ?"));
         assert_eq!(format_duration(3725.0), "1h02m");
         assert_eq!(format_duration(61.0), "1m01s");
+        assert_eq!(si(1.2e6), "1.20 M");
     }
 }

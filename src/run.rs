@@ -1,20 +1,29 @@
-//! One run of one case: model, integrator, streamed outputs, summary, final state, plot.
+//! One run of one case: model, integrator, streamed outputs, summary, final state, plot;
+//! and the continuation of a run from its checkpoint ([`resume`]).
 //!
 //! Whatever happens after the output directory exists, `summary.json` is written (with
-//! `status = "failed"` and the reason when the integration stops early), `probes.csv`
-//! keeps every row written before the stop, and `state.json` holds the last good state.
+//! `status = "failed"` and the reason when the integration stops early, `"interrupted"`
+//! after a stop request), `probes.csv` and `shape.csv` keep every whole row written
+//! before the stop, and `state.json` holds the last good state. The reason reported is
+//! the first thing that went wrong (a full disk fails `probes.csv` before `state.json`).
 
 use crate::case::CaseError;
-use crate::config::Case;
+use crate::config::{Case, Method};
 use crate::model::CableModel;
+use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::{
-    ProbeWriter, State, Status, Summary, PROBES_CSV, PROBES_SVG, STATE_JSON, SUMMARY_JSON,
+    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
+    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
 };
 use crate::problem::FirstOrderSystem;
-use crate::progress::Progress;
+use crate::progress::{Progress, Snapshot};
+use crate::solver::rk45::{Rk45, StepState};
 use crate::solver::{integrator_for, Integrator, SampleSink, Solution, SolveError};
+use std::collections::BTreeMap;
 use std::io;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Where progress goes.
@@ -33,8 +42,14 @@ pub struct RunOptions {
     pub progress: ProgressMode,
     /// Prefix of the progress line (e.g. the method in `compare`).
     pub label: String,
-    /// Write `probes.svg` at the end.
+    /// Write `probes.svg` and `shape.svg` at the end.
     pub plot: bool,
+    /// Write `checkpoint.json` every this many seconds of simulated time (a resumed run
+    /// keeps its checkpoint's schedule unless this is given).
+    pub checkpoint_every: Option<f64>,
+    /// Set from elsewhere (the SIGINT handler) to stop after the current step: the
+    /// outputs are flushed, a checkpoint written, `summary.json` says "interrupted".
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 /// A finished (or failed, see [`RunError::Failed`]) run.
@@ -63,14 +78,25 @@ pub enum RunError {
         report: Box<RunReport>,
         reason: String,
     },
+    /// Stopped on request (SIGINT); outputs and a checkpoint up to the stop are on disk.
+    #[error("{reason}")]
+    Interrupted {
+        report: Box<RunReport>,
+        reason: String,
+    },
 }
 
+/// The exit status of a run stopped by SIGINT (128 + 2, as the shells report it).
+pub const EXIT_INTERRUPTED: i32 = 130;
+
 impl RunError {
-    /// Process exit status: 2 for input refused before any work, 1 for a failed run.
+    /// Process exit status: 2 for input refused before any work, 1 for a failed run,
+    /// 130 for an interrupted one.
     pub fn exit_code(&self) -> i32 {
         match self {
             RunError::Case(_) | RunError::Input(_) => 2,
             RunError::Io { .. } | RunError::Failed { .. } => 1,
+            RunError::Interrupted { .. } => EXIT_INTERRUPTED,
         }
     }
 
@@ -86,22 +112,6 @@ pub fn run_case(case: &Case, out_dir: &Path, options: &RunOptions) -> Result<Run
     run_with(case, integrator.as_mut(), out_dir, options)
 }
 
-/// Forwards samples to the CSV writer and the progress line.
-struct Tee<'a, 'm> {
-    writer: &'a mut ProbeWriter<'m>,
-    progress: Option<&'a mut Progress>,
-}
-
-impl SampleSink for Tee<'_, '_> {
-    fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
-        self.writer.sample(t, y)?;
-        if let Some(p) = self.progress.as_deref_mut() {
-            p.update(t);
-        }
-        Ok(())
-    }
-}
-
 /// Run `case` with a given integrator (its `name()` is what `summary.json` reports).
 pub fn run_with(
     case: &Case,
@@ -109,15 +119,211 @@ pub fn run_with(
     out_dir: &Path,
     options: &RunOptions,
 ) -> Result<RunReport, RunError> {
+    execute(case, integrator, out_dir, options, None)
+}
+
+/// Continue the run saved in `checkpoint` (a `checkpoint.json`), appending to the
+/// outputs in its directory. `given`, when present, must be the checkpoint's case
+/// (except `solver.t_end`, which may be later: the run then goes on further).
+pub fn resume(
+    checkpoint: &Path,
+    given: Option<&Case>,
+    options: &RunOptions,
+) -> Result<RunReport, RunError> {
+    let cp = Checkpoint::read(checkpoint).map_err(|e| RunError::Input(e.to_string()))?;
+    let mut case = cp.case.clone();
+    if let Some(given) = given {
+        if let Some((key, was, is)) = first_difference(&cp.case, given) {
+            return Err(RunError::Input(format!(
+                "{}: a checkpoint of another case: `{key}` is {was} there, {is} in the case given",
+                checkpoint.display()
+            )));
+        }
+        if given.solver.t_end < cp.t {
+            return Err(RunError::Input(format!(
+                "{}: `solver.t_end` = {} s is before the checkpoint's time {} s",
+                checkpoint.display(),
+                given.solver.t_end,
+                cp.t
+            )));
+        }
+        case.solver.t_end = given.solver.t_end;
+    }
+    let dir = match checkpoint.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut integrator: Box<dyn Integrator> = match (&cp.rk45, case.solver.method) {
+        (Some(state), Method::Rk45) => Box::new(Rk45::resuming(state.clone())),
+        _ => integrator_for(case.solver.method).map_err(RunError::Input)?,
+    };
+    execute(&case, integrator.as_mut(), &dir, options, Some(cp))
+}
+
+/// When checkpoints are due and where they go.
+struct Checkpoints<'a> {
+    path: PathBuf,
+    case: &'a Case,
+    method: &'static str,
+    every: Option<f64>,
+    /// The next one is due at `next * every`.
+    next: u64,
+    /// The integrator reports its exact state after each step (RK45): checkpoint there;
+    /// otherwise at samples.
+    exact: bool,
+    wall_before: f64,
+    start: Instant,
+}
+
+impl Checkpoints<'_> {
+    fn due(&self, t: f64) -> bool {
+        self.every
+            .is_some_and(|e| t >= self.next as f64 * e * (1.0 - 1e-12))
+    }
+}
+
+/// Forwards samples to the CSV writers and the progress line, writes checkpoints, and
+/// turns a stop request into an [`io::ErrorKind::Interrupted`] error, which ends the
+/// integration like a failed write.
+struct Sink<'a, 'm> {
+    physics: &'m dyn Physics,
+    probes: &'a mut ProbeWriter<'m>,
+    shape: &'a mut ShapeWriter<'m>,
+    progress: Option<&'a mut Progress>,
+    checkpoints: Checkpoints<'a>,
+    stop: Option<&'a AtomicBool>,
+    /// A resumed run: its first sample is the checkpoint's state, already written.
+    skip_first: bool,
+    interrupted: bool,
+    /// Time of the last checkpoint written.
+    last_checkpoint: Option<f64>,
+}
+
+impl Sink<'_, '_> {
+    fn stop_requested(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::SeqCst))
+    }
+
+    fn interrupt(&mut self) -> io::Error {
+        self.interrupted = true;
+        io::Error::new(io::ErrorKind::Interrupted, "interrupted")
+    }
+
+    /// Flush the outputs and write `checkpoint.json` for `(t, y)`.
+    fn checkpoint(&mut self, t: f64, y: &[f64], rk45: Option<StepState>) -> io::Result<()> {
+        self.probes.flush()?;
+        self.shape.flush()?;
+        let (probes_bytes, probes_rows) = self.probes.committed();
+        let c = &mut self.checkpoints;
+        if let Some(e) = c.every {
+            c.next = (t / e * (1.0 + 1e-12)).floor() as u64 + 1;
+        }
+        Checkpoint {
+            format: FORMAT,
+            drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+            method: c.method.to_string(),
+            t,
+            y: y.to_vec(),
+            case: c.case.clone(),
+            rk45,
+            probes_bytes,
+            probes_rows,
+            shape: Some(self.shape.position()),
+            checkpoint_every: c.every,
+            next_checkpoint: c.next,
+            wall_seconds: c.wall_before + c.start.elapsed().as_secs_f64(),
+        }
+        .write(&c.path)?;
+        self.last_checkpoint = Some(t);
+        Ok(())
+    }
+}
+
+impl SampleSink for Sink<'_, '_> {
+    fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
+        if std::mem::take(&mut self.skip_first) {
+            return Ok(());
+        }
+        self.probes.sample(t, y)?;
+        self.shape.sample(t, y)?;
+        if let Some(p) = self.progress.as_deref_mut() {
+            p.update(snapshot(self.physics, t, y));
+        }
+        if !self.checkpoints.exact {
+            if self.stop_requested() {
+                self.checkpoint(t, y, None)?;
+                return Err(self.interrupt());
+            }
+            if self.checkpoints.due(t) {
+                self.checkpoint(t, y, None)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn step(&mut self, t: f64, state: &dyn Fn() -> StepState) -> io::Result<()> {
+        let stop = self.stop_requested();
+        if stop || self.checkpoints.due(t) {
+            let s = state();
+            let y = s.y.clone();
+            self.checkpoint(t, &y, Some(s))?;
+        }
+        if stop {
+            return Err(self.interrupt());
+        }
+        Ok(())
+    }
+}
+
+/// What the progress line shows at `(t, y)`.
+fn snapshot(physics: &dyn Physics, t: f64, y: &[f64]) -> Snapshot {
+    Snapshot {
+        t,
+        length: physics.length(t),
+        drum_tension: physics.tension(t, y, 0.0),
+    }
+}
+
+fn execute(
+    case: &Case,
+    integrator: &mut dyn Integrator,
+    out_dir: &Path,
+    options: &RunOptions,
+    from: Option<Checkpoint>,
+) -> Result<RunReport, RunError> {
     let model = CableModel::new(case).map_err(|e| RunError::Input(e.to_string()))?;
     std::fs::create_dir_all(out_dir)
         .map_err(RunError::io(format!("cannot create {}", out_dir.display())))?;
     let csv = out_dir.join(PROBES_CSV);
-    let mut writer = ProbeWriter::create(&csv, &model)
-        .map_err(RunError::io(format!("cannot write {}", csv.display())))?;
-    let y0 = model.initial_state();
+    let shape_csv = out_dir.join(SHAPE_CSV);
+    let probes = &case.output.probes;
+    let (shape_every, t_end) = (case.output.shape_interval, case.solver.t_end);
+    let (mut writer, mut shape) = match &from {
+        None => (
+            ProbeWriter::create(&csv, &model, probes)
+                .map_err(RunError::io(format!("cannot write {}", csv.display())))?,
+            ShapeWriter::create(&shape_csv, &model, shape_every, t_end).map_err(RunError::io(
+                format!("cannot write {}", shape_csv.display()),
+            ))?,
+        ),
+        Some(cp) => (
+            ProbeWriter::resume(&csv, &model, probes, cp.probes_bytes, cp.probes_rows)
+                .map_err(RunError::io("cannot resume"))?,
+            ShapeWriter::resume(
+                &shape_csv,
+                &model,
+                shape_every,
+                t_end,
+                cp.shape.unwrap_or((0, 0)),
+            )
+            .map_err(RunError::io("cannot resume"))?,
+        ),
+    };
+    let (t0, y0) = match &from {
+        None => (0.0, model.initial_state()),
+        Some(cp) => (cp.t, cp.y.clone()),
+    };
     let mut sys = FirstOrderSystem::new(&model);
-    let t0 = 0.0;
     let mut progress = match options.progress {
         ProgressMode::Off => None,
         mode => Some(Progress::new(
@@ -127,27 +333,49 @@ pub fn run_with(
             mode == ProgressMode::Terminal,
         )),
     };
-
+    let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
     let start = Instant::now();
+    let mut sink = Sink {
+        physics: &model,
+        probes: &mut writer,
+        shape: &mut shape,
+        progress: progress.as_mut(),
+        checkpoints: Checkpoints {
+            path: out_dir.join(CHECKPOINT_JSON),
+            case,
+            method: integrator.name(),
+            every: options
+                .checkpoint_every
+                .or(from.as_ref().and_then(|cp| cp.checkpoint_every)),
+            next: from.as_ref().map_or(1, |cp| cp.next_checkpoint),
+            exact: integrator.name() == Method::Rk45.name(),
+            wall_before,
+            start,
+        },
+        stop: options.stop.as_deref(),
+        skip_first: from.is_some(),
+        interrupted: false,
+        last_checkpoint: None,
+    };
     let result = integrator.integrate(
         &mut sys,
         t0,
         &y0,
         &case.solver,
         case.output.interval,
-        &mut Tee {
-            writer: &mut writer,
-            progress: progress.as_mut(),
-        },
+        &mut sink,
     );
-    let wall_seconds = start.elapsed().as_secs_f64();
-    let flushed = writer.flush();
+    let interrupted = sink.interrupted;
+    let last_checkpoint = sink.last_checkpoint;
+    let wall_seconds = wall_before + start.elapsed().as_secs_f64();
+    // The first error is the one reported: a writer that failed repeats it here.
+    let flushed = writer.flush().and_then(|()| shape.flush());
     let (t_last, y_last) = match writer.last() {
         Some((t, y)) => (t, y.to_vec()),
         None => (t0, y0),
     };
     if let Some(p) = progress.as_mut() {
-        p.finish(t_last);
+        p.finish(snapshot(&model, t_last, &y_last));
     }
 
     let mut summary = Summary {
@@ -163,13 +391,23 @@ pub fn run_with(
         unknowns: sys.len(),
         stats: Default::default(),
         wall_seconds,
+        columns: BTreeMap::from([
+            (PROBES_CSV.to_string(), writer.column_units()),
+            (
+                SHAPE_CSV.to_string(),
+                crate::output::channels::SHAPE_COLUMNS
+                    .iter()
+                    .map(|(n, u)| crate::output::channels::ColumnUnit::new(n, u))
+                    .collect(),
+            ),
+        ]),
     };
     let mut state = State {
         t: t_last,
         y: y_last,
         case: case.clone(),
     };
-    let failure = match (result, flushed) {
+    let mut failure = match (result, flushed) {
         (
             Ok(Solution {
                 t_end,
@@ -185,18 +423,46 @@ pub fn run_with(
         }
         (Ok(sol), Err(e)) => {
             summary.stats = sol.stats;
-            Some(format!("writing {} failed: {e}", csv.display()))
+            Some(format!("writing the outputs failed: {e}"))
+        }
+        (Err(e), _) if interrupted => {
+            summary.stats = e.stats;
+            summary.status = Status::Interrupted;
+            let resume = match last_checkpoint {
+                Some(tc) => format!(
+                    "; `drumline resume {}` continues from t = {tc} s",
+                    out_dir.join(CHECKPOINT_JSON).display()
+                ),
+                None => String::new(),
+            };
+            summary.reason = Some(format!(
+                "interrupted at t = {t_last} s (the last sample written){resume}"
+            ));
+            None
         }
         (Err(e), _) => {
             summary.stats = e.stats;
             Some(describe(&e))
         }
     };
+    drop(writer);
+    drop(shape);
+    let mut later = Vec::new();
+    let mut note = |failure: &mut Option<String>, what: String| match failure {
+        None => *failure = Some(what),
+        Some(_) => later.push(what),
+    };
+    // The final state first: if the summary cannot be written either, it is still there.
+    if let Err(e) = state.write(&out_dir.join(STATE_JSON)) {
+        note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
+    }
     if let Some(reason) = &failure {
         summary.status = Status::Failed;
         summary.reason = Some(reason.clone());
     }
-    drop(writer);
+    if let Err(e) = summary.write(&out_dir.join(SUMMARY_JSON)) {
+        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
+    }
 
     let mut warnings = Vec::new();
     if summary.stats.stiffness_detected {
@@ -205,17 +471,8 @@ pub fn run_with(
             summary.method
         ));
     }
-    // The final state first: if the summary cannot be written either, it is still there.
-    state
-        .write(&out_dir.join(STATE_JSON))
-        .map_err(RunError::io(format!("cannot write {STATE_JSON}")))?;
-    summary
-        .write(&out_dir.join(SUMMARY_JSON))
-        .map_err(RunError::io(format!("cannot write {SUMMARY_JSON}")))?;
     if options.plot {
-        if let Err(e) = crate::plot::plot_probes(&csv, &out_dir.join(PROBES_SVG), &case.title) {
-            warnings.push(format!("cannot plot {}: {e}", csv.display()));
-        }
+        plot_outputs(out_dir, &case.title, &mut warnings);
     }
     let report = RunReport {
         dir: out_dir.to_path_buf(),
@@ -223,11 +480,37 @@ pub fn run_with(
         warnings,
     };
     match failure {
+        None if interrupted => {
+            let reason = report.summary.reason.clone().unwrap_or_default();
+            Err(RunError::Interrupted {
+                report: Box::new(report),
+                reason,
+            })
+        }
         None => Ok(report),
-        Some(reason) => Err(RunError::Failed {
-            report: Box::new(report),
-            reason,
-        }),
+        Some(first) => {
+            let reason = if later.is_empty() {
+                first
+            } else {
+                format!("{first} (then also: {})", later.join("; "))
+            };
+            Err(RunError::Failed {
+                report: Box::new(report),
+                reason,
+            })
+        }
+    }
+}
+
+/// `probes.svg` and `shape.svg`; a plot that fails is a warning, not a failed run.
+fn plot_outputs(dir: &Path, title: &str, warnings: &mut Vec<String>) {
+    let csv = dir.join(PROBES_CSV);
+    if let Err(e) = crate::plot::plot_probes(&csv, &dir.join(PROBES_SVG), title) {
+        warnings.push(format!("cannot plot {}: {e}", csv.display()));
+    }
+    let shape = dir.join(SHAPE_CSV);
+    if let Err(e) = crate::plot::plot_shape(&shape, &dir.join(SHAPE_SVG), title) {
+        warnings.push(format!("cannot plot {}: {e}", shape.display()));
     }
 }
 
@@ -285,6 +568,7 @@ pub(crate) mod fixtures {
             },
             output: Output {
                 interval: 1e-3,
+                shape_interval: 5e-3,
                 probes: [("0.25", 0.25), ("0.5", 0.5), ("1.0", 1.0)]
                     .map(|(label, xi)| Probe {
                         label: label.into(),

@@ -730,7 +730,23 @@ fn output(s: &Section, t_end: f64) -> Result<Output, CaseError> {
             probes
         }
     };
-    Ok(Output { interval, probes })
+    // Ten snapshots of the whole cable by default: enough for a profile plot, small.
+    let shape_interval = number(s, "shape_interval", TIME)?.unwrap_or(t_end / 10.0);
+    if shape_interval < interval {
+        return Err(CaseError::new(
+            "output.shape_interval",
+            format!(
+                "{} s is shorter than output.interval = {} s: shapes are taken at samples",
+                short(shape_interval),
+                short(interval)
+            ),
+        ));
+    }
+    Ok(Output {
+        interval,
+        probes,
+        shape_interval,
+    })
 }
 
 /// A probe written as a number or as a string of a number; the label is the text as

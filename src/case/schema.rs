@@ -95,7 +95,10 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("stab_lim_det"),
         ],
     ),
-    table("output", &[leaf("interval"), leaf("probes")]),
+    table(
+        "output",
+        &[leaf("interval"), leaf("probes"), leaf("shape_interval")],
+    ),
 ];
 
 fn join(prefix: &str, name: &str) -> String {

@@ -13,6 +13,7 @@ pub mod fluid;
 pub mod initial;
 pub mod layout;
 pub mod motion;
+mod tension;
 
 use crate::banded::Banded;
 use crate::config::{Case, RateConvention, Shape, Tension};

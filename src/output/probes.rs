@@ -1,77 +1,98 @@
-//! `probes.csv`: `t, l, energy` and `(u, v, w)` at every probe, one row per sample,
-//! streamed to disk while the integration runs.
+//! `probes.csv`: one row per sample, one typed column per [`Channel`] (time, length,
+//! energy, the displacements at every probe, then the tensions and the lower end's
+//! position and speed), streamed to disk while the integration runs.
 
+use super::channels::{probe_columns, Channel, ColumnUnit, Point};
 use super::format::push_f64;
-use crate::model::CableModel;
+use super::physics::Physics;
+use super::rows::RowFile;
+use crate::config::Probe;
 use crate::solver::SampleSink;
-use std::fs::File;
-use std::io::{self, BufWriter, Write};
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::io;
+use std::path::Path;
 
-/// How often buffered rows reach the file at the latest (wall time), so that a run that
-/// is killed or hangs loses at most this much of its output.
-const FLUSH_EVERY: Duration = Duration::from_secs(1);
-
-/// The CSV header for a case's probes: `t,l,energy,u@L,v@L,w@L,...` in case order.
-pub fn header(labels: &[&str]) -> String {
-    let mut h = String::from("t,l,energy");
-    for label in labels {
-        for c in ["u", "v", "w"] {
-            h.push(',');
-            h.push_str(c);
-            h.push('@');
-            h.push_str(label);
-        }
-    }
-    h
+/// The CSV header for a case's probes (see [`probe_columns`]).
+pub fn header(probes: &[Probe]) -> String {
+    let names: Vec<String> = probe_columns(probes).iter().map(Channel::name).collect();
+    names.join(",")
 }
 
 /// A [`SampleSink`] that appends one CSV row per sample and remembers the last one.
 pub struct ProbeWriter<'m> {
-    model: &'m CableModel,
-    path: PathBuf,
-    out: BufWriter<File>,
+    physics: &'m dyn Physics,
+    columns: Vec<Channel>,
+    file: RowFile,
     /// Reused row buffer (no allocation per sample once it has grown).
     line: String,
-    last_flush: Instant,
-    rows: u64,
     last_t: Option<f64>,
     last_y: Vec<f64>,
 }
 
 impl<'m> ProbeWriter<'m> {
     /// Create (truncate) `path` and write the header.
-    pub fn create(path: &Path, model: &'m CableModel) -> io::Result<Self> {
-        let mut out = BufWriter::new(File::create(path)?);
-        let labels: Vec<&str> = model
-            .case()
-            .output
-            .probes
-            .iter()
-            .map(|p| p.label.as_str())
-            .collect();
-        writeln!(out, "{}", header(&labels))?;
-        out.flush()?;
-        Ok(Self {
-            model,
-            path: path.to_path_buf(),
-            out,
-            line: String::with_capacity(64 + 72 * labels.len()),
-            last_flush: Instant::now(),
-            rows: 0,
+    pub fn create(path: &Path, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
+        let mut file = RowFile::create(path)?;
+        file.push(&(header(probes) + "\n"))?;
+        file.flush()?;
+        Ok(Self::with_file(file, physics, probes))
+    }
+
+    /// Continue `path` after its first `len` bytes (header included), as a resumed run.
+    pub fn resume(
+        path: &Path,
+        physics: &'m dyn Physics,
+        probes: &[Probe],
+        len: u64,
+        rows: u64,
+    ) -> io::Result<Self> {
+        let head = header(probes);
+        let text = std::fs::read_to_string(path).map_err(|e| super::rows::named(path, e))?;
+        if text.lines().next() != Some(head.as_str()) {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidData,
+                format!("{}: its columns are not this case's", path.display()),
+            ));
+        }
+        // The header is a row of the file, not a sample.
+        let file = RowFile::resume(path, len, rows + 1)?;
+        Ok(Self::with_file(file, physics, probes))
+    }
+
+    fn with_file(file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> Self {
+        let columns = probe_columns(probes);
+        Self {
+            physics,
+            line: String::with_capacity(24 * columns.len()),
+            columns,
+            file,
             last_t: None,
             last_y: Vec::new(),
-        })
+        }
     }
 
     pub fn path(&self) -> &Path {
-        &self.path
+        self.file.path()
     }
 
-    /// Rows written so far (header excluded).
+    /// The columns, in file order.
+    pub fn columns(&self) -> &[Channel] {
+        &self.columns
+    }
+
+    /// The columns with their units (for `summary.json`).
+    pub fn column_units(&self) -> Vec<ColumnUnit> {
+        self.columns.iter().map(ColumnUnit::from).collect()
+    }
+
+    /// Rows written so far (header excluded); after a write error, the rows in the file.
     pub fn rows(&self) -> u64 {
-        self.rows
+        self.file.rows() - 1
+    }
+
+    /// Bytes and rows (header excluded) in the file after the last flush.
+    pub fn committed(&self) -> (u64, u64) {
+        let (bytes, rows) = self.file.committed();
+        (bytes, rows.saturating_sub(1))
     }
 
     /// The last sample written, `(t, y)`.
@@ -81,39 +102,46 @@ impl<'m> ProbeWriter<'m> {
 
     /// Push everything buffered to the file.
     pub fn flush(&mut self) -> io::Result<()> {
-        self.last_flush = Instant::now();
-        self.out.flush()
+        self.file.flush()
+    }
+
+    fn value(&self, column: &Channel, t: f64, y: &[f64]) -> f64 {
+        let p = self.physics;
+        match column {
+            Channel::Time => t,
+            Channel::Length => p.length(t),
+            Channel::Energy => p.energy(t, y),
+            Channel::Displacement { component, at } => p.displacement(y, at.xi)[*component],
+            Channel::Tension { at } => p.tension(t, y, at.xi),
+            Channel::EndPosition { axis } => p.node_position(t, y, p.elements())[*axis],
+            Channel::EndSpeed => {
+                let v = p.end_velocity(t, y);
+                (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+            }
+            Channel::Other(_) => f64::NAN,
+        }
     }
 }
 
 impl SampleSink for ProbeWriter<'_> {
     fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
-        let model = self.model;
-        let q = &y[..model.layout().nq()];
-        let line = &mut self.line;
+        let mut line = std::mem::take(&mut self.line);
         line.clear();
-        push_f64(line, t);
-        line.push(',');
-        push_f64(line, model.motion().at(t).l);
-        line.push(',');
-        push_f64(line, model.energy(t, y));
-        for probe in &model.case().output.probes {
-            for d in model.displacement_at(q, probe.xi) {
+        for (i, column) in self.columns.iter().enumerate() {
+            if i > 0 {
                 line.push(',');
-                push_f64(line, d);
             }
+            push_f64(&mut line, self.value(column, t, y));
         }
         line.push('\n');
-        self.out.write_all(line.as_bytes())?;
-        self.rows += 1;
+        let pushed = self.file.push(&line);
+        self.line = line;
+        pushed?;
         self.last_t = Some(t);
         if self.last_y.len() == y.len() {
             self.last_y.copy_from_slice(y);
         } else {
             self.last_y = y.to_vec();
-        }
-        if self.last_flush.elapsed() >= FLUSH_EVERY {
-            self.flush()?;
         }
         Ok(())
     }
@@ -177,25 +205,56 @@ impl ProbeTable {
         &self.columns[0]
     }
 
-    /// Probe labels in column order (from the `v@LABEL` columns).
+    /// The typed column of each name, in column order.
+    pub fn channels(&self) -> Vec<Channel> {
+        self.names.iter().map(|n| Channel::parse(n)).collect()
+    }
+
+    /// The values of a typed column.
+    pub fn channel(&self, channel: &Channel) -> Option<&[f64]> {
+        self.column(&channel.name())
+    }
+
+    /// The probes in column order (those with displacement columns).
+    pub fn probes(&self) -> Vec<Point> {
+        let mut out: Vec<Point> = Vec::new();
+        for c in self.channels() {
+            if let Channel::Displacement { at, .. } = c {
+                if !out.iter().any(|p| p.label == at.label) {
+                    out.push(at);
+                }
+            }
+        }
+        out
+    }
+
+    /// Probe labels in column order.
     pub fn probe_labels(&self) -> Vec<String> {
-        self.names
-            .iter()
-            .filter_map(|n| n.strip_prefix("v@").map(str::to_string))
-            .collect()
+        self.probes().into_iter().map(|p| p.label).collect()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::CableModel;
     use crate::run::fixtures::string_case;
 
+    fn probes(labels: &[&str]) -> Vec<Probe> {
+        labels
+            .iter()
+            .map(|l| Probe {
+                label: l.to_string(),
+                xi: l.parse().unwrap(),
+            })
+            .collect()
+    }
+
     #[test]
-    fn header_has_one_triple_per_probe_in_case_order() {
+    fn header_keeps_the_displacement_triples_first_then_the_new_columns() {
         assert_eq!(
-            header(&["0.5", "end"]),
-            "t,l,energy,u@0.5,v@0.5,w@0.5,u@end,v@end,w@end"
+            header(&probes(&["0.5", "1"])),
+            "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
         );
     }
 
@@ -206,7 +265,7 @@ mod tests {
         let case = string_case();
         let model = CableModel::new(&case).unwrap();
         let y0 = model.initial_state();
-        let mut w = ProbeWriter::create(&path, &model).unwrap();
+        let mut w = ProbeWriter::create(&path, &model, &case.output.probes).unwrap();
         let times = [0.0, 1e-3, 2.5e-3];
         for &t in &times {
             w.sample(t, &y0).unwrap();
@@ -214,8 +273,11 @@ mod tests {
         assert_eq!(w.rows(), 3);
         assert_eq!(w.last().unwrap().0, 2.5e-3);
         w.flush().unwrap();
+        assert_eq!(w.committed().1, 3);
         let table = ProbeTable::read(&path).unwrap();
-        assert_eq!(table.names.len(), 3 + 3 * case.output.probes.len());
+        // t, l, energy, 3 per probe, N at the drum and per probe, x, y, z, speed at the end.
+        let np = case.output.probes.len();
+        assert_eq!(table.names.len(), 3 + 3 * np + 1 + np + 4);
         assert_eq!(table.time(), &times);
         // The midpoint probe of a sine of amplitude b on nodes at xi = k/4 reads b exactly
         // (node 2 sits at xi = 0.5); energy is printed exactly as the model computes it.
@@ -224,7 +286,16 @@ mod tests {
         assert!((mid[0] - b).abs() <= 4.0 * f64::EPSILON * b);
         assert_eq!(table.column("energy").unwrap()[1], model.energy(1e-3, &y0));
         assert_eq!(table.column("l").unwrap()[2], model.motion().at(2.5e-3).l);
+        assert_eq!(
+            table.column("N@0").unwrap()[0],
+            model.tension_at(0.0, &y0, 0.0)
+        );
+        // A fixed lower end sits at x = l, on the axis, at rest.
+        assert_eq!(table.column("x@end").unwrap()[0], case.cable.length);
+        assert_eq!(table.column("y@end").unwrap()[0], 0.0);
+        assert_eq!(table.column("speed@end").unwrap()[0], 0.0);
         assert_eq!(table.probe_labels(), vec!["0.25", "0.5", "1.0"]);
+        assert_eq!(table.channels()[0], Channel::Time);
     }
 
     #[test]

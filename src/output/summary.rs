@@ -1,7 +1,10 @@
-//! `summary.json`: what ran, how it ended, and the solver's statistics.
+//! `summary.json`: what ran, how it ended, the solver's statistics, and the columns of
+//! each CSV file with their units.
 
+use super::channels::ColumnUnit;
 use crate::solver::Stats;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::io;
 use std::path::Path;
 
@@ -10,6 +13,8 @@ use std::path::Path;
 pub enum Status {
     Ok,
     Failed,
+    /// Stopped by the user (SIGINT); the outputs hold what was computed.
+    Interrupted,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,6 +38,10 @@ pub struct Summary {
     #[serde(flatten)]
     pub stats: Stats,
     pub wall_seconds: f64,
+    /// The columns of each CSV file written (`probes.csv`, `shape.csv`), in file order,
+    /// with their SI units.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub columns: BTreeMap<String, Vec<ColumnUnit>>,
 }
 
 impl Summary {
@@ -67,12 +76,17 @@ mod tests {
                 ..Stats::default()
             },
             wall_seconds: 0.1,
+            columns: BTreeMap::from([(
+                "probes.csv".to_string(),
+                vec![ColumnUnit::new("t", "s"), ColumnUnit::new("N@0", "N")],
+            )]),
         };
         let v: serde_json::Value = serde_json::to_value(&s).unwrap();
         assert_eq!(v["status"], "failed");
         assert_eq!(v["steps"], 5);
         assert_eq!(v["rhs_evals"], 0);
         assert_eq!(v["reason"], "boom");
+        assert_eq!(v["columns"]["probes.csv"][1]["unit"], "N");
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("summary.json");
         s.write(&p).unwrap();

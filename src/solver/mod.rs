@@ -49,6 +49,14 @@ impl Stats {
 pub trait SampleSink {
     /// Called with `t` and `y = (q, p)`. An error stops the integration.
     fn sample(&mut self, t: f64, y: &[f64]) -> std::io::Result<()>;
+
+    /// Called by an integrator that can be resumed exactly (RK45) after every accepted
+    /// step, once that step's samples are out; `state` builds what continuing from here
+    /// needs (a checkpoint). An error stops the integration as a failed sample does (a
+    /// stop request: [`std::io::ErrorKind::Interrupted`]).
+    fn step(&mut self, _t: f64, _state: &dyn Fn() -> rk45::StepState) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// Collects samples in memory (tests, comparisons).
@@ -66,21 +74,30 @@ impl SampleSink for Recorder {
     }
 }
 
-/// The sample times `t0, t0 + dt, ...` up to and including `t_end` (the last one clipped
-/// to `t_end` exactly). Computed by multiplication to avoid drift over long runs.
+/// The sample times: `t0`, then the multiples `k dt` of the interval after it up to and
+/// including `t_end` (the last one clipped to `t_end` exactly). Computed by
+/// multiplication to avoid drift over long runs, and anchored at `t = 0` rather than at
+/// `t0`, so that a run resumed at `t0 > 0` samples exactly the times of the run it
+/// continues (for `t0 = 0` the two are the same).
 pub fn sample_times(t0: f64, t_end: f64, interval: f64) -> impl Iterator<Item = f64> {
-    let n = ((t_end - t0) / interval * (1.0 + 1e-12)).floor() as u64;
-    let last_is_end = (t0 + n as f64 * interval - t_end).abs() <= 1e-9 * interval;
-    (0..=n)
-        .map(move |k| {
-            // The first sample is t0 itself, even for a run shorter than 1e-9 intervals.
-            if k == n && k > 0 && last_is_end {
-                t_end
-            } else {
-                t0 + k as f64 * interval
-            }
-        })
-        .chain((!last_is_end).then_some(t_end))
+    let n = (t_end / interval * (1.0 + 1e-12)).floor() as u64;
+    let last_is_end = (n as f64 * interval - t_end).abs() <= 1e-9 * interval;
+    // The first multiple strictly after t0.
+    let mut k0 = (t0 / interval).floor().max(0.0) as u64;
+    while (k0 as f64) * interval <= t0 {
+        k0 += 1;
+    }
+    let grid = (k0..=n).map(move |k| {
+        if k == n && last_is_end {
+            t_end
+        } else {
+            k as f64 * interval
+        }
+    });
+    // The first sample is t0 itself, even for a run shorter than 1e-9 intervals.
+    std::iter::once(t0)
+        .chain(grid)
+        .chain((!last_is_end && t_end > t0).then_some(t_end))
 }
 
 /// What went wrong in a run.
@@ -196,5 +213,12 @@ mod tests {
         assert_eq!(t.len(), 5);
         assert_eq!(*t.last().unwrap(), 0.35);
         assert!((t[3] - 0.3).abs() < 1e-15);
+        // Resumed at a sample time or between two: the same grid, bit for bit.
+        let all: Vec<f64> = sample_times(0.0, 2.0, 0.01).collect();
+        let from_sample: Vec<f64> = sample_times(all[37], 2.0, 0.01).collect();
+        assert_eq!(from_sample, all[37..]);
+        let between: Vec<f64> = sample_times(0.3751, 2.0, 0.01).collect();
+        assert_eq!(between[0], 0.3751);
+        assert_eq!(between[1..], all[38..]);
     }
 }

@@ -15,6 +15,7 @@
 use super::{sample_times, FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};
 use crate::config::SolverOptions;
 use crate::problem::{EvalError, FirstOrderSystem};
+use serde::{Deserialize, Serialize};
 use std::iter::Peekable;
 
 // The Butcher tableau (Dormand & Prince 1980; Hairer I, table II.5.2).
@@ -82,13 +83,47 @@ const NONSTIFF_STEPS: u32 = 6;
 
 /// The in-house explicit method (`method = "rk45"`). `opts.max_steps` bounds the attempted
 /// steps, accepted or rejected (DOPRI5's `NMAX`).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Rk45;
+#[derive(Debug, Clone, Default)]
+pub struct Rk45 {
+    resume: Option<StepState>,
+}
 
 impl Rk45 {
     pub fn new() -> Self {
-        Self
+        Self::default()
     }
+
+    /// An integrator whose next [`Integrator::integrate`] continues from `state` (taken
+    /// after an accepted step of an earlier run): the steps, samples and statistics are
+    /// those the earlier run would have produced had it not stopped. `t0` and `y0` must be
+    /// `state.t` and `state.y`.
+    pub fn resuming(state: StepState) -> Self {
+        Self {
+            resume: Some(state),
+        }
+    }
+}
+
+/// Everything RK45 carries from one accepted step to the next: the state, the FSAL stage,
+/// the step-size controller's memory, the stiffness monitor and the counters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StepState {
+    pub t: f64,
+    pub y: Vec<f64>,
+    /// `f(t, y)` (the last stage of the step that ended here).
+    pub k1: Vec<f64>,
+    /// The next step size, and its cap over the run.
+    pub h: f64,
+    pub h_max: f64,
+    /// The PI controller's previous error.
+    pub err_old: f64,
+    /// Steps attempted so far (accepted or rejected), bounded by `max_steps`.
+    pub attempts: u64,
+    pub stiff_run: u32,
+    pub nonstiff_run: u32,
+    pub stiff_fired: bool,
+    /// The statistics so far, evaluation counters included.
+    pub stats: Stats,
 }
 
 /// Stage vectors of one step (allocated once per integration).
@@ -438,6 +473,21 @@ impl Integrator for Rk45 {
         let output = |e: std::io::Error| FailureKind::Output(e.to_string());
         let mut w = Workspace::new(sys.len(), sys.nq(), opts);
         w.y.copy_from_slice(y0);
+        let resume = self.resume.take();
+        if let Some(r) = &resume {
+            if r.t != t0 || r.y != y0 || r.k1.len() != y0.len() {
+                let msg = "the resumed state is not the one given as (t0, y0)".to_string();
+                return Err(failure(sys, stats, t0, FailureKind::Input(msg)));
+            }
+            w.k1.copy_from_slice(&r.k1);
+            stats = r.stats;
+            let c = &mut sys.counts;
+            c.rhs_evals = stats.rhs_evals;
+            c.residual_evals = stats.residual_evals;
+            c.jacobian_evals = stats.jacobian_evals;
+            c.linear_setups = stats.linear_setups;
+            c.linear_solves = stats.linear_solves;
+        }
         let mut samples = sample_times(t0, t_end, interval).peekable();
         while samples.next_if(|&ts| ts <= t0).is_some() {
             if let Err(e) = sink.sample(t0, &w.y) {
@@ -446,26 +496,39 @@ impl Integrator for Rk45 {
         }
         let mut t = t0;
         if t_end > t0 {
-            if let Err(e) = sys.rhs(t, &w.y, &mut w.k1) {
-                return Err(failure(sys, stats, t, e.into()));
-            }
-            let h_max = if opts.max_step > 0.0 {
-                opts.max_step.min(t_end - t0)
-            } else {
-                t_end - t0
-            };
-            let mut h = if opts.initial_step > 0.0 {
-                opts.initial_step.min(h_max)
-            } else {
-                match initial_step(&mut w, sys, t, opts.rtol, h_max) {
-                    Ok(h) => h,
-                    Err(e) => return Err(failure(sys, stats, t, e.into())),
+            let (mut h, h_max) = match &resume {
+                Some(r) => (r.h, r.h_max),
+                None => {
+                    if let Err(e) = sys.rhs(t, &w.y, &mut w.k1) {
+                        return Err(failure(sys, stats, t, e.into()));
+                    }
+                    let h_max = if opts.max_step > 0.0 {
+                        opts.max_step.min(t_end - t0)
+                    } else {
+                        t_end - t0
+                    };
+                    let h = if opts.initial_step > 0.0 {
+                        opts.initial_step.min(h_max)
+                    } else {
+                        match initial_step(&mut w, sys, t, opts.rtol, h_max) {
+                            Ok(h) => h,
+                            Err(e) => return Err(failure(sys, stats, t, e.into())),
+                        }
+                    };
+                    (h, h_max)
                 }
             };
-            let mut err_old = ERR_OLD_MIN;
+            let mut err_old = resume.as_ref().map_or(ERR_OLD_MIN, |r| r.err_old);
             let mut rejected_last = false;
-            let mut attempts = 0_u64;
-            let mut stiffness = StiffnessMonitor::default();
+            let mut attempts = resume.as_ref().map_or(0, |r| r.attempts);
+            let mut stiffness =
+                resume
+                    .as_ref()
+                    .map_or_else(StiffnessMonitor::default, |r| StiffnessMonitor {
+                        stiff_run: r.stiff_run,
+                        nonstiff_run: r.nonstiff_run,
+                        fired: r.stiff_fired,
+                    });
             loop {
                 // Attempts, accepted or not, as DOPRI5's NMAX.
                 if attempts >= opts.max_steps {
@@ -512,15 +575,35 @@ impl Integrator for Rk45 {
                     }
                     w.advance();
                     t = t_new;
-                    if last {
-                        break;
-                    }
                     h_new = h_new.min(h_max);
                     if rejected_last {
                         // No growth right after a rejection.
                         h_new = h_new.min(h);
                     }
                     rejected_last = false;
+                    let state = || {
+                        let mut s = stats;
+                        s.absorb_counts(sys);
+                        StepState {
+                            t,
+                            y: w.y.clone(),
+                            k1: w.k1.clone(),
+                            h: h_new,
+                            h_max,
+                            err_old,
+                            attempts,
+                            stiff_run: stiffness.stiff_run,
+                            nonstiff_run: stiffness.nonstiff_run,
+                            stiff_fired: stiffness.fired,
+                            stats: s,
+                        }
+                    };
+                    if let Err(e) = sink.step(t, &state) {
+                        return Err(failure(sys, stats, t, output(e)));
+                    }
+                    if last {
+                        break;
+                    }
                 } else {
                     // Pure I-controller after a failure (no credit from the PI term).
                     h_new = h / (1.0 / FAC_MIN).min(err_alpha / SAFETY);

@@ -58,6 +58,7 @@ pub fn paper_case() -> Case {
         },
         output: Output {
             interval: 1e-3,
+            shape_interval: 1e-3,
             probes: vec![Probe {
                 label: "0.5".into(),
                 xi: 0.5,

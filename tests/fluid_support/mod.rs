@@ -85,6 +85,7 @@ pub fn case(
         },
         output: Output {
             interval: 0.01,
+            shape_interval: 0.01,
             probes: vec![],
         },
     }

@@ -70,6 +70,7 @@ pub fn cable_case(
         solver: solver_options(Method::Cvode, 0.1),
         output: Output {
             interval: 0.01,
+            shape_interval: 0.01,
             probes: vec![],
         },
     }

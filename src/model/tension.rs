@@ -1,0 +1,156 @@
+//! The total tension `N = H + k eps` along the discrete cable (MODEL.md section 2), the
+//! winch load and the quantity a marine engineer checks first.
+//!
+//! With linear elements the displacement gradient `s = (q_b - q_a) / (h l)` is constant
+//! on an element, so `eps` is too; `H` (and with it `k = EA (1 + H/EA)^3`) varies along
+//! the element and is evaluated at the point itself. At an interior node the two
+//! adjacent elements are averaged (the one-sided value is first-order accurate there,
+//! the mean second-order for a smooth field); at the drum and at the lower end the one
+//! element there is used.
+
+use super::CableModel;
+use crate::config::Strain;
+use nalgebra::Vector3;
+
+impl CableModel {
+    /// Additional Green strain `eps` of element `e` (constant on it): `s_x + |s|^2/2`
+    /// (non-linear) or `s_x` (linear model: its axial stiffness is `H + k` on `u_x`, so
+    /// its tension is `H + k u_x`).
+    fn element_strain(&self, q: &[f64], e: usize, l: f64) -> f64 {
+        let width = self.elements[e].width();
+        let s = (Vector3::from(self.layout.nodal(q, e + 1))
+            - Vector3::from(self.layout.nodal(q, e)))
+            / (width * l);
+        match self.case.model.strain {
+            Strain::Nonlinear => s.x + 0.5 * s.norm_squared(),
+            Strain::Linear => s.x,
+        }
+    }
+
+    /// `N = H + k eps` at `xi` from the strain of element `e` [N].
+    fn element_tension(&self, y: &[f64], e: usize, xi: f64, l: f64) -> f64 {
+        let q = &y[..self.layout.nq()];
+        let h = self.prestress(xi, l);
+        // Axial damping (`cable.axial_damping`, being added beside this model) contributes
+        // `c eps_dot` to the tension: add it here, from the element's strain rate, so that
+        // `N@P` and `shape.csv` report `H + k eps + c eps_dot`.
+        h + self.axial_modulus(h) * self.element_strain(q, e, l)
+    }
+
+    /// Total tension at `x / l(t) = xi` for the state `y = (q, p)` at time `t` [N].
+    pub fn tension_at(&self, t: f64, y: &[f64], xi: f64) -> f64 {
+        let n = self.layout.elements();
+        let xi = xi.clamp(0.0, 1.0);
+        let l = self.motion.at(t).l;
+        let s = xi * n as f64;
+        let node = s.round();
+        // A point on an interior node (to round-off): the mean of both sides.
+        if (s - node).abs() <= 4.0 * f64::EPSILON * n as f64 && node > 0.0 && node < n as f64 {
+            return self.node_tension(t, y, node as usize);
+        }
+        let e = (s.floor() as usize).min(n - 1);
+        self.element_tension(y, e, xi, l)
+    }
+
+    /// Total tension at `node` (0 = drum, `n` = lower end) [N].
+    pub fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
+        let n = self.layout.elements();
+        let l = self.motion.at(t).l;
+        let xi = node as f64 / n as f64;
+        match node {
+            0 => self.element_tension(y, 0, 0.0, l),
+            k if k >= n => self.element_tension(y, n - 1, 1.0, l),
+            k => 0.5 * (self.element_tension(y, k - 1, xi, l) + self.element_tension(y, k, xi, l)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::config::{Dimension, EndCondition, Motion, Shape, Strain, Tension};
+    use crate::model::CableModel;
+    use crate::run::fixtures::string_case;
+
+    /// A hanging cable with an end mass: `H = g (m + rho l (1 - xi))`.
+    fn hanging(strain: Strain) -> crate::config::Case {
+        let mut case = string_case();
+        case.tension = Tension::Gravity;
+        case.end.condition = EndCondition::Free;
+        case.end.mass = 10.19;
+        case.cable.length = 0.5;
+        case.motion = Motion::Fixed;
+        case.model.dimension = Dimension::Three;
+        case.model.strain = strain;
+        case.model.elements = 8;
+        case.initial.v = Shape::Zero;
+        case
+    }
+
+    #[test]
+    fn at_rest_the_tension_is_the_static_tension() {
+        for strain in [Strain::Nonlinear, Strain::Linear] {
+            let case = hanging(strain);
+            let model = CableModel::new(&case).unwrap();
+            let y = model.initial_state();
+            let (g, m, rho, l) = (case.gravity, case.end.mass, 1.0, 0.5);
+            let at_drum = model.tension_at(0.0, &y, 0.0);
+            assert_eq!(at_drum, g * (m + rho * l));
+            assert_eq!(model.node_tension(0.0, &y, 0), at_drum);
+            for xi in [0.25, 0.3, 1.0] {
+                // H itself, to the round-off of `l (1 - xi)`.
+                let h = g * (m + rho * l * (1.0 - xi));
+                let n = model.tension_at(0.0, &y, xi);
+                assert!((n - h).abs() <= 4.0 * f64::EPSILON * h, "{xi}: {n} vs {h}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_uniform_stretch_adds_k_eps() {
+        // u = a x (a uniform axial stretch) on every node: s = (a, 0, 0) on every element,
+        // eps = a + a^2/2 (non-linear) or a (linear), N = H + k(H) eps everywhere.
+        let a = 1e-3;
+        for (strain, eps) in [(Strain::Nonlinear, a + 0.5 * a * a), (Strain::Linear, a)] {
+            let case = hanging(strain);
+            let model = CableModel::new(&case).unwrap();
+            let mut y = vec![0.0; 2 * model.layout().nq()];
+            let n = model.layout().elements();
+            for node in 1..=n {
+                let i = model.layout().dof(node, 0).unwrap();
+                y[i] = a * case.cable.length * node as f64 / n as f64;
+            }
+            for xi in [0.0, 0.1, 0.5, 0.77, 1.0] {
+                let h = model.prestress(xi, case.cable.length);
+                let expect = h + model.axial_modulus(h) * eps;
+                let got = model.tension_at(0.0, &y, xi);
+                // The gradient (q_b - q_a)/(h l) of an exactly linear field: round-off
+                // relative to k eps ~ 10 N, a few ulps of the nodal values.
+                assert!(
+                    (got - expect).abs() <= 1e-9 * expect,
+                    "{strain:?} xi {xi}: {got} vs {expect}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn interior_nodes_average_the_two_sides() {
+        let case = hanging(Strain::Linear);
+        let model = CableModel::new(&case).unwrap();
+        let mut y = vec![0.0; 2 * model.layout().nq()];
+        // Only node 4 moves axially: element 3 stretches by d, element 4 shortens by d.
+        let d = 1e-4;
+        y[model.layout().dof(4, 0).unwrap()] = d;
+        let (l, n) = (case.cable.length, 8.0);
+        let eps = d / (l / n);
+        let xi = 0.5;
+        let h = model.prestress(xi, l);
+        let k = model.axial_modulus(h);
+        assert!((model.node_tension(0.0, &y, 4) - h).abs() <= 1e-12 * h);
+        let inside = model.tension_at(0.0, &y, 0.45);
+        let h45 = model.prestress(0.45, l);
+        assert!((inside - (h45 + model.axial_modulus(h45) * eps)).abs() <= 1e-9 * inside);
+        assert!((model.tension_at(0.0, &y, xi) - h).abs() <= 1e-12 * h);
+        assert!(k > 0.0);
+    }
+}

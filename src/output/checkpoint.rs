@@ -1,0 +1,224 @@
+//! `checkpoint.json`: everything `drumline resume` needs to continue a run where it
+//! stopped and append to the same outputs.
+//!
+//! - the state `(t, y)` and the case (solver settings included);
+//! - RK45's step state ([`StepState`]: step size, controller memory, FSAL stage,
+//!   counters), so that a resumed RK45 run is the uninterrupted one, bit for bit. CVODE
+//!   and IDA restart from `(t, y)` at a sample time (their step-size and order history is
+//!   not kept), so their resumed run agrees within the solver tolerance;
+//! - how far the output files had got (bytes and rows after the last flush): what was
+//!   written after the checkpoint is cut off on resume, so every row appears once;
+//! - the checkpoint schedule and the wall time spent.
+//!
+//! The file is written to a temporary name and renamed, so a checkpoint is whole or
+//! absent. A checkpoint of another format or drumline version is refused naming the key.
+
+use crate::config::Case;
+use crate::solver::rk45::StepState;
+use serde::{Deserialize, Serialize};
+use std::io;
+use std::path::Path;
+
+/// Bumped whenever the fields below change meaning.
+pub const FORMAT: u32 = 1;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Checkpoint {
+    pub format: u32,
+    pub drumline_version: String,
+    /// The integrator's name (as in `summary.json`).
+    pub method: String,
+    pub t: f64,
+    pub y: Vec<f64>,
+    pub case: Case,
+    /// RK45's state after the step that ended at `t` (absent for CVODE and IDA).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rk45: Option<StepState>,
+    /// `probes.csv`: bytes (header included) and sample rows.
+    pub probes_bytes: u64,
+    pub probes_rows: u64,
+    /// `shape.csv`: bytes, and the index of the next due snapshot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<(u64, u64)>,
+    /// Simulated seconds between checkpoints, and the index of the next one due.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checkpoint_every: Option<f64>,
+    pub next_checkpoint: u64,
+    /// Wall time spent on the run so far [s].
+    pub wall_seconds: f64,
+}
+
+/// A checkpoint that cannot be used: which key, and why.
+#[derive(Debug, thiserror::Error)]
+pub enum CheckpointError {
+    #[error("{path}: {source}")]
+    Io { path: String, source: io::Error },
+    #[error("{path}: `{key}`: {reason}")]
+    Refused {
+        path: String,
+        key: String,
+        reason: String,
+    },
+}
+
+impl Checkpoint {
+    /// Write `path` whole or not at all (temporary file, then rename).
+    pub fn write(&self, path: &Path) -> io::Result<()> {
+        let tmp = path.with_extension("json.tmp");
+        let named = |e| super::rows::named(path, e);
+        super::write_json(self, &tmp, false).map_err(|e| {
+            let _ = std::fs::remove_file(&tmp);
+            named(e)
+        })?;
+        std::fs::rename(&tmp, path).map_err(named)
+    }
+
+    /// Read a checkpoint written by this drumline version.
+    pub fn read(path: &Path) -> Result<Self, CheckpointError> {
+        let shown = path.display().to_string();
+        let io = |source| CheckpointError::Io {
+            path: shown.clone(),
+            source,
+        };
+        let refused = |key: &str, reason: String| CheckpointError::Refused {
+            path: shown.clone(),
+            key: key.into(),
+            reason,
+        };
+        let text = std::fs::read_to_string(path).map_err(io)?;
+        let value: serde_json::Value = serde_json::from_str(&text)
+            .map_err(|e| refused("format", format!("not a drumline checkpoint ({e})")))?;
+        match value.get("format").and_then(|v| v.as_u64()) {
+            Some(f) if f == u64::from(FORMAT) => {}
+            Some(f) => {
+                return Err(refused(
+                    "format",
+                    format!("checkpoint format {f}, this drumline reads format {FORMAT}"),
+                ))
+            }
+            None => {
+                return Err(refused(
+                    "format",
+                    "missing: not a drumline checkpoint".into(),
+                ))
+            }
+        }
+        let version = value
+            .get("drumline_version")
+            .and_then(|v| v.as_str())
+            .unwrap_or("");
+        let ours = env!("CARGO_PKG_VERSION");
+        if version != ours {
+            return Err(refused(
+                "drumline_version",
+                format!(
+                    "written by drumline {version:?}, this is {ours}: resume with that version"
+                ),
+            ));
+        }
+        serde_json::from_value(value).map_err(|e| refused("case", e.to_string()))
+    }
+}
+
+/// The first key (dotted path) at which two cases differ, with both values, ignoring
+/// `solver.t_end` (a resumed run may be continued further than it was planned).
+pub fn first_difference(checkpoint: &Case, given: &Case) -> Option<(String, String, String)> {
+    let mut a = serde_json::to_value(checkpoint).ok()?;
+    let mut b = serde_json::to_value(given).ok()?;
+    for v in [&mut a, &mut b] {
+        if let Some(s) = v.get_mut("solver").and_then(|s| s.as_object_mut()) {
+            s.remove("t_end");
+        }
+    }
+    diff("", &a, &b)
+}
+
+fn diff(
+    key: &str,
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+) -> Option<(String, String, String)> {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().find_map(|k| {
+                let sub = if key.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{key}.{k}")
+                };
+                diff(
+                    &sub,
+                    x.get(k).unwrap_or(&Value::Null),
+                    y.get(k).unwrap_or(&Value::Null),
+                )
+            })
+        }
+        _ if a == b => None,
+        _ => Some((key.to_string(), a.to_string(), b.to_string())),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::run::fixtures::string_case;
+
+    fn checkpoint() -> Checkpoint {
+        Checkpoint {
+            format: FORMAT,
+            drumline_version: env!("CARGO_PKG_VERSION").into(),
+            method: "rk45".into(),
+            t: 0.1 + 0.2,
+            y: vec![1.0 / 3.0, -2.5e-300],
+            case: string_case(),
+            rk45: None,
+            probes_bytes: 1234,
+            probes_rows: 7,
+            shape: Some((99, 3)),
+            checkpoint_every: Some(0.5),
+            next_checkpoint: 1,
+            wall_seconds: 0.25,
+        }
+    }
+
+    #[test]
+    fn round_trips_and_refuses_other_versions() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("checkpoint.json");
+        let c = checkpoint();
+        c.write(&p).unwrap();
+        assert!(!dir.path().join("checkpoint.json.tmp").exists());
+        assert_eq!(Checkpoint::read(&p).unwrap(), c);
+        let old = Checkpoint {
+            drumline_version: "0.0.1".into(),
+            ..c.clone()
+        };
+        old.write(&p).unwrap();
+        let e = Checkpoint::read(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("`drumline_version`") && e.contains("0.0.1"),
+            "{e}"
+        );
+        std::fs::write(&p, "{\"format\": 99}").unwrap();
+        let e = Checkpoint::read(&p).unwrap_err().to_string();
+        assert!(e.contains("`format`") && e.contains("99"), "{e}");
+    }
+
+    #[test]
+    fn the_first_differing_key_is_named_and_t_end_may_grow() {
+        let a = string_case();
+        let mut b = a.clone();
+        b.solver.t_end = 10.0;
+        assert_eq!(first_difference(&a, &b), None);
+        b.cable.length = 0.75;
+        let (key, was, is) = first_difference(&a, &b).unwrap();
+        assert_eq!(
+            (key.as_str(), was.as_str(), is.as_str()),
+            ("cable.length", "0.5", "0.75")
+        );
+    }
+}

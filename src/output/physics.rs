@@ -1,0 +1,66 @@
+//! What the output writers need to know of the physics, as a small trait: the writers
+//! turn a state `y = (q, p)` into the values of typed columns and nothing else, so they
+//! can be tested with a stand-in and do not depend on how the model is built.
+
+use crate::model::CableModel;
+
+/// The quantities the outputs report, for a state `y = (q, p)` at time `t`.
+pub trait Physics {
+    /// Cable length `l(t)` [m].
+    fn length(&self, t: f64) -> f64;
+    /// Total mechanical energy [J].
+    fn energy(&self, t: f64, y: &[f64]) -> f64;
+    /// Dynamic displacement `(u, v, w)` at `x / l = xi` [m].
+    fn displacement(&self, y: &[f64], xi: f64) -> [f64; 3];
+    /// Total tension at `x / l = xi` [N].
+    fn tension(&self, t: f64, y: &[f64], xi: f64) -> f64;
+    /// Number of elements `n` (nodes `0..=n`, node `k` at `xi = k/n`).
+    fn elements(&self) -> usize;
+    /// Position `(x, y, z)` of `node` in the drum frame (`x` down) [m].
+    fn node_position(&self, t: f64, y: &[f64], node: usize) -> [f64; 3];
+    /// Total tension at `node` [N].
+    fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64;
+    /// Velocity of the lower end in the drum frame [m/s].
+    fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3];
+}
+
+impl Physics for CableModel {
+    fn length(&self, t: f64) -> f64 {
+        self.motion().at(t).l
+    }
+
+    fn energy(&self, t: f64, y: &[f64]) -> f64 {
+        CableModel::energy(self, t, y)
+    }
+
+    fn displacement(&self, y: &[f64], xi: f64) -> [f64; 3] {
+        self.displacement_at(&y[..self.layout().nq()], xi)
+    }
+
+    fn tension(&self, t: f64, y: &[f64], xi: f64) -> f64 {
+        self.tension_at(t, y, xi)
+    }
+
+    fn elements(&self) -> usize {
+        self.layout().elements()
+    }
+
+    /// `r = (x + u, v, w)` with `x = xi l` (MODEL.md section 1).
+    fn node_position(&self, t: f64, y: &[f64], node: usize) -> [f64; 3] {
+        let d = self.layout().nodal(&y[..self.layout().nq()], node);
+        let xi = node as f64 / self.layout().elements() as f64;
+        [xi * self.motion().at(t).l + d[0], d[1], d[2]]
+    }
+
+    fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
+        CableModel::node_tension(self, t, y, node)
+    }
+
+    /// `V = l' e_x + d_t|_xi` at the lower end, where the transport term `beta d_xi`
+    /// vanishes (the end moves with the material).
+    fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3] {
+        let nq = self.layout().nq();
+        let p = self.layout().nodal(&y[nq..], self.layout().elements());
+        [self.motion().at(t).dl + p[0], p[1], p[2]]
+    }
+}

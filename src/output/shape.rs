@@ -1,0 +1,166 @@
+//! `shape.csv`: the whole cable at intervals, in long format (one row per node and
+//! snapshot: `t, node, xi, x, y, z, tension`), e.g. `pandas.read_csv("shape.csv")`
+//! then `groupby("t")` for one profile per time.
+//!
+//! A snapshot is taken at the first sample at or after each multiple of
+//! `output.shape_interval`, and at the last sample of the run (`t = t_end`).
+
+use super::channels::SHAPE_COLUMNS;
+use super::format::push_f64;
+use super::physics::Physics;
+use super::rows::RowFile;
+use crate::solver::SampleSink;
+use std::io;
+use std::path::Path;
+
+pub fn header() -> String {
+    let names: Vec<&str> = SHAPE_COLUMNS.iter().map(|(n, _)| *n).collect();
+    names.join(",")
+}
+
+pub struct ShapeWriter<'m> {
+    physics: &'m dyn Physics,
+    file: RowFile,
+    interval: f64,
+    t_end: f64,
+    /// The next snapshot is due at `next * interval`.
+    next: u64,
+    last_t: Option<f64>,
+    snapshots: u64,
+    line: String,
+}
+
+impl<'m> ShapeWriter<'m> {
+    /// Create (truncate) `path` and write the header.
+    pub fn create(
+        path: &Path,
+        physics: &'m dyn Physics,
+        interval: f64,
+        t_end: f64,
+    ) -> io::Result<Self> {
+        let mut file = RowFile::create(path)?;
+        file.push(&(header() + "\n"))?;
+        file.flush()?;
+        Ok(Self::with_file(file, physics, interval, t_end, 0))
+    }
+
+    /// Continue `path` after its first `len` bytes, the next snapshot due at
+    /// `next * interval` (a resumed run).
+    pub fn resume(
+        path: &Path,
+        physics: &'m dyn Physics,
+        interval: f64,
+        t_end: f64,
+        (len, next): (u64, u64),
+    ) -> io::Result<Self> {
+        let file = RowFile::resume(path, len, 0)?;
+        Ok(Self::with_file(file, physics, interval, t_end, next))
+    }
+
+    fn with_file(
+        file: RowFile,
+        physics: &'m dyn Physics,
+        interval: f64,
+        t_end: f64,
+        next: u64,
+    ) -> Self {
+        Self {
+            physics,
+            file,
+            interval,
+            t_end,
+            next,
+            last_t: None,
+            snapshots: 0,
+            line: String::new(),
+        }
+    }
+
+    /// Snapshots written by this writer.
+    pub fn snapshots(&self) -> u64 {
+        self.snapshots
+    }
+
+    /// Bytes in the file after the last flush, and the index of the next due snapshot:
+    /// what a checkpoint needs to continue the file.
+    pub fn position(&self) -> (u64, u64) {
+        (self.file.committed().0, self.next)
+    }
+
+    pub fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
+    }
+
+    fn due(&self, t: f64) -> bool {
+        // A sample a hair before the due time (round-off of the sample grid) counts.
+        t >= self.next as f64 * self.interval * (1.0 - 1e-12) || t >= self.t_end
+    }
+}
+
+impl SampleSink for ShapeWriter<'_> {
+    fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
+        if !self.due(t) || self.last_t == Some(t) {
+            return Ok(());
+        }
+        let p = self.physics;
+        let n = p.elements();
+        for node in 0..=n {
+            let line = &mut self.line;
+            line.clear();
+            push_f64(line, t);
+            line.push(',');
+            line.push_str(&node.to_string());
+            line.push(',');
+            push_f64(line, node as f64 / n as f64);
+            for v in p.node_position(t, y, node) {
+                line.push(',');
+                push_f64(line, v);
+            }
+            line.push(',');
+            push_f64(line, p.node_tension(t, y, node));
+            line.push('\n');
+            self.file.push(&self.line)?;
+        }
+        self.snapshots += 1;
+        self.last_t = Some(t);
+        self.next = (t / self.interval * (1.0 + 1e-12)).floor() as u64 + 1;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::CableModel;
+    use crate::run::fixtures::string_case;
+
+    #[test]
+    fn snapshots_at_each_interval_and_at_the_end() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("shape.csv");
+        let case = string_case();
+        let model = CableModel::new(&case).unwrap();
+        let y0 = model.initial_state();
+        let mut w = ShapeWriter::create(&path, &model, 0.003, 0.01).unwrap();
+        for k in 0..=10 {
+            w.sample(k as f64 * 1e-3, &y0).unwrap();
+        }
+        w.flush().unwrap();
+        // 0, 3, 6, 9 ms and the end, 10 ms.
+        assert_eq!(w.snapshots(), 5);
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("t,node,xi,x,y,z,tension"));
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split(',').map(|f| f.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), 5 * 5);
+        let times: Vec<f64> = rows.iter().step_by(5).map(|r| r[0]).collect();
+        assert_eq!(times, [0, 3, 6, 9, 10].map(|k| k as f64 * 1e-3));
+        // Node 2 of 4 at xi = 0.5: x = l/2, y = the sine's amplitude, tension H.
+        let mid = &rows[2];
+        assert_eq!((mid[1], mid[2], mid[3]), (2.0, 0.5, 0.25));
+        assert!((mid[4] - 0.005).abs() <= 4.0 * f64::EPSILON * 0.005);
+        assert_eq!(mid[6], model.node_tension(0.0, &y0, 2));
+    }
+}

@@ -187,12 +187,21 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             overrides,
             display,
         } => {
+            let cp = crate::run::load_checkpoint(&checkpoint)?;
+            // The case as it was (at the checkpoint's t_end, so that defaults derived
+            // from t_end agree), and the end time asked for now.
             let given = match &case {
-                Some(path) => Some(case::load(path, &overrides)?),
+                Some(path) => {
+                    let mut same = overrides.clone();
+                    same.push(format!("solver.t_end={:?}", cp.case.solver.t_end));
+                    let t_end = case::load(path, &overrides)?.solver.t_end;
+                    Some((case::load(path, &same)?, t_end))
+                }
                 None => None,
             };
             let options = run_options(&display, "")?;
-            let report = crate::run::resume(&checkpoint, given.as_ref(), &options);
+            let given = given.as_ref().map(|(c, t)| (c, *t));
+            let report = crate::run::resume(&checkpoint, cp, given, &options);
             finish_run(report, &display)
         }
         Command::Check { case } => {

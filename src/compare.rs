@@ -285,6 +285,7 @@ impl Comparison {
                     Status::Ok => "ok",
                     Status::Failed => "FAILED",
                     Status::Interrupted => "STOPPED",
+                    Status::Running => "RUNNING",
                 },
                 m.wall_seconds,
                 m.steps,

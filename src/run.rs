@@ -122,34 +122,41 @@ pub fn run_with(
     execute(case, integrator, out_dir, options, None)
 }
 
-/// Continue the run saved in `checkpoint` (a `checkpoint.json`), appending to the
-/// outputs in its directory. `given`, when present, must be the checkpoint's case
-/// (except `solver.t_end`, which may be later: the run then goes on further).
+/// Read a checkpoint; a file of another format or version is bad input (exit 2).
+pub fn load_checkpoint(path: &Path) -> Result<Checkpoint, RunError> {
+    Checkpoint::read(path).map_err(|e| RunError::Input(e.to_string()))
+}
+
+/// Continue the run saved in `cp` (read from `path`, a `checkpoint.json`), appending to
+/// the outputs in its directory. `given`, when present, is the case the user names: it
+/// must be the checkpoint's, and its `solver.t_end` (which may be later: the run then
+/// goes on further) is the one used. Pass `given` resolved with the checkpoint's
+/// `solver.t_end` in `same` (so that defaults derived from `t_end`, such as
+/// `output.interval`, compare equal) and the requested end in `t_end`.
 pub fn resume(
-    checkpoint: &Path,
-    given: Option<&Case>,
+    path: &Path,
+    cp: Checkpoint,
+    given: Option<(&Case, f64)>,
     options: &RunOptions,
 ) -> Result<RunReport, RunError> {
-    let cp = Checkpoint::read(checkpoint).map_err(|e| RunError::Input(e.to_string()))?;
     let mut case = cp.case.clone();
-    if let Some(given) = given {
-        if let Some((key, was, is)) = first_difference(&cp.case, given) {
+    if let Some((same, t_end)) = given {
+        if let Some((key, was, is)) = first_difference(&cp.case, same) {
             return Err(RunError::Input(format!(
                 "{}: a checkpoint of another case: `{key}` is {was} there, {is} in the case given",
-                checkpoint.display()
+                path.display()
             )));
         }
-        if given.solver.t_end < cp.t {
+        if t_end < cp.t {
             return Err(RunError::Input(format!(
-                "{}: `solver.t_end` = {} s is before the checkpoint's time {} s",
-                checkpoint.display(),
-                given.solver.t_end,
+                "{}: `solver.t_end` = {t_end} s is before the checkpoint's time {} s",
+                path.display(),
                 cp.t
             )));
         }
-        case.solver.t_end = given.solver.t_end;
+        case.solver.t_end = t_end;
     }
-    let dir = match checkpoint.parent() {
+    let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
@@ -334,6 +341,45 @@ fn execute(
         )),
     };
     let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
+    // `summary.json` (status "running") and `state.json` exist from the start: a run
+    // killed outright says so, and on a disk that fills up the final versions reuse
+    // the space these hold.
+    let mut summary = Summary {
+        title: case.title.clone(),
+        drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+        method: integrator.name().to_string(),
+        status: Status::Running,
+        reason: None,
+        t_end: case.solver.t_end,
+        t_reached: t0,
+        samples: writer.rows(),
+        elements: case.model.elements,
+        unknowns: sys.len(),
+        stats: Default::default(),
+        wall_seconds: wall_before,
+        columns: BTreeMap::from([
+            (PROBES_CSV.to_string(), writer.column_units()),
+            (
+                SHAPE_CSV.to_string(),
+                crate::output::channels::SHAPE_COLUMNS
+                    .iter()
+                    .map(|(n, u)| crate::output::channels::ColumnUnit::new(n, u))
+                    .collect(),
+            ),
+        ]),
+    };
+    let state_json = out_dir.join(STATE_JSON);
+    let summary_json = out_dir.join(SUMMARY_JSON);
+    State {
+        t: t0,
+        y: y0.clone(),
+        case: case.clone(),
+    }
+    .write(&state_json)
+    .map_err(RunError::io(format!("cannot write {}", state_json.display())))?;
+    summary
+        .write(&summary_json)
+        .map_err(RunError::io(format!("cannot write {}", summary_json.display())))?;
     let start = Instant::now();
     let mut sink = Sink {
         physics: &model,
@@ -369,7 +415,8 @@ fn execute(
     let last_checkpoint = sink.last_checkpoint;
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
-    let flushed = writer.flush().and_then(|()| shape.flush());
+    let flushed = writer.flush();
+    let flushed = flushed.and(shape.flush());
     let (t_last, y_last) = match writer.last() {
         Some((t, y)) => (t, y.to_vec()),
         None => (t0, y0),
@@ -378,30 +425,10 @@ fn execute(
         p.finish(snapshot(&model, t_last, &y_last));
     }
 
-    let mut summary = Summary {
-        title: case.title.clone(),
-        drumline_version: env!("CARGO_PKG_VERSION").to_string(),
-        method: integrator.name().to_string(),
-        status: Status::Ok,
-        reason: None,
-        t_end: case.solver.t_end,
-        t_reached: t_last,
-        samples: writer.rows(),
-        elements: case.model.elements,
-        unknowns: sys.len(),
-        stats: Default::default(),
-        wall_seconds,
-        columns: BTreeMap::from([
-            (PROBES_CSV.to_string(), writer.column_units()),
-            (
-                SHAPE_CSV.to_string(),
-                crate::output::channels::SHAPE_COLUMNS
-                    .iter()
-                    .map(|(n, u)| crate::output::channels::ColumnUnit::new(n, u))
-                    .collect(),
-            ),
-        ]),
-    };
+    summary.status = Status::Ok;
+    summary.t_reached = t_last;
+    summary.samples = writer.rows();
+    summary.wall_seconds = wall_seconds;
     let mut state = State {
         t: t_last,
         y: y_last,
@@ -453,14 +480,14 @@ fn execute(
         Some(_) => later.push(what),
     };
     // The final state first: if the summary cannot be written either, it is still there.
-    if let Err(e) = state.write(&out_dir.join(STATE_JSON)) {
+    if let Err(e) = state.write(&state_json) {
         note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
     }
     if let Some(reason) = &failure {
         summary.status = Status::Failed;
         summary.reason = Some(reason.clone());
     }
-    if let Err(e) = summary.write(&out_dir.join(SUMMARY_JSON)) {
+    if let Err(e) = summary.write(&summary_json) {
         note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
     }
 
@@ -505,11 +532,16 @@ fn execute(
 /// `probes.svg` and `shape.svg`; a plot that fails is a warning, not a failed run.
 fn plot_outputs(dir: &Path, title: &str, warnings: &mut Vec<String>) {
     let csv = dir.join(PROBES_CSV);
-    if let Err(e) = crate::plot::plot_probes(&csv, &dir.join(PROBES_SVG), title) {
+    let svg = dir.join(PROBES_SVG);
+    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title) {
+        // No half-written picture (a full disk).
+        let _ = std::fs::remove_file(&svg);
         warnings.push(format!("cannot plot {}: {e}", csv.display()));
     }
     let shape = dir.join(SHAPE_CSV);
-    if let Err(e) = crate::plot::plot_shape(&shape, &dir.join(SHAPE_SVG), title) {
+    let svg = dir.join(SHAPE_SVG);
+    if let Err(e) = crate::plot::plot_shape(&shape, &svg, title) {
+        let _ = std::fs::remove_file(&svg);
         warnings.push(format!("cannot plot {}: {e}", shape.display()));
     }
 }

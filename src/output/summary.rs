@@ -15,6 +15,8 @@ pub enum Status {
     Failed,
     /// Stopped by the user (SIGINT); the outputs hold what was computed.
     Interrupted,
+    /// Still running (or killed outright: no final summary was written).
+    Running,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,0 +1,312 @@
+//! Long runs (issue 9 item 5): checkpoints and `drumline resume`, Ctrl-C.
+
+use drumline::output::ProbeTable;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// The paper's flexible pendulum (Fig. 7, 8 elements): 100 N on 0.5 m of cable, 2-D,
+/// non-linear, swinging from `v = b x/l`. `max_step` caps the step below what the
+/// controller picks on its own (about 1e-4 s), so that the step sequence does not
+/// depend on `t_end` (RK45 caps the step at `t_end - t0` otherwise) and a run may be
+/// resumed with a later end.
+const PENDULUM: &str = r#"
+title = "pendulum"
+[cable]
+length = 0.5
+mass_per_length = 1.0
+axial_stiffness = 1.0e4
+[end]
+condition = "free"
+weight = 100.0
+[tension]
+model = "gravity"
+gravity = 9.81
+[motion]
+law = "fixed"
+[model]
+dimension = 2
+strain = "nonlinear"
+elements = 8
+[initial]
+v = { shape = "linear", amplitude = 0.005 }
+[solver]
+method = "rk45"
+rtol = 1e-8
+atol = 1e-10
+max_step = 2e-4
+t_end = 1.0
+[output]
+interval = 1e-3
+shape_interval = 0.1
+probes = [0.5, 1.0]
+"#;
+
+fn drumline(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_drumline"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("drumline runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// `drumline run case.toml --out NAME -q ARGS...` in `dir`.
+fn run(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
+    let mut all = vec!["run", "case.toml", "--out", name, "-q"];
+    all.extend_from_slice(args);
+    let o = drumline(&all, dir);
+    assert!(o.status.success(), "{}", stderr(&o));
+    dir.join(name)
+}
+
+fn setup() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("case.toml"), PENDULUM).unwrap();
+    dir
+}
+
+fn checkpoint_time(out: &Path) -> f64 {
+    let cp: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("checkpoint.json")).unwrap())
+            .unwrap();
+    cp["t"].as_f64().unwrap()
+}
+
+fn summary(out: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
+/// A run stopped half-way (it ends at 0.5 s with a checkpoint at 0.3 s, and wrote rows
+/// past it), then resumed to 1 s: every output is the uninterrupted run's, byte for
+/// byte, and so are the step counts.
+#[test]
+fn a_resumed_rk45_run_is_the_uninterrupted_run() {
+    let dir = setup();
+    let d = dir.path();
+    let full = run(d, "full", &[]);
+    let part = run(
+        d,
+        "part",
+        &["--set", "solver.t_end=0.5", "--checkpoint-every", "0.3"],
+    );
+    let tc = checkpoint_time(&part);
+    assert!((0.3..0.31).contains(&tc), "{tc}");
+    let o = drumline(
+        &[
+            "resume",
+            "part/checkpoint.json",
+            "case.toml",
+            "-q",
+            "--set",
+            "solver.t_end=1.0",
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["probes.csv", "shape.csv", "state.json"] {
+        let (a, b) = (
+            std::fs::read(full.join(f)).unwrap(),
+            std::fs::read(part.join(f)).unwrap(),
+        );
+        assert!(a == b, "{f} differs after resuming");
+    }
+    let (a, b) = (summary(&full), summary(&part));
+    for key in ["steps", "rejected_steps", "rhs_evals", "samples", "t_reached"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    assert_eq!(b["status"], "ok");
+}
+
+/// CVODE restarts from the checkpoint's state (its order and step history are not
+/// kept): the resumed run must agree with the uninterrupted one as closely as that run
+/// agrees with itself at a tolerance ten times tighter, twice over (both carry an
+/// error of that size).
+#[test]
+fn a_resumed_cvode_run_agrees_within_the_solver_tolerance() {
+    let dir = setup();
+    let d = dir.path();
+    let cvode = ["--method", "cvode"];
+    let full = run(d, "full", &cvode);
+    let tight = run(
+        d,
+        "tight",
+        &[
+            "--method",
+            "cvode",
+            "--set",
+            "solver.rtol=1e-9",
+            "--set",
+            "solver.atol=1e-11",
+        ],
+    );
+    let part = run(
+        d,
+        "part",
+        &[
+            "--method",
+            "cvode",
+            "--set",
+            "solver.t_end=0.5",
+            "--checkpoint-every",
+            "0.3",
+        ],
+    );
+    assert_eq!(checkpoint_time(&part), 0.3);
+    let o = drumline(&["resume", "part/checkpoint.json"], d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // The checkpoint's case ends at 0.5 s: resumed without a case, the run ends there.
+    let resumed = ProbeTable::read(&part.join("probes.csv")).unwrap();
+    let (a, b) = (
+        ProbeTable::read(&full.join("probes.csv")).unwrap(),
+        ProbeTable::read(&tight.join("probes.csv")).unwrap(),
+    );
+    assert_eq!(resumed.rows(), 501);
+    assert_eq!(resumed.time(), &a.time()[..501]);
+    for name in ["u@0.5", "v@0.5", "u@1.0", "v@1.0", "N@0", "x@end"] {
+        let (r, u, t) = (
+            resumed.column(name).unwrap(),
+            a.column(name).unwrap(),
+            b.column(name).unwrap(),
+        );
+        let diff = |x: &[f64], y: &[f64]| {
+            x.iter()
+                .zip(y)
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max)
+        };
+        let self_error = diff(&u[..501], &t[..501]);
+        let restart = diff(r, &u[..501]);
+        assert!(
+            restart <= 2.0 * self_error,
+            "{name}: resumed differs by {restart:e}, the run's own error {self_error:e}"
+        );
+    }
+}
+
+#[test]
+fn a_checkpoint_of_another_case_or_version_is_refused() {
+    let dir = setup();
+    let d = dir.path();
+    run(d, "out", &["--checkpoint-every", "0.5"]);
+    let o = drumline(
+        &[
+            "resume",
+            "out/checkpoint.json",
+            "case.toml",
+            "--set",
+            "cable.length=0.6",
+        ],
+        d,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("another case") && e.contains("`cable.length` is 0.5 there, 0.6"),
+        "{e}"
+    );
+    let o = drumline(
+        &[
+            "resume",
+            "out/checkpoint.json",
+            "case.toml",
+            "--set",
+            "solver.t_end=0.2",
+        ],
+        d,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("`solver.t_end`"), "{}", stderr(&o));
+    let path = d.join("out/checkpoint.json");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let version = format!("\"drumline_version\":\"{}\"", env!("CARGO_PKG_VERSION"));
+    assert!(text.contains(&version));
+    std::fs::write(
+        &path,
+        text.replace(&version, "\"drumline_version\":\"0.0.0\""),
+    )
+    .unwrap();
+    let o = drumline(&["resume", "out/checkpoint.json"], d);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`drumline_version`") && stderr(&o).contains("0.0.0"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::write(&path, "{}").unwrap();
+    let o = drumline(&["resume", "out/checkpoint.json"], d);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("`format`"), "{}", stderr(&o));
+}
+
+/// Ctrl-C: the run stops after the step in progress, exits 130, says "interrupted",
+/// keeps whole rows and leaves a checkpoint that `resume` continues from.
+#[test]
+fn sigint_stops_cleanly_and_the_run_can_be_resumed() {
+    let dir = setup();
+    let d = dir.path();
+    // Long enough never to finish before the signal.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_drumline"))
+        .args([
+            "run",
+            "case.toml",
+            "--out",
+            "out",
+            "-q",
+            "--set",
+            "solver.t_end=100",
+        ])
+        .current_dir(d)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run is integrating (its first rows are on disk).
+    let csv = d.join("out/probes.csv");
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 3 {
+        assert!(Instant::now() < deadline, "the run never wrote rows");
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let killed = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    let out = d.join("out");
+    let s = summary(&out);
+    assert_eq!(s["status"], "interrupted");
+    assert!(s["reason"].as_str().unwrap().contains("drumline resume"));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.ends_with('\n'));
+    let table = ProbeTable::read(&csv).unwrap();
+    assert_eq!(s["samples"], table.rows() as u64);
+    let tc = checkpoint_time(&out);
+    let t_last = *table.time().last().unwrap();
+    // The checkpoint is the step after the last sample written.
+    assert!(tc >= t_last && tc < t_last + 1e-3, "{tc} vs {t_last}");
+    // Continue to 5 ms past the checkpoint.
+    let end = format!("solver.t_end={:?}", tc + 5e-3);
+    let o = drumline(
+        &[
+            "resume",
+            "out/checkpoint.json",
+            "case.toml",
+            "-q",
+            "--set",
+            &end,
+        ],
+        d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let table = ProbeTable::read(&csv).unwrap();
+    let t = table.time();
+    assert!(t.windows(2).all(|w| w[1] > w[0]), "rows once each, in order");
+    assert_eq!(*t.last().unwrap(), tc + 5e-3);
+    assert_eq!(summary(&out)["status"], "ok");
+}

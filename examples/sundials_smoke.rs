@@ -80,6 +80,7 @@ fn case(method: Method) -> Case {
         },
         output: Output {
             interval: 0.005,
+            shape_interval: 0.005,
             probes: vec![],
         },
     }

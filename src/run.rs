@@ -376,10 +376,14 @@ fn execute(
         case: case.clone(),
     }
     .write(&state_json)
-    .map_err(RunError::io(format!("cannot write {}", state_json.display())))?;
-    summary
-        .write(&summary_json)
-        .map_err(RunError::io(format!("cannot write {}", summary_json.display())))?;
+    .map_err(RunError::io(format!(
+        "cannot write {}",
+        state_json.display()
+    )))?;
+    summary.write(&summary_json).map_err(RunError::io(format!(
+        "cannot write {}",
+        summary_json.display()
+    )))?;
     let start = Instant::now();
     let mut sink = Sink {
         physics: &model,

@@ -115,7 +115,13 @@ fn a_resumed_rk45_run_is_the_uninterrupted_run() {
         assert!(a == b, "{f} differs after resuming");
     }
     let (a, b) = (summary(&full), summary(&part));
-    for key in ["steps", "rejected_steps", "rhs_evals", "samples", "t_reached"] {
+    for key in [
+        "steps",
+        "rejected_steps",
+        "rhs_evals",
+        "samples",
+        "t_reached",
+    ] {
         assert_eq!(a[key], b[key], "{key}");
     }
     assert_eq!(b["status"], "ok");
@@ -249,7 +255,7 @@ fn sigint_stops_cleanly_and_the_run_can_be_resumed() {
     let dir = setup();
     let d = dir.path();
     // Long enough never to finish before the signal.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_drumline"))
+    let child = Command::new(env!("CARGO_BIN_EXE_drumline"))
         .args([
             "run",
             "case.toml",
@@ -306,7 +312,10 @@ fn sigint_stops_cleanly_and_the_run_can_be_resumed() {
     assert!(o.status.success(), "{}", stderr(&o));
     let table = ProbeTable::read(&csv).unwrap();
     let t = table.time();
-    assert!(t.windows(2).all(|w| w[1] > w[0]), "rows once each, in order");
+    assert!(
+        t.windows(2).all(|w| w[1] > w[0]),
+        "rows once each, in order"
+    );
     assert_eq!(*t.last().unwrap(), tc + 5e-3);
     assert_eq!(summary(&out)["status"], "ok");
 }

@@ -97,13 +97,26 @@ fn summary_lists_every_column_with_its_unit_in_file_order() {
     assert_eq!(
         header,
         [
-            "t", "l", "energy", "u@0.5", "v@0.5", "w@0.5", "u@1.0", "v@1.0", "w@1.0", "N@0",
-            "N@0.5", "N@1.0", "x@end", "y@end", "z@end", "speed@end"
+            "t",
+            "l",
+            "energy",
+            "u@0.5",
+            "v@0.5",
+            "w@0.5",
+            "u@1.0",
+            "v@1.0",
+            "w@1.0",
+            "N@0",
+            "N@0.5",
+            "N@1.0",
+            "x@end",
+            "y@end",
+            "z@end",
+            "speed@end"
         ]
     );
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let listed = summary["columns"]["probes.csv"].as_array().unwrap();
     assert_eq!(listed.len(), header.len());
     for (c, name) in listed.iter().zip(&header) {
@@ -131,7 +144,10 @@ fn shape_csv_holds_every_node_at_each_interval_consistent_with_the_probes() {
     let dir = tempfile::tempdir().unwrap();
     // A swinging pendulum, so that the shape moves: 2-D, released from a slope.
     let case = HANGING
-        .replace("u = \"static\"", "v = { shape = \"linear\", amplitude = 10.0 }")
+        .replace(
+            "u = \"static\"",
+            "v = { shape = \"linear\", amplitude = 10.0 }",
+        )
         .replace("dimension = 3", "dimension = 2");
     let (o, out) = run(&case, dir.path(), &[]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -222,7 +238,10 @@ fn a_full_disk_reports_probes_csv_first_and_keeps_whole_rows() {
     // 2000 samples of ~300 bytes: ten times the disk.
     let case = HANGING
         .replace("interval = 0.1", "interval = 5e-4")
-        .replace("u = \"static\"", "v = { shape = \"linear\", amplitude = 10.0 }");
+        .replace(
+            "u = \"static\"",
+            "v = { shape = \"linear\", amplitude = 10.0 }",
+        );
     std::fs::write(dir.path().join("case.toml"), case).unwrap();
     let out = disk.dir.path().join("run");
     let o = drumline(
@@ -244,8 +263,7 @@ fn a_full_disk_reports_probes_csv_first_and_keeps_whole_rows() {
     assert!(table.rows() > 10);
     // summary.json and state.json held their space from the start: both are whole.
     let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-            .unwrap();
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");
     assert_eq!(summary["samples"], table.rows() as u64);
     assert!(summary["reason"].as_str().unwrap().contains("probes.csv"));

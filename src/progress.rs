@@ -78,6 +78,8 @@ impl Progress {
         }
         if let Some(bar) = self.bar.take() {
             bar.finish();
+            // indicatif leaves the cursor on the bar's line: end it.
+            eprintln!();
         }
     }
 
@@ -97,8 +99,8 @@ impl Progress {
             let message = format!("{}  {}", state_text(s, self.t_end), eta_text(frac, wall));
             let label = &self.label;
             let bar = self.bar.get_or_insert_with(|| new_bar(label));
-            bar.set_position((frac * TICKS as f64).round() as u64);
             bar.set_message(message);
+            bar.set_position((frac * TICKS as f64).round() as u64);
         } else {
             let line = render(&self.label, s, self.t0, self.t_end, wall);
             // Progress is advisory: a closed stderr must not stop the run.

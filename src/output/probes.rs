@@ -46,8 +46,11 @@ impl<'m> ProbeWriter<'m> {
         rows: u64,
     ) -> io::Result<Self> {
         let head = header(probes);
-        let text = std::fs::read_to_string(path).map_err(|e| super::rows::named(path, e))?;
-        if text.lines().next() != Some(head.as_str()) {
+        let mut first = String::new();
+        std::fs::File::open(path)
+            .and_then(|f| io::BufRead::read_line(&mut io::BufReader::new(f), &mut first))
+            .map_err(|e| super::rows::named(path, e))?;
+        if first.trim_end() != head {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidData,
                 format!("{}: its columns are not this case's", path.display()),

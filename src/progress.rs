@@ -84,12 +84,7 @@ impl Progress {
     }
 
     fn fraction(&self, t: f64) -> f64 {
-        let span = self.t_end - self.t0;
-        if span > 0.0 {
-            ((t - self.t0) / span).clamp(0.0, 1.0)
-        } else {
-            1.0
-        }
+        fraction(t, self.t0, self.t_end)
     }
 
     fn draw(&mut self, s: Snapshot) {
@@ -150,12 +145,7 @@ fn eta_text(frac: f64, wall: f64) -> String {
 /// One plain progress line (no bar: these go to logs), e.g.
 /// `rk45  50.0%  t = 1.500e-1/3.000e-1 s  l = 0.500 m  N0 = 105 N  wall 1.2 s  ETA 1.2 s`.
 pub fn render(label: &str, s: Snapshot, t0: f64, t_end: f64, wall: f64) -> String {
-    let span = t_end - t0;
-    let frac = if span > 0.0 {
-        ((s.t - t0) / span).clamp(0.0, 1.0)
-    } else {
-        1.0
-    };
+    let frac = fraction(s.t, t0, t_end);
     let prefix = if label.is_empty() {
         String::new()
     } else {
@@ -168,6 +158,16 @@ pub fn render(label: &str, s: Snapshot, t0: f64, t_end: f64, wall: f64) -> Strin
         format_duration(wall),
         eta_text(frac, wall)
     )
+}
+
+/// The part of `[t0, t_end]` done at `t`.
+fn fraction(t: f64, t0: f64, t_end: f64) -> f64 {
+    let span = t_end - t0;
+    if span > 0.0 {
+        ((t - t0) / span).clamp(0.0, 1.0)
+    } else {
+        1.0
+    }
 }
 
 /// Three significant digits, no exponent for everyday magnitudes.
@@ -229,7 +229,7 @@ mod tests {
         assert!(l.contains("wall 2.0 s"), "{l}");
         // Half done in 2 s: 2 s to go.
         assert!(l.contains("ETA 2.0 s"), "{l}");
-        // An ocean run: kN, and the line still fits an 80-column terminal.
+        // An ocean run: kN, and a line short enough for a log.
         let ocean = Snapshot {
             t: 1234.5,
             length: 1010.0,

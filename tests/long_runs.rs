@@ -1,8 +1,11 @@
 //! Long runs (issue 9 item 5): checkpoints and `drumline resume`, Ctrl-C.
 
+mod cli_support;
+
+use cli_support::{drumline, stderr};
 use drumline::output::ProbeTable;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The paper's flexible pendulum (Fig. 7, 8 elements): 100 N on 0.5 m of cable, 2-D,
@@ -41,18 +44,6 @@ interval = 1e-3
 shape_interval = 0.1
 probes = [0.5, 1.0]
 "#;
-
-fn drumline(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_drumline"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("drumline runs")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 /// `drumline run case.toml --out NAME -q ARGS...` in `dir`.
 fn run(dir: &Path, name: &str, args: &[&str]) -> PathBuf {

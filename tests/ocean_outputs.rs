@@ -1,6 +1,9 @@
 //! The outputs for the job (issue 9 item 4): tension columns, the end body, `shape.csv`,
 //! the column list of `summary.json`, the profile plot, and a full disk.
 
+mod cli_support;
+
+use cli_support::drumline;
 use drumline::output::{Channel, ProbeTable};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -37,14 +40,6 @@ interval = 0.1
 shape_interval = 0.25
 probes = [0.5, 1.0]
 "#;
-
-fn drumline(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_drumline"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("drumline runs")
-}
 
 fn run(case: &str, dir: &Path, extra: &[&str]) -> (Output, PathBuf) {
     std::fs::write(dir.join("case.toml"), case).unwrap();

@@ -752,6 +752,33 @@ mod tests {
     }
 
     #[test]
+    fn a_stop_request_interrupts_with_a_checkpoint_that_resumes() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = string_case();
+        let stop = Arc::new(AtomicBool::new(false));
+        let options = RunOptions {
+            stop: Some(stop.clone()),
+            ..opts()
+        };
+        stop.store(true, Ordering::SeqCst);
+        let err = run_with(&case, &mut Euler, dir.path(), &options).unwrap_err();
+        assert_eq!(err.exit_code(), EXIT_INTERRUPTED);
+        let s = Summary::read(&dir.path().join(SUMMARY_JSON)).unwrap();
+        assert_eq!(s.status, Status::Interrupted);
+        assert_eq!(s.samples, 1);
+        let path = dir.path().join(CHECKPOINT_JSON);
+        let cp = load_checkpoint(&path).unwrap();
+        assert_eq!((cp.t, cp.probes_rows, cp.rk45.is_none()), (0.0, 1, true));
+        // Resumed (with the case's own method, RK45), the run completes in place.
+        stop.store(false, Ordering::SeqCst);
+        let report = resume(&path, cp, Some((&case, case.solver.t_end)), &options).unwrap();
+        assert_eq!(report.summary.status, Status::Ok);
+        let table = ProbeTable::read(&dir.path().join(PROBES_CSV)).unwrap();
+        assert_eq!(table.rows(), 11);
+        assert_eq!(table.time()[..2], [0.0, 1e-3]);
+    }
+
+    #[test]
     fn a_model_refusal_is_bad_input() {
         let mut case = string_case();
         case.model.elements = 1;

@@ -301,6 +301,54 @@ mod tests {
         assert_eq!(table.channels()[0], Channel::Time);
     }
 
+    /// A stand-in physics: every quantity a simple function of `t` and `xi`, so that
+    /// each column can be checked against what the writer must have asked for.
+    struct Fake;
+
+    impl Physics for Fake {
+        fn length(&self, t: f64) -> f64 {
+            10.0 + t
+        }
+        fn energy(&self, _t: f64, y: &[f64]) -> f64 {
+            y[0]
+        }
+        fn displacement(&self, _y: &[f64], xi: f64) -> [f64; 3] {
+            [xi, 2.0 * xi, 3.0 * xi]
+        }
+        fn tension(&self, t: f64, _y: &[f64], xi: f64) -> f64 {
+            1000.0 * (1.0 - xi) + t
+        }
+        fn elements(&self) -> usize {
+            2
+        }
+        fn node_position(&self, t: f64, _y: &[f64], node: usize) -> [f64; 3] {
+            [node as f64 * self.length(t) / 2.0, 0.5, -0.5]
+        }
+        fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
+            self.tension(t, y, node as f64 / 2.0)
+        }
+        fn end_velocity(&self, _t: f64, _y: &[f64]) -> [f64; 3] {
+            [3.0, 4.0, 0.0]
+        }
+    }
+
+    #[test]
+    fn every_column_is_the_physics_it_names() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("probes.csv");
+        let mut w = ProbeWriter::create(&path, &Fake, &probes(&["0.5"])).unwrap();
+        w.sample(2.0, &[7.0]).unwrap();
+        w.flush().unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(
+            text,
+            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end\n\
+             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5\n"
+        );
+        let units: Vec<String> = w.column_units().iter().map(|c| c.unit.clone()).collect();
+        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s");
+    }
+
     #[test]
     fn truncated_last_line_is_dropped_but_a_bad_line_is_an_error() {
         let t = ProbeTable::parse("t,x\n0,1\n1,2\n2,").unwrap();

@@ -315,7 +315,7 @@ fn execute(
         ),
         Some(cp) => (
             ProbeWriter::resume(&csv, &model, probes, cp.probes_bytes, cp.probes_rows)
-                .map_err(RunError::io("cannot resume"))?,
+                .map_err(cannot_resume)?,
             ShapeWriter::resume(
                 &shape_csv,
                 &model,
@@ -323,7 +323,7 @@ fn execute(
                 t_end,
                 cp.shape.unwrap_or((0, 0)),
             )
-            .map_err(RunError::io("cannot resume"))?,
+            .map_err(cannot_resume)?,
         ),
     };
     let (t0, y0) = match &from {
@@ -529,6 +529,19 @@ fn execute(
                 report: Box::new(report),
                 reason,
             })
+        }
+    }
+}
+
+/// Outputs that do not match their checkpoint (another case's columns, a file shorter
+/// than recorded) are bad input; anything else is an I/O failure.
+fn cannot_resume(e: io::Error) -> RunError {
+    if e.kind() == io::ErrorKind::InvalidData {
+        RunError::Input(format!("cannot resume: {e}"))
+    } else {
+        RunError::Io {
+            what: "cannot resume".into(),
+            source: e,
         }
     }
 }

@@ -217,6 +217,18 @@ fn a_checkpoint_of_another_case_or_version_is_refused() {
     );
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("`solver.t_end`"), "{}", stderr(&o));
+    // Outputs that lost rows the checkpoint counts on.
+    let csv = d.join("out/probes.csv");
+    let rows = std::fs::read_to_string(&csv).unwrap();
+    std::fs::write(&csv, &rows[..200]).unwrap();
+    let o = drumline(&["resume", "out/checkpoint.json"], d);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("probes.csv: holds 200 bytes"),
+        "{}",
+        stderr(&o)
+    );
+    std::fs::write(&csv, rows).unwrap();
     let path = d.join("out/checkpoint.json");
     let text = std::fs::read_to_string(&path).unwrap();
     let version = format!("\"drumline_version\":\"{}\"", env!("CARGO_PKG_VERSION"));

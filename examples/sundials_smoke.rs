@@ -78,6 +78,7 @@ fn case(method: Method) -> Case {
         },
         output: Output {
             interval: 0.005,
+            shape_interval: 0.005,
             probes: vec![],
         },
     }

@@ -14,6 +14,7 @@ pub mod initial;
 pub mod layout;
 pub mod motion;
 pub mod prestress;
+mod tension;
 
 use crate::banded::Banded;
 use crate::config::{Case, RateConvention, Shape};

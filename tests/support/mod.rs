@@ -70,6 +70,7 @@ pub fn paper_case() -> Case {
         },
         output: Output {
             interval: 1e-3,
+            shape_interval: 1e-3,
             probes: vec![Probe {
                 label: "0.5".into(),
                 xi: 0.5,
@@ -227,6 +228,7 @@ pub fn cable_case(
         solver: solver_options(Method::Cvode, 0.1),
         output: Output {
             interval: 0.01,
+            shape_interval: 0.01,
             probes: vec![],
         },
     }
@@ -397,6 +399,7 @@ pub fn fluid_case(
         },
         output: Output {
             interval: 0.01,
+            shape_interval: 0.01,
             probes: vec![],
         },
     }

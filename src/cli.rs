@@ -81,6 +81,17 @@ pub enum Command {
         /// A directory written by `drumline run` or `drumline compare`.
         dir: PathBuf,
     },
+    /// Natural frequencies and mode shapes of the model linearised at t = 0.
+    Modes {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// How many of the lowest modes to report.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Also write DIR/modes.json.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// A command-line failure with its exit status.
@@ -169,6 +180,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             display,
         } => compare(&case, &methods, out, &display),
         Command::Plot { dir } => plot(&dir),
+        Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
     }
 }
 
@@ -380,4 +392,28 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         "{} holds neither {PROBES_CSV} nor comparison.json",
         dir.display()
     )))
+}
+
+fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failure> {
+    if count == 0 {
+        return Err(bad_input("--count must be at least 1"));
+    }
+    let resolved = case::load(&args.case, &args.overrides)?;
+    let modes = crate::modes::compute(&resolved, count).map_err(|e| Failure {
+        code: 2,
+        message: e.to_string(),
+    })?;
+    print!("{}", modes.table());
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(io_failure(dir))?;
+        let path = dir.join("modes.json");
+        let mut json = serde_json::to_string_pretty(&modes.to_json()).map_err(|e| Failure {
+            code: 1,
+            message: format!("cannot encode the modes: {e}"),
+        })?;
+        json.push('\n');
+        std::fs::write(&path, json).map_err(io_failure(&path))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
 }

@@ -16,6 +16,7 @@ pub mod cli;
 pub mod compare;
 pub mod config;
 pub mod model;
+pub mod modes;
 pub mod output;
 pub mod plot;
 pub mod problem;

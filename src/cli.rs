@@ -81,6 +81,26 @@ pub enum Command {
         /// A directory written by `drumline run` or `drumline compare`.
         dir: PathBuf,
     },
+    /// Run the paper's cases and draw Figures 3-13 (DIR/fig03.svg, fig03.png, ...).
+    Figures {
+        /// Output directory [default: out/figures].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Integration method for every run (default: each case's own).
+        #[arg(long)]
+        method: Option<String>,
+        /// Shorten every run to a quarter of its duration (CI).
+        #[arg(long)]
+        quick: bool,
+        /// The directory of the paper's case files.
+        #[arg(long, default_value = "cases/paper")]
+        cases: PathBuf,
+        /// Width of the PNGs in pixels.
+        #[arg(long, default_value_t = 1000)]
+        png_width: u32,
+        #[command(flatten)]
+        display: DisplayArgs,
+    },
     /// Natural frequencies and mode shapes of the model linearised at t = 0.
     Modes {
         #[command(flatten)]
@@ -180,6 +200,14 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             display,
         } => compare(&case, &methods, out, &display),
         Command::Plot { dir } => plot(&dir),
+        Command::Figures {
+            out,
+            method,
+            quick,
+            cases,
+            png_width,
+            display,
+        } => figures(out, method, quick, cases, png_width, &display),
         Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
     }
 }
@@ -416,4 +444,52 @@ fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failur
         println!("wrote {}", path.display());
     }
     Ok(())
+}
+
+impl From<crate::figures::batch::ToolError> for Failure {
+    fn from(e: crate::figures::batch::ToolError) -> Self {
+        Failure {
+            code: e.code,
+            message: e.message,
+        }
+    }
+}
+
+fn figures(
+    out: Option<PathBuf>,
+    method: Option<String>,
+    quick: bool,
+    cases: PathBuf,
+    png_width: u32,
+    display: &DisplayArgs,
+) -> Result<(), Failure> {
+    if !(16..=8000).contains(&png_width) {
+        return Err(bad_input("--png-width must be between 16 and 8000 pixels"));
+    }
+    let opts = crate::figures::Options {
+        out: out.unwrap_or_else(|| PathBuf::from("out/figures")),
+        cases,
+        method: method.as_deref().map(parse_method).transpose()?,
+        quick,
+        png_width,
+        progress: !display.quiet,
+    };
+    let outcome = crate::figures::make_all(&opts)?;
+    if !display.quiet {
+        for w in &outcome.warnings {
+            eprintln!("warning: {w}");
+        }
+        for (svg, png) in &outcome.files {
+            println!("wrote {}, {}", svg.display(), png.display());
+        }
+        println!("wrote {}", opts.out.join("claims.txt").display());
+    }
+    if outcome.problems.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 1,
+            message: outcome.problems.join("; "),
+        })
+    }
 }

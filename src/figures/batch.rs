@@ -1,0 +1,141 @@
+//! Running many cases at once, on the machine's cores, one progress line per case.
+//!
+//! Each case is an ordinary `drumline run` into its own directory (so every run of a
+//! figure or a convergence study can be inspected, re-plotted or compared later); the
+//! probe table is read back for drawing. Workers take the next case from a shared counter
+//! (`std::thread::scope`), so a slow case does not hold up the others.
+
+use crate::config::Case;
+use crate::output::{ProbeTable, Status, Summary, PROBES_CSV};
+use crate::run::{run_case, RunError, RunOptions};
+use std::io::Write;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+/// A failure of a batch tool with its process exit status (2: bad input, 1: a run failed).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ToolError {
+    pub code: i32,
+    pub message: String,
+}
+
+impl ToolError {
+    pub fn bad_input(message: impl Into<String>) -> Self {
+        Self {
+            code: 2,
+            message: message.into(),
+        }
+    }
+    pub fn failed(message: impl Into<String>) -> Self {
+        Self {
+            code: 1,
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for ToolError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+/// One case to run.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// Short name, used in progress lines and as the run directory's name.
+    pub name: String,
+    pub case: Case,
+    pub dir: PathBuf,
+}
+
+/// A finished run: its summary and the probe table it wrote.
+#[derive(Debug, Clone)]
+pub struct Done {
+    pub name: String,
+    pub summary: Summary,
+    pub table: ProbeTable,
+}
+
+/// Number of worker threads: the machine's cores, at most one per job.
+pub fn workers(jobs: usize) -> usize {
+    std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(jobs)
+        .max(1)
+}
+
+/// Run every job; the results are in job order. A job whose integration failed still
+/// returns its (partial) table; `Err` only for jobs that could not run at all (bad input,
+/// unwritable output) or whose outputs cannot be read back. With `progress`, one line
+/// per finished job goes to stderr.
+pub fn run_all(jobs: &[Job], progress: bool) -> Vec<Result<Done, ToolError>> {
+    let next = AtomicUsize::new(0);
+    let finished = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<Done, ToolError>>>> =
+        Mutex::new((0..jobs.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..workers(jobs.len()) {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::SeqCst);
+                let Some(job) = jobs.get(i) else { break };
+                let result = run_one(job);
+                if progress {
+                    let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
+                    let line = progress_line(k, jobs.len(), job, &result);
+                    let _ = writeln!(std::io::stderr().lock(), "{line}");
+                }
+                results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(result);
+            });
+        }
+    });
+    results
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .into_iter()
+        .map(|r| r.unwrap_or_else(|| Err(ToolError::failed("a worker stopped"))))
+        .collect()
+}
+
+fn run_one(job: &Job) -> Result<Done, ToolError> {
+    let options = RunOptions {
+        plot: false,
+        ..Default::default()
+    };
+    let summary = match run_case(&job.case, &job.dir, &options) {
+        Ok(r) => r.summary,
+        Err(RunError::Failed { report, .. }) => report.summary,
+        Err(e) => {
+            return Err(ToolError {
+                code: e.exit_code(),
+                message: format!("{}: {e}", job.name),
+            })
+        }
+    };
+    let csv = job.dir.join(PROBES_CSV);
+    let table = ProbeTable::read(&csv)
+        .map_err(|e| ToolError::failed(format!("{}: {}: {e}", job.name, csv.display())))?;
+    Ok(Done {
+        name: job.name.clone(),
+        summary,
+        table,
+    })
+}
+
+fn progress_line(k: usize, n: usize, job: &Job, result: &Result<Done, ToolError>) -> String {
+    match result {
+        Ok(d) => {
+            let s = &d.summary;
+            let status = match s.status {
+                Status::Ok => "ok".to_string(),
+                Status::Failed => format!("FAILED ({})", s.reason.as_deref().unwrap_or("")),
+            };
+            format!(
+                "[{k}/{n}] {}: {} {status}, t = {} of {} s, {} steps, {:.2} s wall",
+                job.name, s.method, s.t_reached, s.t_end, s.stats.steps, s.wall_seconds
+            )
+        }
+        Err(e) => format!("[{k}/{n}] {}: error: {e}", job.name),
+    }
+}

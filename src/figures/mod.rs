@@ -1,0 +1,191 @@
+//! `drumline figures`: the paper's Figures 3-13 drawn from the cases of `cases/paper/`.
+//!
+//! Every run of [`spec::RUNS`] is an ordinary run into `DIR/runs/NAME/` (in parallel,
+//! [`batch`]); each figure of [`spec::FIGURES`] is then drawn with the project's SVG
+//! plotter ([`crate::plot::render`]), the paper's line styles added as dash patterns
+//! ([`style`]), and rasterised to PNG in-process ([`raster`]). [`measure`] holds the
+//! signal measurements and [`claims`] the paper's claims checked on the runs
+//! (`DIR/claims.txt`, and REPRODUCTION.md).
+
+pub mod batch;
+pub mod claims;
+pub mod measure;
+pub mod raster;
+pub mod spec;
+pub mod style;
+
+use crate::config::{Case, Method};
+use crate::plot::{Figure, Panel, Series};
+use batch::{Done, Job, ToolError};
+use spec::{FigureSpec, FIGURES, RUNS};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// `--quick` keeps this fraction of every run's duration.
+pub const QUICK_FRACTION: f64 = 0.25;
+
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// Output directory (figures at its top, runs under `runs/`).
+    pub out: PathBuf,
+    /// The directory of the paper's case files.
+    pub cases: PathBuf,
+    /// Integration method for every run (default: each case's own).
+    pub method: Option<Method>,
+    pub quick: bool,
+    /// Width of the PNGs [px].
+    pub png_width: u32,
+    /// One line per finished run on stderr.
+    pub progress: bool,
+}
+
+/// What `figures` produced.
+#[derive(Debug)]
+pub struct Outcome {
+    /// `(svg, png)` per figure drawn.
+    pub files: Vec<(PathBuf, PathBuf)>,
+    /// The runs, by name.
+    pub runs: HashMap<String, Done>,
+    /// Runs that failed or could not run, and figures not drawn.
+    pub problems: Vec<String>,
+    pub warnings: Vec<String>,
+}
+
+/// Shorten a case for `--quick`: a quarter of its duration, at most 1000 samples.
+pub fn shorten(case: &mut Case) {
+    case.solver.t_end *= QUICK_FRACTION;
+    case.output.interval = case.output.interval.max(case.solver.t_end / 1000.0);
+}
+
+/// Load the case of a run spec (with its overrides and the method).
+pub fn load_run(
+    cases: &Path,
+    run: &spec::RunSpec,
+    method: Option<Method>,
+) -> Result<Case, ToolError> {
+    let path = cases.join(format!("{}.toml", run.case));
+    let mut set: Vec<String> = run.set.iter().map(|s| s.to_string()).collect();
+    if let Some(m) = method {
+        set.push(format!("solver.method=\"{}\"", m.name()));
+    }
+    crate::case::load(&path, &set)
+        .map_err(|e| ToolError::bad_input(format!("{}: {e}", path.display())))
+}
+
+/// The jobs of every run of the figures.
+pub fn jobs(opts: &Options) -> Result<Vec<Job>, ToolError> {
+    RUNS.iter()
+        .map(|r| {
+            let mut case = load_run(&opts.cases, r, opts.method)?;
+            if opts.quick {
+                shorten(&mut case);
+            }
+            Ok(Job {
+                name: r.name.to_string(),
+                case,
+                dir: opts.out.join("runs").join(r.name),
+            })
+        })
+        .collect()
+}
+
+/// Run everything and draw every figure.
+pub fn make_all(opts: &Options) -> Result<Outcome, ToolError> {
+    let jobs = jobs(opts)?;
+    std::fs::create_dir_all(&opts.out)
+        .map_err(|e| ToolError::failed(format!("{}: {e}", opts.out.display())))?;
+    let mut runs = HashMap::new();
+    let mut problems = Vec::new();
+    for (job, result) in jobs.iter().zip(batch::run_all(&jobs, opts.progress)) {
+        match result {
+            Ok(done) => {
+                if let Some(reason) = &done.summary.reason {
+                    problems.push(format!("{}: {reason}", job.name));
+                }
+                runs.insert(job.name.clone(), done);
+            }
+            Err(e) => problems.push(e.message),
+        }
+    }
+    let raster = raster::Rasteriser::new();
+    let mut warnings = Vec::new();
+    if !raster.has_fonts() {
+        warnings.push(
+            "no system fonts found: the PNGs have no text (Debian: apt-get install fonts-dejavu-core)"
+                .to_string(),
+        );
+    }
+    let mut files = Vec::new();
+    for fig in FIGURES {
+        let Some(svg) = draw(fig, &runs, opts) else {
+            problems.push(format!("{}: not drawn, a run is missing", fig.id));
+            continue;
+        };
+        let svg_path = opts.out.join(format!("{}.svg", fig.id));
+        let png_path = opts.out.join(format!("{}.png", fig.id));
+        let io = |p: &Path| {
+            let p = p.display().to_string();
+            move |e: std::io::Error| ToolError::failed(format!("{p}: {e}"))
+        };
+        std::fs::write(&svg_path, &svg).map_err(io(&svg_path))?;
+        let png = raster
+            .png(&svg, opts.png_width)
+            .map_err(|e| ToolError::failed(format!("{}: {e}", png_path.display())))?;
+        std::fs::write(&png_path, png).map_err(io(&png_path))?;
+        files.push((svg_path, png_path));
+    }
+    let claims = claims::evaluate(&runs);
+    let text = claims::report(&claims);
+    let path = opts.out.join("claims.txt");
+    std::fs::write(&path, text)
+        .map_err(|e| ToolError::failed(format!("{}: {e}", path.display())))?;
+    Ok(Outcome {
+        files,
+        runs,
+        problems,
+        warnings,
+    })
+}
+
+/// The SVG of one figure, `None` if one of its runs is missing.
+pub fn draw(fig: &FigureSpec, runs: &HashMap<String, Done>, opts: &Options) -> Option<String> {
+    let mut panels = Vec::new();
+    let mut dashes = Vec::new();
+    let mut method = None;
+    for p in fig.panels {
+        let mut series = Vec::new();
+        for l in p.lines {
+            let done = runs.get(l.run)?;
+            method.get_or_insert(done.summary.method.clone());
+            let y = done.table.column(l.channel)?;
+            series.push(Series {
+                label: l.label.to_string(),
+                t: done.table.time(),
+                y: y.to_vec(),
+                color: l.style.color(),
+            });
+            dashes.push(l.style.dasharray());
+        }
+        panels.push(Panel {
+            quantity: p.quantity.to_string(),
+            unit: "m",
+            series,
+            note: None,
+        });
+    }
+    let figure = Figure {
+        title: fig.title.to_string(),
+        subtitle: format!(
+            "{}; {}{}",
+            fig.caption,
+            method.unwrap_or_default(),
+            if opts.quick {
+                format!(", --quick ({} of t_end)", QUICK_FRACTION)
+            } else {
+                String::new()
+            }
+        ),
+        panels,
+    };
+    Some(style::apply_dashes(&crate::plot::render(&figure), &dashes))
+}

@@ -101,6 +101,22 @@ pub enum Command {
         #[command(flatten)]
         display: DisplayArgs,
     },
+    /// Run a case on several meshes: frequencies, differences, observed order, overlay.
+    Converge {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Comma-separated numbers of elements.
+        #[arg(long, value_delimiter = ',', default_value = "4,8,16,32,64")]
+        elements: Vec<usize>,
+        /// Integration method (rk45, cvode, ida); overrides solver.method.
+        #[arg(long)]
+        method: Option<String>,
+        /// Output directory [default: out/<case file stem>-converge].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        display: DisplayArgs,
+    },
     /// Natural frequencies and mode shapes of the model linearised at t = 0.
     Modes {
         #[command(flatten)]
@@ -208,6 +224,13 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             png_width,
             display,
         } => figures(out, method, quick, cases, png_width, &display),
+        Command::Converge {
+            case,
+            elements,
+            method,
+            out,
+            display,
+        } => converge(&case, &elements, method.as_deref(), out, &display),
         Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
     }
 }
@@ -490,6 +513,62 @@ fn figures(
         Err(Failure {
             code: 1,
             message: outcome.problems.join("; "),
+        })
+    }
+}
+
+fn converge(
+    args: &CaseArgs,
+    elements: &[usize],
+    method: Option<&str>,
+    out: Option<PathBuf>,
+    display: &DisplayArgs,
+) -> Result<(), Failure> {
+    let mut overrides = args.overrides.clone();
+    if let Some(m) = method {
+        overrides.push(method_override(parse_method(m)?));
+    }
+    // Validate the case once before running anything.
+    case::load(&args.case, &overrides)?;
+    let out = out.unwrap_or_else(|| default_out(&args.case, "-converge"));
+    let load = |n: usize| {
+        let mut o = overrides.clone();
+        o.push(format!("model.elements={n}"));
+        case::load(&args.case, &o)
+            .map_err(|e| crate::figures::batch::ToolError::bad_input(e.to_string()))
+    };
+    let (study, runs) = crate::converge::study(elements, load, &out, !display.quiet)?;
+    let json_path = out.join("convergence.json");
+    let mut json = serde_json::to_string_pretty(&study).map_err(|e| Failure {
+        code: 1,
+        message: format!("cannot encode the study: {e}"),
+    })?;
+    json.push('\n');
+    std::fs::write(&json_path, json).map_err(io_failure(&json_path))?;
+    let svg = study.plot(&runs);
+    let svg_path = out.join("convergence.svg");
+    std::fs::write(&svg_path, &svg).map_err(io_failure(&svg_path))?;
+    let png_path = out.join("convergence.png");
+    let png = crate::figures::raster::Rasteriser::new()
+        .png(&svg, 1000)
+        .map_err(|e| Failure {
+            code: 1,
+            message: format!("{}: {e}", png_path.display()),
+        })?;
+    std::fs::write(&png_path, png).map_err(io_failure(&png_path))?;
+    if !display.quiet {
+        print!("{}", study.table());
+        println!(
+            "wrote {}, convergence.svg, convergence.png and one directory per mesh",
+            json_path.display()
+        );
+    }
+    if study.failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 1,
+            message: study.failed.join("; "),
         })
     }
 }

@@ -15,6 +15,7 @@ pub mod case;
 pub mod cli;
 pub mod compare;
 pub mod config;
+pub mod converge;
 pub mod figures;
 pub mod model;
 pub mod modes;

@@ -139,7 +139,8 @@ pub fn compute(case: &Case, count: usize) -> Result<Modes, ModesError> {
         .map_err(|e| ModesError::Eigen(format!("{e:?}")))?;
     // x = L^-T z.
     let mut shapes = eig.U().to_owned();
-    l.transpose().solve_upper_triangular_in_place(shapes.as_mut());
+    l.transpose()
+        .solve_upper_triangular_in_place(shapes.as_mut());
 
     let layout = model.layout();
     let continuum = Continuum::of(case);
@@ -152,7 +153,9 @@ pub fn compute(case: &Case, count: usize) -> Result<Modes, ModesError> {
         for (i, s) in shape.iter().enumerate() {
             energy[layout.locate(i).1] += s * s;
         }
-        let comp = (0..3).max_by(|&a, &b| energy[a].total_cmp(&energy[b])).unwrap_or(1);
+        let comp = (0..3)
+            .max_by(|&a, &b| energy[a].total_cmp(&energy[b]))
+            .unwrap_or(1);
         seen[comp] += 1;
         let kind = if comp == 0 {
             ModeKind::Axial
@@ -264,10 +267,7 @@ impl Continuum {
             self.hbar,
             self.kbar,
             if self.added_mass > 0.0 {
-                format!(
-                    ", transverse added mass {:.4} kg/m",
-                    self.added_mass
-                )
+                format!(", transverse added mass {:.4} kg/m", self.added_mass)
             } else {
                 String::new()
             }
@@ -381,7 +381,10 @@ mod tests {
         for mu in [1e-3, 0.05, 1.0, 20.0] {
             for k in 1..5 {
                 let b = root_beta_tan_beta(mu, k).unwrap();
-                assert!((b * b.tan() - mu).abs() < 1e-9 * mu.max(1.0), "mu {mu} k {k}");
+                assert!(
+                    (b * b.tan() - mu).abs() < 1e-9 * mu.max(1.0),
+                    "mu {mu} k {k}"
+                );
                 assert!(b > (k as f64 - 1.0) * PI && b < (k as f64 - 0.5) * PI);
             }
         }

@@ -1,23 +1,432 @@
-//! The paper's claims, measured on the runs of `drumline figures`.
+//! The paper's claims, measured on the runs of `drumline figures` ([`super::spec::RUNS`]).
+//!
+//! Each [`Claim`] is one number with a stable key (`fig06.out_nl_c.f_first`), what it is,
+//! and its unit; `DIR/claims.txt` lists them and REPRODUCTION.md quotes them. Measurements
+//! are taken on the probe channels with [`super::measure`]: local frequencies from the
+//! first and the last half period (mean crossings), amplitudes as peaks in a window.
+//! A claim whose run is missing or too short to measure is left out.
 
 use super::batch::Done;
+use super::measure::{band_peak, crossing_frequency, half_periods, half_range, peak};
+use crate::compare::max_abs_diff;
 use std::collections::HashMap;
+use std::fmt::Write;
 
-/// One measured claim.
+/// One measured number.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Claim {
-    pub figure: &'static str,
+    pub key: String,
     pub what: String,
     pub value: f64,
+    pub unit: &'static str,
 }
 
-pub fn evaluate(_runs: &HashMap<String, Done>) -> Vec<Claim> {
-    Vec::new()
+struct Claims<'a> {
+    runs: &'a HashMap<String, Done>,
+    out: Vec<Claim>,
 }
 
+impl<'a> Claims<'a> {
+    fn series(&self, run: &str, channel: &str) -> Option<(&'a [f64], &'a [f64])> {
+        let d = self.runs.get(run)?;
+        Some((d.table.time(), d.table.column(channel)?))
+    }
+
+    fn push(&mut self, key: &str, what: impl Into<String>, value: Option<f64>, unit: &'static str) {
+        if let Some(value) = value.filter(|v| v.is_finite()) {
+            self.out.push(Claim {
+                key: key.to_string(),
+                what: what.into(),
+                value,
+                unit,
+            });
+        }
+    }
+
+    fn t_end(&self, run: &str) -> f64 {
+        self.runs
+            .get(run)
+            .and_then(|d| d.table.time().last().copied())
+            .unwrap_or(0.0)
+    }
+
+    /// Frequency in a window from crossings: of zero for `v`, `w` (oscillating about P),
+    /// of the window's mean for `u` (which has a static offset when non-linear).
+    fn frequency_in(&self, run: &str, channel: &str, t0: f64, t1: f64) -> Option<f64> {
+        let (t, x) = self.series(run, channel)?;
+        crossing_frequency(t, x, t0, t1, level(channel))
+    }
+
+    /// Frequency over the whole run.
+    fn frequency(&self, run: &str, channel: &str) -> Option<f64> {
+        self.frequency_in(run, channel, 0.0, f64::INFINITY)
+    }
+
+    /// Local frequency and peak amplitude of the first and last half periods, and the
+    /// length at the middle of each.
+    fn half_period_claims(&mut self, key: &str, run: &str, channel: &str) {
+        let Some((t, x)) = self.series(run, channel) else {
+            return;
+        };
+        let hp = half_periods(t, x, 0.0, f64::INFINITY, level(channel));
+        let l = self.runs[run].table.column("l");
+        let length_at = |tm: f64| {
+            let l = l?;
+            let i = t.partition_point(|&s| s < tm).min(l.len() - 1);
+            Some(l[i])
+        };
+        for (which, half) in [("first", hp.first()), ("last", hp.last())] {
+            let Some(&(a, b)) = half else { continue };
+            self.push(
+                &format!("{key}.f_{which}"),
+                format!("{run} {channel}: frequency of the {which} half period ({a:.3}-{b:.3} s)"),
+                Some(1.0 / (2.0 * (b - a))),
+                "Hz",
+            );
+            self.push(
+                &format!("{key}.amp_{which}"),
+                format!("{run} {channel}: peak |x| in the {which} half period"),
+                Some(peak(t, x, a, b)),
+                "m",
+            );
+            self.push(
+                &format!("{key}.l_{which}"),
+                format!("{run}: length in the middle of the {which} half period"),
+                length_at(0.5 * (a + b)),
+                "m",
+            );
+        }
+    }
+
+    /// Half the peak-to-peak range in the first and last `span` seconds.
+    fn range_claims(&mut self, key: &str, run: &str, channel: &str, span: f64) {
+        let Some((t, x)) = self.series(run, channel) else {
+            return;
+        };
+        let end = self.t_end(run);
+        self.push(
+            &format!("{key}.range_first"),
+            format!("{run} {channel}: half range in [0, {span}] s"),
+            Some(half_range(t, x, 0.0, span)),
+            "m",
+        );
+        self.push(
+            &format!("{key}.range_last"),
+            format!("{run} {channel}: half range in the last {span} s"),
+            Some(half_range(t, x, end - span, end)),
+            "m",
+        );
+    }
+
+    /// Vibration energy `E - rho l l'^2 / 2` (the total minus the transport kinetic
+    /// energy of the cable) at the first and the last sample, for a fixed lower end.
+    fn energy_claims(&mut self, key: &str, run: &str, rho: f64, speed: f64) {
+        let Some(d) = self.runs.get(run) else { return };
+        let (Some(e), Some(l)) = (d.table.column("energy"), d.table.column("l")) else {
+            return;
+        };
+        let vib = |i: usize| e[i] - 0.5 * rho * l[i] * speed * speed;
+        let n = e.len();
+        if n < 2 {
+            return;
+        }
+        self.push(
+            &format!("{key}.e_first"),
+            format!("{run}: vibration energy E - rho l c^2/2 at t = 0"),
+            Some(vib(0)),
+            "J",
+        );
+        self.push(
+            &format!("{key}.e_last"),
+            format!("{run}: vibration energy E - rho l c^2/2 at the end"),
+            Some(vib(n - 1)),
+            "J",
+        );
+    }
+}
+
+/// The crossing level of a channel: zero for transverse, the mean for axial.
+fn level(channel: &str) -> Option<f64> {
+    (!channel.starts_with("u@")).then_some(0.0)
+}
+
+/// Every claim that the available runs allow.
+pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
+    let mut c = Claims {
+        runs,
+        out: Vec::new(),
+    };
+    // Fig. 3: distance of each mesh from n = 32 at the midpoint.
+    if let Some((_, fine)) = c.series("fig03_n32", "v@0.5") {
+        let amp = crate::compare::amplitude(fine);
+        for n in [4, 8, 16] {
+            let d = c
+                .series(&format!("fig03_n{n}"), "v@0.5")
+                .map(|(_, x)| max_abs_diff(x, fine) / amp);
+            c.push(
+                &format!("fig03.rel_diff_n{n}"),
+                format!("max |v_{n} - v_32| / max |v_32| at l/2"),
+                d,
+                "",
+            );
+        }
+    }
+    // Fig. 4: periods; 1-D against 2-D.
+    let f = c.frequency("fig04_1d", "v@0.5");
+    c.push(
+        "fig04.period_v",
+        "1-D v(l/2): transverse period",
+        f.map(|f| 1.0 / f),
+        "s",
+    );
+    for (run, name) in [("fig04_2d_tc", "tc"), ("fig04_2d_u0", "u0")] {
+        for (probe, p) in [("u@0.25", "q"), ("u@0.5", "m")] {
+            if let Some((t, x)) = c.series(run, probe) {
+                let f = band_peak(t, x, 0.0, f64::INFINITY, (5.0, 400.0), 3951);
+                c.push(
+                    &format!("fig04.{name}.f_u_{p}"),
+                    format!("{run} {probe}: strongest tone in 5-400 Hz"),
+                    f,
+                    "Hz",
+                );
+            }
+        }
+    }
+    if let (Some((_, a)), Some((_, b))) = (
+        c.series("fig04_1d", "v@0.5"),
+        c.series("fig04_2d_tc", "v@0.5"),
+    ) {
+        c.push(
+            "fig04.v_1d_vs_2d",
+            "max |v_1D - v_2D| / b at l/2",
+            Some(max_abs_diff(a, b) / 0.005),
+            "",
+        );
+    }
+    // Fig. 5: the 1-D frequency above the 2-D ones.
+    for (run, name) in [
+        ("fig05_1d", "1d"),
+        ("fig05_2d_tc", "2d_tc"),
+        ("fig05_2d_u0", "2d_u0"),
+    ] {
+        let f = c.frequency(run, "v@0.5");
+        c.push(
+            &format!("fig05.f_{name}"),
+            format!("{run} v(l/2): mean frequency"),
+            f,
+            "Hz",
+        );
+    }
+    // Fig. 6: frequency and amplitude at the start and the end of the motion.
+    for run in [
+        "fig06_out_nl_c",
+        "fig06_out_nl_g",
+        "fig06_out_lin_g",
+        "fig06_in_nl_c",
+        "fig06_in_nl_g",
+        "fig06_in_lin_g",
+    ] {
+        let key = run.replace("fig06_", "fig06.");
+        c.half_period_claims(&key, run, "v@0.5");
+        c.range_claims(&format!("{key}.u"), run, "u@0.5", 0.05);
+        let speed = if run.contains("_out_") { 1.0 } else { -1.0 };
+        c.energy_claims(&key, run, 1.0, speed);
+        let f = c.frequency(run, "v@0.5");
+        c.push(
+            &format!("{key}.f_mean"),
+            format!("{run} v(l/2): mean frequency"),
+            f,
+            "Hz",
+        );
+    }
+    // Figs. 7, 8: pendulum and guided end.
+    let f = c.frequency("fig07", "v@1.0");
+    c.push(
+        "fig07.period_v",
+        "free end v: transverse period",
+        f.map(|f| 1.0 / f),
+        "s",
+    );
+    for (run, name) in [("fig07", "fig07"), ("fig08", "fig08")] {
+        if let Some((t, x)) = c.series(run, "u@1.0") {
+            let f = band_peak(t, x, 0.0, f64::INFINITY, (1.0, 30.0), 2901);
+            c.push(
+                &format!("{name}.f_u_end"),
+                format!("{run} u at the lower end: axial frequency"),
+                f,
+                "Hz",
+            );
+        }
+    }
+    if let Some((t, x)) = c.series("fig07", "u@0.5") {
+        let f = band_peak(t, x, 0.0, f64::INFINITY, (30.0, 400.0), 3701);
+        c.push(
+            "fig07.f_u_mid_high",
+            "fig07 u(l/2): strongest tone in 30-400 Hz",
+            f,
+            "Hz",
+        );
+    }
+    if let Some((t, x)) = c.series("fig08", "v@1.0") {
+        c.push(
+            "fig08.v_end",
+            "guided end: max |v| at the lower end",
+            Some(peak(t, x, 0.0, f64::INFINITY)),
+            "m",
+        );
+    }
+    let f = c.frequency("fig08", "v@0.5");
+    c.push("fig08.f_v_mid", "fig08 v(l/2): mean frequency", f, "Hz");
+    // Fig. 9: the pendulum paid out and retracted.
+    // Windows after the start-up transient of the axial response (its first half period).
+    for (run, key, early, late) in [
+        ("fig09_out", "fig09.out", (0.15, 0.55), (0.55, 0.95)),
+        ("fig09_in", "fig09.in", (0.0, 0.2), (0.2, 0.35)),
+    ] {
+        for (which, (a, b)) in [("early", early), ("late", late)] {
+            let f = c.frequency_in(run, "u@1.0", a, b);
+            c.push(
+                &format!("{key}.f_u_{which}"),
+                format!("{run} u at the end: frequency in [{a}, {b}] s"),
+                f,
+                "Hz",
+            );
+            if let Some((t, x)) = c.series(run, "u@1.0") {
+                c.push(
+                    &format!("{key}.u_{which}"),
+                    format!("{run} u at the end: half range in [{a}, {b}] s"),
+                    Some(half_range(t, x, a, b)),
+                    "m",
+                );
+            }
+        }
+        if let Some((t, x)) = c.series(run, "v@1.0") {
+            let end = c.t_end(run);
+            c.push(
+                &format!("{key}.v_end_last"),
+                format!("{run} v at the end: peak |v| in the last 0.1 s"),
+                Some(peak(t, x, end - 0.1, end)),
+                "m",
+            );
+        }
+    }
+    // Fig. 10: current against still water.
+    for (run, key) in [
+        ("fig10_current", "fig10.current"),
+        ("fig10_still", "fig10.still"),
+    ] {
+        if let Some((t, x)) = c.series(run, "v@0.5") {
+            let end = c.t_end(run);
+            c.push(
+                &format!("{key}.v_last"),
+                format!("{run}: peak |v(l/2)| in the last 0.1 s"),
+                Some(peak(t, x, end - 0.1, end)),
+                "m",
+            );
+        }
+        if let Some((t, x)) = c.series(run, "w@0.5") {
+            c.push(
+                &format!("{key}.w_max"),
+                format!("{run}: max |w(l/2)|"),
+                Some(peak(t, x, 0.0, f64::INFINITY)),
+                "m",
+            );
+        }
+        if let Some((t, x)) = c.series(run, "v@0.5") {
+            c.push(
+                &format!("{key}.f_v"),
+                format!("{run} v(l/2): mean frequency over 0.3 s"),
+                crossing_frequency(t, x, 0.0, 0.3, Some(0.0)),
+                "Hz",
+            );
+        }
+    }
+    if let Some((t, x)) = c.series("fig05_2d_tc", "v@0.5") {
+        c.push(
+            "fig10.vacuum.f_v",
+            "fig05_2d_tc (same cable in vacuo) v(l/2): mean frequency over 0.3 s",
+            crossing_frequency(t, x, 0.0, 0.3, Some(0.0)),
+            "Hz",
+        );
+    }
+    // Fig. 11: still water against vacuum (Fig. 6, non-linear, gravity tension).
+    for (run, key) in [
+        ("fig11_out", "fig11.out"),
+        ("fig11_in", "fig11.in"),
+        ("fig06_out_nl_g", "fig11.vacuum_out"),
+        ("fig06_in_nl_g", "fig11.vacuum_in"),
+    ] {
+        c.half_period_claims(key, run, "v@0.5");
+        c.range_claims(&format!("{key}.u"), run, "u@0.5", 0.05);
+    }
+    // Fig. 12: driven by the current.
+    for (run, key) in [("fig12_out", "fig12.out"), ("fig12_in", "fig12.in")] {
+        c.range_claims(&format!("{key}.v"), run, "v@0.5", 0.1);
+        c.range_claims(&format!("{key}.u"), run, "u@0.5", 0.1);
+        if let Some((t, x)) = c.series(run, "v@0.5") {
+            c.push(
+                &format!("{key}.v_max"),
+                format!("{run}: max |v(l/2)|"),
+                Some(peak(t, x, 0.0, f64::INFINITY)),
+                "m",
+            );
+        }
+    }
+    // Fig. 13: growth, beating, decay.
+    for (run, key) in [
+        ("fig13_lin", "fig13.lin"),
+        ("fig13_nl", "fig13.nl"),
+        ("fig13_water", "fig13.water"),
+        ("fig13_lin_tuned", "fig13.lin_tuned"),
+    ] {
+        let Some((t, x)) = c.series(run, "v@0.5") else {
+            continue;
+        };
+        let end = c.t_end(run);
+        c.push(
+            &format!("{key}.max"),
+            format!("{run}: max |v(l/2)|"),
+            Some(peak(t, x, 0.0, end)),
+            "m",
+        );
+        c.push(
+            &format!("{key}.first"),
+            format!("{run}: peak |v(l/2)| in [0.5, 1] s"),
+            Some(peak(t, x, 0.5, 1.0)),
+            "m",
+        );
+        c.push(
+            &format!("{key}.last"),
+            format!("{run}: peak |v(l/2)| in the last 0.5 s"),
+            Some(peak(t, x, end - 0.5, end)),
+            "m",
+        );
+        // The envelope's smallest value after the first period (beating: it comes back).
+        let env: Vec<f64> = half_periods(t, x, 0.0, end, Some(0.0))
+            .iter()
+            .map(|&(a, b)| peak(t, x, a, b))
+            .collect();
+        let min_env = env.iter().skip(2).copied().fold(f64::INFINITY, f64::min);
+        c.push(
+            &format!("{key}.env_min"),
+            format!("{run}: smallest half-period peak after the first period"),
+            Some(min_env),
+            "m",
+        );
+    }
+    c.out
+}
+
+/// `claims.txt`: one claim a line, `key = value unit  # what`.
 pub fn report(claims: &[Claim]) -> String {
-    claims
-        .iter()
-        .map(|c| format!("{} {}: {}\n", c.figure, c.what, c.value))
-        .collect()
+    let mut s = String::new();
+    for c in claims {
+        let _ = writeln!(s, "{} = {:.6e} {}  # {}", c.key, c.value, c.unit, c.what);
+    }
+    s
+}
+
+/// The value of a claim by key.
+pub fn value(claims: &[Claim], key: &str) -> Option<f64> {
+    claims.iter().find(|c| c.key == key).map(|c| c.value)
 }

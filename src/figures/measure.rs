@@ -1,7 +1,8 @@
 //! Measurements on sampled signals: amplitudes and frequencies in time windows.
 //!
 //! A window is `[t0, t1]` of the samples `t`. The local frequency is measured by
-//! crossings of the window's mean (linear interpolation between samples): `(number of
+//! crossings of a level (zero for a transverse displacement, which oscillates about P; the
+//! window's mean for an axial one), interpolated linearly between samples: `(number of
 //! crossings - 1) / (2 (last crossing - first crossing))`, which follows a frequency that
 //! drifts (a cable being paid out) where a spectrum would smear. The dominant frequency of
 //! a whole record is [`crate::compare::dominant_frequency`].
@@ -30,17 +31,20 @@ pub fn half_range(t: &[f64], x: &[f64], t0: f64, t1: f64) -> f64 {
 
 /// Largest `|x|` in the window.
 pub fn peak(t: &[f64], x: &[f64], t0: f64, t1: f64) -> f64 {
-    x[window(t, t0, t1)].iter().fold(0.0, |m: f64, v| m.max(v.abs()))
+    x[window(t, t0, t1)]
+        .iter()
+        .fold(0.0, |m: f64, v| m.max(v.abs()))
 }
 
-/// Times at which `x` crosses the window's mean (interpolated).
-pub fn mean_crossings(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Vec<f64> {
+/// Times at which `x` crosses `level` in the window (interpolated); `None`: the window's
+/// mean (for a channel with a static offset, such as `u` of a non-linear cable).
+pub fn crossings(t: &[f64], x: &[f64], t0: f64, t1: f64, level: Option<f64>) -> Vec<f64> {
     let r = window(t, t0, t1);
     let (t, x) = (&t[r.clone()], &x[r]);
     if x.len() < 2 {
         return Vec::new();
     }
-    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let mean = level.unwrap_or_else(|| x.iter().sum::<f64>() / x.len() as f64);
     let mut out = Vec::new();
     for k in 1..x.len() {
         let (a, b) = (x[k - 1] - mean, x[k] - mean);
@@ -51,10 +55,16 @@ pub fn mean_crossings(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Vec<f64> {
     out
 }
 
-/// The frequency [Hz] from the mean crossings in the window (`None` with fewer than
-/// three crossings).
-pub fn crossing_frequency(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Option<f64> {
-    let c = mean_crossings(t, x, t0, t1);
+/// The frequency [Hz] from the crossings of `level` ([`crossings`]) in the window
+/// (`None` with fewer than three crossings).
+pub fn crossing_frequency(
+    t: &[f64],
+    x: &[f64],
+    t0: f64,
+    t1: f64,
+    level: Option<f64>,
+) -> Option<f64> {
+    let c = crossings(t, x, t0, t1, level);
     if c.len() < 3 {
         return None;
     }
@@ -72,6 +82,48 @@ pub fn spectral_frequency(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Option<f64>
     crate::compare::dominant_frequency(&x[r], dt)
 }
 
+/// The frequency [Hz] in `[f_lo, f_hi]` where the mean-removed window's DFT magnitude
+/// peaks, scanned directly on a grid of `steps` frequencies (for a band that a stronger
+/// tone elsewhere would hide from [`spectral_frequency`]). Resolution: the grid step, and
+/// the window's own `1 / (t1 - t0)` in separating tones.
+pub fn band_peak(
+    t: &[f64],
+    x: &[f64],
+    t0: f64,
+    t1: f64,
+    band: (f64, f64),
+    steps: usize,
+) -> Option<f64> {
+    let r = window(t, t0, t1);
+    let (t, x) = (&t[r.clone()], &x[r]);
+    if x.len() < 4 || steps < 2 {
+        return None;
+    }
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let power = |f: f64| {
+        let w = 2.0 * std::f64::consts::PI * f;
+        let (mut c, mut s) = (0.0, 0.0);
+        for (tk, xk) in t.iter().zip(x) {
+            let (sn, cs) = (w * tk).sin_cos();
+            c += (xk - mean) * cs;
+            s += (xk - mean) * sn;
+        }
+        c * c + s * s
+    };
+    (0..steps)
+        .map(|k| band.0 + (band.1 - band.0) * k as f64 / (steps - 1) as f64)
+        .map(|f| (f, power(f)))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .filter(|(_, p)| *p > 0.0)
+        .map(|(f, _)| f)
+}
+
+/// Successive crossings of `level` (half periods) in the window, as `(start, end)`.
+pub fn half_periods(t: &[f64], x: &[f64], t0: f64, t1: f64, level: Option<f64>) -> Vec<(f64, f64)> {
+    let c = crossings(t, x, t0, t1, level);
+    c.windows(2).map(|w| (w[0], w[1])).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -80,9 +132,12 @@ mod tests {
     #[test]
     fn a_sine_measures_its_frequency_and_amplitude() {
         let t: Vec<f64> = (0..=2000).map(|k| k as f64 * 1e-4).collect();
-        let x: Vec<f64> = t.iter().map(|t| 0.3 + 2e-3 * (2.0 * PI * 37.0 * t).cos()).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|t| 0.3 + 2e-3 * (2.0 * PI * 37.0 * t).cos())
+            .collect();
         // Interpolated crossings of a sampled sine: error O((f dt)^2) relative.
-        let f = crossing_frequency(&t, &x, 0.0, 0.2).unwrap();
+        let f = crossing_frequency(&t, &x, 0.0, 0.2, None).unwrap();
         assert!((f - 37.0).abs() < 37.0 * 1e-3, "{f}");
         // 0.2 s holds 7.4 periods: the spectral estimate is within half a bin, 2.5 Hz.
         let g = spectral_frequency(&t, &x, 0.0, 0.2).unwrap();
@@ -90,5 +145,13 @@ mod tests {
         assert!((half_range(&t, &x, 0.0, 0.2) - 2e-3).abs() < 1e-9);
         assert!((peak(&t, &x, 0.0, 0.2) - 0.302).abs() < 1e-9);
         assert_eq!(window(&t, 0.05, 0.1), 500..1001);
+        // A weak 150 Hz tone under the strong one, found in its band to the grid step.
+        let y: Vec<f64> = t
+            .iter()
+            .zip(&x)
+            .map(|(t, x)| x + 1e-5 * (2.0 * PI * 150.0 * t).sin())
+            .collect();
+        let b = band_peak(&t, &y, 0.0, 0.2, (100.0, 200.0), 201).unwrap();
+        assert!((b - 150.0).abs() <= 0.5, "{b}");
     }
 }

@@ -90,7 +90,12 @@ impl FigureSpec {
     }
 }
 
-const fn line(run: &'static str, channel: &'static str, label: &'static str, style: Style) -> LineSpec {
+const fn line(
+    run: &'static str,
+    channel: &'static str,
+    label: &'static str,
+    style: Style,
+) -> LineSpec {
     LineSpec {
         run,
         channel,
@@ -133,9 +138,16 @@ pub const RUNS: &[RunSpec] = &[
     run("fig11_in", "fig11_retract", &[]),
     run("fig12_out", "fig12_payout", &[]),
     run("fig12_in", "fig12_retract", &[]),
-    run("fig13_lin", "fig13_linear", &[]),
-    run("fig13_nl", "fig13_nonlinear", &[]),
-    run("fig13_water", "fig13_underwater", &[]),
+    run("fig13_lin", "fig13_linear", &["solver.t_end=4"]),
+    run("fig13_nl", "fig13_nonlinear", &["solver.t_end=4"]),
+    run("fig13_water", "fig13_underwater", &["solver.t_end=4"]),
+    // omega = 2 x the discrete model's first frequency at the mean length l0 + v1/omega
+    // (10.0592 Hz, `drumline modes --set cable.length=0.503931`), REPRODUCTION.md.
+    run(
+        "fig13_lin_tuned",
+        "fig13_linear",
+        &["solver.t_end=4", "motion.omega_ratio=1.98752"],
+    ),
 ];
 
 const TC: &str = "2-D, u0 tension-cons.";
@@ -420,15 +432,24 @@ pub const FIGURES: &[FigureSpec] = &[
     FigureSpec {
         id: "fig13",
         title: "Fig. 13: sinusoidal axial motion x' = 0.5 sin(omega t), omega = 2 Omega",
-        caption: "1-D, midpoint",
-        panels: &[PanelSpec {
-            quantity: "v(l/2, t)",
-            lines: &[
-                line("fig13_water", "v@0.5", "underwater", Solid),
-                line("fig13_nl", "v@0.5", "non-linear", Dashed),
-                line("fig13_lin", "v@0.5", "linear", Dotted),
-            ],
-        }],
+        caption: "1-D, midpoint, 4 s; (b) linear with omega = 2 x the discrete frequency at the mean length",
+        panels: &[
+            PanelSpec {
+                quantity: "(a) v(l/2, t)",
+                lines: &[
+                    line("fig13_water", "v@0.5", "underwater", Solid),
+                    line("fig13_nl", "v@0.5", "non-linear", Dashed),
+                    line("fig13_lin", "v@0.5", "linear", Dotted),
+                ],
+            },
+            PanelSpec {
+                quantity: "(b) v(l/2, t), retuned",
+                lines: &[
+                    line("fig13_lin_tuned", "v@0.5", "linear, retuned", Dotted),
+                    line("fig13_lin", "v@0.5", "linear", Solid),
+                ],
+            },
+        ],
     },
 ];
 

@@ -50,7 +50,11 @@ mod tests {
     fn dashes_go_to_data_and_legend_in_order() {
         let svg = "<svg>\n<polyline clip-path=\"url(#c0)\" fill=\"none\" stroke=\"#a\" points=\"\"/>\n<polyline clip-path=\"url(#c0)\" fill=\"none\" stroke=\"#b\" points=\"\"/>\n<line x1=\"1\" stroke=\"#a\" stroke-width=\"2.5\"/>\n<line x1=\"1\" stroke=\"#b\" stroke-width=\"2.5\"/>\n<line x1=\"0\" stroke=\"#e4e4e4\"/>\n</svg>\n";
         let out = apply_dashes(svg, &[None, Some("7 4")]);
-        assert_eq!(out.matches("stroke-dasharray=\"7 4\" stroke=\"#b\"").count(), 2);
+        assert_eq!(
+            out.matches("stroke-dasharray=\"7 4\" stroke=\"#b\"")
+                .count(),
+            2
+        );
         assert_eq!(out.matches("stroke-dasharray").count(), 2);
         // A mismatch leaves the drawing alone.
         assert_eq!(apply_dashes(svg, &[Some("1 1")]), svg);

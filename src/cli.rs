@@ -98,6 +98,9 @@ pub enum Command {
         /// Width of the PNGs in pixels.
         #[arg(long, default_value_t = 1000)]
         png_width: u32,
+        /// Write 216-colour palette PNGs (about a third of the size).
+        #[arg(long)]
+        png_palette: bool,
         #[command(flatten)]
         display: DisplayArgs,
     },
@@ -222,8 +225,16 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             quick,
             cases,
             png_width,
+            png_palette,
             display,
-        } => figures(out, method, quick, cases, png_width, &display),
+        } => figures(
+            out,
+            method,
+            quick,
+            cases,
+            (png_width, png_palette),
+            &display,
+        ),
         Command::Converge {
             case,
             elements,
@@ -483,7 +494,7 @@ fn figures(
     method: Option<String>,
     quick: bool,
     cases: PathBuf,
-    png_width: u32,
+    (png_width, png_palette): (u32, bool),
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
     if !(16..=8000).contains(&png_width) {
@@ -495,6 +506,7 @@ fn figures(
         method: method.as_deref().map(parse_method).transpose()?,
         quick,
         png_width,
+        png_palette,
         progress: !display.quiet,
     };
     let outcome = crate::figures::make_all(&opts)?;

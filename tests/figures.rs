@@ -24,7 +24,14 @@ fn repo() -> PathBuf {
 fn quick_figures_draw_every_svg_and_png() {
     let dir = tempfile::tempdir().unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_drumline"))
-        .args(["figures", "--quick", "--png-width", "400", "--out"])
+        .args([
+            "figures",
+            "--quick",
+            "--png-width",
+            "400",
+            "--png-palette",
+            "--out",
+        ])
         .arg(dir.path())
         .current_dir(repo())
         .output()
@@ -80,6 +87,7 @@ fn run_and_measure() -> Vec<claims::Claim> {
         method: None,
         quick: false,
         png_width: 100,
+        png_palette: false,
         progress: false,
     };
     let jobs = figures::jobs(&opts).unwrap();
@@ -155,7 +163,7 @@ fn every_number_quoted_in_reproduction_md_is_measured() {
         let printed: f64 = number.parse().unwrap_or_else(|_| panic!("{key}: {number}"));
         let value = if key.starts_with("modes/") {
             let f = modes_value(key);
-            if unit == "s" {
+            if unit == "s" || unit == "ms" {
                 1.0 / f
             } else {
                 f

@@ -364,6 +364,13 @@ pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
         c.range_claims(&format!("{key}.v"), run, "v@0.5", 0.1);
         c.range_claims(&format!("{key}.u"), run, "u@0.5", 0.1);
         if let Some((t, x)) = c.series(run, "v@0.5") {
+            let end = c.t_end(run);
+            c.push(
+                &format!("{key}.v_last"),
+                format!("{run}: peak |v(l/2)| in the last 0.1 s"),
+                Some(peak(t, x, end - 0.1, end)),
+                "m",
+            );
             c.push(
                 &format!("{key}.v_max"),
                 format!("{run}: max |v(l/2)|"),

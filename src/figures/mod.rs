@@ -35,6 +35,8 @@ pub struct Options {
     pub quick: bool,
     /// Width of the PNGs [px].
     pub png_width: u32,
+    /// Write palette PNGs (smaller; for committed figures).
+    pub png_palette: bool,
     /// One line per finished run on stderr.
     pub progress: bool,
 }
@@ -128,9 +130,12 @@ pub fn make_all(opts: &Options) -> Result<Outcome, ToolError> {
             move |e: std::io::Error| ToolError::failed(format!("{p}: {e}"))
         };
         std::fs::write(&svg_path, &svg).map_err(io(&svg_path))?;
-        let png = raster
-            .png(&svg, opts.png_width)
-            .map_err(|e| ToolError::failed(format!("{}: {e}", png_path.display())))?;
+        let png = if opts.png_palette {
+            raster.palette_png(&svg, opts.png_width)
+        } else {
+            raster.png(&svg, opts.png_width)
+        };
+        let png = png.map_err(|e| ToolError::failed(format!("{}: {e}", png_path.display())))?;
         std::fs::write(&png_path, png).map_err(io(&png_path))?;
         files.push((svg_path, png_path));
     }

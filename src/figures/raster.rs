@@ -44,6 +44,40 @@ impl Rasteriser {
 
     /// Rasterise `svg` to a PNG `width` pixels wide (the height keeps the aspect ratio).
     pub fn png(&self, svg: &str, width: u32) -> Result<Vec<u8>, String> {
+        self.pixmap(svg, width)?
+            .encode_png()
+            .map_err(|e| format!("PNG: {e}"))
+    }
+
+    /// As [`Self::png`], with the colours reduced to a 6 x 6 x 6 cube (an 8-bit palette
+    /// PNG, about a third of the size: for figures committed to the repository).
+    pub fn palette_png(&self, svg: &str, width: u32) -> Result<Vec<u8>, String> {
+        let pixmap = self.pixmap(svg, width)?;
+        let level = |v: u8| (u16::from(v) * 5 + 127) / 255;
+        // Opaque after the white fill: premultiplied equals straight colour.
+        let indices: Vec<u8> = pixmap
+            .pixels()
+            .iter()
+            .map(|p| (level(p.red()) * 36 + level(p.green()) * 6 + level(p.blue())) as u8)
+            .collect();
+        let palette: Vec<u8> = (0..216u16)
+            .flat_map(|i| [i / 36, (i / 6) % 6, i % 6].map(|c| (c * 51) as u8))
+            .collect();
+        let mut out = Vec::new();
+        let mut enc = png::Encoder::new(&mut out, pixmap.width(), pixmap.height());
+        enc.set_color(png::ColorType::Indexed);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_palette(palette);
+        enc.set_compression(png::Compression::High);
+        let mut writer = enc.write_header().map_err(|e| format!("PNG: {e}"))?;
+        writer
+            .write_image_data(&indices)
+            .map_err(|e| format!("PNG: {e}"))?;
+        writer.finish().map_err(|e| format!("PNG: {e}"))?;
+        Ok(out)
+    }
+
+    fn pixmap(&self, svg: &str, width: u32) -> Result<tiny_skia::Pixmap, String> {
         let options = usvg::Options {
             fontdb: self.fonts.clone(),
             ..Default::default()
@@ -60,6 +94,6 @@ impl Rasteriser {
             tiny_skia::Transform::from_scale(scale, scale),
             &mut pixmap.as_mut(),
         );
-        pixmap.encode_png().map_err(|e| format!("PNG: {e}"))
+        Ok(pixmap)
     }
 }

@@ -445,8 +445,8 @@ pub const FIGURES: &[FigureSpec] = &[
             PanelSpec {
                 quantity: "(b) v(l/2, t), retuned",
                 lines: &[
-                    line("fig13_lin_tuned", "v@0.5", "linear, retuned", Dotted),
-                    line("fig13_lin", "v@0.5", "linear", Solid),
+                    line("fig13_lin", "v@0.5", "linear", Dotted),
+                    line("fig13_lin_tuned", "v@0.5", "linear, retuned", DashDot),
                 ],
             },
         ],

@@ -2,12 +2,13 @@
 # Install what building drumline needs on Debian/Ubuntu: SUNDIALS, libclang for
 # bindgen (with its stddef.h: without libclang-common-14-dev, sundials-sys silently falls
 # back to building its bundled SUNDIALS), pkg-config, valgrind (memory checks of the
-# SUNDIALS bindings, scripts/valgrind.sh) and a Rust toolchain.
+# SUNDIALS bindings, scripts/valgrind.sh), a font for the PNG figures (fonts-dejavu-core) and
+# a Rust toolchain.
 # Idempotent and non-interactive: safe to run again, in CI, without a terminal.
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 
-packages=(libsundials-dev libclang-dev libclang-common-14-dev pkg-config valgrind)
+packages=(libsundials-dev libclang-dev libclang-common-14-dev pkg-config valgrind fonts-dejavu-core)
 
 as_root() {
     if [ "$(id -u)" -eq 0 ]; then

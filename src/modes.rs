@@ -291,7 +291,7 @@ impl Continuum {
 /// The `k`-th positive root of `beta tan(beta) = mu` (`mu > 0`): it lies in
 /// `((k - 1) pi, (k - 1/2) pi)`, where the left side increases from 0 to infinity.
 fn root_beta_tan_beta(mu: f64, k: usize) -> Option<f64> {
-    if !(mu > 0.0) || k == 0 {
+    if mu.is_nan() || mu <= 0.0 || k == 0 {
         return None;
     }
     let f = |b: f64| b * b.tan() - mu;

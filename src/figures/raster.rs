@@ -39,7 +39,7 @@ impl Rasteriser {
 
     /// Are there fonts to draw the text with?
     pub fn has_fonts(&self) -> bool {
-        self.fonts.len() > 0
+        !self.fonts.is_empty()
     }
 
     /// Rasterise `svg` to a PNG `width` pixels wide (the height keeps the aspect ratio).

@@ -50,18 +50,6 @@ impl<'a> Claims<'a> {
             .unwrap_or(0.0)
     }
 
-    /// Frequency in a window from crossings: of zero for `v`, `w` (oscillating about P),
-    /// of the window's mean for `u` (which has a static offset when non-linear).
-    fn frequency_in(&self, run: &str, channel: &str, t0: f64, t1: f64) -> Option<f64> {
-        let (t, x) = self.series(run, channel)?;
-        crossing_frequency(t, x, t0, t1, level(channel))
-    }
-
-    /// Frequency over the whole run.
-    fn frequency(&self, run: &str, channel: &str) -> Option<f64> {
-        self.frequency_in(run, channel, 0.0, f64::INFINITY)
-    }
-
     /// Local frequency and peak amplitude of the first and last half periods, and the
     /// length at the middle of each.
     fn half_period_claims(&mut self, key: &str, run: &str, channel: &str) {
@@ -98,24 +86,97 @@ impl<'a> Claims<'a> {
         }
     }
 
-    /// Half the peak-to-peak range in the first and last `span` seconds.
-    fn range_claims(&mut self, key: &str, run: &str, channel: &str, span: f64) {
+    /// The bounds of a window of a run.
+    fn bounds(&self, run: &str, w: Win) -> (f64, f64) {
+        let end = self.t_end(run);
+        match w {
+            Win::All => (0.0, end),
+            Win::Span(a, b) => (a, b),
+            Win::Last(d) => (end - d, end),
+        }
+    }
+
+    /// A measurement `f(t, x, t0, t1)` of a channel in a window, as a claim.
+    #[allow(clippy::too_many_arguments)]
+    fn measure(
+        &mut self,
+        key: &str,
+        what: &str,
+        run: &str,
+        channel: &str,
+        w: Win,
+        unit: &'static str,
+        f: impl Fn(&[f64], &[f64], f64, f64) -> Option<f64>,
+    ) {
         let Some((t, x)) = self.series(run, channel) else {
             return;
         };
-        let end = self.t_end(run);
+        let (a, b) = self.bounds(run, w);
+        let value = f(t, x, a, b);
         self.push(
+            key,
+            format!("{run} {channel}: {what} in [{a}, {b}] s"),
+            value,
+            unit,
+        );
+    }
+
+    fn peak_claim(&mut self, key: &str, run: &str, channel: &str, w: Win) {
+        self.measure(key, "peak |x|", run, channel, w, "m", |t, x, a, b| {
+            Some(peak(t, x, a, b))
+        });
+    }
+
+    fn range_claim(&mut self, key: &str, run: &str, channel: &str, w: Win) {
+        self.measure(key, "half range", run, channel, w, "m", |t, x, a, b| {
+            Some(half_range(t, x, a, b))
+        });
+    }
+
+    fn frequency_claim(&mut self, key: &str, run: &str, channel: &str, w: Win) {
+        let lv = level(channel);
+        self.measure(
+            key,
+            "crossing frequency",
+            run,
+            channel,
+            w,
+            "Hz",
+            |t, x, a, b| crossing_frequency(t, x, a, b, lv),
+        );
+    }
+
+    /// The period from the crossing frequency over the whole run.
+    fn period_claim(&mut self, key: &str, run: &str, channel: &str) {
+        let lv = level(channel);
+        self.measure(
+            key,
+            "crossing period",
+            run,
+            channel,
+            Win::All,
+            "s",
+            |t, x, a, b| crossing_frequency(t, x, a, b, lv).map(|f| 1.0 / f),
+        );
+    }
+
+    /// The strongest tone in a band over the whole run, on a grid of `steps` frequencies.
+    fn band_claim(&mut self, key: &str, run: &str, channel: &str, band: (f64, f64), steps: usize) {
+        let what = format!("strongest tone in {}-{} Hz", band.0, band.1);
+        self.measure(key, &what, run, channel, Win::All, "Hz", |t, x, a, b| {
+            band_peak(t, x, a, b, band, steps)
+        });
+    }
+
+    /// Half ranges in the first and last `span` seconds.
+    fn range_claims(&mut self, key: &str, run: &str, channel: &str, span: f64) {
+        self.range_claim(
             &format!("{key}.range_first"),
-            format!("{run} {channel}: half range in [0, {span}] s"),
-            Some(half_range(t, x, 0.0, span)),
-            "m",
+            run,
+            channel,
+            Win::Span(0.0, span),
         );
-        self.push(
-            &format!("{key}.range_last"),
-            format!("{run} {channel}: half range in the last {span} s"),
-            Some(half_range(t, x, end - span, end)),
-            "m",
-        );
+        self.range_claim(&format!("{key}.range_last"), run, channel, Win::Last(span));
     }
 
     /// Vibration energy `E - rho l l'^2 / 2` (the total minus the transport kinetic
@@ -145,6 +206,15 @@ impl<'a> Claims<'a> {
     }
 }
 
+/// A time window of a run.
+#[derive(Debug, Clone, Copy)]
+enum Win {
+    All,
+    Span(f64, f64),
+    /// The last `d` seconds.
+    Last(f64),
+}
+
 /// The crossing level of a channel: zero for transverse, the mean for axial.
 fn level(channel: &str) -> Option<f64> {
     (!channel.starts_with("u@")).then_some(0.0)
@@ -172,24 +242,16 @@ pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
         }
     }
     // Fig. 4: periods; 1-D against 2-D.
-    let f = c.frequency("fig04_1d", "v@0.5");
-    c.push(
-        "fig04.period_v",
-        "1-D v(l/2): transverse period",
-        f.map(|f| 1.0 / f),
-        "s",
-    );
+    c.period_claim("fig04.period_v", "fig04_1d", "v@0.5");
     for (run, name) in [("fig04_2d_tc", "tc"), ("fig04_2d_u0", "u0")] {
         for (probe, p) in [("u@0.25", "q"), ("u@0.5", "m")] {
-            if let Some((t, x)) = c.series(run, probe) {
-                let f = band_peak(t, x, 0.0, f64::INFINITY, (5.0, 400.0), 3951);
-                c.push(
-                    &format!("fig04.{name}.f_u_{p}"),
-                    format!("{run} {probe}: strongest tone in 5-400 Hz"),
-                    f,
-                    "Hz",
-                );
-            }
+            c.band_claim(
+                &format!("fig04.{name}.f_u_{p}"),
+                run,
+                probe,
+                (5.0, 400.0),
+                3951,
+            );
         }
     }
     if let (Some((_, a)), Some((_, b))) = (
@@ -209,13 +271,7 @@ pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
         ("fig05_2d_tc", "2d_tc"),
         ("fig05_2d_u0", "2d_u0"),
     ] {
-        let f = c.frequency(run, "v@0.5");
-        c.push(
-            &format!("fig05.f_{name}"),
-            format!("{run} v(l/2): mean frequency"),
-            f,
-            "Hz",
-        );
+        c.frequency_claim(&format!("fig05.f_{name}"), run, "v@0.5", Win::All);
     }
     // Fig. 6: frequency and amplitude at the start and the end of the motion.
     for run in [
@@ -231,123 +287,39 @@ pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
         c.range_claims(&format!("{key}.u"), run, "u@0.5", 0.05);
         let speed = if run.contains("_out_") { 1.0 } else { -1.0 };
         c.energy_claims(&key, run, 1.0, speed);
-        let f = c.frequency(run, "v@0.5");
-        c.push(
-            &format!("{key}.f_mean"),
-            format!("{run} v(l/2): mean frequency"),
-            f,
-            "Hz",
-        );
+        c.frequency_claim(&format!("{key}.f_mean"), run, "v@0.5", Win::All);
     }
     // Figs. 7, 8: pendulum and guided end.
-    let f = c.frequency("fig07", "v@1.0");
-    c.push(
-        "fig07.period_v",
-        "free end v: transverse period",
-        f.map(|f| 1.0 / f),
-        "s",
-    );
-    for (run, name) in [("fig07", "fig07"), ("fig08", "fig08")] {
-        if let Some((t, x)) = c.series(run, "u@1.0") {
-            let f = band_peak(t, x, 0.0, f64::INFINITY, (1.0, 30.0), 2901);
-            c.push(
-                &format!("{name}.f_u_end"),
-                format!("{run} u at the lower end: axial frequency"),
-                f,
-                "Hz",
-            );
-        }
+    c.period_claim("fig07.period_v", "fig07", "v@1.0");
+    for run in ["fig07", "fig08"] {
+        c.band_claim(&format!("{run}.f_u_end"), run, "u@1.0", (1.0, 30.0), 2901);
     }
-    if let Some((t, x)) = c.series("fig07", "u@0.5") {
-        let f = band_peak(t, x, 0.0, f64::INFINITY, (30.0, 400.0), 3701);
-        c.push(
-            "fig07.f_u_mid_high",
-            "fig07 u(l/2): strongest tone in 30-400 Hz",
-            f,
-            "Hz",
-        );
-    }
-    if let Some((t, x)) = c.series("fig08", "v@1.0") {
-        c.push(
-            "fig08.v_end",
-            "guided end: max |v| at the lower end",
-            Some(peak(t, x, 0.0, f64::INFINITY)),
-            "m",
-        );
-    }
-    let f = c.frequency("fig08", "v@0.5");
-    c.push("fig08.f_v_mid", "fig08 v(l/2): mean frequency", f, "Hz");
-    // Fig. 9: the pendulum paid out and retracted.
-    // Windows after the start-up transient of the axial response (its first half period).
+    c.band_claim("fig07.f_u_mid_high", "fig07", "u@0.5", (30.0, 400.0), 3701);
+    c.peak_claim("fig08.v_end", "fig08", "v@1.0", Win::All);
+    c.frequency_claim("fig08.f_v_mid", "fig08", "v@0.5", Win::All);
+    // Fig. 9: the pendulum paid out and retracted; windows after the start-up transient
+    // of the axial response (its first half period).
     for (run, key, early, late) in [
         ("fig09_out", "fig09.out", (0.15, 0.55), (0.55, 0.95)),
         ("fig09_in", "fig09.in", (0.0, 0.2), (0.2, 0.35)),
     ] {
         for (which, (a, b)) in [("early", early), ("late", late)] {
-            let f = c.frequency_in(run, "u@1.0", a, b);
-            c.push(
-                &format!("{key}.f_u_{which}"),
-                format!("{run} u at the end: frequency in [{a}, {b}] s"),
-                f,
-                "Hz",
-            );
-            if let Some((t, x)) = c.series(run, "u@1.0") {
-                c.push(
-                    &format!("{key}.u_{which}"),
-                    format!("{run} u at the end: half range in [{a}, {b}] s"),
-                    Some(half_range(t, x, a, b)),
-                    "m",
-                );
-            }
+            let w = Win::Span(a, b);
+            c.frequency_claim(&format!("{key}.f_u_{which}"), run, "u@1.0", w);
+            c.range_claim(&format!("{key}.u_{which}"), run, "u@1.0", w);
         }
-        if let Some((t, x)) = c.series(run, "v@1.0") {
-            let end = c.t_end(run);
-            c.push(
-                &format!("{key}.v_end_last"),
-                format!("{run} v at the end: peak |v| in the last 0.1 s"),
-                Some(peak(t, x, end - 0.1, end)),
-                "m",
-            );
-        }
+        c.peak_claim(&format!("{key}.v_end_last"), run, "v@1.0", Win::Last(0.1));
     }
-    // Fig. 10: current against still water.
+    // Fig. 10: current against still water, and the same cable in vacuo (Fig. 5's 2-D
+    // tension-consistent run).
     for (run, key) in [
         ("fig10_current", "fig10.current"),
         ("fig10_still", "fig10.still"),
+        ("fig05_2d_tc", "fig10.vacuum"),
     ] {
-        if let Some((t, x)) = c.series(run, "v@0.5") {
-            let end = c.t_end(run);
-            c.push(
-                &format!("{key}.v_last"),
-                format!("{run}: peak |v(l/2)| in the last 0.1 s"),
-                Some(peak(t, x, end - 0.1, end)),
-                "m",
-            );
-        }
-        if let Some((t, x)) = c.series(run, "w@0.5") {
-            c.push(
-                &format!("{key}.w_max"),
-                format!("{run}: max |w(l/2)|"),
-                Some(peak(t, x, 0.0, f64::INFINITY)),
-                "m",
-            );
-        }
-        if let Some((t, x)) = c.series(run, "v@0.5") {
-            c.push(
-                &format!("{key}.f_v"),
-                format!("{run} v(l/2): mean frequency over 0.3 s"),
-                crossing_frequency(t, x, 0.0, 0.3, Some(0.0)),
-                "Hz",
-            );
-        }
-    }
-    if let Some((t, x)) = c.series("fig05_2d_tc", "v@0.5") {
-        c.push(
-            "fig10.vacuum.f_v",
-            "fig05_2d_tc (same cable in vacuo) v(l/2): mean frequency over 0.3 s",
-            crossing_frequency(t, x, 0.0, 0.3, Some(0.0)),
-            "Hz",
-        );
+        c.peak_claim(&format!("{key}.v_last"), run, "v@0.5", Win::Last(0.1));
+        c.peak_claim(&format!("{key}.w_max"), run, "w@0.5", Win::All);
+        c.frequency_claim(&format!("{key}.f_v"), run, "v@0.5", Win::Span(0.0, 0.3));
     }
     // Fig. 11: still water against vacuum (Fig. 6, non-linear, gravity tension).
     for (run, key) in [
@@ -363,21 +335,8 @@ pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
     for (run, key) in [("fig12_out", "fig12.out"), ("fig12_in", "fig12.in")] {
         c.range_claims(&format!("{key}.v"), run, "v@0.5", 0.1);
         c.range_claims(&format!("{key}.u"), run, "u@0.5", 0.1);
-        if let Some((t, x)) = c.series(run, "v@0.5") {
-            let end = c.t_end(run);
-            c.push(
-                &format!("{key}.v_last"),
-                format!("{run}: peak |v(l/2)| in the last 0.1 s"),
-                Some(peak(t, x, end - 0.1, end)),
-                "m",
-            );
-            c.push(
-                &format!("{key}.v_max"),
-                format!("{run}: max |v(l/2)|"),
-                Some(peak(t, x, 0.0, f64::INFINITY)),
-                "m",
-            );
-        }
+        c.peak_claim(&format!("{key}.v_last"), run, "v@0.5", Win::Last(0.1));
+        c.peak_claim(&format!("{key}.v_max"), run, "v@0.5", Win::All);
     }
     // Fig. 13: growth, beating, decay.
     for (run, key) in [
@@ -386,39 +345,24 @@ pub fn evaluate(runs: &HashMap<String, Done>) -> Vec<Claim> {
         ("fig13_water", "fig13.water"),
         ("fig13_lin_tuned", "fig13.lin_tuned"),
     ] {
-        let Some((t, x)) = c.series(run, "v@0.5") else {
-            continue;
-        };
-        let end = c.t_end(run);
-        c.push(
-            &format!("{key}.max"),
-            format!("{run}: max |v(l/2)|"),
-            Some(peak(t, x, 0.0, end)),
-            "m",
-        );
-        c.push(
-            &format!("{key}.first"),
-            format!("{run}: peak |v(l/2)| in [0.5, 1] s"),
-            Some(peak(t, x, 0.5, 1.0)),
-            "m",
-        );
-        c.push(
-            &format!("{key}.last"),
-            format!("{run}: peak |v(l/2)| in the last 0.5 s"),
-            Some(peak(t, x, end - 0.5, end)),
-            "m",
-        );
+        c.peak_claim(&format!("{key}.max"), run, "v@0.5", Win::All);
+        c.peak_claim(&format!("{key}.first"), run, "v@0.5", Win::Span(0.5, 1.0));
+        c.peak_claim(&format!("{key}.last"), run, "v@0.5", Win::Last(0.5));
         // The envelope's smallest value after the first period (beating: it comes back).
-        let env: Vec<f64> = half_periods(t, x, 0.0, end, Some(0.0))
-            .iter()
-            .map(|&(a, b)| peak(t, x, a, b))
-            .collect();
-        let min_env = env.iter().skip(2).copied().fold(f64::INFINITY, f64::min);
-        c.push(
+        c.measure(
             &format!("{key}.env_min"),
-            format!("{run}: smallest half-period peak after the first period"),
-            Some(min_env),
+            "smallest half-period peak after the first period",
+            run,
+            "v@0.5",
+            Win::All,
             "m",
+            |t, x, a, b| {
+                half_periods(t, x, a, b, Some(0.0))
+                    .iter()
+                    .skip(2)
+                    .map(|&(p, q)| peak(t, x, p, q))
+                    .reduce(f64::min)
+            },
         );
     }
     c.out

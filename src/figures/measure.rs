@@ -145,11 +145,12 @@ mod tests {
         assert!((half_range(&t, &x, 0.0, 0.2) - 2e-3).abs() < 1e-9);
         assert!((peak(&t, &x, 0.0, 0.2) - 0.302).abs() < 1e-9);
         assert_eq!(window(&t, 0.05, 0.1), 500..1001);
-        // A weak 150 Hz tone under the strong one, found in its band to the grid step.
+        // A tone ten times weaker at 150 Hz, found in its band to the grid step (the strong
+        // tone's leakage there, ~ 1/(pi 63 Hz 0.2 s) = 2.5 % of its line, is below it).
         let y: Vec<f64> = t
             .iter()
             .zip(&x)
-            .map(|(t, x)| x + 1e-5 * (2.0 * PI * 150.0 * t).sin())
+            .map(|(t, x)| x + 2e-4 * (2.0 * PI * 150.0 * t).sin())
             .collect();
         let b = band_peak(&t, &y, 0.0, 0.2, (100.0, 200.0), 201).unwrap();
         assert!((b - 150.0).abs() <= 0.5, "{b}");

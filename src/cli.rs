@@ -108,6 +108,56 @@ pub enum Command {
         /// A directory written by `drumline run` or `drumline compare`.
         dir: PathBuf,
     },
+    /// Run the paper's cases and draw Figures 3-13 (DIR/fig03.svg, fig03.png, ...).
+    Figures {
+        /// Output directory [default: out/figures].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Integration method for every run (default: each case's own).
+        #[arg(long)]
+        method: Option<String>,
+        /// Shorten every run to a quarter of its duration (CI).
+        #[arg(long)]
+        quick: bool,
+        /// The directory of the paper's case files.
+        #[arg(long, default_value = "cases/paper")]
+        cases: PathBuf,
+        /// Width of the PNGs in pixels.
+        #[arg(long, default_value_t = 1000)]
+        png_width: u32,
+        /// Write 216-colour palette PNGs (about a third of the size).
+        #[arg(long)]
+        png_palette: bool,
+        #[command(flatten)]
+        display: DisplayArgs,
+    },
+    /// Run a case on several meshes: frequencies, differences, observed order, overlay.
+    Converge {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Comma-separated numbers of elements.
+        #[arg(long, value_delimiter = ',', default_value = "4,8,16,32,64")]
+        elements: Vec<usize>,
+        /// Integration method (rk45, cvode, ida); overrides solver.method.
+        #[arg(long)]
+        method: Option<String>,
+        /// Output directory [default: out/<case file stem>-converge].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        #[command(flatten)]
+        display: DisplayArgs,
+    },
+    /// Natural frequencies and mode shapes of the model linearised at t = 0.
+    Modes {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// How many of the lowest modes to report.
+        #[arg(long, default_value_t = 10)]
+        count: usize,
+        /// Also write DIR/modes.json.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// A command-line failure with its exit status.
@@ -130,6 +180,11 @@ impl From<CaseError> for Failure {
     fn from(e: CaseError) -> Self {
         RunError::Case(e).into()
     }
+}
+
+/// A `--method` value (the subcommands whose method is optional take it as text).
+fn parse_method(name: &str) -> Result<Method, Failure> {
+    name.parse().map_err(bad_input)
 }
 
 fn bad_input(message: impl Into<String>) -> Failure {
@@ -220,6 +275,30 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             display,
         } => compare(&case, &methods, out, &display),
         Command::Plot { dir } => plot(&dir),
+        Command::Figures {
+            out,
+            method,
+            quick,
+            cases,
+            png_width,
+            png_palette,
+            display,
+        } => figures(
+            out,
+            method,
+            quick,
+            cases,
+            (png_width, png_palette),
+            &display,
+        ),
+        Command::Converge {
+            case,
+            elements,
+            method,
+            out,
+            display,
+        } => converge(&case, &elements, method.as_deref(), out, &display),
+        Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
     }
 }
 
@@ -495,4 +574,135 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         "{} holds neither {PROBES_CSV} nor comparison.json",
         dir.display()
     )))
+}
+
+fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failure> {
+    if count == 0 {
+        return Err(bad_input("--count must be at least 1"));
+    }
+    let resolved = case::load(&args.case, &args.overrides)?;
+    let modes = crate::modes::compute(&resolved, count).map_err(|e| Failure {
+        code: 2,
+        message: e.to_string(),
+    })?;
+    print!("{}", modes.table());
+    if let Some(dir) = out {
+        std::fs::create_dir_all(dir).map_err(io_failure(dir))?;
+        let path = dir.join("modes.json");
+        let mut json = serde_json::to_string_pretty(&modes.to_json()).map_err(|e| Failure {
+            code: 1,
+            message: format!("cannot encode the modes: {e}"),
+        })?;
+        json.push('\n');
+        std::fs::write(&path, json).map_err(io_failure(&path))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+impl From<crate::figures::batch::ToolError> for Failure {
+    fn from(e: crate::figures::batch::ToolError) -> Self {
+        Failure {
+            code: e.code,
+            message: e.message,
+        }
+    }
+}
+
+fn figures(
+    out: Option<PathBuf>,
+    method: Option<String>,
+    quick: bool,
+    cases: PathBuf,
+    (png_width, png_palette): (u32, bool),
+    display: &DisplayArgs,
+) -> Result<(), Failure> {
+    if !(16..=8000).contains(&png_width) {
+        return Err(bad_input("--png-width must be between 16 and 8000 pixels"));
+    }
+    let opts = crate::figures::Options {
+        out: out.unwrap_or_else(|| PathBuf::from("out/figures")),
+        cases,
+        method: method.as_deref().map(parse_method).transpose()?,
+        quick,
+        png_width,
+        png_palette,
+        progress: !display.quiet,
+    };
+    let outcome = crate::figures::make_all(&opts)?;
+    if !display.quiet {
+        for w in &outcome.warnings {
+            eprintln!("warning: {w}");
+        }
+        for (svg, png) in &outcome.files {
+            println!("wrote {}, {}", svg.display(), png.display());
+        }
+        println!("wrote {}", opts.out.join("claims.txt").display());
+    }
+    if outcome.problems.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 1,
+            message: outcome.problems.join("; "),
+        })
+    }
+}
+
+fn converge(
+    args: &CaseArgs,
+    elements: &[usize],
+    method: Option<&str>,
+    out: Option<PathBuf>,
+    display: &DisplayArgs,
+) -> Result<(), Failure> {
+    let method = method.map(parse_method).transpose()?;
+    let overrides = args.overrides.clone();
+    // Validate the case once before running anything.
+    case::load(&args.case, &overrides)?;
+    let out = out.unwrap_or_else(|| default_out(&args.case, "-converge"));
+    let load = |n: usize| {
+        let mut o = overrides.clone();
+        o.push(format!("model.elements={n}"));
+        let mut c = case::load(&args.case, &o)
+            .map_err(|e| crate::figures::batch::ToolError::bad_input(e.to_string()))?;
+        if let Some(m) = method {
+            c.solver.method = m;
+        }
+        Ok(c)
+    };
+    let (study, runs) = crate::converge::study(elements, load, &out, !display.quiet)?;
+    let json_path = out.join("convergence.json");
+    let mut json = serde_json::to_string_pretty(&study).map_err(|e| Failure {
+        code: 1,
+        message: format!("cannot encode the study: {e}"),
+    })?;
+    json.push('\n');
+    std::fs::write(&json_path, json).map_err(io_failure(&json_path))?;
+    let svg = study.plot(&runs);
+    let svg_path = out.join("convergence.svg");
+    std::fs::write(&svg_path, &svg).map_err(io_failure(&svg_path))?;
+    let png_path = out.join("convergence.png");
+    let png = crate::figures::raster::Rasteriser::new()
+        .png(&svg, 1000)
+        .map_err(|e| Failure {
+            code: 1,
+            message: format!("{}: {e}", png_path.display()),
+        })?;
+    std::fs::write(&png_path, png).map_err(io_failure(&png_path))?;
+    if !display.quiet {
+        print!("{}", study.table());
+        println!(
+            "wrote {}, convergence.svg, convergence.png and one directory per mesh",
+            json_path.display()
+        );
+    }
+    if study.failed.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 1,
+            message: study.failed.join("; "),
+        })
+    }
 }

@@ -1,0 +1,6 @@
+//! Reproducing the paper: every figure drawn, its numbers re-measured, the natural
+//! frequencies of the discrete model, and convergence studies.
+
+mod converge;
+mod figures;
+mod modes;

@@ -10,6 +10,9 @@
 //! - [`solver`]: RK45 (in-house) and SUNDIALS CVODE / IDA behind one interface;
 //! - [`case`], [`output`], [`cli`]: case files, streamed outputs, the command line.
 
+// Every `unsafe` block states why it is sound (the FFI layer in `sundials` has most of them).
+#![deny(clippy::undocumented_unsafe_blocks)]
+
 pub mod banded;
 pub mod case;
 pub mod cli;
@@ -23,3 +26,6 @@ pub mod progress;
 pub mod run;
 pub mod solver;
 pub mod sundials;
+
+#[cfg(test)]
+mod doc_references;

@@ -121,10 +121,11 @@ unsafe extern "C" fn solve<T: EmbeddedSolve>(
     _tol: sunrealtype,
 ) -> c_int {
     catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: see `content`; `x` and `b` are distinct serial vectors of the
-        // integrator's length (CVLS/IDALS pass their `x` work vector and the Newton rhs).
+        // SAFETY: see `content`.
         let data = unsafe { content::<T>(s) };
         let n = data.vector_len();
+        // SAFETY: `x` and `b` are distinct serial vectors of the integrator's length `n`
+        // (CVLS/IDALS pass their `x` work vector and the Newton rhs).
         let (x, b) = unsafe { (super::nvector::slice_mut(x, n), super::nvector::slice(b, n)) };
         data.solve(x, b)
     }))

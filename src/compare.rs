@@ -54,11 +54,7 @@ pub fn dominant_frequency(x: &[f64], dt: f64) -> Option<f64> {
         return None;
     }
     let m = n.next_power_of_two();
-    let mut re: Vec<f64> = x.iter().map(|v| v - mean).collect();
-    re.resize(m, 0.0);
-    let mut im = vec![0.0; m];
-    fft(&mut re, &mut im);
-    let mag: Vec<f64> = (0..=m / 2).map(|k| re[k].hypot(im[k])).collect();
+    let mag = padded_spectrum_magnitude(x, mean, m)?;
     // Skip the mean bin (zero up to round-off after removing the mean).
     let (k, &peak) = mag
         .iter()
@@ -82,41 +78,16 @@ pub fn dominant_frequency(x: &[f64], dt: f64) -> Option<f64> {
     Some((k as f64 + delta) / (m as f64 * dt))
 }
 
-/// In-place iterative radix-2 FFT (`len` a power of two), `X_k = sum x_j e^{-2 pi i jk/N}`.
-fn fft(re: &mut [f64], im: &mut [f64]) {
-    let n = re.len();
-    debug_assert!(n.is_power_of_two() && im.len() == n);
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            re.swap(i, j);
-            im.swap(i, j);
-        }
-    }
-    let mut len = 2;
-    while len <= n {
-        let ang = -2.0 * std::f64::consts::PI / len as f64;
-        for start in (0..n).step_by(len) {
-            for k in 0..len / 2 {
-                // Twiddles from the angle directly (not by recurrence) to keep round-off flat.
-                let (s, c) = (ang * k as f64).sin_cos();
-                let (a, b) = (start + k, start + k + len / 2);
-                let tr = re[b] * c - im[b] * s;
-                let ti = re[b] * s + im[b] * c;
-                re[b] = re[a] - tr;
-                im[b] = im[a] - ti;
-                re[a] += tr;
-                im[a] += ti;
-            }
-        }
-        len <<= 1;
-    }
+/// `|X_k|`, `k = 0..=m/2`, of `x - mean` zero-padded to `m` samples,
+/// `X_k = sum x_j e^{-2 pi i jk/m}` (a real-input FFT: the other half is the conjugate).
+fn padded_spectrum_magnitude(x: &[f64], mean: f64, m: usize) -> Option<Vec<f64>> {
+    let mut signal: Vec<f64> = x.iter().map(|v| v - mean).collect();
+    signal.resize(m, 0.0);
+    let fft = realfft::RealFftPlanner::<f64>::new().plan_fft_forward(m);
+    let mut spectrum = fft.make_output_vec();
+    // Fails only on buffer lengths, which the plan made.
+    fft.process(&mut signal, &mut spectrum).ok()?;
+    Some(spectrum.iter().map(|c| c.re.hypot(c.im)).collect())
 }
 
 /// One method's result and cost.
@@ -373,22 +344,34 @@ mod tests {
     }
 
     #[test]
-    fn fft_matches_a_direct_dft() {
-        let x: Vec<f64> = (0..16).map(|k| ((k * k) % 7) as f64 - 2.5).collect();
-        let (mut re, mut im) = (x.clone(), vec![0.0; 16]);
-        fft(&mut re, &mut im);
-        for k in 0..16 {
+    fn spectrum_matches_a_direct_dft() {
+        // 13 samples padded to 16: the zero padding is part of the transform.
+        let x: Vec<f64> = (0..13).map(|k| ((k * k) % 7) as f64 - 2.5).collect();
+        let mean = x.iter().sum::<f64>() / 13.0;
+        let mag = padded_spectrum_magnitude(&x, mean, 16).unwrap();
+        assert_eq!(mag.len(), 9);
+        for (k, got) in mag.iter().enumerate() {
             let (mut a, mut b) = (0.0, 0.0);
             for (j, v) in x.iter().enumerate() {
                 let ang = -2.0 * PI * (j * k) as f64 / 16.0;
-                a += v * ang.cos();
-                b += v * ang.sin();
+                a += (v - mean) * ang.cos();
+                b += (v - mean) * ang.sin();
             }
-            // 16 terms of size <= 4.5: round-off well below 1e-12.
-            assert!(
-                (re[k] - a).abs() < 1e-12 && (im[k] - b).abs() < 1e-12,
-                "bin {k}"
-            );
+            // 13 terms of size <= 4.5: round-off well below 1e-12.
+            assert!((got - a.hypot(b)).abs() < 1e-12, "bin {k}");
+        }
+    }
+
+    #[test]
+    fn a_sampled_cosine_has_its_amplitude_on_its_bin() {
+        // A cos(2 pi 5 j/64) over 64 samples: |X_5| = A m/2, every other bin ~ 0.
+        let x: Vec<f64> = (0..64)
+            .map(|j| 1.5 * (2.0 * PI * 5.0 * j as f64 / 64.0).cos())
+            .collect();
+        let mag = padded_spectrum_magnitude(&x, 0.0, 64).unwrap();
+        for (k, v) in mag.iter().enumerate() {
+            let want = if k == 5 { 1.5 * 32.0 } else { 0.0 };
+            assert!((v - want).abs() < 1e-12, "bin {k}: {v}");
         }
     }
 

@@ -5,14 +5,17 @@
 //! document, every key is checked against the schema (unknown keys are refused with
 //! the nearest valid name), and the case is built section by section, refusing the
 //! first value out of its physical range or combination that does not fit, before any
-//! work is done. The first refusal is reported: its key and its reason.
+//! work is done. The first refusal is reported: its key, its reason and, when the key is
+//! written in the file, where (`file:line:column`).
 //!
 //! Modules: [`schema`] (valid names, suggestions), [`overrides`] (`--set`),
 //! [`reader`] (typed access), [`ranges`] (numeric ranges), [`limits`] (memory, the
-//! first natural frequency, the length history), [`build`] (assembly).
+//! first natural frequency, the length history), [`build`] (assembly), [`location`]
+//! (where a key is written).
 
 mod build;
 mod limits;
+mod location;
 mod overrides;
 mod ranges;
 mod reader;
@@ -27,12 +30,33 @@ pub use limits::MEMORY_LIMIT_BYTES;
 /// Process exit status for a refused case (bad input).
 pub const EXIT_BAD_INPUT: i32 = 2;
 
-/// A case refused before any work: which key, and why.
+/// A case refused before any work: which key, why, and where it is written.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct CaseError {
     /// Dotted key path, e.g. `cable.length` (empty for whole-file problems).
     pub key: String,
     pub reason: String,
+    /// Where the key (or the deepest written section of its path, or a syntax error) is
+    /// in the case text; `None` for a value given by an override or not written at all.
+    pub location: Option<Location>,
+}
+
+/// A position in a case file: 1-based line and column (in characters).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    /// The file, when the text was read from one ([`load`]).
+    pub file: Option<String>,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.file {
+            Some(file) => write!(f, "{file}:{}:{}", self.line, self.column),
+            None => write!(f, "line {}, column {}", self.line, self.column),
+        }
+    }
 }
 
 impl CaseError {
@@ -40,6 +64,7 @@ impl CaseError {
         Self {
             key: key.to_string(),
             reason: reason.into(),
+            location: None,
         }
     }
 
@@ -51,6 +76,9 @@ impl CaseError {
 
 impl std::fmt::Display for CaseError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let Some(at) = &self.location {
+            write!(f, "{at}: ")?;
+        }
         if self.key.is_empty() {
             write!(f, "{}", self.reason)
         } else {
@@ -63,16 +91,15 @@ impl std::error::Error for CaseError {}
 
 /// Read, override (`key.path=value`, TOML syntax) and validate a case file.
 pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CaseError {
-        key: String::new(),
-        reason: format!("cannot read {}: {e}", path.display()),
-    })?;
-    parse(&text, overrides).map_err(|e| {
-        if e.key.is_empty() {
-            CaseError::new("", format!("{}: {}", path.display(), e.reason))
-        } else {
-            e
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CaseError::new("", format!("cannot read {}: {e}", path.display())))?;
+    parse(&text, overrides).map_err(|mut e| {
+        if let Some(at) = &mut e.location {
+            at.file = Some(path.display().to_string());
+        } else if e.key.is_empty() {
+            e.reason = format!("{}: {}", path.display(), e.reason);
         }
+        e
     })
 }
 
@@ -84,10 +111,17 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
 /// validation, so an overridden value is checked exactly like one in the file, and an
 /// unknown override key is refused like an unknown file key.
 pub fn parse(text: &str, overrides: &[String]) -> Result<Case, CaseError> {
-    let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| {
-        CaseError::new("", format!("not valid TOML: {}", e.to_string().trim_end()))
+    let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| CaseError {
+        location: e.span().map(|s| location::position(text, s.start)),
+        ..CaseError::new("", format!("not valid TOML: {}", e.to_string().trim_end()))
     })?;
-    overrides::apply(&mut doc, overrides)?;
-    schema::check_keys(doc.as_table())?;
-    build::case(doc.as_table())
+    let checked = overrides::apply(&mut doc, overrides)
+        .and_then(|()| schema::check_keys(doc.as_table()))
+        .and_then(|()| build::case(doc.as_table()));
+    checked.map_err(|mut e| {
+        if e.location.is_none() {
+            e.location = location::of_key(text, &e.key, overrides);
+        }
+        e
+    })
 }

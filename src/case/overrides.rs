@@ -27,10 +27,8 @@ fn apply_one(doc: &mut DocumentMut, text: &str) -> Result<(), CaseError> {
             format!("override `{text}`: the key path has an empty part"),
         ));
     }
-    schema::check_path(&segments).map_err(|e| CaseError {
-        key: e.key,
-        reason: format!("{} (in override `{text}`)", e.reason),
-    })?;
+    schema::check_path(&segments)
+        .map_err(|e| CaseError::new(&e.key, format!("{} (in override `{text}`)", e.reason)))?;
     let value = parse_value(value.trim()).map_err(|reason| {
         CaseError::new(
             path,

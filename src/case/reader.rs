@@ -120,7 +120,7 @@ impl<'a> Section<'a> {
             .ok_or_else(|| {
                 let near = options
                     .iter()
-                    .map(|(n, _)| (super::schema::distance(&text.to_lowercase(), n), *n))
+                    .map(|(n, _)| (strsim::levenshtein(&text.to_lowercase(), n), *n))
                     .min()
                     .filter(|(d, n)| *d <= (n.len() / 3).max(1))
                     .map(|(_, n)| format!("; did you mean \"{n}\"?"))

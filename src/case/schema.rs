@@ -161,7 +161,7 @@ fn suggestion(parent: &str, name: &str, siblings: &[Key]) -> String {
     let wanted = normalise(name);
     let nearest = siblings
         .iter()
-        .map(|k| (distance(&wanted, &normalise(k.name)), k.name))
+        .map(|k| (strsim::levenshtein(&wanted, &normalise(k.name)), k.name))
         .min();
     if let Some((d, best)) = nearest {
         if d <= tolerance(name) {
@@ -180,7 +180,7 @@ fn suggestion(parent: &str, name: &str, siblings: &[Key]) -> String {
     // 3. A near miss anywhere.
     let nearest = everywhere
         .iter()
-        .map(|(path, leaf)| (distance(&wanted, &normalise(leaf)), path))
+        .map(|(path, leaf)| (strsim::levenshtein(&wanted, &normalise(leaf)), path))
         .min();
     if let Some((d, path)) = nearest {
         if d <= tolerance(name) {
@@ -213,33 +213,9 @@ fn normalise(name: &str) -> String {
     name.to_lowercase().replace('-', "_")
 }
 
-/// Levenshtein distance (insertions, deletions, substitutions), by characters.
-pub(crate) fn distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diagonal = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let substitute = diagonal + usize::from(ca != *cb);
-            diagonal = row[j + 1];
-            row[j + 1] = substitute.min(row[j] + 1).min(diagonal + 1);
-        }
-    }
-    row[b.len()]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn levenshtein_counts_edits() {
-        assert_eq!(distance("", ""), 0);
-        assert_eq!(distance("abc", ""), 3);
-        assert_eq!(distance("kitten", "sitting"), 3);
-        assert_eq!(distance("axial_stifness", "axial_stiffness"), 1);
-    }
 
     #[test]
     fn typo_suggests_the_sibling() {

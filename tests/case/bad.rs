@@ -88,3 +88,39 @@ fn load_names_the_file_it_cannot_read() {
     let e: CaseError = drumline::case::load(Path::new("/nonexistent/case.toml"), &[]).unwrap_err();
     assert!(e.to_string().contains("/nonexistent/case.toml"), "{e}");
 }
+
+/// A refusal starts with `file:line:column` of the key, like a compiler's message; a
+/// value given by `--set` is not in the file and has no position; a syntax error has its
+/// own.
+#[test]
+fn a_refusal_says_where_in_the_file_the_key_is() {
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad-cases/base.toml.ok"),
+    )
+    .unwrap();
+    let line = 1 + base
+        .lines()
+        .position(|l| l.starts_with("length = "))
+        .expect("base has cable.length");
+    let text = base.replace("length = 0.5", "length = -0.5");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("negative.toml");
+    std::fs::write(&path, &text).unwrap();
+
+    let e = drumline::case::load(&path, &[]).unwrap_err();
+    let at = format!("{}:{line}:1: `cable.length`: ", path.display());
+    assert!(e.to_string().starts_with(&at), "{e}");
+    let loc = e.location.as_ref().expect("a position");
+    assert_eq!((loc.line, loc.column), (line, 1));
+
+    let e = drumline::case::load(&path, &["cable.length=-2.0".into()]).unwrap_err();
+    assert!(e.location.is_none(), "{e}");
+    assert!(e.to_string().starts_with("`cable.length`: "), "{e}");
+
+    std::fs::write(&path, "title = \"x\"\n[cable\n").unwrap();
+    let e = drumline::case::load(&path, &[]).unwrap_err();
+    assert!(
+        e.to_string().starts_with(&format!("{}:2:", path.display())),
+        "{e}"
+    );
+}

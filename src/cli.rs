@@ -6,7 +6,7 @@
 
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
-use crate::config::{Case, Method};
+use crate::config::Method;
 use crate::output::{ProbeTable, Summary, PROBES_CSV, PROBES_SVG, SUMMARY_JSON};
 use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport};
 use clap::{Args, Parser, Subcommand};
@@ -265,21 +265,26 @@ fn compare(
             "--methods needs at least two methods, e.g. cvode,rk45",
         ));
     }
-    // Validate every variant before running any, so bad input costs nothing.
-    let cases: Vec<Case> = methods
-        .iter()
-        .map(|&m| {
-            let mut o = args.overrides.clone();
-            o.push(method_override(m));
-            case::load(&args.case, &o)
-        })
-        .collect::<Result<_, _>>()?;
+    // The case is parsed and validated once, before any run, so bad input costs nothing.
+    // It is read with the first method set (as `--method` would), so a method written in
+    // the file is overridden, not validated; nothing else in a case depends on the method.
+    let mut overrides = args.overrides.clone();
+    overrides.push(method_override(methods[0]));
+    let resolved = case::load(&args.case, &overrides)?;
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
     let mut runs: Vec<(Summary, ProbeTable)> = Vec::new();
     let mut failed = Vec::new();
-    for (m, c) in methods.iter().zip(&cases) {
+    for &m in &methods {
+        let mut c = resolved.clone();
+        c.solver.method = m;
         let dir = out.join(m.name());
-        let report = match run_case(c, &dir, &run_options(display, m.name())) {
+        // The plot is drawn here from the table read for the comparison, so that each
+        // `probes.csv` is parsed once.
+        let options = RunOptions {
+            plot: false,
+            ..run_options(display, m.name())
+        };
+        let mut report = match run_case(&c, &dir, &options) {
             Ok(r) => r,
             Err(RunError::Failed { report, reason }) => {
                 failed.push(format!("{}: {reason}", m.name()));
@@ -287,16 +292,24 @@ fn compare(
             }
             Err(e) => return Err(e.into()),
         };
+        let csv = dir.join(PROBES_CSV);
+        let table = ProbeTable::read(&csv).map_err(io_failure(&csv))?;
+        let svg = dir.join(PROBES_SVG);
+        let figure = crate::plot::probes_figure(&table, &c.title);
+        if let Err(e) = std::fs::write(&svg, crate::plot::render(&figure)) {
+            // As `run` reports it.
+            report
+                .warnings
+                .push(format!("cannot plot {}: {e}", csv.display()));
+        }
         if !display.quiet {
             for w in &report.warnings {
                 eprintln!("warning: {w}");
             }
         }
-        let csv = dir.join(PROBES_CSV);
-        let table = ProbeTable::read(&csv).map_err(io_failure(&csv))?;
         runs.push((report.summary, table));
     }
-    let title = cases[0].title.clone();
+    let title = resolved.title.clone();
     let comparison = Comparison::new(&title, &runs);
     write_comparison(&out, &comparison, &runs)?;
     if !display.quiet {

@@ -54,7 +54,7 @@ pub fn dominant_frequency(x: &[f64], dt: f64) -> Option<f64> {
         return None;
     }
     let m = n.next_power_of_two();
-    let mag = padded_spectrum_magnitude(x, mean, m)?;
+    let mag = padded_spectrum_magnitude(x, mean, m);
     // Skip the mean bin (zero up to round-off after removing the mean).
     let (k, &peak) = mag
         .iter()
@@ -78,16 +78,14 @@ pub fn dominant_frequency(x: &[f64], dt: f64) -> Option<f64> {
     Some((k as f64 + delta) / (m as f64 * dt))
 }
 
-/// `|X_k|`, `k = 0..=m/2`, of `x - mean` zero-padded to `m` samples,
-/// `X_k = sum x_j e^{-2 pi i jk/m}` (a real-input FFT: the other half is the conjugate).
-fn padded_spectrum_magnitude(x: &[f64], mean: f64, m: usize) -> Option<Vec<f64>> {
-    let mut signal: Vec<f64> = x.iter().map(|v| v - mean).collect();
-    signal.resize(m, 0.0);
-    let fft = realfft::RealFftPlanner::<f64>::new().plan_fft_forward(m);
-    let mut spectrum = fft.make_output_vec();
-    // Fails only on buffer lengths, which the plan made.
-    fft.process(&mut signal, &mut spectrum).ok()?;
-    Some(spectrum.iter().map(|c| c.re.hypot(c.im)).collect())
+/// `|X_k|`, `k = 0..=m/2`, of `x - mean` zero-padded to `m` (a power of two) samples,
+/// `X_k = sum x_j e^{-2 pi i jk/m}` (the signal is real: the other half is the conjugate).
+fn padded_spectrum_magnitude(x: &[f64], mean: f64, m: usize) -> Vec<f64> {
+    use rustfft::{num_complex::Complex, Fft};
+    let mut signal: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(v - mean, 0.0)).collect();
+    signal.resize(m, Complex::new(0.0, 0.0));
+    rustfft::algorithm::Radix4::new(m, rustfft::FftDirection::Forward).process(&mut signal);
+    signal[..=m / 2].iter().map(|c| c.re.hypot(c.im)).collect()
 }
 
 /// One method's result and cost.
@@ -348,7 +346,7 @@ mod tests {
         // 13 samples padded to 16: the zero padding is part of the transform.
         let x: Vec<f64> = (0..13).map(|k| ((k * k) % 7) as f64 - 2.5).collect();
         let mean = x.iter().sum::<f64>() / 13.0;
-        let mag = padded_spectrum_magnitude(&x, mean, 16).unwrap();
+        let mag = padded_spectrum_magnitude(&x, mean, 16);
         assert_eq!(mag.len(), 9);
         for (k, got) in mag.iter().enumerate() {
             let (mut a, mut b) = (0.0, 0.0);
@@ -368,7 +366,7 @@ mod tests {
         let x: Vec<f64> = (0..64)
             .map(|j| 1.5 * (2.0 * PI * 5.0 * j as f64 / 64.0).cos())
             .collect();
-        let mag = padded_spectrum_magnitude(&x, 0.0, 64).unwrap();
+        let mag = padded_spectrum_magnitude(&x, 0.0, 64);
         for (k, v) in mag.iter().enumerate() {
             let want = if k == 5 { 1.5 * 32.0 } else { 0.0 };
             assert!((v - want).abs() < 1e-12, "bin {k}: {v}");

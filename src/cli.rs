@@ -7,7 +7,7 @@
 
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
-use crate::config::{Case, Method};
+use crate::config::Method;
 use crate::output::{
     ProbeTable, Summary, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
     SUMMARY_JSON,
@@ -453,21 +453,15 @@ fn compare(
         ));
     }
     // The case is read once, before any run, so bad input costs nothing.
-    let case = case::load(&args.case, &args.overrides)?;
-    let cases: Vec<Case> = methods
-        .iter()
-        .map(|&method| {
-            let mut c = case.clone();
-            c.solver.method = method;
-            c
-        })
-        .collect();
+    let resolved = case::load(&args.case, &args.overrides)?;
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
     let mut runs: Vec<(Summary, ProbeTable)> = Vec::new();
     let mut failed = Vec::new();
-    for (m, c) in methods.iter().zip(&cases) {
+    for &m in &methods {
+        let mut c = resolved.clone();
+        c.solver.method = m;
         let dir = out.join(m.name());
-        let report = match run_case(c, &dir, &run_options(display, m.name())?) {
+        let mut report = match run_case(&c, &dir, &run_options(display, m.name())?) {
             Ok(r) => r,
             Err(RunError::Failed { report, reason }) => {
                 failed.push(format!("{}: {reason}", m.name()));
@@ -475,16 +469,24 @@ fn compare(
             }
             Err(e) => return Err(e.into()),
         };
+        let csv = dir.join(PROBES_CSV);
+        let table = ProbeTable::read(&csv).map_err(io_failure(&csv))?;
+        let svg = dir.join(PROBES_SVG);
+        let figure = crate::plot::probes_figure(&table, &c.title);
+        if let Err(e) = std::fs::write(&svg, crate::plot::render(&figure)) {
+            // As `run` reports it.
+            report
+                .warnings
+                .push(format!("cannot plot {}: {e}", csv.display()));
+        }
         if !display.quiet {
             for w in &report.warnings {
                 eprintln!("warning: {w}");
             }
         }
-        let csv = dir.join(PROBES_CSV);
-        let table = ProbeTable::read(&csv).map_err(io_failure(&csv))?;
         runs.push((report.summary, table));
     }
-    let title = cases[0].title.clone();
+    let title = resolved.title.clone();
     let comparison = Comparison::new(&title, &runs);
     write_comparison(&out, &comparison, &runs)?;
     if !display.quiet {

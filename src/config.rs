@@ -267,7 +267,7 @@ impl Default for SolverOptions {
             t_end: 1.0,
             max_steps: 1_000_000,
             max_order: 2,
-            order: 4,
+            order: 5,
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: true,

@@ -67,7 +67,7 @@ fn defaults_fill_every_optional_key() {
             t_end: 0.3,
             max_steps: 1_000_000,
             max_order: 2,
-            order: 4,
+            order: 5,
             initial_step: 0.0,
             max_step: 0.0,
             stab_lim_det: true,

@@ -102,13 +102,21 @@ fn check_exact(method: Method) {
         );
         // A linear problem with the exact Newton matrix converges in one iteration; CVODE
         // and IDA take at most one more to confirm convergence, per step; ARKODE per
-        // implicit stage (5 in its default order-4 table, ARK436L2SA_DIRK_6_3_4).
-        let solves_per_step = if method == Method::Arkode { 5 } else { 1 };
+        // implicit stage (7 in its default order-5 table, ARK548L2SA_DIRK_8_4_5).
+        let solves_per_step = if method == Method::Arkode { 7 } else { 1 };
         assert!(
             s.nonlinear_iterations <= 2 * solves_per_step * (s.steps + s.rejected_steps),
             "{s:?}"
         );
-        assert!(s.jacobian_evals >= 1 && s.linear_solves >= s.nonlinear_iterations / 2);
+        // Each iteration solves with the embedded solver, except where the linear solver
+        // interface skips a right-hand side already within tolerance (ARKLS does so for
+        // many of ARKODE's later stages, whose predictor is good).
+        let solves = if method == Method::Arkode {
+            1
+        } else {
+            s.nonlinear_iterations / 2
+        };
+        assert!(s.jacobian_evals >= 1 && s.linear_solves >= solves, "{s:?}");
         assert!(s.last_order >= 1 && s.last_order <= 5 && s.last_step > 0.0);
         errors.push(err);
     }
@@ -187,7 +195,9 @@ fn check_panic(method: Method) {
     }
     // No sample past the panic: nothing beyond t = 0.3 could be computed.
     assert!(rec.t.iter().all(|&t| t <= 0.3 + 1e-12), "{:?}", rec.t);
-    assert!(rec.t.len() >= 3, "{:?}", rec.t);
+    // Samples before the failure were delivered (ARKODE's order-5 steps are long: at
+    // least the one at 0.1).
+    assert!(rec.t.len() >= 2, "{:?}", rec.t);
 }
 
 #[test]

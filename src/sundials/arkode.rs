@@ -22,6 +22,15 @@ pub struct Arkode {
 }
 
 impl Arkode {
+    /// ARKStep's "variable order" stage predictor (method 2; the default 0 is the
+    /// trivial predictor, the last step's solution). The matrix-embedded solve disables
+    /// ARKODE's `lsetup`, so its Newton convergence-rate estimate restarts at 1 in every
+    /// stage and a better first guess saves iterations. Measured with `drumline run
+    /// --method arkode --set solver.order=5` (predictor 0 / 1 / 2): right-hand sides on
+    /// `cases/paper/fig10_still.toml` 154,826 / 159,709 / 135,955, on
+    /// `cases/paper/fig09_payout.toml` 85,106 / 87,831 / 77,221.
+    const PREDICTOR: c_int = 2;
+
     /// The table of an order: `Err` for one without an L-stable ESDIRK table here.
     pub fn table(order: u32) -> Result<c_int, String> {
         match order {
@@ -43,7 +52,10 @@ impl<S: OdeSystem> Integrator<S> for Arkode {
         let table = Self::table(self.order)?;
         // SAFETY: per the trait's contract. No explicit table: purely implicit.
         let flag = unsafe { ark::ARKStepSetTableNum(mem, table, ark::ARKODE_ERK_NONE) };
-        check_flag(flag, "ARKStepSetTableNum")
+        check_flag(flag, "ARKStepSetTableNum")?;
+        // SAFETY: as above.
+        let flag = unsafe { ark::ARKStepSetPredictorMethod(mem, Self::PREDICTOR) };
+        check_flag(flag, "ARKStepSetPredictorMethod")
     }
 
     unsafe fn newton_point(mem: Mem) -> RawPoint {

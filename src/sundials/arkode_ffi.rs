@@ -61,6 +61,7 @@ extern "C" {
         a: SUNMatrix,
     ) -> c_int;
     pub fn ARKStepSetTableNum(arkode_mem: *mut c_void, itable: c_int, etable: c_int) -> c_int;
+    pub fn ARKStepSetPredictorMethod(arkode_mem: *mut c_void, method: c_int) -> c_int;
     pub fn ARKStepSetMaxNumSteps(arkode_mem: *mut c_void, mxsteps: c_long) -> c_int;
     pub fn ARKStepSetStopTime(arkode_mem: *mut c_void, tstop: sunrealtype) -> c_int;
     pub fn ARKStepSetInitStep(arkode_mem: *mut c_void, hin: sunrealtype) -> c_int;

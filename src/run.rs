@@ -241,6 +241,9 @@ pub fn describe(e: &SolveError) -> String {
     reason
 }
 
+/// The method the hints recommend for stiff cases.
+const STIFF: Method = Method::Cvode;
+
 /// What to try after a failure, in terms of the case file's keys.
 pub fn failure_hint(e: &SolveError) -> String {
     let explicit = e.method == Method::Rk45;
@@ -257,10 +260,10 @@ pub fn failure_hint(e: &SolveError) -> String {
     };
     match &e.kind {
         FailureKind::TooManySteps(_) if explicit && e.stats.stiffness_detected => {
-            "The problem is stiff: use method = \"cvode\" (or raise solver.max_steps).".into()
+            format!("The problem is stiff: use method = \"{STIFF}\" (or raise solver.max_steps).")
         }
         FailureKind::TooManySteps(_) if explicit => {
-            "Raise solver.max_steps, or use method = \"cvode\" if the problem is stiff.".into()
+            format!("Raise solver.max_steps, or use method = \"{STIFF}\" if the problem is stiff.")
         }
         FailureKind::TooManySteps(_) => "Raise solver.max_steps, or loosen the tolerances \
             (solver.rtol, solver.atol_q, solver.atol_p) if the run is needlessly accurate."
@@ -287,10 +290,10 @@ pub fn failure_hint(e: &SolveError) -> String {
         FailureKind::RepeatedEval { .. } => {
             format!("The model could not be evaluated repeatedly. {smaller_steps}.")
         }
-        FailureKind::Eval(EvalError::NonFinite { .. }) if explicit => "The solution diverged: \
-            check the case's physical parameters; an explicit method blowing up can also \
-            mean stiffness (try method = \"cvode\")."
-            .into(),
+        FailureKind::Eval(EvalError::NonFinite { .. }) if explicit => format!(
+            "The solution diverged: check the case's physical parameters; an explicit method \
+             blowing up can also mean stiffness (try method = \"{STIFF}\")."
+        ),
         FailureKind::Eval(EvalError::NonFinite { .. }) => "The solution diverged \
             (unrecoverable). Try tighter tolerances (smaller solver.rtol, solver.atol_q, \
             solver.atol_p), a smaller solver.max_step, or a smaller solver.initial_step; check \

@@ -1,5 +1,5 @@
-//! The static tension `H(xi, l)` and the axial modulus `k = EA (1 + H/EA)^3` (MODEL.md
-//! section 2), and their element means, cached where they do not change.
+//! The static tension `H(xi, l)` and the axial modulus `k = EA (1 + H/EA)^3` (docs/model.md
+//! sections 3.1-3.2), and their element means, cached where they do not change.
 //!
 //! `H` depends on the length `l(t)` (gravity tension: `H = g (m + rho l (1 - xi))`), not on
 //! the state. The element means (2-point Gauss: exact, `k` is cubic in `xi`) are therefore

@@ -1,4 +1,4 @@
-//! The total tension `N = H + k eps` along the discrete cable (MODEL.md section 2), the
+//! The total tension `N = H + k eps` along the discrete cable (docs/model.md section 3), the
 //! winch load and the quantity a marine engineer checks first.
 //!
 //! With linear elements the displacement gradient `s = (q_b - q_a) / (h l)` is constant

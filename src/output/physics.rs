@@ -45,7 +45,7 @@ impl Physics for CableModel {
         self.layout().elements()
     }
 
-    /// `r = (x + u, v, w)` with `x = xi l` (MODEL.md section 1).
+    /// `r = (x + u, v, w)` with `x = xi l` (docs/model.md section 2.1).
     fn node_position(&self, t: f64, y: &[f64], node: usize) -> [f64; 3] {
         let d = self.layout().nodal(&y[..self.layout().nq()], node);
         let xi = node as f64 / self.layout().elements() as f64;

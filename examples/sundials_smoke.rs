@@ -45,6 +45,7 @@ fn case(method: Method) -> Case {
             mass_per_length: 1.0,
             axial_stiffness: 1e6,
             diameter: None,
+            axial_damping: 0.0,
         },
         end: End {
             condition: EndCondition::Fixed,

@@ -117,6 +117,9 @@ pub struct Cable {
     pub axial_stiffness: f64,
     /// `d` [m]; required with a fluid.
     pub diameter: Option<f64>,
+    /// Kelvin-Voigt axial damping `c` [N s]: the tension gains `c d(eps)/dt` (0: none).
+    #[serde(default)]
+    pub axial_damping: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

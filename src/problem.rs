@@ -142,7 +142,10 @@ enum Factored {
 enum MassSolver {
     /// Refactored at every evaluation.
     General(BandedLu),
-    SymmetricPositiveDefinite(BandedLdl),
+    /// `L D L^T`, and the pivoted LU for when round-off makes a pivot non-positive (an SPD
+    /// matrix whose condition number is near `1/eps`, e.g. a nearly massless cable with a
+    /// large added mass: only its normal directions carry inertia).
+    SymmetricPositiveDefinite(BandedLdl, BandedLu),
     /// `M(t) = s (M_1 + E / s)`: `unit` holds `M_1 + E / s` for the factored `s`.
     Scaled {
         m1: Banded,
@@ -160,9 +163,10 @@ impl MassSolver {
     fn new(problem: &dyn SecondOrderProblem, template: &Banded) -> Self {
         match problem.mass_structure() {
             MassStructure::General => Self::General(BandedLu::new_for(template)),
-            MassStructure::SymmetricPositiveDefinite => {
-                Self::SymmetricPositiveDefinite(BandedLdl::new_for(template))
-            }
+            MassStructure::SymmetricPositiveDefinite => Self::SymmetricPositiveDefinite(
+                BandedLdl::new_for(template),
+                BandedLu::new_for(template),
+            ),
             MassStructure::Scaled => {
                 let mut m1 = template.clone();
                 let mut e = template.clone();
@@ -198,10 +202,14 @@ impl MassSolver {
                 lu.factor(m)?;
                 lu.solve_in_place(b);
             }
-            Self::SymmetricPositiveDefinite(ldl) => {
+            Self::SymmetricPositiveDefinite(ldl, lu) => {
                 problem.mass(t, q, m);
-                ldl.factor(m)?;
-                ldl.solve_in_place(b);
+                if ldl.factor(m).is_ok() {
+                    ldl.solve_in_place(b);
+                } else {
+                    lu.factor(m)?;
+                    lu.solve_in_place(b);
+                }
             }
             Self::Scaled {
                 m1,

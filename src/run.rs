@@ -250,6 +250,7 @@ pub(crate) mod fixtures {
                 mass_per_length: 1.0,
                 axial_stiffness: 1e4,
                 diameter: None,
+                axial_damping: 0.0,
             },
             end: End {
                 condition: EndCondition::Fixed,

@@ -109,3 +109,49 @@ fn jacobian_blocks_match_finite_differences_for_every_variant_and_motion() {
     }
     assert_eq!(checked, 18 * 4);
 }
+
+/// The same check with Kelvin-Voigt axial damping (`cable.axial_damping`): its force is
+/// cubic in `q` and linear in `p`, so the extrapolated differences are still exact.
+#[test]
+fn jacobian_blocks_with_axial_damping_match_finite_differences() {
+    let motions = [
+        Motion::Fixed,
+        Motion::ConstantSpeed { v0: 1.0 },
+        Motion::Sinusoidal {
+            v0: 0.2,
+            v1: 0.5,
+            omega: 40.0,
+        },
+    ];
+    let mut seed = 7;
+    let mut checked = 0;
+    for (dimension, strain, end) in variants() {
+        for motion in motions {
+            let mut c = paper_case();
+            c.model = Discretisation {
+                dimension,
+                strain,
+                elements: 5,
+            };
+            c.end.condition = end;
+            c.motion = motion;
+            // ~ the damping ratio 0.1 of the first axial mode: comparable to the elastic
+            // and inertial terms at these rates.
+            c.cable.axial_damping = 3.0;
+            let model = CableModel::new(&c).unwrap();
+            let n = model.nq();
+            let q: Vec<f64> = (0..n).map(|_| 0.05 * lcg(&mut seed)).collect();
+            let p: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+            let pd: Vec<f64> = (0..n).map(|_| 100.0 * lcg(&mut seed)).collect();
+            let t = 0.137;
+            let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
+            model.jacobian(t, &q, &p, &pd, &mut jac);
+            let name = format!("damped {dimension:?} {strain:?} {end:?} {motion:?}");
+            check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
+            check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
+            check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 18 * 3);
+}

@@ -13,6 +13,10 @@ const LENGTH: Range = Range::size(1e-6, 1e5, "m");
 const MASS_PER_LENGTH: Range = Range::size(1e-9, 1e6, "kg/m");
 const AXIAL_STIFFNESS: Range = Range::size(1e-6, 1e15, "N");
 const DIAMETER: Range = Range::size(1e-6, 1e2, "m");
+/// `c` [N s]: `c omega / EA` is the damping ratio of an axial mode of frequency `omega`, so
+/// 1e12 N s is critical damping of a 1e15 N cable's modes at 1e3 rad/s: far beyond any
+/// real cable (steel ropes: ~1e-3 to 1e-2 EA/omega).
+const AXIAL_DAMPING: Range = Range::non_negative(1e12, "N s");
 const END_MASS: Range = Range::non_negative(1e12, "kg");
 const END_WEIGHT: Range = Range::non_negative(1e13, "N");
 const GRAVITY: Range = Range::size(1e-3, 1e3, "m/s^2");
@@ -135,6 +139,7 @@ fn cable(s: &Section) -> Result<Cable, CaseError> {
         mass_per_length: required_number(s, "mass_per_length", MASS_PER_LENGTH)?,
         axial_stiffness: required_number(s, "axial_stiffness", AXIAL_STIFFNESS)?,
         diameter: number(s, "diameter", DIAMETER)?,
+        axial_damping: number(s, "axial_damping", AXIAL_DAMPING)?.unwrap_or(0.0),
     })
 }
 

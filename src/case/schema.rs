@@ -39,6 +39,7 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("mass_per_length"),
             leaf("axial_stiffness"),
             leaf("diameter"),
+            leaf("axial_damping"),
         ],
     ),
     table("end", &[leaf("condition"), leaf("mass"), leaf("weight")]),

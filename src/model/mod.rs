@@ -7,6 +7,7 @@
 //! plus the end mass in its free directions. [`CableModel`] implements
 //! [`SecondOrderProblem`]: forces, mass and the Jacobian blocks, nothing about solvers.
 
+pub mod damping;
 pub mod elastic;
 pub mod element;
 pub mod fluid;
@@ -35,6 +36,8 @@ pub struct CableModel {
     motion: AxialMotion,
     rho: f64,
     end_mass: f64,
+    /// Kelvin-Voigt axial damping `c` [N s] (0: none).
+    axial_damping: f64,
     fluid: Option<FluidModel>,
     /// `y0 = (q0, p0)`, computed once (it may need a solve).
     initial: Vec<f64>,
@@ -75,6 +78,7 @@ impl CableModel {
             motion: AxialMotion::new(case.cable.length, case.motion),
             rho: case.cable.mass_per_length,
             end_mass: case.end.mass,
+            axial_damping: case.cable.axial_damping,
             fluid,
             case: case.clone(),
             initial: Vec::new(),
@@ -284,6 +288,29 @@ impl CableModel {
         let (k, u) = self.energies(t, y);
         k + u
     }
+
+    /// Power dissipated by the axial damping, `Int c eps'^2 dx` [W] (0 without damping).
+    /// At constant length and without fluid, `d(T + U)/dt = -dissipation_rate`
+    /// (docs/damping.md).
+    pub fn dissipation_rate(&self, t: f64, y: &[f64]) -> f64 {
+        if self.axial_damping == 0.0 {
+            return 0.0;
+        }
+        let nq = self.layout.nq();
+        let (q, p) = y.split_at(nq);
+        let ax = self.motion.at(t);
+        let strain = self.case.model.strain;
+        let mut power = 0.0;
+        for (e, c) in self.elements.iter().enumerate() {
+            let hl = c.width() * ax.l;
+            let ek = self.kinematics(e, &ax, q, p);
+            let s = (ek.q[1] - ek.q[0]) / hl;
+            let r = (ek.p[1] - ek.p[0]) / hl - (ax.dl / ax.l) * s;
+            let rate = damping::strain_rate(strain, &s, &r);
+            power += self.axial_damping * rate * rate * hl;
+        }
+        power
+    }
 }
 
 /// Value and `s`-derivative of an initial shape at `s = x / l0`.
@@ -347,7 +374,13 @@ impl SecondOrderProblem for CableModel {
                 }
             }
             let (hbar, kbar) = self.prestress.element_means(e, ax.l);
-            let force = elastic::force(strain, hbar, kbar, &((qb - qa) / (c.width() * ax.l)));
+            let hl = c.width() * ax.l;
+            let s = (qb - qa) / hl;
+            let mut force = elastic::force(strain, hbar, kbar, &s);
+            if self.axial_damping != 0.0 {
+                let r = (pb - pa) / hl - (ax.dl / ax.l) * s;
+                force += damping::force(strain, self.axial_damping, &s, &r);
+            }
             fe[0] -= force;
             fe[1] += force;
             if let Some(f) = &self.fluid {
@@ -459,6 +492,27 @@ impl SecondOrderProblem for CableModel {
             self.scatter_block(&mut jac.k, e + 1, e + 1, &kt);
             self.scatter_block(&mut jac.k, e, e + 1, &(-kt));
             self.scatter_block(&mut jac.k, e + 1, e, &(-kt));
+            if self.axial_damping != 0.0 {
+                let (pa, pb) = (self.layout.nodal(p, e), self.layout.nodal(p, e + 1));
+                let hl = c.width() * ax.l;
+                let s = (Vector3::from(qb) - Vector3::from(qa)) / hl;
+                let rate_l = ax.dl / ax.l;
+                let r = (Vector3::from(pb) - Vector3::from(pa)) / hl - rate_l * s;
+                let (df_dr, df_ds) = damping::derivatives(
+                    self.case.model.strain,
+                    self.axial_damping,
+                    rate_l,
+                    &s,
+                    &r,
+                );
+                // r and s are both differences over the element divided by h l.
+                for (blocks, d) in [(&mut jac.c, df_dr / hl), (&mut jac.k, df_ds / hl)] {
+                    self.scatter_block(blocks, e, e, &d);
+                    self.scatter_block(blocks, e + 1, e + 1, &d);
+                    self.scatter_block(blocks, e, e + 1, &(-d));
+                    self.scatter_block(blocks, e + 1, e, &(-d));
+                }
+            }
             if let Some(f) = &self.fluid {
                 let ek = self.kinematics(e, &ax, q, p);
                 let pd = [

@@ -23,6 +23,7 @@ pub fn paper_case() -> Case {
             mass_per_length: RHO,
             axial_stiffness: EA,
             diameter: None,
+            axial_damping: 0.0,
         },
         end: End {
             condition: EndCondition::Fixed,

@@ -46,6 +46,7 @@ pub fn case(
             mass_per_length: 1.0,
             axial_stiffness: 1.0e4,
             diameter: Some(0.01),
+            axial_damping: 0.0,
         },
         end: End {
             condition: end,

@@ -40,6 +40,7 @@ pub fn cable_case(
             mass_per_length: 1.0,
             axial_stiffness: ea,
             diameter: None,
+            axial_damping: 0.0,
         },
         end: End {
             condition: end,

@@ -1,0 +1,91 @@
+//! Kelvin-Voigt axial internal damping (`cable.axial_damping = c` [N s]): the tension gains
+//! `c eps'`, `eps'` the strain rate of the element (docs/damping.md).
+//!
+//! On one linear element, with `s = d_x = (q_b - q_a)/(h l)` and
+//! `r = (p_b - p_a)/(h l) - (l'/l) s` (the rate of `s` at fixed `xi`; it equals the particle
+//! velocity gradient `V_x` of the element):
+//! - non-linear strain `eps = s_x + |s|^2/2`: `eps' = a . r`, `a = e_x + s`, and the force on
+//!   node `b` (minus on node `a`) is `f = c eps' a`;
+//! - linear strain `eps = s_x`: `eps' = r_x`, `f = c r_x e_x`.
+//!
+//! Derivatives for the Jacobian (`rho_l = l'/l`, `dr/ds = -rho_l I`):
+//! `df/dr = c a a^T` (linear: `c e_x e_x^T`) and the total
+//! `df/ds = c [a (r - rho_l a)^T + eps' I]` (linear: `-c rho_l e_x e_x^T`).
+
+use crate::config::Strain;
+use nalgebra::{Matrix3, Vector3};
+
+/// The strain rate `eps'` of an element.
+#[inline]
+pub fn strain_rate(strain: Strain, s: &Vector3<f64>, r: &Vector3<f64>) -> f64 {
+    match strain {
+        Strain::Nonlinear => r.x + s.dot(r),
+        Strain::Linear => r.x,
+    }
+}
+
+/// The damping force `f = c eps' dE/ds` on node `b` of an element.
+#[inline]
+pub fn force(strain: Strain, c: f64, s: &Vector3<f64>, r: &Vector3<f64>) -> Vector3<f64> {
+    let rate = c * strain_rate(strain, s, r);
+    match strain {
+        Strain::Nonlinear => rate * Vector3::new(1.0 + s.x, s.y, s.z),
+        Strain::Linear => Vector3::new(rate, 0.0, 0.0),
+    }
+}
+
+/// `(df/dr, df/ds)` with `r` depending on `s` through `-(l'/l) s` (`rate_l = l'/l`).
+#[inline]
+pub fn derivatives(
+    strain: Strain,
+    c: f64,
+    rate_l: f64,
+    s: &Vector3<f64>,
+    r: &Vector3<f64>,
+) -> (Matrix3<f64>, Matrix3<f64>) {
+    match strain {
+        Strain::Nonlinear => {
+            let a = Vector3::new(1.0 + s.x, s.y, s.z);
+            let eps_rate = a.dot(r);
+            let df_dr = c * a * a.transpose();
+            let df_ds =
+                c * (a * (r - rate_l * a).transpose() + Matrix3::from_diagonal_element(eps_rate));
+            (df_dr, df_ds)
+        }
+        Strain::Linear => {
+            let exx = Matrix3::from_fn(|i, j| if i == 0 && j == 0 { 1.0 } else { 0.0 });
+            (c * exx, (-c * rate_l) * exx)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_match_central_differences() {
+        let s = Vector3::new(0.013, -0.21, 0.07);
+        let r = Vector3::new(-0.4, 1.3, 0.25);
+        let (c, rate_l) = (3.0, 0.7);
+        // f(s) with r = r0 - rate_l (s - s0): the total derivative along s.
+        for strain in [Strain::Nonlinear, Strain::Linear] {
+            let (df_dr, df_ds) = derivatives(strain, c, rate_l, &s, &r);
+            let d = 1e-6;
+            for j in 0..3 {
+                let e = Vector3::from_fn(|i, _| if i == j { d } else { 0.0 });
+                let fr =
+                    (force(strain, c, &s, &(r + e)) - force(strain, c, &s, &(r - e))) / (2.0 * d);
+                let fs = (force(strain, c, &(s + e), &(r - rate_l * e))
+                    - force(strain, c, &(s - e), &(r + rate_l * e)))
+                    / (2.0 * d);
+                // `f` is quadratic in `s` and linear in `r`: central differences are exact
+                // up to round-off, ~eps |f| / d ~ 1e-9.
+                for i in 0..3 {
+                    assert!((fr[i] - df_dr[(i, j)]).abs() < 1e-8, "{strain:?} df/dr");
+                    assert!((fs[i] - df_ds[(i, j)]).abs() < 1e-8, "{strain:?} df/ds");
+                }
+            }
+        }
+    }
+}

@@ -50,6 +50,7 @@ fn case(method: Method) -> Case {
         end: End {
             condition: EndCondition::Fixed,
             mass: 100.0 / gravity,
+            body: Body::default(),
         },
         tension: Tension::Gravity,
         gravity,

@@ -127,6 +127,30 @@ pub struct End {
     pub condition: EndCondition,
     /// `m` [kg] (a `weight` in the case file is converted with `gravity`).
     pub mass: f64,
+    /// The end body in water (all zero: a bare end mass, the paper's).
+    #[serde(default)]
+    pub body: Body,
+}
+
+/// What the end body adds in water (needs `[fluid]`; a fixed end has none of it but the
+/// volume).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Body {
+    /// `V` [m^3], the displaced volume: the submerged weight is `(m - rho_f V) g`.
+    pub volume: f64,
+    /// Isotropic added mass [kg], in the end's free directions.
+    pub added_mass: f64,
+    /// Quadratic drag `0.5 rho_f C_d A |V_r| V_r` on the body's velocity relative to the
+    /// current (`None`: no drag).
+    pub drag: Option<BodyDrag>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyDrag {
+    /// `A` [m^2], the reference area.
+    pub area: f64,
+    /// `C_d`.
+    pub coefficient: f64,
 }
 
 /// Current as a function of depth `x` [m] below the drum.
@@ -159,6 +183,14 @@ pub struct Fluid {
     pub viscosity: f64,
     pub current: Current,
     pub coefficients: Coefficients,
+    /// Static tension from the submerged weights `(rho - rho_f pi d^2/4) g` and
+    /// `(m - rho_f V) g` (false: the in-air weights, the paper's).
+    #[serde(default = "default_buoyancy")]
+    pub buoyancy: bool,
+}
+
+fn default_buoyancy() -> bool {
+    true
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -255,6 +255,7 @@ pub(crate) mod fixtures {
             end: End {
                 condition: EndCondition::Fixed,
                 mass: 0.0,
+                body: Body::default(),
             },
             tension: Tension::Constant { value: 100.0 },
             gravity: 9.81,

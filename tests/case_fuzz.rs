@@ -440,7 +440,7 @@ fn corners_of_the_accepted_fluid_envelope_evaluate() {
                                      [motion]\nlaw = \"constant-speed\"\nv0 = -1e4\n\
                                      [model]\ndimension = {dim}\n\
                                      [initial]\nv = {{ shape = \"linear\", amplitude = 0.5 }}\nu = {{ shape = \"tension-consistent\" }}\n\
-                                     [fluid]\ndensity = {density:e}\nviscosity = {viscosity:e}\ncurrent = {current}\ncoefficients = {coefficients}\n\
+                                     [fluid]\ndensity = {density:e}\nviscosity = {viscosity:e}\ncurrent = {current}\ncoefficients = {coefficients}\nbuoyancy = false\n\
                                      [solver]\nt_end = 1e-5\n"
                                 );
                                 parse(&text, &[]).unwrap_or_else(|e| panic!("{e}\n{text}"));

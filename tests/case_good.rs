@@ -32,7 +32,8 @@ fn defaults_fill_every_optional_key() {
         c.end,
         End {
             condition: EndCondition::Fixed,
-            mass: 0.0
+            mass: 0.0,
+            body: Body::default(),
         }
     );
     assert_eq!(c.tension, Tension::Gravity);
@@ -91,7 +92,8 @@ fn weight_is_converted_with_the_case_gravity() {
         c.end,
         End {
             condition: EndCondition::Free,
-            mass: 10.19
+            mass: 10.19,
+            body: Body::default(),
         }
     );
 }
@@ -233,6 +235,7 @@ fn fluid_section_resolves_currents_and_coefficients() {
             viscosity: 1.08e-3,
             current: Current::Uniform([0.0; 3]),
             coefficients: Coefficients::Webster,
+            buoyancy: true,
         })
     );
     assert_eq!(c.cable.diameter, Some(0.01));

@@ -19,6 +19,8 @@ const DIAMETER: Range = Range::size(1e-6, 1e2, "m");
 const AXIAL_DAMPING: Range = Range::non_negative(1e12, "N s");
 const END_MASS: Range = Range::non_negative(1e12, "kg");
 const END_WEIGHT: Range = Range::non_negative(1e13, "N");
+const BODY_VOLUME: Range = Range::non_negative(1e9, "m^3");
+const BODY_AREA: Range = Range::size(1e-9, 1e6, "m^2");
 const GRAVITY: Range = Range::size(1e-3, 1e3, "m/s^2");
 const TENSION: Range = Range::size(1e-9, 1e15, "N");
 const SPEED: Range = Range::magnitude(1e4, "m/s");
@@ -111,6 +113,7 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
     } else {
         None
     };
+    check_submerged(&cable, &end, fluid.as_ref())?;
 
     let solver = solver(&root.section("solver")?)?;
     let output = output(&root.section("output")?, solver.t_end)?;
@@ -212,7 +215,103 @@ fn end(s: &Section, gravity: f64) -> Result<End, CaseError> {
         }
         (_, Some(m)) => m,
     };
-    Ok(End { condition, mass })
+    let body = body(s, condition)?;
+    Ok(End {
+        condition,
+        mass,
+        body,
+    })
+}
+
+/// `end.volume`, `end.added_mass`, `end.drag = { area, coefficient }`. A fixed end does not
+/// move: its volume still counts (buoyancy), its drag and added mass would not.
+fn body(s: &Section, condition: EndCondition) -> Result<Body, CaseError> {
+    let volume = number(s, "volume", BODY_VOLUME)?.unwrap_or(0.0);
+    let added_mass = number(s, "added_mass", END_MASS)?.unwrap_or(0.0);
+    let drag = match s.item("drag") {
+        None => None,
+        Some(item) if item.is_table_like() => {
+            let d = s.section("drag")?;
+            Some(BodyDrag {
+                area: required_number(&d, "area", BODY_AREA)?,
+                coefficient: required_number(&d, "coefficient", COEFFICIENT)?,
+            })
+        }
+        Some(item) => {
+            return Err(wrong_type(
+                &s.key("drag"),
+                "a table { area = A, coefficient = Cd }",
+                item,
+            ))
+        }
+    };
+    if condition == EndCondition::Fixed {
+        for (name, given) in [("added_mass", added_mass > 0.0), ("drag", drag.is_some())] {
+            if given {
+                return Err(CaseError::new(
+                    &s.key(name),
+                    "a fixed end does not move, so its body has no drag or added mass; \
+                     use end.condition = \"free\" or \"guided\"",
+                ));
+            }
+        }
+    }
+    Ok(Body {
+        volume,
+        added_mass,
+        drag,
+    })
+}
+
+/// The end body's water terms need the water, and with buoyancy neither the cable nor the
+/// body may float (the static configuration would not exist): refused before any work.
+fn check_submerged(cable: &Cable, end: &End, fluid: Option<&Fluid>) -> Result<(), CaseError> {
+    let body = &end.body;
+    let Some(f) = fluid else {
+        for (name, given) in [
+            ("volume", body.volume > 0.0),
+            ("added_mass", body.added_mass > 0.0),
+            ("drag", body.drag.is_some()),
+        ] {
+            if given {
+                return Err(CaseError::new(
+                    &format!("end.{name}"),
+                    "needs a [fluid] section (the water's density)",
+                ));
+            }
+        }
+        return Ok(());
+    };
+    if !f.buoyancy {
+        return Ok(());
+    }
+    let d = cable.diameter.unwrap_or(0.0);
+    let displaced = f.density * std::f64::consts::PI * d * d / 4.0;
+    if cable.mass_per_length <= displaced {
+        return Err(CaseError::new(
+            "cable.mass_per_length",
+            format!(
+                "the cable floats: {} kg/m is not more than the {} kg/m of water it displaces \
+                 (fluid.density pi d^2/4); a submerged weight > 0 is needed \
+                 (fluid.buoyancy = false uses the in-air weight)",
+                short(cable.mass_per_length),
+                short(displaced)
+            ),
+        ));
+    }
+    let body_displaced = f.density * body.volume;
+    if body.volume > 0.0 && end.mass <= body_displaced {
+        return Err(CaseError::new(
+            "end.volume",
+            format!(
+                "the end body floats: its mass {} kg is not more than the {} kg of water it \
+                 displaces (fluid.density * end.volume)",
+                short(end.mass),
+                short(body_displaced)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 #[derive(Clone, Copy)]
@@ -533,6 +632,7 @@ fn fluid(s: &Section) -> Result<Fluid, CaseError> {
         viscosity,
         current,
         coefficients,
+        buoyancy: s.boolean("buoyancy")?.unwrap_or(true),
     })
 }
 

@@ -42,7 +42,17 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("axial_damping"),
         ],
     ),
-    table("end", &[leaf("condition"), leaf("mass"), leaf("weight")]),
+    table(
+        "end",
+        &[
+            leaf("condition"),
+            leaf("mass"),
+            leaf("weight"),
+            leaf("volume"),
+            leaf("added_mass"),
+            table("drag", &[leaf("area"), leaf("coefficient")]),
+        ],
+    ),
     table("tension", &[leaf("model"), leaf("gravity"), leaf("value")]),
     table(
         "motion",
@@ -78,6 +88,7 @@ pub(crate) const ROOT: &[Key] = &[
                 "coefficients",
                 &[leaf("normal"), leaf("tangential"), leaf("added_mass")],
             ),
+            leaf("buoyancy"),
         ],
     ),
     table(

@@ -41,8 +41,10 @@
 //! sign inside the element (error `O(h^3)` on that element): both are below the `O(h^2)`
 //! error of linear elements. The Jacobian is the exact derivative of this same quadrature.
 //!
-//! **Buoyancy** is neglected, as in the paper: the static configuration P is an equilibrium
-//! under gravity, buoyancy and the static tension together, so only dynamic loads enter.
+//! **Buoyancy** enters the static tension only (`prestress.rs`: the submerged weights with
+//! `fluid.buoyancy`, the paper's in-air ones without): the static configuration P is an
+//! equilibrium under gravity, buoyancy and the static tension together, so only dynamic
+//! loads enter here.
 
 pub mod current;
 pub mod webster;

@@ -7,6 +7,7 @@
 //! plus the end mass in its free directions. [`CableModel`] implements
 //! [`SecondOrderProblem`]: forces, mass and the Jacobian blocks, nothing about solvers.
 
+pub mod body;
 pub mod damping;
 pub mod elastic;
 pub mod element;
@@ -38,6 +39,8 @@ pub struct CableModel {
     end_mass: f64,
     /// Kelvin-Voigt axial damping `c` [N s] (0: none).
     axial_damping: f64,
+    /// The end body's added mass and drag (in water only).
+    body: Option<body::EndBody>,
     fluid: Option<FluidModel>,
     /// `y0 = (q0, p0)`, computed once (it may need a solve).
     initial: Vec<f64>,
@@ -79,6 +82,7 @@ impl CableModel {
             rho: case.cable.mass_per_length,
             end_mass: case.end.mass,
             axial_damping: case.cable.axial_damping,
+            body: body::EndBody::new(case),
             fluid,
             case: case.clone(),
             initial: Vec::new(),
@@ -187,14 +191,37 @@ impl CableModel {
         }
     }
 
-    /// The end mass on the diagonal of the last node's free components.
+    /// The end's inertia in its free directions: the end mass plus the body's added mass.
+    fn end_inertia(&self) -> f64 {
+        self.end_mass + self.body.map_or(0.0, |b| b.added_mass)
+    }
+
+    /// The end inertia on the diagonal of the last node's free components.
     fn add_end_mass(&self, m: &mut Banded) {
         let n = self.layout.elements();
         for comp in 0..3 {
             if let Some(i) = self.layout.dof(n, comp) {
-                m.add(i, i, self.end_mass);
+                m.add(i, i, self.end_inertia());
             }
         }
+    }
+
+    /// The body's velocity relative to the current, `U_c(l) - V_end`, with the end's
+    /// velocity `(l' + p_u, p_v, p_w)` in its free directions and zero in the others.
+    fn body_relative_velocity(&self, ax: &AxialState, p: &[f64]) -> Vector3<f64> {
+        let n = self.layout.elements();
+        let pe = self.layout.nodal(p, n);
+        let mut v = Vector3::new(ax.dl + pe[0], pe[1], pe[2]);
+        for c in 0..3 {
+            if !self.case.end.condition.is_free(c) {
+                v[c] = 0.0;
+            }
+        }
+        let u = self
+            .fluid
+            .as_ref()
+            .map_or(Vector3::zeros(), |f| f.current.at(ax.l));
+        u - v
     }
 
     /// Is the lower end free axially (the end mass moves with `l''`)?
@@ -280,6 +307,12 @@ impl CableModel {
             }
         }
         kinetic += 0.5 * self.end_mass * v_end.iter().map(|v| v * v).sum::<f64>();
+        if let Some(b) = &self.body {
+            // The entrained fluid, in the frame of the current (free directions only).
+            let vr = self.body_relative_velocity(&ax, p);
+            let free = (0..3).filter(|&c| self.case.end.condition.is_free(c));
+            kinetic += 0.5 * b.added_mass * free.map(|c| vr[c] * vr[c]).sum::<f64>();
+        }
         (kinetic, strain)
     }
 
@@ -407,7 +440,15 @@ impl SecondOrderProblem for CableModel {
         layout.store(h, n, &fa.into());
         if self.end_free_axially() {
             if let Some(i) = layout.dof(n, 0) {
-                h[i] += self.end_mass * ax.ddl;
+                h[i] += self.end_inertia() * ax.ddl;
+            }
+        }
+        if let Some(b) = &self.body {
+            let (drag, _) = b.drag(&self.body_relative_velocity(&ax, p));
+            for c in 0..3 {
+                if let Some(i) = layout.dof(n, c) {
+                    h[i] -= drag[c];
+                }
             }
         }
     }
@@ -527,6 +568,12 @@ impl SecondOrderProblem for CableModel {
                     }
                 }
             }
+        }
+        if let Some(b) = &self.body {
+            // R_p gains -F(V_r), V_r = U - V_end: dR_p/dp_end = dF/dV_r.
+            let (_, d) = b.drag(&self.body_relative_velocity(&ax, p));
+            let n = self.layout.elements();
+            self.scatter_block(&mut jac.c, n, n, &d);
         }
     }
 

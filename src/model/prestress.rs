@@ -2,7 +2,8 @@
 //! section 2), and their element means, cached where they do not change.
 //!
 //! `H` depends on the length `l(t)` (gravity tension: `H = g (m + rho l (1 - xi))`), not on
-//! the state. The element means (2-point Gauss: exact, `k` is cubic in `xi`) are therefore
+//! the state. In water with `fluid.buoyancy` (issue 9) the weights are the submerged ones:
+//! `rho - rho_f pi d^2/4` per length and `m - rho_f V` for the end body. The element means (2-point Gauss: exact, `k` is cubic in `xi`) are therefore
 //! constants of the run when the tension is constant or the length fixed, and are computed
 //! once; otherwise they are evaluated per call from `1 - xi` at the Gauss points, which are
 //! kept. Either way the arithmetic is the same as evaluating [`Prestress::at`] at the Gauss
@@ -15,7 +16,9 @@ use crate::config::{Motion, Tension};
 pub struct Prestress {
     tension: Tension,
     gravity: f64,
+    /// The end's weight over `g` (`m`, or `m - rho_f V` in water with buoyancy).
     end_mass: f64,
+    /// The cable's weight per length over `g` (`rho`, or `rho - rho_f pi d^2/4`).
     rho: f64,
     ea: f64,
     /// `1 - xi` at the two Gauss points of each element.
@@ -26,11 +29,12 @@ pub struct Prestress {
 
 impl Prestress {
     pub fn new(case: &crate::config::Case, elements: &[ElementConstants]) -> Self {
+        let (end_mass, rho) = submerged_masses(case);
         let mut p = Self {
             tension: case.tension,
             gravity: case.gravity,
-            end_mass: case.end.mass,
-            rho: case.cable.mass_per_length,
+            end_mass,
+            rho,
             ea: case.cable.axial_stiffness,
             one_minus_xi: elements
                 .iter()
@@ -45,6 +49,12 @@ impl Prestress {
             p.fixed = Some((0..elements.len()).map(|e| p.compute(e, l0)).collect());
         }
         p
+    }
+
+    /// The submerged weight of the end and of the cable per length, over `g` [kg, kg/m]:
+    /// `g (end_mass + rho l)` is the tension at the drum at rest.
+    pub fn weights(&self) -> (f64, f64) {
+        (self.end_mass, self.rho)
     }
 
     /// Static tension `H` at `xi` when the length is `l`.
@@ -87,5 +97,20 @@ impl Prestress {
             kbar += w * self.modulus(h);
         }
         (hbar, kbar)
+    }
+}
+
+/// `(m - rho_f V, rho - rho_f pi d^2/4)` in water with buoyancy, `(m, rho)` otherwise.
+fn submerged_masses(case: &crate::config::Case) -> (f64, f64) {
+    let (m, rho) = (case.end.mass, case.cable.mass_per_length);
+    match &case.fluid {
+        Some(f) if f.buoyancy => {
+            let d = case.cable.diameter.unwrap_or(0.0);
+            (
+                m - f.density * case.end.body.volume,
+                rho - f.density * std::f64::consts::PI * d * d / 4.0,
+            )
+        }
+        _ => (m, rho),
     }
 }

@@ -28,6 +28,7 @@ pub fn paper_case() -> Case {
         end: End {
             condition: EndCondition::Fixed,
             mass: END_MASS,
+            body: Body::default(),
         },
         tension: Tension::Gravity,
         gravity: G,

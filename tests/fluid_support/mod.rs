@@ -17,6 +17,7 @@ pub fn water(current: Current, coefficients: Coefficients) -> Fluid {
         viscosity: MU,
         current,
         coefficients,
+        buoyancy: true,
     }
 }
 
@@ -55,6 +56,7 @@ pub fn case(
             } else {
                 10.19
             },
+            body: Body::default(),
         },
         tension: Tension::Constant { value: tension },
         gravity: 9.81,

@@ -45,6 +45,7 @@ pub fn cable_case(
         end: End {
             condition: end,
             mass: 100.0 / gravity,
+            body: Body::default(),
         },
         tension: Tension::Gravity,
         gravity,

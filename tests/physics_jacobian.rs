@@ -66,6 +66,41 @@ fn check_block(
     }
 }
 
+/// Every variant under every motion law, at random states, with axial damping `c`;
+/// returns how many models were checked.
+fn check_variants(motions: &[Motion], damping: f64, mut seed: u64) -> usize {
+    let mut checked = 0;
+    for (dimension, strain, end) in variants() {
+        for &motion in motions {
+            let mut c = paper_case();
+            c.model = Discretisation {
+                dimension,
+                strain,
+                elements: 5,
+            };
+            c.end.condition = end;
+            c.motion = motion;
+            c.cable.axial_damping = damping;
+            let model = CableModel::new(&c).unwrap();
+            let n = model.nq();
+            // Displacements of a few cm (large slopes: the non-linear terms matter),
+            // rates of O(1 m/s).
+            let q: Vec<f64> = (0..n).map(|_| 0.05 * lcg(&mut seed)).collect();
+            let p: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+            let pd: Vec<f64> = (0..n).map(|_| 100.0 * lcg(&mut seed)).collect();
+            let t = 0.137;
+            let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
+            model.jacobian(t, &q, &p, &pd, &mut jac);
+            let name = format!("c = {damping} {dimension:?} {strain:?} {end:?} {motion:?}");
+            check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
+            check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
+            check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
+            checked += 1;
+        }
+    }
+    checked
+}
+
 #[test]
 fn jacobian_blocks_match_finite_differences_for_every_variant_and_motion() {
     let motions = [
@@ -78,40 +113,13 @@ fn jacobian_blocks_match_finite_differences_for_every_variant_and_motion() {
             omega: 40.0,
         },
     ];
-    let mut seed = 42;
-    let mut checked = 0;
-    for (dimension, strain, end) in variants() {
-        for motion in motions {
-            let mut c = paper_case();
-            c.model = Discretisation {
-                dimension,
-                strain,
-                elements: 5,
-            };
-            c.end.condition = end;
-            c.motion = motion;
-            let model = CableModel::new(&c).unwrap();
-            let n = model.nq();
-            // Displacements of a few cm (large slopes: the non-linear terms matter),
-            // rates of O(1 m/s).
-            let q: Vec<f64> = (0..n).map(|_| 0.05 * lcg(&mut seed)).collect();
-            let p: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
-            let pd: Vec<f64> = (0..n).map(|_| 100.0 * lcg(&mut seed)).collect();
-            let t = 0.137;
-            let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
-            model.jacobian(t, &q, &p, &pd, &mut jac);
-            let name = format!("{dimension:?} {strain:?} {end:?} {motion:?}");
-            check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
-            check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
-            check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, 18 * 4);
+    assert_eq!(check_variants(&motions, 0.0, 42), 18 * 4);
 }
 
 /// The same check with Kelvin-Voigt axial damping (`cable.axial_damping`): its force is
-/// cubic in `q` and linear in `p`, so the extrapolated differences are still exact.
+/// cubic in `q` and linear in `p`, so the extrapolated differences are still exact. `c`
+/// gives the first axial mode a damping ratio ~0.1: comparable to the elastic and inertial
+/// terms at these rates.
 #[test]
 fn jacobian_blocks_with_axial_damping_match_finite_differences() {
     let motions = [
@@ -123,35 +131,5 @@ fn jacobian_blocks_with_axial_damping_match_finite_differences() {
             omega: 40.0,
         },
     ];
-    let mut seed = 7;
-    let mut checked = 0;
-    for (dimension, strain, end) in variants() {
-        for motion in motions {
-            let mut c = paper_case();
-            c.model = Discretisation {
-                dimension,
-                strain,
-                elements: 5,
-            };
-            c.end.condition = end;
-            c.motion = motion;
-            // ~ the damping ratio 0.1 of the first axial mode: comparable to the elastic
-            // and inertial terms at these rates.
-            c.cable.axial_damping = 3.0;
-            let model = CableModel::new(&c).unwrap();
-            let n = model.nq();
-            let q: Vec<f64> = (0..n).map(|_| 0.05 * lcg(&mut seed)).collect();
-            let p: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
-            let pd: Vec<f64> = (0..n).map(|_| 100.0 * lcg(&mut seed)).collect();
-            let t = 0.137;
-            let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
-            model.jacobian(t, &q, &p, &pd, &mut jac);
-            let name = format!("damped {dimension:?} {strain:?} {end:?} {motion:?}");
-            check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
-            check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
-            check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
-            checked += 1;
-        }
-    }
-    assert_eq!(checked, 18 * 3);
+    assert_eq!(check_variants(&motions, 3.0, 7), 18 * 3);
 }

@@ -121,22 +121,13 @@ impl CableModel {
     }
 
     fn kinematics(&self, e: usize, ax: &AxialState, q: &[f64], p: &[f64]) -> ElementKinematics {
-        let c = &self.elements[e];
-        ElementKinematics {
-            xi_a: c.xi_a,
-            xi_b: c.xi_b,
-            l: ax.l,
-            dl: ax.dl,
-            ddl: ax.ddl,
-            q: [
-                self.layout.nodal(q, e).into(),
-                self.layout.nodal(q, e + 1).into(),
-            ],
-            p: [
-                self.layout.nodal(p, e).into(),
-                self.layout.nodal(p, e + 1).into(),
-            ],
-        }
+        let nodal = |v: &[f64], node| Vector3::from(self.layout.nodal(v, node));
+        element_kinematics(
+            &self.elements[e],
+            ax,
+            [nodal(q, e), nodal(q, e + 1)],
+            [nodal(p, e), nodal(p, e + 1)],
+        )
     }
 
     /// Elastic energy, force and tangent of element `e` (w.r.t. its node-`b` displacement).
@@ -346,6 +337,25 @@ impl CableModel {
     }
 }
 
+/// What the point-force laws need about element `c` at one instant.
+#[inline]
+fn element_kinematics(
+    c: &ElementConstants,
+    ax: &AxialState,
+    q: [Vector3<f64>; 2],
+    p: [Vector3<f64>; 2],
+) -> ElementKinematics {
+    ElementKinematics {
+        xi_a: c.xi_a,
+        xi_b: c.xi_b,
+        l: ax.l,
+        dl: ax.dl,
+        ddl: ax.ddl,
+        q,
+        p,
+    }
+}
+
 /// Value and `s`-derivative of an initial shape at `s = x / l0`.
 fn shape_value(shape: &Shape, s: f64, l0: f64) -> (f64, f64) {
     use std::f64::consts::PI;
@@ -417,16 +427,7 @@ impl SecondOrderProblem for CableModel {
             fe[0] -= force;
             fe[1] += force;
             if let Some(f) = &self.fluid {
-                let ek = ElementKinematics {
-                    xi_a: c.xi_a,
-                    xi_b: c.xi_b,
-                    l: ax.l,
-                    dl: ax.dl,
-                    ddl: ax.ddl,
-                    q: [qa, qb],
-                    p: [pa, pb],
-                };
-                let r = f.element_forces(&ek);
+                let r = f.element_forces(&element_kinematics(c, &ax, [qa, qb], [pa, pb]));
                 fe[0] += r[0];
                 fe[1] += r[1];
             }
@@ -491,15 +492,7 @@ impl SecondOrderProblem for CableModel {
         for (e, c) in self.elements.iter().enumerate() {
             let qb = Vector3::from(self.layout.nodal(q, e + 1));
             // Added mass depends on the tangent only, not on the rates.
-            let ek = ElementKinematics {
-                xi_a: c.xi_a,
-                xi_b: c.xi_b,
-                l: ax.l,
-                dl: ax.dl,
-                ddl: ax.ddl,
-                q: [qa, qb],
-                p: [Vector3::zeros(); 2],
-            };
+            let ek = element_kinematics(c, &ax, [qa, qb], [Vector3::zeros(); 2]);
             let blocks = f.element_mass(&ek);
             for (i, row) in blocks.iter().enumerate() {
                 for (j, b) in row.iter().enumerate() {

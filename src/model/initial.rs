@@ -3,10 +3,10 @@
 //!
 //! Why: a stiff cable (large `EA/H`) set off with an axial state that is not in discrete
 //! equilibrium carries axial waves `sqrt(EA/H)` times faster than the transverse motion for
-//! the whole run (the model has no axial damping). They are physical for that initial state,
-//! so every method must resolve them, and an implicit method loses its advantage. Started
-//! on the slow manifold, the axial field follows the transverse motion quasi-statically
-//! and the fast modes carry only `O((omega_slow/omega_fast)^2)` of it.
+//! the whole run (undamped unless `cable.axial_damping` is set). They are physical for that
+//! initial state, so every method must resolve them, and an implicit method loses its
+//! advantage. Started on the slow manifold, the axial field follows the transverse motion
+//! quasi-statically and the fast modes carry only `O((omega_slow/omega_fast)^2)` of it.
 //!
 //! Displacements: Newton on `h_u(0, q, p) = 0` for the axial unknowns `q_u` (transverse
 //! `q`, `p` held), with the `K_uu` block. Rates: differentiating `h_u = 0` along the motion

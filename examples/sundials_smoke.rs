@@ -45,10 +45,12 @@ fn case(method: Method) -> Case {
             mass_per_length: 1.0,
             axial_stiffness: 1e6,
             diameter: None,
+            axial_damping: 0.0,
         },
         end: End {
             condition: EndCondition::Fixed,
             mass: 100.0 / gravity,
+            body: Body::default(),
         },
         tension: Tension::Gravity,
         gravity,

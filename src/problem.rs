@@ -147,9 +147,10 @@ enum Factored {
 enum MassSolver {
     /// Refactored at every evaluation.
     General(BandedLu),
-    /// `L D L^T`, with partial-pivoting LU as the fallback for the matrices of extreme
-    /// condition on which a factorisation without pivoting loses a pivot to round-off.
-    SymmetricPositiveDefinite { ldl: BandedLdl, lu: BandedLu },
+    /// `L D L^T`, and the pivoted LU for when round-off makes a pivot non-positive (an SPD
+    /// matrix whose condition number is near `1/eps`, e.g. a nearly massless cable with a
+    /// large added mass: only its normal directions carry inertia).
+    SymmetricPositiveDefinite(BandedLdl, BandedLu),
     /// `M(t) = s (M_1 + E / s)`: `unit` holds `M_1 + E / s` for the factored `s`.
     Scaled {
         m1: Banded,
@@ -167,12 +168,10 @@ impl MassSolver {
     fn new(problem: &dyn SecondOrderProblem, template: &Banded) -> Self {
         match problem.mass_structure() {
             MassStructure::General => Self::General(BandedLu::new_for(template)),
-            MassStructure::SymmetricPositiveDefinite => {
-                Self::SymmetricPositiveDefinite {
-                    ldl: BandedLdl::new_for(template),
-                    lu: BandedLu::new_for(template),
-                }
-            }
+            MassStructure::SymmetricPositiveDefinite => Self::SymmetricPositiveDefinite(
+                BandedLdl::new_for(template),
+                BandedLu::new_for(template),
+            ),
             MassStructure::Scaled => {
                 let mut m1 = template.clone();
                 let mut e = template.clone();
@@ -208,13 +207,11 @@ impl MassSolver {
                 lu.factor(m)?;
                 lu.solve_in_place(b);
             }
-            Self::SymmetricPositiveDefinite { ldl, lu } => {
+            Self::SymmetricPositiveDefinite(ldl, lu) => {
                 problem.mass(t, q, m);
                 if ldl.factor(m).is_ok() {
                     ldl.solve_in_place(b);
                 } else {
-                    // E.g. a near-massless cable under a huge added mass (tests/case/fuzz.rs):
-                    // SPD to 1e-21 relative, beyond what elimination without pivoting keeps.
                     lu.factor(m)?;
                     lu.solve_in_place(b);
                 }

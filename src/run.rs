@@ -671,10 +671,12 @@ pub(crate) mod fixtures {
                 mass_per_length: 1.0,
                 axial_stiffness: 1e4,
                 diameter: None,
+                axial_damping: 0.0,
             },
             end: End {
                 condition: EndCondition::Fixed,
                 mass: 0.0,
+                body: Body::default(),
             },
             tension: Tension::Constant { value: 100.0 },
             gravity: 9.81,

@@ -39,9 +39,20 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("mass_per_length"),
             leaf("axial_stiffness"),
             leaf("diameter"),
+            leaf("axial_damping"),
         ],
     ),
-    table("end", &[leaf("condition"), leaf("mass"), leaf("weight")]),
+    table(
+        "end",
+        &[
+            leaf("condition"),
+            leaf("mass"),
+            leaf("weight"),
+            leaf("volume"),
+            leaf("added_mass"),
+            table("drag", &[leaf("area"), leaf("coefficient")]),
+        ],
+    ),
     table("tension", &[leaf("model"), leaf("gravity"), leaf("value")]),
     table(
         "motion",
@@ -77,6 +88,7 @@ pub(crate) const ROOT: &[Key] = &[
                 "coefficients",
                 &[leaf("normal"), leaf("tangential"), leaf("added_mass")],
             ),
+            leaf("buoyancy"),
         ],
     ),
     table(

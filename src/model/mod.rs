@@ -7,6 +7,8 @@
 //! plus the end mass in its free directions. [`CableModel`] implements
 //! [`SecondOrderProblem`]: forces, mass and the Jacobian blocks, nothing about solvers.
 
+pub mod body;
+pub mod damping;
 pub mod elastic;
 pub mod element;
 pub mod fluid;
@@ -36,6 +38,10 @@ pub struct CableModel {
     motion: AxialMotion,
     rho: f64,
     end_mass: f64,
+    /// Kelvin-Voigt axial damping `c` [N s] (0: none).
+    axial_damping: f64,
+    /// The end body's added mass and drag (in water only).
+    body: Option<body::EndBody>,
     fluid: Option<FluidModel>,
     /// `y0 = (q0, p0)`, computed once (it may need a solve).
     initial: Vec<f64>,
@@ -76,6 +82,8 @@ impl CableModel {
             motion: AxialMotion::new(case.cable.length, case.motion),
             rho: case.cable.mass_per_length,
             end_mass: case.end.mass,
+            axial_damping: case.cable.axial_damping,
+            body: body::EndBody::new(case),
             fluid,
             case: case.clone(),
             initial: Vec::new(),
@@ -114,22 +122,13 @@ impl CableModel {
     }
 
     fn kinematics(&self, e: usize, ax: &AxialState, q: &[f64], p: &[f64]) -> ElementKinematics {
-        let c = &self.elements[e];
-        ElementKinematics {
-            xi_a: c.xi_a,
-            xi_b: c.xi_b,
-            l: ax.l,
-            dl: ax.dl,
-            ddl: ax.ddl,
-            q: [
-                self.layout.nodal(q, e).into(),
-                self.layout.nodal(q, e + 1).into(),
-            ],
-            p: [
-                self.layout.nodal(p, e).into(),
-                self.layout.nodal(p, e + 1).into(),
-            ],
-        }
+        let nodal = |v: &[f64], node| Vector3::from(self.layout.nodal(v, node));
+        element_kinematics(
+            &self.elements[e],
+            ax,
+            [nodal(q, e), nodal(q, e + 1)],
+            [nodal(p, e), nodal(p, e + 1)],
+        )
     }
 
     /// Elastic energy, force and tangent of element `e` (w.r.t. its node-`b` displacement).
@@ -184,14 +183,37 @@ impl CableModel {
         }
     }
 
-    /// The end mass on the diagonal of the last node's free components.
+    /// The end's inertia in its free directions: the end mass plus the body's added mass.
+    fn end_inertia(&self) -> f64 {
+        self.end_mass + self.body.map_or(0.0, |b| b.added_mass)
+    }
+
+    /// The end inertia on the diagonal of the last node's free components.
     fn add_end_mass(&self, m: &mut Banded) {
         let n = self.layout.elements();
         for comp in 0..3 {
             if let Some(i) = self.layout.dof(n, comp) {
-                m.add(i, i, self.end_mass);
+                m.add(i, i, self.end_inertia());
             }
         }
+    }
+
+    /// The body's velocity relative to the current, `U_c(l) - V_end`, with the end's
+    /// velocity `(l' + p_u, p_v, p_w)` in its free directions and zero in the others.
+    fn body_relative_velocity(&self, ax: &AxialState, p: &[f64]) -> Vector3<f64> {
+        let n = self.layout.elements();
+        let pe = self.layout.nodal(p, n);
+        let mut v = Vector3::new(ax.dl + pe[0], pe[1], pe[2]);
+        for c in 0..3 {
+            if !self.case.end.condition.is_free(c) {
+                v[c] = 0.0;
+            }
+        }
+        let u = self
+            .fluid
+            .as_ref()
+            .map_or(Vector3::zeros(), |f| f.current.at(ax.l));
+        u - v
     }
 
     /// Is the lower end free axially (the end mass moves with `l''`)?
@@ -277,6 +299,12 @@ impl CableModel {
             }
         }
         kinetic += 0.5 * self.end_mass * v_end.iter().map(|v| v * v).sum::<f64>();
+        if let Some(b) = &self.body {
+            // The entrained fluid, in the frame of the current (free directions only).
+            let vr = self.body_relative_velocity(&ax, p);
+            let free = (0..3).filter(|&c| self.case.end.condition.is_free(c));
+            kinetic += 0.5 * b.added_mass * free.map(|c| vr[c] * vr[c]).sum::<f64>();
+        }
         (kinetic, strain)
     }
 
@@ -284,6 +312,48 @@ impl CableModel {
     pub fn energy(&self, t: f64, y: &[f64]) -> f64 {
         let (k, u) = self.energies(t, y);
         k + u
+    }
+
+    /// Power dissipated by the axial damping, `Int c eps'^2 dx` [W] (0 without damping).
+    /// At constant length and without fluid, `d(T + U)/dt = -dissipation_rate`
+    /// (docs/damping.md).
+    pub fn dissipation_rate(&self, t: f64, y: &[f64]) -> f64 {
+        if self.axial_damping == 0.0 {
+            return 0.0;
+        }
+        let nq = self.layout.nq();
+        let (q, p) = y.split_at(nq);
+        let ax = self.motion.at(t);
+        let strain = self.case.model.strain;
+        let mut power = 0.0;
+        for (e, c) in self.elements.iter().enumerate() {
+            let hl = c.width() * ax.l;
+            let ek = self.kinematics(e, &ax, q, p);
+            let s = (ek.q[1] - ek.q[0]) / hl;
+            let r = (ek.p[1] - ek.p[0]) / hl - (ax.dl / ax.l) * s;
+            let rate = damping::strain_rate(strain, &s, &r);
+            power += self.axial_damping * rate * rate * hl;
+        }
+        power
+    }
+}
+
+/// What the point-force laws need about element `c` at one instant.
+#[inline]
+fn element_kinematics(
+    c: &ElementConstants,
+    ax: &AxialState,
+    q: [Vector3<f64>; 2],
+    p: [Vector3<f64>; 2],
+) -> ElementKinematics {
+    ElementKinematics {
+        xi_a: c.xi_a,
+        xi_b: c.xi_b,
+        l: ax.l,
+        dl: ax.dl,
+        ddl: ax.ddl,
+        q,
+        p,
     }
 }
 
@@ -348,20 +418,17 @@ impl SecondOrderProblem for CableModel {
                 }
             }
             let (hbar, kbar) = self.prestress.element_means(e, ax.l);
-            let force = elastic::force(strain, hbar, kbar, &((qb - qa) / (c.width() * ax.l)));
+            let hl = c.width() * ax.l;
+            let s = (qb - qa) / hl;
+            let mut force = elastic::force(strain, hbar, kbar, &s);
+            if self.axial_damping != 0.0 {
+                let r = (pb - pa) / hl - (ax.dl / ax.l) * s;
+                force += damping::force(strain, self.axial_damping, &s, &r);
+            }
             fe[0] -= force;
             fe[1] += force;
             if let Some(f) = &self.fluid {
-                let ek = ElementKinematics {
-                    xi_a: c.xi_a,
-                    xi_b: c.xi_b,
-                    l: ax.l,
-                    dl: ax.dl,
-                    ddl: ax.ddl,
-                    q: [qa, qb],
-                    p: [pa, pb],
-                };
-                let r = f.element_forces(&ek);
+                let r = f.element_forces(&element_kinematics(c, &ax, [qa, qb], [pa, pb]));
                 fe[0] += r[0];
                 fe[1] += r[1];
             }
@@ -375,7 +442,15 @@ impl SecondOrderProblem for CableModel {
         layout.store(h, n, &fa.into());
         if self.end_free_axially() {
             if let Some(i) = layout.dof(n, 0) {
-                h[i] += self.end_mass * ax.ddl;
+                h[i] += self.end_inertia() * ax.ddl;
+            }
+        }
+        if let Some(b) = &self.body {
+            let (drag, _) = b.drag(&self.body_relative_velocity(&ax, p));
+            for c in 0..3 {
+                if let Some(i) = layout.dof(n, c) {
+                    h[i] -= drag[c];
+                }
             }
         }
     }
@@ -418,15 +493,7 @@ impl SecondOrderProblem for CableModel {
         for (e, c) in self.elements.iter().enumerate() {
             let qb = Vector3::from(self.layout.nodal(q, e + 1));
             // Added mass depends on the tangent only, not on the rates.
-            let ek = ElementKinematics {
-                xi_a: c.xi_a,
-                xi_b: c.xi_b,
-                l: ax.l,
-                dl: ax.dl,
-                ddl: ax.ddl,
-                q: [qa, qb],
-                p: [Vector3::zeros(); 2],
-            };
+            let ek = element_kinematics(c, &ax, [qa, qb], [Vector3::zeros(); 2]);
             let blocks = f.element_mass(&ek);
             for (i, row) in blocks.iter().enumerate() {
                 for (j, b) in row.iter().enumerate() {
@@ -460,6 +527,27 @@ impl SecondOrderProblem for CableModel {
             self.scatter_block(&mut jac.k, e + 1, e + 1, &kt);
             self.scatter_block(&mut jac.k, e, e + 1, &(-kt));
             self.scatter_block(&mut jac.k, e + 1, e, &(-kt));
+            if self.axial_damping != 0.0 {
+                let (pa, pb) = (self.layout.nodal(p, e), self.layout.nodal(p, e + 1));
+                let hl = c.width() * ax.l;
+                let s = (Vector3::from(qb) - Vector3::from(qa)) / hl;
+                let rate_l = ax.dl / ax.l;
+                let r = (Vector3::from(pb) - Vector3::from(pa)) / hl - rate_l * s;
+                let (df_dr, df_ds) = damping::derivatives(
+                    self.case.model.strain,
+                    self.axial_damping,
+                    rate_l,
+                    &s,
+                    &r,
+                );
+                // r and s are both differences over the element divided by h l.
+                for (blocks, d) in [(&mut jac.c, df_dr / hl), (&mut jac.k, df_ds / hl)] {
+                    self.scatter_block(blocks, e, e, &d);
+                    self.scatter_block(blocks, e + 1, e + 1, &d);
+                    self.scatter_block(blocks, e, e + 1, &(-d));
+                    self.scatter_block(blocks, e + 1, e, &(-d));
+                }
+            }
             if let Some(f) = &self.fluid {
                 let ek = self.kinematics(e, &ax, q, p);
                 let pd = [
@@ -474,6 +562,12 @@ impl SecondOrderProblem for CableModel {
                     }
                 }
             }
+        }
+        if let Some(b) = &self.body {
+            // R_p gains -F(V_r), V_r = U - V_end: dR_p/dp_end = dF/dV_r.
+            let (_, d) = b.drag(&self.body_relative_velocity(&ax, p));
+            let n = self.layout.elements();
+            self.scatter_block(&mut jac.c, n, n, &d);
         }
     }
 

@@ -1,7 +1,7 @@
 //! The outputs for the job (issue 9 item 4): tension columns, the end body, `shape.csv`,
 //! the column list of `summary.json`, the profile plot, and a full disk.
 
-use crate::support::{drumline};
+use crate::support::drumline;
 use drumline::output::{Channel, ProbeTable};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -5,6 +5,7 @@
 mod support;
 
 mod added_mass;
+mod body;
 mod dynamics;
 mod element;
 mod jacobian;

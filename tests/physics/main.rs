@@ -4,6 +4,7 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;

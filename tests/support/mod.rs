@@ -34,10 +34,12 @@ pub fn paper_case() -> Case {
             mass_per_length: RHO,
             axial_stiffness: EA,
             diameter: None,
+            axial_damping: 0.0,
         },
         end: End {
             condition: EndCondition::Fixed,
             mass: END_MASS,
+            body: Body::default(),
         },
         tension: Tension::Gravity,
         gravity: G,
@@ -198,10 +200,12 @@ pub fn cable_case(
             mass_per_length: 1.0,
             axial_stiffness: ea,
             diameter: None,
+            axial_damping: 0.0,
         },
         end: End {
             condition: end,
             mass: 100.0 / gravity,
+            body: Body::default(),
         },
         tension: Tension::Gravity,
         gravity,
@@ -330,6 +334,7 @@ pub fn water(current: Current, coefficients: Coefficients) -> Fluid {
         viscosity: MU,
         current,
         coefficients,
+        buoyancy: true,
     }
 }
 
@@ -359,6 +364,7 @@ pub fn fluid_case(
             mass_per_length: 1.0,
             axial_stiffness: 1.0e4,
             diameter: Some(0.01),
+            axial_damping: 0.0,
         },
         end: End {
             condition: end,
@@ -367,6 +373,7 @@ pub fn fluid_case(
             } else {
                 10.19
             },
+            body: Body::default(),
         },
         tension: Tension::Constant { value: tension },
         gravity: 9.81,

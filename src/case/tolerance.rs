@@ -34,6 +34,7 @@ use crate::config::{
 };
 use crate::model::fluid::webster;
 use crate::model::motion::AxialMotion;
+use crate::model::prestress::submerged_masses;
 
 /// Ratio of the smallest to the largest component scale.
 const SCALE_FLOOR_RATIO: f64 = 1e-3;
@@ -87,13 +88,15 @@ fn length_range(l0: f64, motion: Motion, t_end: f64) -> LengthRange {
     r
 }
 
-/// Static tension at the lower end and its gradient `dH/ds` in the distance `s` above it.
+/// Static tension at the lower end and its gradient `dH/ds` in the distance `s` above it
+/// (the submerged weights in water with `fluid.buoyancy`).
 fn end_tension(case: &Case) -> (f64, f64) {
     match case.tension {
-        Tension::Gravity => (
-            case.gravity * case.end.mass,
-            case.gravity * case.cable.mass_per_length,
-        ),
+        Tension::Gravity => {
+            // In water with buoyancy, the submerged weights (as the model's prestress).
+            let (end, per_length) = submerged_masses(case);
+            (case.gravity * end, case.gravity * per_length)
+        }
         Tension::Constant { value } => (value, 0.0),
     }
 }

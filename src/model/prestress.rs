@@ -101,7 +101,7 @@ impl Prestress {
 }
 
 /// `(m - rho_f V, rho - rho_f pi d^2/4)` in water with buoyancy, `(m, rho)` otherwise.
-fn submerged_masses(case: &crate::config::Case) -> (f64, f64) {
+pub fn submerged_masses(case: &crate::config::Case) -> (f64, f64) {
     let (m, rho) = (case.end.mass, case.cable.mass_per_length);
     match &case.fluid {
         Some(f) if f.buoyancy => {

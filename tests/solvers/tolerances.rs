@@ -150,11 +150,15 @@ fn ocean_deployment_scales_follow_the_rule() {
     )
     .unwrap();
     let (q, _) = scales(&case);
-    // Free end: offset Int_0^L f s / (m g + w s) ds, f = 0.5 rho_f C_N d U^2, w = rho g,
+    // Free end: offset Int_0^L f s / (m g + w s) ds, f = 0.5 rho_f C_N d U^2, w the submerged
+    // weight per length,
     // at the longest length L = 1010 m, by quadrature here (closed form in the code).
     let (rho_f, cn, d, u) = (1025.0, 1.2, 0.0173, 0.3);
     let f = 0.5 * rho_f * cn * d * u * u;
-    let (h_end, w, l) = (500.0 * 9.81, 1.1 * 9.81, 1010.0);
+    // Submerged weights (fluid.buoyancy defaults to true): the rope displaces
+    // rho_f pi d^2 / 4 = 0.241 kg/m of water; the bare end mass displaces nothing.
+    let w_sub = 1.1 - rho_f * std::f64::consts::PI * d * d / 4.0;
+    let (h_end, w, l) = (500.0 * 9.81, w_sub * 9.81, 1010.0);
     let n = 100_000;
     let offset: f64 = (0..n)
         .map(|k| {

@@ -10,4 +10,5 @@ mod dynamics;
 mod element;
 mod jacobian;
 mod static_drag;
+mod steady_current;
 mod webster;

@@ -6,5 +6,6 @@ mod support;
 mod compare;
 mod input;
 mod long_runs;
+mod ocean_cases;
 mod ocean_outputs;
 mod run;

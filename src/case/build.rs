@@ -42,6 +42,8 @@ const COEFFICIENT: Range = Range::non_negative(1e3, "");
 const MAX_SAMPLES: f64 = 1e8;
 
 pub(crate) const DEFAULT_GRAVITY: f64 = 9.81;
+/// Default `solver.max_order` when the cable has axial damping.
+const DAMPED_MAX_ORDER: u32 = 5;
 const DEFAULT_ELEMENTS: i64 = 16;
 /// Default probes, as written in a case file.
 const DEFAULT_PROBES: [(&str, f64); 4] =
@@ -112,7 +114,14 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
     };
     check_submerged(&cable, &end, fluid.as_ref())?;
 
-    let solver = solver(&root.section("solver")?)?;
+    let solver_s = root.section("solver")?;
+    let mut solver = solver(&solver_s)?;
+    // The BDF order policy (BENCHMARKS.md, "Defaults"): orders 3-5 are not A-stable and
+    // crawl on undamped stiff axial modes, so the default is BDF2; with axial damping those
+    // modes decay and BDF5 takes far fewer steps.
+    if solver_s.integer("max_order")?.is_none() && cable.axial_damping > 0.0 {
+        solver.max_order = DAMPED_MAX_ORDER;
+    }
     let output = output(&root.section("output")?, solver.t_end)?;
 
     limits::check_length(cable.length, motion, min_length, solver.t_end)?;

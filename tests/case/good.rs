@@ -345,3 +345,14 @@ fn a_length_that_stays_above_its_minimum_is_accepted() {
         "{e}"
     );
 }
+
+#[test]
+fn axial_damping_raises_the_default_bdf_order_to_five() {
+    // Undamped: BDF2 (orders 3-5 crawl on the undamped axial modes). Damped: BDF5.
+    assert_eq!(with(&[]).solver.max_order, 2);
+    let damped = with(&["cable.axial_damping=100"]);
+    assert_eq!(damped.solver.max_order, 5);
+    // An explicit order is kept either way.
+    let explicit = with(&["cable.axial_damping=100", "solver.max_order=3"]);
+    assert_eq!(explicit.solver.max_order, 3);
+}

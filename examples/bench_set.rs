@@ -12,7 +12,7 @@
 //! ```
 //!
 //! References are computed once and cached in `out/bench-ref/` (delete to recompute):
-//! RK45 at rtol 1e-11 where its stability limit allows, else CVODE BDF5 at rtol 1e-10
+//! RK45 at rtol 1e-11 where its stability limit allows, else ARKODE ESDIRK5 at rtol 1e-9
 //! (`REFERENCES` below states which for each case). Options: `--methods a,b`, `--cases
 //! substr,...` (file-name substrings), `--set key=value` (applied to the runs, not the
 //! reference), `--skip-slow` (skip method/case pairs marked slow: RK45 on the stiff and
@@ -77,7 +77,9 @@ const REFERENCES: &[BenchCase] = &[
     },
     BenchCase {
         file: "cases/ocean/deploy-1000m.toml",
-        reference: (Method::Cvode, 1e-10),
+        // BDF orders 3-5 crawl on its undamped axial modes; ESDIRK5 orders 4 and 5 agree
+        // to 1e-8 of the end offset at the default rtol.
+        reference: (Method::Arkode, 1e-9),
         rk45_slow: true,
     },
 ];

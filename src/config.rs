@@ -333,7 +333,7 @@ impl Default for SolverOptions {
     /// `t_end` has none (the case must give it); 1 s here.
     fn default() -> Self {
         Self {
-            method: Method::Cvode,
+            method: Method::Ida,
             rtol: 1e-6,
             // Without a case; a case replaces both by scales derived from it
             // (`crate::case::tolerance`) unless it sets them.

@@ -80,7 +80,7 @@ fn defaults_fill_every_optional_key() {
     assert_eq!(
         c.solver,
         SolverOptions {
-            method: Method::Cvode,
+            method: Method::Ida,
             rtol: 1e-6,
             atol_q: c.solver.atol_q,
             atol_p: c.solver.atol_p,

@@ -68,6 +68,7 @@ fn case(method: Method) -> Case {
             w: Shape::Zero,
         },
         fluid: None,
+        vessel: Default::default(),
         solver: SolverOptions {
             method,
             rtol: 1e-6,

@@ -500,8 +500,39 @@ pub struct Case {
     pub model: Discretisation,
     pub initial: Initial,
     pub fluid: Option<Fluid>,
+    /// Prescribed motion of the sheave (empty: a fixed sheave).
+    #[serde(default)]
+    pub vessel: Vessel,
     pub solver: SolverOptions,
     pub output: Output,
+}
+
+/// One sinusoid `A sin(2 pi t / T + phase)` of a vessel displacement.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sinusoid {
+    /// `A` [m].
+    pub amplitude: f64,
+    /// `T` [s] (> 0).
+    pub period: f64,
+    /// Phase [rad].
+    pub phase: f64,
+}
+
+/// The prescribed displacement `D(t)` of the suspension point (the sheave) from its mean
+/// position, per component (x down like the cable, then y, z), each a sum of sinusoids
+/// (docs/model.md section 5.4).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Vessel {
+    pub x: Vec<Sinusoid>,
+    pub y: Vec<Sinusoid>,
+    pub z: Vec<Sinusoid>,
+}
+
+impl Vessel {
+    /// Does the sheave move at all?
+    pub fn moves(&self) -> bool {
+        !(self.x.is_empty() && self.y.is_empty() && self.z.is_empty())
+    }
 }
 
 #[cfg(test)]

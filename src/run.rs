@@ -694,6 +694,7 @@ pub(crate) mod fixtures {
                 w: Shape::Zero,
             },
             fluid: None,
+            vessel: Default::default(),
             solver: SolverOptions {
                 method: Method::Rk45,
                 rtol: 1e-8,

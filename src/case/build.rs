@@ -112,6 +112,8 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
     };
     check_submerged(&cable, &end, fluid.as_ref())?;
 
+    let vessel = super::vessel::vessel(&root.section("vessel")?, model.dimension)?;
+
     let solver = solver(&root.section("solver")?)?;
     let output = output(&root.section("output")?, solver.t_end)?;
 
@@ -128,6 +130,7 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
         model,
         initial,
         fluid,
+        vessel,
         solver,
         output,
     };

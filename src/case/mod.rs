@@ -21,6 +21,7 @@ mod ranges;
 mod reader;
 mod schema;
 pub mod tolerance;
+mod vessel;
 
 use crate::config::Case;
 use std::path::Path;

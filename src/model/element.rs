@@ -72,6 +72,10 @@ pub struct ElementKinematics {
     pub ddl: f64,
     pub q: [Vector3<f64>; 2],
     pub p: [Vector3<f64>; 2],
+    /// The sheave's velocity `D'` (the frame's, docs/model.md section 5.4; zero if fixed).
+    pub frame_velocity: Vector3<f64>,
+    /// The sheave's acceleration `D''`.
+    pub frame_acceleration: Vector3<f64>,
 }
 
 impl ElementKinematics {
@@ -98,10 +102,11 @@ impl ElementKinematics {
     pub fn shape(tau: f64) -> [f64; 2] {
         [1.0 - tau, tau]
     }
-    /// Particle velocity `V = l' e_x + d_t|_xi + beta d_xi` at `tau`.
+    /// Absolute particle velocity `V = D' + l' e_x + d_t|_xi + beta d_xi` at `tau`.
     pub fn velocity(&self, tau: f64) -> Vector3<f64> {
         let [na, nb] = Self::shape(tau);
-        Vector3::new(self.dl, 0.0, 0.0)
+        self.frame_velocity
+            + Vector3::new(self.dl, 0.0, 0.0)
             + na * self.p[0]
             + nb * self.p[1]
             + self.beta(tau) * self.d_xi()

@@ -24,7 +24,7 @@
 //! `c' e_x + d_tt + 2c d_xt + c^2 d_xx + c' d_x` rewritten with `d/dt|x = d/dt|xi -
 //! xi (l'/l) d/dxi`.) Inside a linear element `d_xixi = 0`, so the last term is dropped
 //! for the added mass: the element sees its nodes' accelerations and the transport terms
-//! only (the neglected part is the curvature term `c^2 d_xx`, second order in `c` over the
+//! only (and, with vessel motion, the sheave's `D''` in `A` and `D'` in `V`: section 5.4) (the neglected part is the curvature term `c^2 d_xx`, second order in `c` over the
 //! wave speed). Written `A = N p' + B` with
 //! `B = l'' e_x + 2 beta (p_b - p_a)/h + gamma d_xi`, `gamma = (1 - xi)(l''/l - 2 l'^2/l^2)`.
 //!
@@ -181,11 +181,14 @@ impl FluidModel {
         }
     }
 
-    /// `B = l'' e_x + 2 beta d_xi,t + gamma d_xi`: the acceleration without `N p'`.
+    /// `B = D'' + l'' e_x + 2 beta d_xi,t + gamma d_xi`: the acceleration without `N p'`.
     #[inline]
     fn transport_acceleration(ek: &ElementKinematics, g: &Tangent, pt: &Point) -> Vector3<f64> {
         let dp = (ek.p[1] - ek.p[0]) / ek.width();
-        Vector3::new(ek.ddl, 0.0, 0.0) + (2.0 * pt.beta) * dp + pt.gamma * g.s
+        ek.frame_acceleration
+            + Vector3::new(ek.ddl, 0.0, 0.0)
+            + (2.0 * pt.beta) * dp
+            + pt.gamma * g.s
     }
 
     /// Contribution to `R_p` of the element's nodes, everything except `M_f p'`
@@ -207,11 +210,17 @@ impl FluidModel {
             let xi = ek.xi(tau);
             let [na, nb] = ElementKinematics::shape(tau);
             let beta = rate * (1.0 - xi);
-            let v = Vector3::new(ek.dl, 0.0, 0.0) + na * ek.p[0] + nb * ek.p[1] + beta * s;
+            let v = ek.frame_velocity
+                + Vector3::new(ek.dl, 0.0, 0.0)
+                + na * ek.p[0]
+                + nb * ek.p[1]
+                + beta * s;
             let vr = self.current.at(xi * ek.l) - v;
-            // B = l'' e_x + 2 beta d_xi,t + gamma d_xi (see the module notes).
-            let b =
-                Vector3::new(ek.ddl, 0.0, 0.0) + (2.0 * beta) * dp + ((1.0 - xi) * gamma_rate) * s;
+            // B = D'' + l'' e_x + 2 beta d_xi,t + gamma d_xi (see the module notes).
+            let b = ek.frame_acceleration
+                + Vector3::new(ek.ddl, 0.0, 0.0)
+                + (2.0 * beta) * dp
+                + ((1.0 - xi) * gamma_rate) * s;
             let pb = b - a * (a.dot(&b) * inv_a2);
             let vt = a * (a.dot(&vr) * inv_a2);
             let vn = vr - vt;

@@ -17,6 +17,7 @@ pub mod layout;
 pub mod motion;
 pub mod prestress;
 mod tension;
+pub mod vessel;
 
 use crate::banded::Banded;
 use crate::config::{Case, RateConvention, Shape};
@@ -27,6 +28,7 @@ use layout::Layout;
 use motion::{AxialMotion, AxialState};
 use nalgebra::{Matrix3, Vector3};
 use prestress::Prestress;
+use vessel::{VesselMotion, VesselState};
 
 /// The cable of one case, discretised.
 #[derive(Debug, Clone)]
@@ -36,6 +38,8 @@ pub struct CableModel {
     elements: Vec<ElementConstants>,
     prestress: Prestress,
     motion: AxialMotion,
+    /// The sheave's prescribed displacement `D(t)` (docs/model.md section 5.4).
+    vessel: VesselMotion,
     rho: f64,
     end_mass: f64,
     /// Kelvin-Voigt axial damping `c` [N s] (0: none).
@@ -80,6 +84,7 @@ impl CableModel {
             prestress: Prestress::new(case, &elements),
             elements,
             motion: AxialMotion::new(case.cable.length, case.motion),
+            vessel: VesselMotion::new(&case.vessel),
             rho: case.cable.mass_per_length,
             end_mass: case.end.mass,
             axial_damping: case.cable.axial_damping,
@@ -108,6 +113,9 @@ impl CableModel {
     pub fn fluid(&self) -> Option<&FluidModel> {
         self.fluid.as_ref()
     }
+    pub fn vessel(&self) -> &VesselMotion {
+        &self.vessel
+    }
 
     /// Static tension `H` at `xi` when the length is `l`.
     #[inline]
@@ -121,11 +129,19 @@ impl CableModel {
         self.prestress.modulus(h)
     }
 
-    fn kinematics(&self, e: usize, ax: &AxialState, q: &[f64], p: &[f64]) -> ElementKinematics {
+    fn kinematics(
+        &self,
+        e: usize,
+        ax: &AxialState,
+        vs: &VesselState,
+        q: &[f64],
+        p: &[f64],
+    ) -> ElementKinematics {
         let nodal = |v: &[f64], node| Vector3::from(self.layout.nodal(v, node));
         element_kinematics(
             &self.elements[e],
             ax,
+            vs,
             [nodal(q, e), nodal(q, e + 1)],
             [nodal(p, e), nodal(p, e + 1)],
         )
@@ -198,17 +214,23 @@ impl CableModel {
         }
     }
 
-    /// The body's velocity relative to the current, `U_c(l) - V_end`, with the end's
-    /// velocity `(l' + p_u, p_v, p_w)` in its free directions and zero in the others.
-    fn body_relative_velocity(&self, ax: &AxialState, p: &[f64]) -> Vector3<f64> {
+    /// The end's absolute velocity `D' + (l' + p_u, p_v, p_w)` in its free directions and
+    /// zero in the others.
+    fn end_velocity(&self, ax: &AxialState, vs: &VesselState, p: &[f64]) -> Vector3<f64> {
         let n = self.layout.elements();
         let pe = self.layout.nodal(p, n);
-        let mut v = Vector3::new(ax.dl + pe[0], pe[1], pe[2]);
+        let mut v = vs.dd + Vector3::new(ax.dl + pe[0], pe[1], pe[2]);
         for c in 0..3 {
             if !self.case.end.condition.is_free(c) {
                 v[c] = 0.0;
             }
         }
+        v
+    }
+
+    /// The body's velocity relative to the current, `U_c(l) - V_end` (free directions).
+    fn body_relative_velocity(&self, ax: &AxialState, vs: &VesselState, p: &[f64]) -> Vector3<f64> {
+        let v = self.end_velocity(ax, vs, p);
         let u = self
             .fluid
             .as_ref()
@@ -271,10 +293,11 @@ impl CableModel {
         let nq = self.layout.nq();
         let (q, p) = y.split_at(nq);
         let ax = self.motion.at(t);
+        let vs = self.vessel.at(t);
         let mut kinetic = 0.0;
         let mut strain = 0.0;
         for (e, c) in self.elements.iter().enumerate() {
-            let ek = self.kinematics(e, &ax, q, p);
+            let ek = self.kinematics(e, &ax, &vs, q, p);
             // V is linear in xi on an element: the 2-point rule is exact for |V|^2.
             for (tau, w) in GAUSS2 {
                 kinetic += 0.5 * self.rho * ax.l * c.width() * w * ek.velocity(tau).norm_squared();
@@ -290,18 +313,10 @@ impl CableModel {
             );
             strain += ax.l * c.width() * pt.energy;
         }
-        let n = self.layout.elements();
-        let pe = self.layout.nodal(p, n);
-        let mut v_end = [ax.dl + pe[0], pe[1], pe[2]];
-        for (c, v) in v_end.iter_mut().enumerate() {
-            if !self.case.end.condition.is_free(c) {
-                *v = 0.0;
-            }
-        }
-        kinetic += 0.5 * self.end_mass * v_end.iter().map(|v| v * v).sum::<f64>();
+        kinetic += 0.5 * self.end_mass * self.end_velocity(&ax, &vs, p).norm_squared();
         if let Some(b) = &self.body {
             // The entrained fluid, in the frame of the current (free directions only).
-            let vr = self.body_relative_velocity(&ax, p);
+            let vr = self.body_relative_velocity(&ax, &vs, p);
             let free = (0..3).filter(|&c| self.case.end.condition.is_free(c));
             kinetic += 0.5 * b.added_mass * free.map(|c| vr[c] * vr[c]).sum::<f64>();
         }
@@ -328,7 +343,7 @@ impl CableModel {
         let mut power = 0.0;
         for (e, c) in self.elements.iter().enumerate() {
             let hl = c.width() * ax.l;
-            let ek = self.kinematics(e, &ax, q, p);
+            let ek = self.kinematics(e, &ax, &VesselState::default(), q, p);
             let s = (ek.q[1] - ek.q[0]) / hl;
             let r = (ek.p[1] - ek.p[0]) / hl - (ax.dl / ax.l) * s;
             let rate = damping::strain_rate(strain, &s, &r);
@@ -343,6 +358,7 @@ impl CableModel {
 fn element_kinematics(
     c: &ElementConstants,
     ax: &AxialState,
+    vs: &VesselState,
     q: [Vector3<f64>; 2],
     p: [Vector3<f64>; 2],
 ) -> ElementKinematics {
@@ -354,6 +370,8 @@ fn element_kinematics(
         ddl: ax.ddl,
         q,
         p,
+        frame_velocity: vs.dd,
+        frame_acceleration: vs.ddd,
     }
 }
 
@@ -385,8 +403,11 @@ impl SecondOrderProblem for CableModel {
 
     fn forces(&self, t: f64, q: &[f64], p: &[f64], h: &mut [f64]) {
         let ax = self.motion.at(t);
+        let vs = self.vessel.at(t);
         let rho = self.rho;
         let moving = ax.dl != 0.0 || ax.ddl != 0.0;
+        // Base excitation `rho l Int N D''` (section 5.4); zero with a fixed sheave.
+        let base = rho * ax.l * vs.ddd;
         let cg = rho * ax.dl; // gyroscopic/transport factor on p
         let ck = rho * ax.ddl; // on G1 q
         let ck2 = -rho * ax.dl * ax.dl / ax.l; // on K2 q
@@ -417,6 +438,10 @@ impl SecondOrderProblem for CableModel {
                     f.x += rho * ax.l * ax.ddl * c.f0[i];
                 }
             }
+            if self.vessel.moves() {
+                fe[0] += c.f0[0] * base;
+                fe[1] += c.f0[1] * base;
+            }
             let (hbar, kbar) = self.prestress.element_means(e, ax.l);
             let hl = c.width() * ax.l;
             let s = (qb - qa) / hl;
@@ -428,7 +453,7 @@ impl SecondOrderProblem for CableModel {
             fe[0] -= force;
             fe[1] += force;
             if let Some(f) = &self.fluid {
-                let r = f.element_forces(&element_kinematics(c, &ax, [qa, qb], [pa, pb]));
+                let r = f.element_forces(&element_kinematics(c, &ax, &vs, [qa, qb], [pa, pb]));
                 fe[0] += r[0];
                 fe[1] += r[1];
             }
@@ -445,8 +470,16 @@ impl SecondOrderProblem for CableModel {
                 h[i] += self.end_inertia() * ax.ddl;
             }
         }
+        if self.vessel.moves() {
+            // The end inertia follows the frame's acceleration in its free directions.
+            for c in 0..3 {
+                if let (true, Some(i)) = (self.case.end.condition.is_free(c), layout.dof(n, c)) {
+                    h[i] += self.end_inertia() * vs.ddd[c];
+                }
+            }
+        }
         if let Some(b) = &self.body {
-            let (drag, _) = b.drag(&self.body_relative_velocity(&ax, p));
+            let (drag, _) = b.drag(&self.body_relative_velocity(&ax, &vs, p));
             for c in 0..3 {
                 if let Some(i) = layout.dof(n, c) {
                     h[i] -= drag[c];
@@ -493,7 +526,13 @@ impl SecondOrderProblem for CableModel {
         for (e, c) in self.elements.iter().enumerate() {
             let qb = Vector3::from(self.layout.nodal(q, e + 1));
             // Added mass depends on the tangent only, not on the rates.
-            let ek = element_kinematics(c, &ax, [qa, qb], [Vector3::zeros(); 2]);
+            let ek = element_kinematics(
+                c,
+                &ax,
+                &VesselState::default(),
+                [qa, qb],
+                [Vector3::zeros(); 2],
+            );
             let blocks = f.element_mass(&ek);
             for (i, row) in blocks.iter().enumerate() {
                 for (j, b) in row.iter().enumerate() {
@@ -510,6 +549,8 @@ impl SecondOrderProblem for CableModel {
         jac.set_zero();
         self.mass(t, q, &mut jac.m);
         let ax = self.motion.at(t);
+        // D' and D'' enter the fluid's relative velocity and acceleration (section 5.4).
+        let vs = self.vessel.at(t);
         let rho = self.rho;
         let moving = ax.dl != 0.0 || ax.ddl != 0.0;
         for (e, c) in self.elements.iter().enumerate() {
@@ -549,7 +590,7 @@ impl SecondOrderProblem for CableModel {
                 }
             }
             if let Some(f) = &self.fluid {
-                let ek = self.kinematics(e, &ax, q, p);
+                let ek = self.kinematics(e, &ax, &vs, q, p);
                 let pd = [
                     self.layout.nodal(pdot, e).into(),
                     self.layout.nodal(pdot, e + 1).into(),
@@ -565,7 +606,7 @@ impl SecondOrderProblem for CableModel {
         }
         if let Some(b) = &self.body {
             // R_p gains -F(V_r), V_r = U - V_end: dR_p/dp_end = dF/dV_r.
-            let (_, d) = b.drag(&self.body_relative_velocity(&ax, p));
+            let (_, d) = b.drag(&self.body_relative_velocity(&ax, &vs, p));
             let n = self.layout.elements();
             self.scatter_block(&mut jac.c, n, n, &d);
         }

@@ -41,6 +41,12 @@ fn random_element(
     let p = [v(X_P), v(X_P)];
     let pdot = [v(5.0), v(5.0)];
     let (dl, ddl) = if moving { (0.8, -1.5) } else { (0.0, 0.0) };
+    // A moving case also moves the sheave (docs/model.md section 5.4).
+    let (frame_velocity, frame_acceleration) = if moving {
+        (v(0.6), v(2.0))
+    } else {
+        (Vector3::zeros(), Vector3::zeros())
+    };
     (
         ElementKinematics {
             xi_a: 0.25,
@@ -50,6 +56,8 @@ fn random_element(
             ddl,
             q,
             p,
+            frame_velocity,
+            frame_acceleration,
         },
         pdot,
     )
@@ -280,6 +288,8 @@ fn entrained_kinetic_energy_of_a_rigid_sideways_motion() {
         ddl: 0.0,
         q: [Vector3::zeros(); 2],
         p: [Vector3::new(0.7, 0.3, -0.4); 2],
+        frame_velocity: Vector3::zeros(),
+        frame_acceleration: Vector3::zeros(),
     };
     let expect = 0.5 * f.added_mass * 0.25 * 2.0 * 0.25;
     let got = f.element_kinetic_energy(&ek);

@@ -3,7 +3,9 @@
 //! with a moving length and an end mass.
 
 use crate::support::{constant, fluid_case, residual, water, Stream};
-use drumline::config::{Coefficients, Current, Dimension, EndCondition, Motion, Strain};
+use drumline::config::{
+    Coefficients, Current, Dimension, EndCondition, Motion, Sinusoid, Strain, Vessel,
+};
 use drumline::model::CableModel;
 use drumline::problem::{JacobianBlocks, SecondOrderProblem};
 
@@ -79,6 +81,25 @@ fn check(
     current: Current,
     coefficients: Coefficients,
 ) {
+    check_with_vessel(
+        dimension,
+        end,
+        motion,
+        current,
+        coefficients,
+        &Vessel::default(),
+    );
+}
+
+/// [`check`] with a moving sheave (docs/model.md section 5.4).
+fn check_with_vessel(
+    dimension: Dimension,
+    end: EndCondition,
+    motion: Motion,
+    current: Current,
+    coefficients: Coefficients,
+    vessel: &Vessel,
+) {
     let mut c = fluid_case(
         dimension,
         end,
@@ -92,6 +113,7 @@ fn check(
     c.cable.diameter = Some(0.05);
     // A light end mass, so that its inertia does not swamp the scale of the residual.
     c.end.mass = c.end.mass.min(1.0);
+    c.vessel = vessel.clone();
     let model = CableModel::new(&c).expect("valid case");
     let mut dry_case = c.clone();
     dry_case.fluid = None;
@@ -106,8 +128,9 @@ fn check(
         let pdot = s.vec(n, 5.0);
         let (e, fluid_share) = blocks_error(&model, &dry, t, &q, &p, &pdot);
         let what = format!(
-            "{dimension:?} {end:?} {motion:?} {:?} {coefficients:?}",
-            c.fluid.as_ref().unwrap().current
+            "{dimension:?} {end:?} {motion:?} {:?} {coefficients:?} vessel {}",
+            c.fluid.as_ref().unwrap().current,
+            vessel.moves()
         );
         assert!(e < 1e-6, "{what}: scaled error {e:.3e}");
         assert!(
@@ -204,4 +227,45 @@ fn one_dimensional_with_current() {
         Current::Uniform([0.0, 0.5, 0.0]),
         Coefficients::Webster,
     );
+}
+
+/// The sheave moving in every direction: its velocity enters the relative velocity of the
+/// drag and its acceleration the added mass, both in the `C` and `K` blocks.
+#[test]
+fn with_vessel_motion() {
+    let wave = |amplitude: f64, period: f64, phase: f64| Sinusoid {
+        amplitude,
+        period,
+        phase,
+    };
+    let vessel = Vessel {
+        x: vec![wave(0.05, 0.3, 0.4)],
+        y: vec![wave(0.1, 0.5, 1.0), wave(0.02, 0.2, 0.0)],
+        z: vec![wave(0.05, 0.4, -0.5)],
+    };
+    for coefficients in [Coefficients::Webster, constant(1.2, 0.02, 1.0)] {
+        check_with_vessel(
+            Dimension::Three,
+            EndCondition::Free,
+            SINE,
+            Current::Uniform([0.0, 0.3, 0.0]),
+            coefficients,
+            &vessel,
+        );
+        check_with_vessel(
+            Dimension::Two,
+            EndCondition::Guided,
+            Motion::Fixed,
+            Current::Uniform([0.0; 3]),
+            coefficients,
+            &vessel_planar(&vessel),
+        );
+    }
+}
+
+fn vessel_planar(v: &Vessel) -> Vessel {
+    Vessel {
+        z: vec![],
+        ..v.clone()
+    }
 }

@@ -67,7 +67,7 @@ fn check_block(
 
 /// Every variant under every motion law, at random states, with axial damping `c`;
 /// returns how many models were checked.
-fn check_variants(motions: &[Motion], damping: f64, mut seed: u64) -> usize {
+fn check_variants(motions: &[Motion], damping: f64, vessel: &Vessel, mut seed: u64) -> usize {
     let mut checked = 0;
     for (dimension, strain, end) in variants() {
         for &motion in motions {
@@ -80,6 +80,7 @@ fn check_variants(motions: &[Motion], damping: f64, mut seed: u64) -> usize {
             c.end.condition = end;
             c.motion = motion;
             c.cable.axial_damping = damping;
+            c.vessel = vessel.clone();
             let model = CableModel::new(&c).unwrap();
             let n = model.nq();
             // Displacements of a few cm (large slopes: the non-linear terms matter),
@@ -90,7 +91,10 @@ fn check_variants(motions: &[Motion], damping: f64, mut seed: u64) -> usize {
             let t = 0.137;
             let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
             model.jacobian(t, &q, &p, &pd, &mut jac);
-            let name = format!("c = {damping} {dimension:?} {strain:?} {end:?} {motion:?}");
+            let name = format!(
+                "c = {damping} {dimension:?} {strain:?} {end:?} {motion:?} vessel {}",
+                vessel.moves()
+            );
             check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
             check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
             check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
@@ -112,7 +116,10 @@ fn jacobian_blocks_match_finite_differences_for_every_variant_and_motion() {
             omega: 40.0,
         },
     ];
-    assert_eq!(check_variants(&motions, 0.0, 42), 18 * 4);
+    assert_eq!(
+        check_variants(&motions, 0.0, &Vessel::default(), 42),
+        18 * 4
+    );
 }
 
 /// The same check with Kelvin-Voigt axial damping (`cable.axial_damping`): its force is
@@ -130,5 +137,31 @@ fn jacobian_blocks_with_axial_damping_match_finite_differences() {
             omega: 40.0,
         },
     ];
-    assert_eq!(check_variants(&motions, 3.0, 7), 18 * 3);
+    assert_eq!(check_variants(&motions, 3.0, &Vessel::default(), 7), 18 * 3);
+}
+
+/// A moving sheave (docs/model.md section 5.4) in all three directions, with damping:
+/// `D` depends on `t` only, so the blocks are those of the fixed sheave, and the base
+/// excitation must not break them.
+#[test]
+fn jacobian_blocks_with_vessel_motion_match_finite_differences() {
+    let wave = |amplitude: f64, period: f64, phase: f64| Sinusoid {
+        amplitude,
+        period,
+        phase,
+    };
+    let vessel = Vessel {
+        x: vec![wave(0.02, 0.1, 0.4), wave(0.01, 0.07, 0.0)],
+        y: vec![wave(0.03, 0.2, 1.0)],
+        z: vec![wave(0.01, 0.05, -0.5)],
+    };
+    let motions = [
+        Motion::Fixed,
+        Motion::Sinusoidal {
+            v0: 0.2,
+            v1: 0.5,
+            omega: 40.0,
+        },
+    ];
+    assert_eq!(check_variants(&motions, 3.0, &vessel, 11), 18 * 2);
 }

@@ -57,6 +57,7 @@ pub fn paper_case() -> Case {
             w: Shape::Zero,
         },
         fluid: None,
+        vessel: Default::default(),
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-10,
@@ -229,6 +230,7 @@ pub fn cable_case(
             },
         },
         fluid: None,
+        vessel: Default::default(),
         solver: solver_options(Method::Cvode, 0.1),
         output: Output {
             interval: 0.01,
@@ -391,6 +393,7 @@ pub fn fluid_case(
             w: Shape::Zero,
         },
         fluid,
+        vessel: Default::default(),
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-8,

@@ -16,11 +16,12 @@ pub trait Physics {
     fn tension(&self, t: f64, y: &[f64], xi: f64) -> f64;
     /// Number of elements `n` (nodes `0..=n`, node `k` at `xi = k/n`).
     fn elements(&self) -> usize;
-    /// Position `(x, y, z)` of `node` in the drum frame (`x` down) [m].
+    /// Position `(x, y, z)` of `node` (`x` down) [m], earth-fixed: the origin is the
+    /// sheave's mean position (with a fixed sheave, the sheave itself).
     fn node_position(&self, t: f64, y: &[f64], node: usize) -> [f64; 3];
     /// Total tension at `node` [N].
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64;
-    /// Velocity of the lower end in the drum frame [m/s].
+    /// Absolute velocity of the lower end (earth-fixed axes) [m/s].
     fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3];
 }
 
@@ -45,22 +46,32 @@ impl Physics for CableModel {
         self.layout().elements()
     }
 
-    /// `r = (x + u, v, w)` with `x = xi l` (docs/model.md section 2.1).
+    /// `r = D(t) + (x + u, v, w)` with `x = xi l` (docs/model.md sections 2.1, 5.4).
     fn node_position(&self, t: f64, y: &[f64], node: usize) -> [f64; 3] {
         let d = self.layout().nodal(&y[..self.layout().nq()], node);
         let xi = node as f64 / self.layout().elements() as f64;
-        [xi * self.motion().at(t).l + d[0], d[1], d[2]]
+        let sheave = self.vessel().at(t).d;
+        [
+            sheave.x + xi * self.motion().at(t).l + d[0],
+            sheave.y + d[1],
+            sheave.z + d[2],
+        ]
     }
 
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
         CableModel::node_tension(self, t, y, node)
     }
 
-    /// `V = l' e_x + d_t|_xi` at the lower end, where the transport term `beta d_xi`
+    /// `V = D' + l' e_x + d_t|_xi` at the lower end, where the transport term `beta d_xi`
     /// vanishes (the end moves with the material).
     fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3] {
         let nq = self.layout().nq();
         let p = self.layout().nodal(&y[nq..], self.layout().elements());
-        [self.motion().at(t).dl + p[0], p[1], p[2]]
+        let frame = self.vessel().at(t).dd;
+        [
+            frame.x + self.motion().at(t).dl + p[0],
+            frame.y + p[1],
+            frame.z + p[2],
+        ]
     }
 }

@@ -9,3 +9,4 @@ mod dynamics;
 mod frequencies;
 mod jacobian;
 mod static_init;
+mod vessel;

@@ -2,10 +2,8 @@
 //! differences of `R_p = M(q) p' + h(q, p)`, in 2-D and 3-D, with and without current,
 //! with a moving length and an end mass.
 
-use crate::support::{constant, fluid_case, residual, water, Stream};
-use drumline::config::{
-    Coefficients, Current, Dimension, EndCondition, Motion, Sinusoid, Strain, Vessel,
-};
+use crate::support::{constant, fluid_case, residual, water, wave, Stream};
+use drumline::config::{Coefficients, Current, Dimension, EndCondition, Motion, Strain, Vessel};
 use drumline::model::CableModel;
 use drumline::problem::{JacobianBlocks, SecondOrderProblem};
 
@@ -233,11 +231,6 @@ fn one_dimensional_with_current() {
 /// drag and its acceleration the added mass, both in the `C` and `K` blocks.
 #[test]
 fn with_vessel_motion() {
-    let wave = |amplitude: f64, period: f64, phase: f64| Sinusoid {
-        amplitude,
-        period,
-        phase,
-    };
     let vessel = Vessel {
         x: vec![wave(0.05, 0.3, 0.4)],
         y: vec![wave(0.1, 0.5, 1.0), wave(0.02, 0.2, 0.0)],

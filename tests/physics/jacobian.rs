@@ -145,11 +145,6 @@ fn jacobian_blocks_with_axial_damping_match_finite_differences() {
 /// excitation must not break them.
 #[test]
 fn jacobian_blocks_with_vessel_motion_match_finite_differences() {
-    let wave = |amplitude: f64, period: f64, phase: f64| Sinusoid {
-        amplitude,
-        period,
-        phase,
-    };
     let vessel = Vessel {
         x: vec![wave(0.02, 0.1, 0.4), wave(0.01, 0.07, 0.0)],
         y: vec![wave(0.03, 0.2, 1.0)],

@@ -508,3 +508,12 @@ pub fn stdout(o: &process::Output) -> String {
 pub fn json(path: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
+
+/// One vessel sinusoid `amplitude sin(2 pi t / period + phase)` (docs/model.md 5.4).
+pub fn wave(amplitude: f64, period: f64, phase: f64) -> Sinusoid {
+    Sinusoid {
+        amplitude,
+        period,
+        phase,
+    }
+}

@@ -114,6 +114,8 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
     };
     check_submerged(&cable, &end, fluid.as_ref())?;
 
+    let vessel = super::vessel::vessel(&root.section("vessel")?, model.dimension)?;
+
     let solver_s = root.section("solver")?;
     let mut solver = solver(&solver_s)?;
     // The BDF order policy (BENCHMARKS.md, "Defaults"): orders 3-5 are not A-stable and
@@ -137,6 +139,7 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
         model,
         initial,
         fluid,
+        vessel,
         solver,
         output,
     };

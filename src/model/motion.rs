@@ -17,6 +17,19 @@ pub struct AxialMotion {
     pub law: Motion,
 }
 
+/// `(1 - cos x) / x = sin(x/2) sinc(x/2)`, without the cancellation of `1 - cos x` nor the
+/// overflow of `v1 / omega` for a vanishing `omega` (`tests/case/fuzz.rs` found
+/// `omega = 1.4e-306`): `v1 (1 - cos(omega t)) / omega = v1 t (1 - cos x) / x`.
+fn one_minus_cos_over(x: f64) -> f64 {
+    let half = 0.5 * x;
+    if half.abs() < 1e-8 {
+        // sin(h) sin(h) / h = h (1 - h^2/3 + ...): h alone is exact to 1e-16.
+        half
+    } else {
+        half.sin() * (half.sin() / half)
+    }
+}
+
 impl AxialMotion {
     pub fn new(l0: f64, law: Motion) -> Self {
         Self { l0, law }
@@ -37,7 +50,7 @@ impl AxialMotion {
             Motion::Sinusoidal { v0, v1, omega } => {
                 let (s, c) = (omega * t).sin_cos();
                 AxialState {
-                    l: self.l0 + v0 * t + v1 / omega * (1.0 - c),
+                    l: self.l0 + v0 * t + v1 * t * one_minus_cos_over(omega * t),
                     dl: v0 + v1 * s,
                     ddl: omega * v1 * c,
                 }
@@ -110,6 +123,28 @@ impl AxialMotion {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn sinusoidal_length_is_finite_for_a_vanishing_frequency() {
+        use crate::config::Motion;
+        let law = Motion::Sinusoidal {
+            v0: 0.0,
+            v1: 1.0,
+            omega: 1.4e-306,
+        };
+        let s = super::AxialMotion::new(0.5, law).at(0.1);
+        // l = l0 + v1 t (omega t / 2) = l0 to all digits.
+        assert_eq!(s.l, 0.5);
+        // And the closed form away from zero: l0 + v1 (1 - cos(w t)) / w.
+        let law = Motion::Sinusoidal {
+            v0: 0.2,
+            v1: 0.3,
+            omega: 7.0,
+        };
+        let s = super::AxialMotion::new(0.5, law).at(0.4);
+        let exact = 0.5 + 0.2 * 0.4 + 0.3 * (1.0 - (7.0f64 * 0.4).cos()) / 7.0;
+        assert!((s.l - exact).abs() < 1e-15);
+    }
+
     use super::*;
 
     #[test]

@@ -286,16 +286,17 @@ impl AbsTolerance {
             AbsTolerance::Scaled(s) => rtol * s[c],
         }
     }
-}
 
-impl AbsTolerance {
     /// A value or scale that is not finite and positive, if any.
     pub fn first_invalid(self) -> Option<f64> {
-        let values = match self {
-            AbsTolerance::Value(v) => vec![v],
-            AbsTolerance::Scaled(s) => s.to_vec(),
+        let values = match &self {
+            AbsTolerance::Value(v) => std::slice::from_ref(v),
+            AbsTolerance::Scaled(s) => s.as_slice(),
         };
-        values.into_iter().find(|v| !(v.is_finite() && *v > 0.0))
+        values
+            .iter()
+            .copied()
+            .find(|v| !(v.is_finite() && *v > 0.0))
     }
 }
 

@@ -152,7 +152,7 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
 
 /// Replace the absolute tolerances the case did not set by the case's scales.
 fn resolve_tolerances(case: &mut Case) {
-    let scales = tolerance::derive(case, case.solver.rtol);
+    let scales = tolerance::derive(case);
     let solver = &mut case.solver;
     if let AbsTolerance::Scaled(_) = solver.atol_q {
         solver.atol_q = AbsTolerance::Scaled(scales.scale_q);

@@ -43,17 +43,13 @@ const STILL_SCALE_RATIO: f64 = 1e-9;
 /// Samples of the length history when it is not monotone.
 const LENGTH_SAMPLES: usize = 4096;
 
-/// The scales of one case and the tolerances they give.
+/// The scales of one case (the tolerances are `rtol` times these).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DerivedTolerances {
     /// `s_c` [m] for u, v, w.
     pub scale_q: [f64; 3],
     /// `s_c (omega_slow + |l'|max / l_min)` [m/s] for u, v, w.
     pub scale_p: [f64; 3],
-    /// `rtol * scale_q`.
-    pub atol_q: [f64; 3],
-    /// `rtol * scale_p`.
-    pub atol_p: [f64; 3],
     /// How each scale was found, one line each (for `drumline check`).
     pub reasons: Vec<String>,
 }
@@ -127,9 +123,9 @@ fn free_end_offset(f: f64, length: f64, h: f64, w: f64) -> f64 {
 /// The largest magnitude of each current component over the profile, and of the
 /// horizontal (normal to the hanging cable) speed.
 fn current_extremes(current: &Current) -> ([f64; 3], f64) {
-    let velocities: Vec<[f64; 3]> = match current {
-        Current::Uniform(u) => vec![*u],
-        Current::Profile { velocities, .. } => velocities.clone(),
+    let velocities = match current {
+        Current::Uniform(u) => std::slice::from_ref(u),
+        Current::Profile { velocities, .. } => velocities.as_slice(),
     };
     let mut comp = [0.0f64; 3];
     let mut normal = 0.0f64;
@@ -158,8 +154,8 @@ fn axial_amplitude(shape: &Shape, l0: f64) -> f64 {
     }
 }
 
-/// Derive the absolute tolerances of `case` for the relative tolerance `rtol`.
-pub fn derive(case: &Case, rtol: f64) -> DerivedTolerances {
+/// Derive the tolerance scales of `case`.
+pub fn derive(case: &Case) -> DerivedTolerances {
     let lengths = length_range(case.cable.length, case.motion, case.solver.t_end);
     let l = lengths.max;
     let rho = case.cable.mass_per_length;
@@ -246,12 +242,9 @@ pub fn derive(case: &Case, rtol: f64) -> DerivedTolerances {
         if held { "taut string" } else { "pendulum" },
         short(lengths.max_speed / lengths.min)
     ));
-    let scale_p = scale.map(|s| s * rate);
     DerivedTolerances {
         scale_q: scale,
-        scale_p,
-        atol_q: scale.map(|s| rtol * s),
-        atol_p: scale_p.map(|s| rtol * s),
+        scale_p: scale.map(|s| s * rate),
         reasons,
     }
 }
@@ -259,7 +252,7 @@ pub fn derive(case: &Case, rtol: f64) -> DerivedTolerances {
 /// What `drumline check` prints: the tolerances in force and, where derived, why.
 pub fn describe(case: &Case) -> String {
     let opts = &case.solver;
-    let d = derive(case, opts.rtol);
+    let d = derive(case);
     let mut out = format!("tolerances: solver.rtol = {}\n", short(opts.rtol));
     for (name, unit, atol) in [("atol_q", "m", opts.atol_q), ("atol_p", "m/s", opts.atol_p)] {
         let line = match atol {

@@ -1,0 +1,104 @@
+//! The explicit-against-implicit column of REPRODUCTION.md: for each of the paper's
+//! figures, every case file it draws (as the file stands: no `--set` overrides, so Fig. 3
+//! at its n = 16 and Fig. 13 over the file's 2 s) computed by RK45 and by an implicit method
+//! (`drumline compare CASE --methods rk45,ida`), the largest difference on the channels the
+//! figure draws relative to that channel's amplitude, and the summed wall times.
+//!
+//! ```sh
+//! cargo run --release --example explicit_implicit                  # rk45 against ida
+//! cargo run --release --example explicit_implicit -- cvode fig05   # another method, some figures
+//! ```
+//!
+//! Runs go one after another (the wall times are of a single run on an otherwise idle
+//! core) into `out/explicit-implicit/CASE/METHOD/`; one Markdown table row per figure.
+
+use drumline::case;
+use drumline::compare::Comparison;
+use drumline::config::Method;
+use drumline::figures::spec::{FIGURES, RUNS};
+use drumline::output::ProbeTable;
+use drumline::run::{run_case, RunError, RunOptions};
+use std::path::Path;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let implicit: Method = args
+        .first()
+        .map(|m| m.parse().unwrap_or_else(|e| panic!("{e}")))
+        .unwrap_or(Method::Ida);
+    let only: Vec<&str> = args.iter().skip(1).map(String::as_str).collect();
+    println!(
+        "| fig. | max \\|rk45 - {m}\\| / amplitude | wall rk45 / {m} [s] |",
+        m = implicit.name()
+    );
+    println!("|---|---|---|");
+    for figure in FIGURES {
+        if !only.is_empty() && !only.contains(&figure.id) {
+            continue;
+        }
+        let mut cases: Vec<(&str, &str)> = Vec::new(); // (case stem, run name)
+        for name in figure.runs() {
+            let spec = RUNS.iter().find(|r| r.name == name).expect("a run of RUNS");
+            if spec.set.iter().any(|s| !s.starts_with("solver.t_end"))
+                || cases.iter().any(|(c, _)| *c == spec.case)
+            {
+                continue; // a mesh or tuning variant: the case file as it stands only
+            }
+            cases.push((spec.case, name));
+        }
+        let (mut worst, mut at) = (0.0_f64, String::new());
+        let (mut wall_explicit, mut wall_implicit) = (0.0, 0.0);
+        for (stem, run_name) in cases {
+            let channels: Vec<&str> = figure
+                .panels
+                .iter()
+                .flat_map(|p| p.lines)
+                .filter(|l| RUNS.iter().any(|r| r.name == l.run && r.case == stem))
+                .map(|l| l.channel)
+                .collect();
+            let comparison = compare(stem, implicit);
+            wall_explicit += comparison.methods[0].wall_seconds;
+            wall_implicit += comparison.methods[1].wall_seconds;
+            for c in comparison
+                .channels
+                .iter()
+                .filter(|c| channels.contains(&c.channel.as_str()))
+            {
+                let relative = c.pairs[0].relative.unwrap_or(0.0);
+                if relative > worst {
+                    worst = relative;
+                    at = format!("{run_name} {}", c.channel);
+                }
+            }
+        }
+        println!(
+            "| {} | {worst:.2e} ({at}) | {wall_explicit:.2} / {wall_implicit:.2} |",
+            &figure.id[3..]
+        );
+    }
+}
+
+/// `drumline compare cases/paper/STEM.toml --methods rk45,IMPLICIT`.
+fn compare(stem: &str, implicit: Method) -> Comparison {
+    let path = Path::new("cases/paper").join(format!("{stem}.toml"));
+    let resolved = case::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let mut runs = Vec::new();
+    for method in [Method::Rk45, implicit] {
+        let mut c = resolved.clone();
+        c.solver.method = method;
+        let dir = Path::new("out/explicit-implicit")
+            .join(stem)
+            .join(method.name());
+        let summary = match run_case(&c, &dir, &RunOptions::default()) {
+            Ok(r) => r.summary,
+            Err(RunError::Failed { report, reason }) => {
+                eprintln!("{stem} {}: {reason}", method.name());
+                report.summary
+            }
+            Err(e) => panic!("{stem} {}: {e}", method.name()),
+        };
+        let table = ProbeTable::read(&dir.join("probes.csv")).expect("probes.csv");
+        runs.push((summary, table));
+    }
+    Comparison::new(&resolved.title, &runs)
+}

@@ -527,13 +527,30 @@ pub struct Vessel {
     pub x: Vec<Sinusoid>,
     pub y: Vec<Sinusoid>,
     pub z: Vec<Sinusoid>,
+    /// A recorded motion (`vessel.file`), added to the sinusoids.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub record: Option<VesselRecord>,
 }
 
 impl Vessel {
     /// Does the sheave move at all?
     pub fn moves(&self) -> bool {
-        !(self.x.is_empty() && self.y.is_empty() && self.z.is_empty())
+        !(self.x.is_empty() && self.y.is_empty() && self.z.is_empty()) || self.record.is_some()
     }
+}
+
+/// A recorded displacement of the sheave: samples at strictly increasing times covering
+/// the run, interpolated by a natural cubic spline (continuous `D`, `D'`, `D''`).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct VesselRecord {
+    /// The CSV file as the case names it (the samples below are its content, so a
+    /// checkpoint needs no file).
+    pub file: String,
+    /// Sample times [s].
+    pub t: Vec<f64>,
+    /// Displacements [m] of x, y, z at those times (empty: a column the file leaves out,
+    /// zero).
+    pub d: [Vec<f64>; 3],
 }
 
 #[cfg(test)]

@@ -7,6 +7,7 @@ use super::reader::{value_number, value_vector3, wrong_type, wrong_value_type, S
 use super::tolerance;
 use super::CaseError;
 use crate::config::*;
+use std::path::Path;
 use toml_edit::{TableLike, Value};
 
 // Ranges (see `ranges` for why the upper bounds exist).
@@ -61,7 +62,8 @@ fn required_number(s: &Section, name: &str, range: Range) -> Result<f64, CaseErr
     s.required(name, x)
 }
 
-pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
+/// The case of the document `root`; files it names (`vessel.file`) are relative to `base`.
+pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError> {
     let root = Section::root(root);
     let title = root.string("title")?.unwrap_or("").to_string();
 
@@ -114,8 +116,6 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
     };
     check_submerged(&cable, &end, fluid.as_ref())?;
 
-    let vessel = super::vessel::vessel(&root.section("vessel")?, model.dimension)?;
-
     let solver_s = root.section("solver")?;
     let mut solver = solver(&solver_s)?;
     // The BDF order policy (BENCHMARKS.md, "Defaults"): orders 3-5 are not A-stable and
@@ -125,6 +125,12 @@ pub(crate) fn case(root: &dyn TableLike) -> Result<Case, CaseError> {
         solver.max_order = DAMPED_MAX_ORDER;
     }
     let output = output(&root.section("output")?, solver.t_end)?;
+    let vessel = super::vessel::vessel(
+        &root.section("vessel")?,
+        model.dimension,
+        solver.t_end,
+        base,
+    )?;
 
     limits::check_length(cable.length, motion, min_length, solver.t_end)?;
 

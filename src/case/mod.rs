@@ -19,6 +19,7 @@ mod location;
 mod overrides;
 mod ranges;
 mod reader;
+mod record;
 mod schema;
 pub mod tolerance;
 mod vessel;
@@ -95,7 +96,8 @@ impl std::error::Error for CaseError {}
 pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CaseError::new("", format!("cannot read {}: {e}", path.display())))?;
-    parse(&text, overrides).map_err(|mut e| {
+    let base = path.parent().unwrap_or(Path::new(""));
+    parse_in(&text, overrides, base).map_err(|mut e| {
         if let Some(at) = &mut e.location {
             at.file = Some(path.display().to_string());
         } else if e.key.is_empty() {
@@ -111,15 +113,22 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
 /// (`model.elements=64`, `initial.v={shape="sine",amplitude=0.01}`; a bare word such
 /// as `motion.law=fixed` is read as a string). They are applied to the document before
 /// validation, so an overridden value is checked exactly like one in the file, and an
-/// unknown override key is refused like an unknown file key.
+/// unknown override key is refused like an unknown file key. A file the case names
+/// (`vessel.file`) is read relative to the working directory.
 pub fn parse(text: &str, overrides: &[String]) -> Result<Case, CaseError> {
+    parse_in(text, overrides, Path::new(""))
+}
+
+/// [`parse`], with the files the case names relative to `base` (as [`load`] reads them
+/// relative to the case file).
+pub fn parse_in(text: &str, overrides: &[String], base: &Path) -> Result<Case, CaseError> {
     let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| CaseError {
         location: e.span().map(|s| location::position(text, s.start)),
         ..CaseError::new("", format!("not valid TOML: {}", e.to_string().trim_end()))
     })?;
     let checked = overrides::apply(&mut doc, overrides)
         .and_then(|()| schema::check_keys(doc.as_table()))
-        .and_then(|()| build::case(doc.as_table()));
+        .and_then(|()| build::case(doc.as_table(), base));
     checked.map_err(|mut e| {
         if e.location.is_none() {
             e.location = location::of_key(text, &e.key, overrides);

@@ -91,7 +91,7 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("buoyancy"),
         ],
     ),
-    table("vessel", &[leaf("x"), leaf("y"), leaf("z")]),
+    table("vessel", &[leaf("x"), leaf("y"), leaf("z"), leaf("file")]),
     table(
         "solver",
         &[

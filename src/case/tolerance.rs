@@ -17,8 +17,13 @@
 //!   `f = 0.5 rho_f C_N d U^2` per length on a string under the static tension: midspan
 //!   `f L^2 / (8 Hbar)` with the lower end held, end offset
 //!   `Int_0^L f s / (H_end + w s) ds` with a free end);
+//!   and, with a moving sheave, the excursion `max |D_c|` of the sheave in that direction
+//!   (the cable lags behind the sheave by up to its whole excursion, relative to the frame
+//!   that moves with it);
 //! - axial `s_u`: the largest of the initial axial amplitude, the static stretch
-//!   `Hbar L / EA` and the geometric shortening `s_t^2 / L` of the largest transverse scale;
+//!   `Hbar L / EA`, the geometric shortening `s_t^2 / L` of the largest transverse scale
+//!   and, with a heaving sheave, the stretch it causes: `max |D_x|` with the lower end
+//!   held, the dynamic stretch `(m + rho L) max |D_x''| L / EA` with it free;
 //! - every scale is at least `1e-3` of the largest (an error below a thousandth of the
 //!   largest motion is irrelevant), and at least `1e-9 L` when nothing moves;
 //! - `omega_slow` is the slowest transverse natural frequency over the run (at the longest
@@ -35,6 +40,7 @@ use crate::config::{
 use crate::model::fluid::webster;
 use crate::model::motion::AxialMotion;
 use crate::model::prestress::submerged_masses;
+use crate::model::vessel::VesselMotion;
 
 /// Ratio of the smallest to the largest component scale.
 const SCALE_FLOOR_RATIO: f64 = 1e-3;
@@ -212,12 +218,38 @@ pub fn derive(case: &Case) -> DerivedTolerances {
             ));
         }
     }
+    let (excursion, acceleration) = VesselMotion::new(&case.vessel).extremes();
+    for c in 1..3 {
+        scale[c] = scale[c].max(excursion[c]);
+    }
     let transverse = scale[1].max(scale[2]);
     let stretch = hbar * l / case.cable.axial_stiffness;
     let geometric = transverse * transverse / l;
+    let heave = if held {
+        excursion[0]
+    } else {
+        (case.end.mass + rho * l) * acceleration[0] * l / case.cable.axial_stiffness
+    };
     scale[0] = axial_amplitude(&initial[0], case.cable.length)
         .max(stretch)
-        .max(geometric);
+        .max(geometric)
+        .max(heave);
+    if case.vessel.moves() {
+        reasons.push(format!(
+            "vessel: sheave excursion x {}, y {}, z {} m, heave acceleration {} m/s^2: \
+             stretch by the heave {} m; {}",
+            short(excursion[0]),
+            short(excursion[1]),
+            short(excursion[2]),
+            short(acceleration[0]),
+            short(heave),
+            if held {
+                "the excursion, lower end held"
+            } else {
+                "(m + rho L) a L / EA, free end"
+            }
+        ));
+    }
     reasons.push(format!(
         "axial: static stretch Hbar L / EA = {} m, geometric shortening s_t^2 / L = {} m",
         short(stretch),

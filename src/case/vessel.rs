@@ -1,20 +1,29 @@
 //! The `[vessel]` section: the prescribed displacement of the sheave, per component a sum
 //! of sinusoids `vessel.x = [{ amplitude = 2.0, period = 8.0, phase = 0.0 }, ...]`
-//! (docs/model.md section 5.4).
+//! (docs/model.md section 5.4), and `vessel.file`, a recorded motion (src/case/record.rs)
+//! added to them.
 
 use super::ranges::{check, Range};
 use super::reader::{value_number, wrong_type, wrong_value_type, Section};
 use super::CaseError;
 use crate::config::{Dimension, Sinusoid, Vessel};
+use std::path::Path;
 use toml_edit::{Item, Value};
 
 /// A heave beyond a kilometre is no ship's.
-const AMPLITUDE: Range = Range::magnitude(1e3, "m");
+const AMPLITUDE: Range = super::record::DISPLACEMENT;
 const PERIOD: Range = Range::positive(1e9, "s");
 const PHASE: Range = Range::magnitude(1e6, "rad");
 const KEYS: [&str; 3] = ["amplitude", "period", "phase"];
 
-pub(crate) fn vessel(s: &Section, dimension: Dimension) -> Result<Vessel, CaseError> {
+/// The `[vessel]` section of a run of `dimension` from 0 to `t_end`, with a record file
+/// relative to `base` (the case file's directory).
+pub(crate) fn vessel(
+    s: &Section,
+    dimension: Dimension,
+    t_end: f64,
+    base: &Path,
+) -> Result<Vessel, CaseError> {
     let mut out = [Vec::new(), Vec::new(), Vec::new()];
     for (c, name) in ["x", "y", "z"].into_iter().enumerate() {
         let Some(item) = s.item(name) else {
@@ -35,8 +44,18 @@ pub(crate) fn vessel(s: &Section, dimension: Dimension) -> Result<Vessel, CaseEr
         }
         out[c] = terms;
     }
+    let record = match s.string("file")? {
+        Some(file) => Some(super::record::read(
+            &s.key("file"),
+            file,
+            base,
+            dimension,
+            t_end,
+        )?),
+        None => None,
+    };
     let [x, y, z] = out;
-    Ok(Vessel { x, y, z })
+    Ok(Vessel { x, y, z, record })
 }
 
 /// An array of `{ amplitude, period, phase }` tables (inline or `[[vessel.x]]`).

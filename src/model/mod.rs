@@ -16,6 +16,7 @@ pub mod initial;
 pub mod layout;
 pub mod motion;
 pub mod prestress;
+pub mod spline;
 mod tension;
 pub mod vessel;
 

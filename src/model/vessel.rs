@@ -5,7 +5,11 @@
 //! and its acceleration `D''`: a base excitation (the inertial load `rho l Int N D''` on
 //! every node and `m D''` on the end mass), and the fluid sees the relative velocity
 //! `U_c - V - D'`. `D` depends on `t` only: no Jacobian block of its own.
+//!
+//! `D` is a sum of sinusoids per component plus, optionally, a recorded motion
+//! interpolated by a natural cubic spline ([`NaturalSpline`]).
 
+use super::spline::NaturalSpline;
 use crate::config::{Sinusoid, Vessel};
 use nalgebra::Vector3;
 use std::f64::consts::TAU;
@@ -21,18 +25,44 @@ pub struct VesselState {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct VesselMotion {
     components: [Vec<Sinusoid>; 3],
+    /// The recorded motion per component (`None`: not recorded).
+    recorded: [Option<NaturalSpline>; 3],
 }
 
 impl VesselMotion {
     pub fn new(vessel: &Vessel) -> Self {
+        let recorded = std::array::from_fn(|c| {
+            let r = vessel.record.as_ref()?;
+            (!r.d[c].is_empty()).then(|| NaturalSpline::new(&r.t, &r.d[c]))
+        });
         Self {
             components: [vessel.x.clone(), vessel.y.clone(), vessel.z.clone()],
+            recorded,
         }
     }
 
     /// Does the sheave move at all (otherwise every term is an exact zero)?
     pub fn moves(&self) -> bool {
-        self.components.iter().any(|c| !c.is_empty())
+        self.components.iter().any(|c| !c.is_empty()) || self.recorded.iter().any(Option::is_some)
+    }
+
+    /// Per component, bounds of `|D|` and `|D''|` over all time: `sum |A|` and
+    /// `sum |A| w^2` of the sinusoids plus the record's largest sample and curvature.
+    pub fn extremes(&self) -> ([f64; 3], [f64; 3]) {
+        let (mut d, mut ddd) = ([0.0; 3], [0.0; 3]);
+        for c in 0..3 {
+            for term in &self.components[c] {
+                let w = TAU / term.period;
+                d[c] += term.amplitude.abs();
+                ddd[c] += term.amplitude.abs() * w * w;
+            }
+            if let Some(spline) = &self.recorded[c] {
+                let (y, m) = spline.extremes();
+                d[c] += y;
+                ddd[c] += m;
+            }
+        }
+        (d, ddd)
     }
 
     /// `D(t) = sum A sin(w t + phase)`, `w = 2 pi / T`, and its derivatives.
@@ -45,6 +75,14 @@ impl VesselMotion {
                 s.d[c] += term.amplitude * sin;
                 s.dd[c] += term.amplitude * w * cos;
                 s.ddd[c] -= term.amplitude * w * w * sin;
+            }
+        }
+        for (c, spline) in self.recorded.iter().enumerate() {
+            if let Some(spline) = spline {
+                let (d, dd, ddd) = spline.at(t);
+                s.d[c] += d;
+                s.dd[c] += dd;
+                s.ddd[c] += ddd;
             }
         }
         s
@@ -77,6 +115,7 @@ mod tests {
                 period: 5.0,
                 phase: -1.0,
             }],
+            record: None,
         };
         let m = VesselMotion::new(&v);
         let (t, dt) = (3.7, 1e-4);

@@ -3,7 +3,8 @@
 //! Each file starts with `# expect: <substring of the message>`, then `# key: <dotted
 //! key>` (empty for whole-file errors) and optional `# set: key=value` overrides. Every
 //! file is one defect applied to `base.toml.ok`, which must itself be accepted, so each
-//! refusal is the file's own.
+//! refusal is the file's own. Files a case names (`vessel.file`: the `*.csv` beside them)
+//! are read relative to it, as `drumline` reads them.
 
 use drumline::case::{parse, CaseError, EXIT_BAD_INPUT};
 use std::path::{Path, PathBuf};
@@ -61,7 +62,7 @@ fn every_bad_case_is_refused_with_its_message_and_key() {
         let text = std::fs::read_to_string(path).unwrap();
         let want = header(path, &text);
         let name = path.file_name().unwrap().to_string_lossy();
-        match parse(&text, &want.sets) {
+        match drumline::case::load(path, &want.sets) {
             Ok(_) => failures.push(format!("{name}: accepted")),
             Err(e) => {
                 let shown = e.to_string();

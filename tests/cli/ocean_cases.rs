@@ -63,3 +63,60 @@ fn shortened_deploy_1000m_runs_and_starts_at_the_submerged_weight() {
     let l = *t.column("l").unwrap().last().unwrap();
     assert!((l - 60.0).abs() <= 1e-9 * 60.0, "{l}");
 }
+
+/// `heave-record.toml`: the sheave moves as its CSV record says (read relative to the case
+/// file, whatever the working directory). The winch load follows the quasi-static
+/// `N@0 = N_static - (m + rho L) D_x''`: the deviation is bounded by the first axial mode's
+/// dynamic amplification (period 0.58 s against wave periods above 4.5 s: `r^2 <= 0.017`)
+/// and the tangential drag of the cable dragged along at the heave speed,
+/// `0.5 rho_f C_T pi d max|D'|^2 L`. Moved into another directory without its record, the
+/// case is refused naming `vessel.file`.
+#[test]
+fn recorded_heave_drives_the_winch_load() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let case_path = ocean_dir().join("heave-record.toml");
+    let o = drumline(
+        &[
+            "run",
+            case_path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let table = ProbeTable::read(&out.join("probes.csv")).unwrap();
+    let case = drumline::case::load(&case_path, &[]).unwrap();
+    let motion = drumline::model::vessel::VesselMotion::new(&case.vessel);
+    let (m, rho, l, d, rho_f, ct) = (500.0, 1.1, 500.0, 0.0173, 1025.0, 0.008);
+    let (t, n0) = (table.column("t").unwrap(), table.column("N@0").unwrap());
+    let (mut worst, mut swing, mut accel, mut speed) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
+    for (&t, &n) in t.iter().zip(n0) {
+        let s = motion.at(t);
+        let quasi_static = n0[0] - (m + rho * l) * s.ddd.x;
+        worst = worst.max((n - quasi_static).abs());
+        swing = swing.max((n - n0[0]).abs());
+        accel = accel.max(s.ddd.x.abs());
+        speed = speed.max(s.dd.x.abs());
+    }
+    let inertial = (m + rho * l) * accel;
+    let bound = 0.017 * inertial + 0.5 * rho_f * ct * PI * d * speed * speed * l;
+    println!(
+        "recorded heave: max |D''| {accel:.3} m/s^2, N@0 swing {swing:.0} N, off the \
+         quasi-static by {worst:.0} N (bound {bound:.0} N)"
+    );
+    assert!(swing > 0.5 * inertial, "{swing} vs {inertial}");
+    assert!(worst < bound, "{worst} vs {bound}");
+
+    let moved = dir.path().join("heave-record.toml");
+    std::fs::copy(&case_path, &moved).unwrap();
+    let o = drumline(&["check", moved.to_str().unwrap()], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("`vessel.file`: cannot read"),
+        "{}",
+        stderr(&o)
+    );
+}

@@ -235,6 +235,7 @@ fn with_vessel_motion() {
         x: vec![wave(0.05, 0.3, 0.4)],
         y: vec![wave(0.1, 0.5, 1.0), wave(0.02, 0.2, 0.0)],
         z: vec![wave(0.05, 0.4, -0.5)],
+        record: None,
     };
     for coefficients in [Coefficients::Webster, constant(1.2, 0.02, 1.0)] {
         check_with_vessel(

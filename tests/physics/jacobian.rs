@@ -149,6 +149,7 @@ fn jacobian_blocks_with_vessel_motion_match_finite_differences() {
         x: vec![wave(0.02, 0.1, 0.4), wave(0.01, 0.07, 0.0)],
         y: vec![wave(0.03, 0.2, 1.0)],
         z: vec![wave(0.01, 0.05, -0.5)],
+        record: None,
     };
     let motions = [
         Motion::Fixed,

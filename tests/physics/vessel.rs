@@ -130,6 +130,63 @@ fn heave_away_from_resonance_matches_the_sdof() {
     assert!((ground / HEAVE - 1.0 / (1.0 - r * r)).abs() < EPS);
 }
 
+/// The same heave given as a record (`vessel.file`): `D = A sin(w t)` sampled `N = 50` times
+/// per period (`theta = w h = 2 pi / N`) and interpolated by the natural cubic spline (its
+/// natural ends are exact here: `D'' = 0` at both ends of whole periods). On a uniform grid
+/// the spline's knot curvatures of a sinusoid are `m_k = g D''(t_k)` with
+/// `g = 6 (2 - 2 cos theta) / (theta^2 (4 + 2 cos theta)) = 1 + theta^2/12 + ...`, linearly
+/// interpolated between knots, which averages `sin` over an interval by
+/// `(theta/2) / tan(theta/2) = 1 - theta^2/12 - ...`: the smooth part of the forcing is
+/// `D''` times `1 - theta^4/180 + O(theta^6)`, so it changes the response `|u_e| <= amp (1 + r)`
+/// by that share. The rest is a ripple of at most `theta^2/8` of `A w^2` at the sampling
+/// frequency `N w` and above, far above resonance: forced response (and the free one it
+/// starts) at most `beta (theta^2/8) A w^2 / (N w)^2` each, i.e. `(theta^2/8) (1 - r^2) /
+/// (r N)^2` of `amp`. Mesh and model errors are the same in both runs; the solver's
+/// (RK45, `rtol = 1e-9`) allowance is `100 rtol` of `amp`.
+#[test]
+fn a_recorded_heave_drives_the_cable_like_the_sinusoid_it_samples() {
+    let probe = CableModel::new(&heave_case(1.0, 1.0)).unwrap();
+    let (wn, beta) = sdof(&probe);
+    let r = 0.5;
+    let w = r * wn;
+    let t_end = 5.0 * 2.0 * PI / w;
+    let sine = heave_case(w, t_end);
+    let samples = 50 * 5;
+    let h = t_end / samples as f64;
+    let t: Vec<f64> = (0..=samples).map(|k| k as f64 * h).collect();
+    let mut recorded = sine.clone();
+    recorded.vessel.x.clear();
+    recorded.vessel.record = Some(VesselRecord {
+        file: "sampled.csv".into(),
+        d: [
+            t.iter().map(|t| HEAVE * (w * t).sin()).collect(),
+            vec![],
+            vec![],
+        ],
+        t,
+    });
+    let dt = t_end / 1000.0;
+    let ((_, a), (_, b)) = (run(&sine, dt), run(&recorded, dt));
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let amp = beta * HEAVE * r * r / (1.0 - r * r);
+    let theta = h * w;
+    let smooth = (1.0 + r) * theta.powi(4) / 180.0;
+    let ripple = 2.0 * theta * theta / 8.0 * (1.0 - r * r) / (r * 50.0).powi(2);
+    let bound = amp * (smooth + ripple + 100.0 * 1e-9);
+    println!(
+        "recorded heave, h w = {theta:.4}: worst difference {:.3e} of the amplitude, bound \
+         {:.3e} (smooth {smooth:.2e}, ripple {ripple:.2e})",
+        worst / amp,
+        bound / amp
+    );
+    assert!(worst < bound, "{worst:e} vs {bound:e}");
+    assert!(worst > 0.0, "the record was not used");
+}
+
 #[test]
 fn heave_at_resonance_grows_linearly() {
     let probe = CableModel::new(&heave_case(1.0, 1.0)).unwrap();

@@ -178,3 +178,43 @@ fn ocean_deployment_scales_follow_the_rule() {
     // Six orders of magnitude above the laboratory string's: what a fixed atol ignores.
     assert!(q[1] > 1e3 * 0.005);
 }
+
+/// A moving sheave: the transverse scales include its excursion (the hanging cable lags
+/// behind it by up to all of it); the axial scale the stretch its heave causes, the
+/// excursion itself with the lower end held, the dynamic stretch `(m + rho L) a L / EA`
+/// with it free, where `a = sum A w^2` bounds the heave acceleration.
+#[test]
+fn vessel_motion_scales_follow_the_rule() {
+    // heave-600s (heave 2 m / 8 s + 0.5 m / 11 s, free 500 kg end) with a sway added.
+    let text = std::fs::read_to_string("cases/ocean/heave-600s.toml").unwrap();
+    let sway = "vessel.y=[{ amplitude = 0.3, period = 9.0, phase = 1.0 }]".to_string();
+    let free = parse(&text, std::slice::from_ref(&sway)).unwrap();
+    let (q, _) = scales(&free);
+    let accel = 2.0 * (std::f64::consts::TAU / 8.0_f64).powi(2)
+        + 0.5 * (std::f64::consts::TAU / 11.0_f64).powi(2);
+    let (m, rho, l, ea) = (500.0, 1.1, 500.0, 4.0e7);
+    let dynamic = (m + rho * l) * accel * l / ea;
+    let hbar_stretch = {
+        // Submerged weights: the axial scale keeps the larger static stretch.
+        let w = (rho - 1025.0 * std::f64::consts::PI * 0.0173_f64.powi(2) / 4.0) * 9.81;
+        (m * 9.81 + 0.5 * w * l) * l / ea
+    };
+    assert!(close(q[1], 0.3), "v scale {}", q[1]);
+    assert!(close(q[2], 1e-3 * 0.3), "w scale {}", q[2]);
+    assert!(dynamic < hbar_stretch && close(q[0], hbar_stretch), "{q:?}");
+    // The dynamic stretch is below the static one unless the heave acceleration beats the
+    // submerged weight's: a nearly neutral body (0.48 m^3 displaces 492 kg) under a short,
+    // steep heave (2 m at 3 s: 8.8 m/s^2).
+    let steep = [
+        sway.clone(),
+        "end.volume=0.48".into(),
+        "vessel.x=[{ amplitude = 2.0, period = 3.0 }]".into(),
+    ];
+    let (q, _) = scales(&parse(&text, &steep).unwrap());
+    let dynamic = (m + rho * l) * 2.0 * (std::f64::consts::TAU / 3.0_f64).powi(2) * l / ea;
+    assert!(close(q[0], dynamic), "{} vs {dynamic}", q[0]);
+    // A held lower end is stretched by the whole heave excursion.
+    let held = parse(&text, &[sway, "end.condition=\"fixed\"".into()]).unwrap();
+    let (q, _) = scales(&held);
+    assert!(close(q[0], 2.5), "{}", q[0]);
+}

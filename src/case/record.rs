@@ -1,0 +1,248 @@
+//! `vessel.file`: a recorded motion of the sheave, a CSV file of samples
+//!
+//! ```text
+//! # any comment lines (the record's source)
+//! t,x,y,z
+//! 0.0,0.0,0.0,0.0
+//! 0.5,0.21,0.02,0.0
+//! ```
+//!
+//! with the times [s] in column `t` and the displacements [m] in any of `x` (down), `y`,
+//! `z`, in any order (a column left out is zero). Refused, naming the file's line: a
+//! missing or unknown column, a field that is not a number, a non-finite or repeated or
+//! decreasing time, a displacement beyond the accepted magnitude, a column for a
+//! component the model does not have (unless all zero), fewer than two samples, and
+//! samples that do not cover the run `[0, solver.t_end]` (the spline would extrapolate).
+
+use super::ranges::{check, short, Range};
+use super::CaseError;
+use crate::config::{Dimension, VesselRecord};
+use std::path::Path;
+
+/// As for the sinusoids' amplitudes (src/case/vessel.rs).
+pub(crate) const DISPLACEMENT: Range = Range::magnitude(1e3, "m");
+const COLUMNS: [&str; 4] = ["t", "x", "y", "z"];
+
+/// Read and check the record `file` (relative to `base`, the case file's directory) for a
+/// run of `dimension` from 0 to `t_end`; every refusal names `key`.
+pub(crate) fn read(
+    key: &str,
+    file: &str,
+    base: &Path,
+    dimension: Dimension,
+    t_end: f64,
+) -> Result<VesselRecord, CaseError> {
+    let path = base.join(file);
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| CaseError::new(key, format!("cannot read {shown}: {e}")))?;
+    let refuse =
+        |line: usize, why: String| CaseError::new(key, format!("{shown} line {line}: {why}"));
+
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.trim()))
+        .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
+    let Some((header_line, header)) = lines.next() else {
+        return Err(CaseError::new(
+            key,
+            format!("{shown} has no header line `t,x,y,z` and no samples"),
+        ));
+    };
+    let columns = header_columns(header).map_err(|why| refuse(header_line, why))?;
+
+    let mut record = VesselRecord {
+        file: file.to_string(),
+        t: Vec::new(),
+        d: Default::default(),
+    };
+    let mut last_line = header_line;
+    for (line, row) in lines {
+        let fields: Vec<&str> = row.split(',').map(str::trim).collect();
+        if fields.len() != columns.len() {
+            return Err(refuse(
+                line,
+                format!(
+                    "{} fields, the header `{header}` has {}",
+                    fields.len(),
+                    columns.len()
+                ),
+            ));
+        }
+        for (&c, field) in columns.iter().zip(&fields) {
+            let name = COLUMNS[c];
+            let value: f64 = field.parse().map_err(|_| {
+                refuse(
+                    line,
+                    format!("`{field}` in column `{name}` is not a number"),
+                )
+            })?;
+            if c == 0 {
+                if !value.is_finite() {
+                    return Err(refuse(line, format!("the time t = {value} is not finite")));
+                }
+                if let Some(&previous) = record.t.last() {
+                    if value <= previous {
+                        return Err(refuse(
+                            line,
+                            format!(
+                                "t = {} s does not follow t = {} s of line {last_line}: the \
+                                 times must increase strictly (sort the file, drop repeated \
+                                 times)",
+                                short(value),
+                                short(previous)
+                            ),
+                        ));
+                    }
+                }
+                record.t.push(value);
+            } else {
+                let d = check(name, value, DISPLACEMENT)
+                    .map_err(|e| refuse(line, format!("{name}: {}", e.reason)))?;
+                record.d[c - 1].push(d);
+            }
+        }
+        last_line = line;
+    }
+
+    let n = record.t.len();
+    if n < 2 {
+        return Err(CaseError::new(
+            key,
+            format!("{shown} has {n} sample(s): at least two are needed to interpolate"),
+        ));
+    }
+    let (first, last) = (record.t[0], record.t[n - 1]);
+    if first > 0.0 || last < t_end {
+        return Err(CaseError::new(
+            key,
+            format!(
+                "{shown} covers t = {} ... {} s, the run needs 0 ... {} s (solver.t_end): \
+                 extend the record or shorten the run",
+                short(first),
+                short(last),
+                short(t_end)
+            ),
+        ));
+    }
+    for c in 0..3 {
+        if !dimension.components().contains(&c) && record.d[c].iter().any(|&d| d != 0.0) {
+            return Err(CaseError::new(
+                key,
+                format!(
+                    "{shown}: column `{}` moves the sheave along a direction the model does \
+                     not have (`{}`, model.dimension = {}): drop the column or zero it",
+                    COLUMNS[c + 1],
+                    ["u", "v", "w"][c],
+                    dimension.components().len()
+                ),
+            ));
+        }
+    }
+    Ok(record)
+}
+
+/// The column index (0 = t, 1-3 = x, y, z) of each header field.
+fn header_columns(header: &str) -> Result<Vec<usize>, String> {
+    let mut columns = Vec::new();
+    for name in header.split(',').map(str::trim) {
+        let Some(c) = COLUMNS.iter().position(|&k| k == name) else {
+            return Err(format!(
+                "unknown column `{name}` in the header `{header}`: the columns are t [s] \
+                 and any of x, y, z [m]"
+            ));
+        };
+        if columns.contains(&c) {
+            return Err(format!("column `{name}` appears twice in the header"));
+        }
+        columns.push(c);
+    }
+    if !columns.contains(&0) {
+        return Err(format!("the header `{header}` has no time column `t`"));
+    }
+    if columns.len() < 2 {
+        return Err(format!(
+            "the header `{header}` has no displacement column (x, y or z)"
+        ));
+    }
+    Ok(columns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read_text(text: &str, dimension: Dimension, t_end: f64) -> Result<VesselRecord, String> {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("heave.csv"), text).unwrap();
+        read("vessel.file", "heave.csv", dir.path(), dimension, t_end).map_err(|e| e.reason)
+    }
+
+    #[test]
+    fn reads_columns_in_any_order_with_comments() {
+        let r = read_text(
+            "# source: a test\n z , t,x\n0,0,0.5\n\n0.1,1.0,-0.5\n# end\n0,2,0\n",
+            Dimension::Three,
+            2.0,
+        )
+        .unwrap();
+        assert_eq!(r.t, [0.0, 1.0, 2.0]);
+        assert_eq!(r.d[0], [0.5, -0.5, 0.0]);
+        assert!(r.d[1].is_empty());
+        assert_eq!(r.d[2], [0.0, 0.1, 0.0]);
+    }
+
+    #[test]
+    fn refusals_name_the_line_and_the_reason() {
+        let cases = [
+            (
+                "t,x\n0,0\n1,0\n1,0\n",
+                "line 4: t = 1 s does not follow t = 1 s of line 3",
+            ),
+            (
+                "t,x\n0,0\n2,0\n1,0\n",
+                "line 4: t = 1 s does not follow t = 2 s",
+            ),
+            (
+                "t,x\n0,0\nNaN,0\n",
+                "line 3: the time t = NaN is not finite",
+            ),
+            (
+                "t,x\n0,0\ninf,0\n",
+                "line 3: the time t = inf is not finite",
+            ),
+            ("t,x\n0,0\n1,nan\n", "line 3: x: must be a number, got NaN"),
+            (
+                "t,x\n0,0\n1,2e3\n",
+                "line 3: x: 2000 m is outside the accepted range",
+            ),
+            (
+                "t,x\n0,0\n1,abc\n",
+                "line 3: `abc` in column `x` is not a number",
+            ),
+            ("t,x\n0,0\n1\n", "line 3: 1 fields, the header `t,x` has 2"),
+            ("t,heave\n", "line 1: unknown column `heave`"),
+            ("x,y\n", "has no time column `t`"),
+            ("t\n", "has no displacement column"),
+            ("t,x,x\n", "column `x` appears twice"),
+            ("# only a comment\n", "has no header line"),
+            ("t,x\n0,0\n", "has 1 sample(s)"),
+            (
+                "t,x\n0.5,0\n3,0\n",
+                "covers t = 0.5 ... 3 s, the run needs 0 ... 2 s",
+            ),
+            (
+                "t,x\n0,0\n1.5,0\n",
+                "covers t = 0 ... 1.5 s, the run needs 0 ... 2 s",
+            ),
+        ];
+        for (text, want) in cases {
+            let got = read_text(text, Dimension::Three, 2.0).unwrap_err();
+            assert!(got.contains(want), "{text:?}: {got:?} lacks {want:?}");
+        }
+        let got = read_text("t,x,z\n0,0,0\n2,0,0.1\n", Dimension::Two, 2.0).unwrap_err();
+        assert!(got.contains("column `z` moves the sheave"), "{got}");
+        read_text("t,x,z\n0,0,0\n2,1,0\n", Dimension::Two, 2.0).expect("a zero z column is fine");
+    }
+}

@@ -172,9 +172,10 @@ impl Convergence {
         for c in &self.channels {
             let _ = writeln!(
                 s,
-                "\n{} (amplitude {:.4e} m on n = {})",
+                "\n{} (amplitude {:.4e} {} on n = {})",
                 c.channel,
                 c.amplitude,
+                crate::output::Channel::parse(&c.channel).unit(),
                 self.elements.last().unwrap_or(&0)
             );
             let _ = writeln!(

@@ -4,7 +4,8 @@ use drumline::converge::Convergence;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn converge(case: &str, set: &[&str], elements: &str, out: &Path) -> Convergence {
+/// `drumline converge CASE --elements ELEMENTS --set ...` into `out`, its study.
+pub(crate) fn converge(case: &str, set: &[&str], elements: &str, out: &Path) -> Convergence {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("cases/paper/{case}.toml"));
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_drumline"));
     cmd.args(["converge", "--quiet", "--elements", elements, "--out"])

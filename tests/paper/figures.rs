@@ -9,6 +9,7 @@
 //! `drumline modes` are marked `modes/CASE/KIND/K` and checked against the modes of that
 //! case file.
 
+use drumline::converge::Convergence;
 use drumline::figures::{self, batch, claims, spec};
 use drumline::modes::{self, ModeKind};
 use std::collections::HashMap;
@@ -127,29 +128,105 @@ fn scale(unit: &str) -> f64 {
     match unit {
         "mm" | "ms" => 1e3,
         "µm" => 1e6,
+        "%" => 1e2,
         _ => 1.0,
     }
 }
 
+/// `modes/CASE[@key=value]/KIND/K[/continuum]`: the `K`-th mode of a kind of the case
+/// file (with one override), or its continuum value.
 fn modes_value(key: &str) -> f64 {
-    // modes/CASE/KIND/K
     let parts: Vec<&str> = key.split('/').collect();
-    let [_, case, kind, k] = parts.as_slice() else {
-        panic!("bad modes key {key}");
+    let (case, kind, k, continuum) = match parts.as_slice() {
+        [_, case, kind, k] => (*case, *kind, *k, false),
+        [_, case, kind, k, "continuum"] => (*case, *kind, *k, true),
+        _ => panic!("bad modes key {key}"),
     };
-    let c = drumline::case::load(&repo().join(format!("cases/paper/{case}.toml")), &[]).unwrap();
+    let (case, sets) = match case.split_once('@') {
+        Some((case, set)) => (case, vec![set.to_string()]),
+        None => (case, vec![]),
+    };
+    let c = drumline::case::load(&repo().join(format!("cases/paper/{case}.toml")), &sets).unwrap();
     let m = modes::compute(&c, 60).unwrap();
-    let kind = if *kind == "axial" {
+    let kind = if kind == "axial" {
         ModeKind::Axial
     } else {
         ModeKind::Transverse
     };
     let k: usize = k.parse().unwrap();
-    m.modes
+    let mode = m
+        .modes
         .iter()
         .find(|m| m.kind == kind && m.order == k)
-        .unwrap_or_else(|| panic!("{key}: no such mode"))
-        .frequency_hz
+        .unwrap_or_else(|| panic!("{key}: no such mode"));
+    if continuum {
+        mode.continuum_hz
+            .unwrap_or_else(|| panic!("{key}: no closed form"))
+    } else {
+        mode.frequency_hz
+    }
+}
+
+/// The convergence studies REPRODUCTION.md quotes (`drumline converge` with n = 4 ... 64
+/// on the midpoint `v@0.5`), by name: the case file and its overrides.
+const STUDIES: &[(&str, &str, &[&str])] = &[
+    ("fig03", "fig03_convergence", &[]),
+    ("fig04_1d_0.1s", "fig04_1d", &["solver.t_end=0.1"]),
+    ("fig05_1d", "fig05_1d", &[]),
+    (
+        "fig06_fixed_x",
+        "fig06_payout_nonlinear_constant",
+        &[
+            "model.dimension=1",
+            "model.strain=\"linear\"",
+            "initial.rate=\"fixed-x\"",
+        ],
+    ),
+    (
+        "fig06_fixed_node",
+        "fig06_payout_nonlinear_constant",
+        &[
+            "model.dimension=1",
+            "model.strain=\"linear\"",
+            "initial.rate=\"fixed-node\"",
+        ],
+    ),
+];
+
+/// `converge/STUDY/QUANTITY/K`: of the study's `v@0.5`, `rel` the largest difference of
+/// mesh `K` (0 = n = 4) from the finest relative to the amplitude, `order` the `K`-th
+/// observed order, `f` the dominant frequency [Hz] of mesh `K`.
+fn converge_value(key: &str) -> f64 {
+    static STUDIED: OnceLock<HashMap<&'static str, Convergence>> = OnceLock::new();
+    let studied = STUDIED.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        STUDIES
+            .iter()
+            .map(|&(name, case, set)| {
+                let out = dir.path().join(name);
+                (
+                    name,
+                    super::converge::converge(case, set, "4,8,16,32,64", &out),
+                )
+            })
+            .collect()
+    });
+    let parts: Vec<&str> = key.split('/').collect();
+    let [_, study, quantity, k] = parts.as_slice() else {
+        panic!("bad converge key {key}");
+    };
+    let c = studied
+        .get(study)
+        .unwrap_or_else(|| panic!("{key}: no study {study} in STUDIES"));
+    let ch = c.channels.iter().find(|c| c.channel == "v@0.5").unwrap();
+    let k: usize = k.parse().unwrap();
+    match *quantity {
+        "rel" => ch.relative[k],
+        "order" => ch.observed_order[k],
+        "f" => ch.frequency_hz[k],
+        _ => panic!("{key}: unknown quantity {quantity}"),
+    }
+    .unwrap_or_else(|| panic!("{key}: not measured"))
 }
 
 #[test]
@@ -168,6 +245,8 @@ fn every_number_quoted_in_reproduction_md_is_measured() {
             } else {
                 f
             }
+        } else if key.starts_with("converge/") {
+            converge_value(key)
         } else {
             claims::value(claims, key).unwrap_or_else(|| panic!("no claim {key}"))
         } * scale(unit);

@@ -1,6 +1,7 @@
 //! `drumline converge`: the observed order on cases whose order is known.
 
 use drumline::converge::Convergence;
+use drumline::output::ProbeTable;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -90,9 +91,11 @@ fn moving_end_fixed_x_rates_lose_an_order_fixed_node_rates_keep_two() {
 
 #[test]
 fn the_non_linear_1d_model_at_b_005_does_not_converge() {
-    // Fig. 5's 1-D model steepens into shocks within ~10-15 ms: refining the mesh keeps
-    // changing the waveform (observed order well below 1), while the same model at
-    // b = 0.005 m (Fig. 4) converges at second order. The frequency still agrees to 1 %.
+    // Fig. 5's 1-D model steepens into shocks: the midpoint responses of n = 16 and 32
+    // part from n = 64 by more than 5 % of the amplitude abruptly, both at t = 30 ms
+    // (REPRODUCTION.md, to the millisecond), and refining the mesh keeps changing the
+    // waveform (observed order well below 1), while the same model at b = 0.005 m (Fig. 4)
+    // converges at second order. The frequency still agrees to 1 %.
     let dir = tempfile::tempdir().unwrap();
     let set = ["solver.t_end=0.1"];
     let shock = converge("fig05_1d", &set, "16,32,64", &dir.path().join("b05"));
@@ -109,6 +112,24 @@ fn the_non_linear_1d_model_at_b_005_does_not_converge() {
     assert!(ch.relative[1].unwrap() > 0.05, "{:?}", ch.relative);
     let f: Vec<f64> = ch.frequency_hz.iter().map(|f| f.unwrap()).collect();
     assert!((f[0] - f[2]).abs() < 0.01 * f[2], "{f:?}");
+    let midpoint = |n: usize| {
+        let t = ProbeTable::read(&dir.path().join(format!("b05/n{n}/probes.csv"))).unwrap();
+        (
+            t.column("t").unwrap().to_vec(),
+            t.column("v@0.5").unwrap().to_vec(),
+        )
+    };
+    let (t, fine) = midpoint(64);
+    for n in [16, 32] {
+        let (_, v) = midpoint(n);
+        let parting = t
+            .iter()
+            .zip(v.iter().zip(&fine))
+            .find(|(_, (a, b))| (*a - *b).abs() > 0.05 * ch.amplitude)
+            .map(|(t, _)| *t)
+            .unwrap();
+        assert!((parting * 1e3 - 30.0).abs() <= 0.5, "n = {n}: {parting} s");
+    }
 }
 
 #[test]

@@ -3,4 +3,5 @@
 
 mod converge;
 mod figures;
+mod fixed_depth;
 mod modes;

@@ -191,6 +191,18 @@ const STUDIES: &[(&str, &str, &[&str])] = &[
             "initial.rate=\"fixed-node\"",
         ],
     ),
+    ("fig11_out_fixed_x", "fig11_payout", &[]),
+    (
+        "fig11_out_fixed_node",
+        "fig11_payout",
+        &["initial.rate=\"fixed-node\""],
+    ),
+    ("fig11_in_fixed_x", "fig11_retract", &[]),
+    (
+        "fig11_in_fixed_node",
+        "fig11_retract",
+        &["initial.rate=\"fixed-node\""],
+    ),
 ];
 
 /// `converge/STUDY/QUANTITY/K`: of the study's `v@0.5`, `rel` the largest difference of

@@ -266,6 +266,9 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 .map_err(|e| bad_input(format!("cannot print the case: {e}")))?;
             println!("{json}");
             eprint!("{}", case::tolerance::describe(&resolved));
+            if let Some(record) = &resolved.vessel.record {
+                eprint!("{}", case::describe_record(record));
+            }
             Ok(())
         }
         Command::Compare {

@@ -29,6 +29,7 @@ use std::path::Path;
 use toml_edit::DocumentMut;
 
 pub use limits::MEMORY_LIMIT_BYTES;
+pub use record::describe as describe_record;
 
 /// Process exit status for a refused case (bad input).
 pub const EXIT_BAD_INPUT: i32 = 2;

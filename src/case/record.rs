@@ -143,6 +143,31 @@ pub(crate) fn read(
     Ok(record)
 }
 
+/// One line for `drumline check`: what the record holds.
+pub fn describe(record: &VesselRecord) -> String {
+    let t = &record.t;
+    let (mut dt_min, mut dt_max) = (f64::INFINITY, 0.0_f64);
+    for w in t.windows(2) {
+        dt_min = dt_min.min(w[1] - w[0]);
+        dt_max = dt_max.max(w[1] - w[0]);
+    }
+    let mut out = format!(
+        "vessel.file = {}: {} samples, t = {} ... {} s, spacing {} ... {} s",
+        record.file,
+        t.len(),
+        short(t[0]),
+        short(t[t.len() - 1]),
+        short(dt_min),
+        short(dt_max)
+    );
+    for (c, d) in record.d.iter().enumerate().filter(|(_, d)| !d.is_empty()) {
+        let largest = d.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        out.push_str(&format!(", max |{}| {} m", COLUMNS[c + 1], short(largest)));
+    }
+    out.push('\n');
+    out
+}
+
 /// The column index (0 = t, 1-3 = x, y, z) of each header field.
 fn header_columns(header: &str) -> Result<Vec<usize>, String> {
     let mut columns = Vec::new();

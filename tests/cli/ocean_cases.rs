@@ -110,6 +110,14 @@ fn recorded_heave_drives_the_winch_load() {
     assert!(swing > 0.5 * inertial, "{swing} vs {inertial}");
     assert!(worst < bound, "{worst} vs {bound}");
 
+    // `check` says what the record holds: 300 s at 4 Hz.
+    let o = drumline(&["check", case_path.to_str().unwrap()], dir.path());
+    assert!(
+        stderr(&o).contains("vessel.file = heave-record.csv: 1201 samples, t = 0 ... 300 s"),
+        "{}",
+        stderr(&o)
+    );
+
     let moved = dir.path().join("heave-record.toml");
     std::fs::copy(&case_path, &moved).unwrap();
     let o = drumline(&["check", moved.to_str().unwrap()], dir.path());

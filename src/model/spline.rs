@@ -60,6 +60,10 @@ impl NaturalSpline {
 
     /// `(S, S', S'')` at `t`.
     pub fn at(&self, t: f64) -> (f64, f64, f64) {
+        if t.is_nan() {
+            // No interval holds it; a NaN forcing lets the integrator fail as for any NaN.
+            return (f64::NAN, f64::NAN, f64::NAN);
+        }
         let n = self.t.len();
         let (first, last) = (self.t[0], self.t[n - 1]);
         if t <= first || t >= last {
@@ -107,6 +111,7 @@ mod tests {
             assert!((v - (2.0 - 3.0 * x)).abs() < 1e-14, "{x}");
             assert!((d + 3.0).abs() < 1e-14 && dd.abs() < 1e-14, "{x}");
         }
+        assert!(s.at(f64::NAN).0.is_nan());
     }
 
     /// Continuity at every knot and at the ends: the left and right limits of `S`, `S'`,

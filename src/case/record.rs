@@ -64,7 +64,7 @@ pub(crate) fn read(
             return Err(refuse(
                 line,
                 format!(
-                    "{} fields, the header `{header}` has {}",
+                    "{} field(s), but the header `{header}` names {} columns",
                     fields.len(),
                     columns.len()
                 ),
@@ -246,7 +246,10 @@ mod tests {
                 "t,x\n0,0\n1,abc\n",
                 "line 3: `abc` in column `x` is not a number",
             ),
-            ("t,x\n0,0\n1\n", "line 3: 1 fields, the header `t,x` has 2"),
+            (
+                "t,x\n0,0\n1\n",
+                "line 3: 1 field(s), but the header `t,x` names 2 columns",
+            ),
             ("t,heave\n", "line 1: unknown column `heave`"),
             ("x,y\n", "has no time column `t`"),
             ("t\n", "has no displacement column"),

@@ -26,12 +26,14 @@ use drumline::solver::{integrator_for, Integrator, Recorder, Stats};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// A case of the set, its reference method and relative tolerance, and whether RK45 is
-/// slow on it (axial stability limit).
+/// A case of the set, its reference method and relative tolerance, whether RK45 is
+/// slow on it (axial stability limit), and a shorter duration where the case file's has no
+/// converged reference.
 struct BenchCase {
     file: &'static str,
     reference: (Method, f64),
     rk45_slow: bool,
+    t_end: Option<f64>,
 }
 
 const REFERENCES: &[BenchCase] = &[
@@ -39,41 +41,51 @@ const REFERENCES: &[BenchCase] = &[
         file: "cases/paper/fig06_payout_nonlinear_gravity.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: false,
+        t_end: None,
     },
     BenchCase {
         file: "cases/paper/fig09_payout.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: false,
+        t_end: None,
     },
     BenchCase {
         file: "cases/paper/fig10_current_z.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: false,
+        t_end: None,
     },
     BenchCase {
         file: "cases/paper/fig13_nonlinear.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: false,
+        t_end: None,
     },
     BenchCase {
         file: "cases/paper/fig13_underwater.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: false,
+        t_end: None,
     },
     BenchCase {
         file: "cases/stiff/fig06_payout_ea1e6.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: false,
+        t_end: None,
     },
     BenchCase {
         file: "cases/stiff/fig06_payout_ea1e8.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: true,
+        t_end: None,
     },
     BenchCase {
         file: "cases/stiff/fig06_payout_ea1e10.toml",
         reference: (Method::Rk45, 1e-11),
         rk45_slow: true,
+        // From ~0.037 s on perturbations grow tenfold every 4 ms: RK45 at 1e-11 and 1e-12
+        // part by 1.44 b at 0.4 s, agree to 1.5e-8 b up to 0.03 s (BENCHMARKS.md).
+        t_end: Some(0.03),
     },
     BenchCase {
         file: "cases/ocean/deploy-1000m.toml",
@@ -81,6 +93,7 @@ const REFERENCES: &[BenchCase] = &[
         // to 1e-8 of the end offset at the default rtol.
         reference: (Method::Arkode, 1e-9),
         rk45_slow: true,
+        t_end: None,
     },
 ];
 
@@ -127,8 +140,10 @@ fn parse_args() -> Args {
     a
 }
 
-/// The case text with its `[solver]` section reduced to [`KEPT_SOLVER_KEYS`].
-fn default_settings(path: &str) -> String {
+/// The case text with its `[solver]` section reduced to [`KEPT_SOLVER_KEYS`] (and the
+/// bench's duration, if it sets one).
+fn default_settings(bench: &BenchCase) -> String {
+    let path = bench.file;
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let mut doc: toml_edit::DocumentMut = text.parse().expect("valid TOML");
     if let Some(solver) = doc.get_mut("solver").and_then(|s| s.as_table_like_mut()) {
@@ -137,6 +152,9 @@ fn default_settings(path: &str) -> String {
             if !KEPT_SOLVER_KEYS.contains(&k.as_str()) {
                 solver.remove(&k);
             }
+        }
+        if let Some(t) = bench.t_end {
+            solver.insert("t_end", toml_edit::value(t));
         }
     }
     doc.to_string()
@@ -197,7 +215,8 @@ fn run(case: &Case) -> Run {
 fn reference(bench: &BenchCase, text: &str, dir: &Path) -> (Vec<f64>, Vec<Vec<f64>>) {
     let (method, rtol) = bench.reference;
     let stem = Path::new(bench.file).file_stem().unwrap().to_string_lossy();
-    let path = dir.join(format!("{stem}-{method}-{rtol:e}.json"));
+    let span = bench.t_end.map_or(String::new(), |t| format!("-t{t}"));
+    let path = dir.join(format!("{stem}-{method}-{rtol:e}{span}.json"));
     if let Ok(s) = std::fs::read_to_string(&path) {
         if let Ok(v) = serde_json::from_str::<(Vec<f64>, Vec<Vec<f64>>)>(&s) {
             return v;
@@ -252,7 +271,7 @@ fn main() {
         if !args.cases.is_empty() && !args.cases.iter().any(|c| bench.file.contains(c.as_str())) {
             continue;
         }
-        let text = default_settings(bench.file);
+        let text = default_settings(bench);
         let reference = reference(bench, &text, &args.ref_dir);
         let stem = Path::new(bench.file).file_stem().unwrap().to_string_lossy();
         for &method in &args.methods {

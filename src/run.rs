@@ -498,7 +498,7 @@ fn execute(
     let mut warnings = Vec::new();
     if summary.stats.stiffness_detected {
         warnings.push(format!(
-            "{} detected stiffness: the implicit methods (cvode, ida) should be much cheaper here",
+            "{} detected stiffness: the implicit methods (ida, the default, cvode, arkode) should be much cheaper here",
             summary.method
         ));
     }

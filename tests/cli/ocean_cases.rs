@@ -1,6 +1,7 @@
 //! The ocean cases (issue 9 items 6-7): every `cases/ocean/*.toml` passes `drumline check`,
 //! and a shortened `deploy-1000m` runs to the end with the drum carrying, at t = 0, the
-//! submerged weight of the cable and the body.
+//! submerged weight of the cable and the body less the steady drag of the moving cable
+//! (the weight of a cable at rest is `tests/fluid/body.rs` and `tests/cli/ocean_outputs.rs`).
 
 use crate::support::{drumline, stderr};
 use drumline::output::ProbeTable;
@@ -30,7 +31,7 @@ fn every_ocean_case_passes_check() {
 
 /// The first 50 s of the 1000 m deployment (10 m to 60 m), as CI can afford.
 #[test]
-fn shortened_deploy_1000m_runs_and_starts_at_the_submerged_weight() {
+fn shortened_deploy_1000m_runs_and_starts_at_its_steady_tension() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     let case = ocean_dir().join("deploy-1000m.toml");
@@ -51,13 +52,21 @@ fn shortened_deploy_1000m_runs_and_starts_at_the_submerged_weight() {
     let time = t.column("t").unwrap();
     assert_eq!((time[0], *time.last().unwrap()), (0.0, 50.0));
     // The case's data (cases/ocean/deploy-1000m.toml): 10 m of 17.3 mm rope at 1.1 kg/m
-    // and a 500 kg body without displaced volume, in sea water.
+    // and a 500 kg body without displaced volume, in sea water, 100 elements.
     let (g, rho_f, rho, d, l0, m, volume) = (9.81, 1025.0, 1.1, 0.0173, 10.0, 500.0, 0.0);
     let weight = (rho - rho_f * PI * d * d / 4.0) * g * l0 + (m - rho_f * volume) * g;
+    // `initial.u = "static"`: the start is the steady state of the cable moving down at
+    // l' = 1 m/s, so the drum carries the submerged weight less the tangential drag
+    // `C_T rho_f (d/2) v^2` per length (C_T = 0.008) of the 10 m paid out. A linear
+    // element's tension is constant, so the drum's value is off the continuum's by at most
+    // the drag on one element, `f_T h`.
+    let f_t = 0.008 * rho_f * d / 2.0;
+    let expected = weight - f_t * l0;
     let n0 = t.column("N@0").unwrap()[0];
     assert!(
-        ((n0 - weight) / weight).abs() <= 1e-9,
-        "N@0 = {n0} N, submerged weight {weight} N"
+        (n0 - expected).abs() <= f_t * l0 / 100.0,
+        "N@0 = {n0} N, submerged weight {weight} N less the drag {} N",
+        f_t * l0
     );
     // Paid out at 1 m/s: the length is 60 m at the end.
     let l = *t.column("l").unwrap().last().unwrap();

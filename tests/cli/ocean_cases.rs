@@ -76,10 +76,12 @@ fn shortened_deploy_1000m_runs_and_starts_at_its_steady_tension() {
 /// `heave-record.toml`: the sheave moves as its CSV record says (read relative to the case
 /// file, whatever the working directory). The winch load follows the quasi-static
 /// `N@0 = N_static - (m + rho L) D_x''`: the deviation is bounded by the first axial mode's
-/// dynamic amplification (period 0.58 s against wave periods above 4.5 s: `r^2 <= 0.017`)
+/// dynamic amplification (period 0.58 s against the record's shortest component, 3.6 s at
+/// 2.5 times the 1/9 Hz peak frequency: `r^2 <= 0.026`)
 /// and the tangential drag of the cable dragged along at the heave speed,
-/// `0.5 rho_f C_T pi d max|D'|^2 L`. Moved into another directory without its record, the
-/// case is refused naming `vessel.file`.
+/// `C_T rho_f (d/2) max|D'|^2 L` (the model's tangential drag, README "Fluid forces").
+/// Moved into another directory without its record, the case is refused naming
+/// `vessel.file`.
 #[test]
 fn recorded_heave_drives_the_winch_load() {
     let dir = tempfile::tempdir().unwrap();
@@ -111,7 +113,7 @@ fn recorded_heave_drives_the_winch_load() {
         speed = speed.max(s.dd.x.abs());
     }
     let inertial = (m + rho * l) * accel;
-    let bound = 0.017 * inertial + 0.5 * rho_f * ct * PI * d * speed * speed * l;
+    let bound = 0.026 * inertial + ct * rho_f * d / 2.0 * speed * speed * l;
     println!(
         "recorded heave: max |D''| {accel:.3} m/s^2, N@0 swing {swing:.0} N, off the \
          quasi-static by {worst:.0} N (bound {bound:.0} N)"

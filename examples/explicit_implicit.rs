@@ -13,11 +13,10 @@
 //! core) into `out/explicit-implicit/CASE/METHOD/`; one Markdown table row per figure.
 
 use drumline::case;
-use drumline::compare::Comparison;
+use drumline::compare::{self, Comparison};
 use drumline::config::Method;
 use drumline::figures::spec::{FIGURES, RUNS};
-use drumline::output::ProbeTable;
-use drumline::run::{run_case, RunError, RunOptions};
+use drumline::run::RunOptions;
 use std::path::Path;
 
 fn main() {
@@ -84,21 +83,16 @@ fn compare(stem: &str, implicit: Method) -> Comparison {
     let resolved = case::load(&path, &[]).unwrap_or_else(|e| panic!("{e}"));
     let mut runs = Vec::new();
     for method in [Method::Rk45, implicit] {
-        let mut c = resolved.clone();
-        c.solver.method = method;
         let dir = Path::new("out/explicit-implicit")
             .join(stem)
             .join(method.name());
-        let summary = match run_case(&c, &dir, &RunOptions::default()) {
-            Ok(r) => r.summary,
-            Err(RunError::Failed { report, reason }) => {
-                eprintln!("{stem} {}: {reason}", method.name());
-                report.summary
-            }
-            Err(e) => panic!("{stem} {}: {e}", method.name()),
-        };
-        let table = ProbeTable::read(&dir.join("probes.csv")).expect("probes.csv");
-        runs.push((summary, table));
+        let (report, failure, table) =
+            compare::run_method(&resolved, method, &dir, &RunOptions::default())
+                .unwrap_or_else(|e| panic!("{stem} {}: {e}", method.name()));
+        if let Some(reason) = failure {
+            eprintln!("{stem} {}: {reason}", method.name());
+        }
+        runs.push((report.summary, table));
     }
     Comparison::new(&resolved.title, &runs)
 }

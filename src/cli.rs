@@ -461,21 +461,15 @@ fn compare(
     let mut runs: Vec<(Summary, ProbeTable)> = Vec::new();
     let mut failed = Vec::new();
     for &m in &methods {
-        let mut c = resolved.clone();
-        c.solver.method = m;
         let dir = out.join(m.name());
-        let mut report = match run_case(&c, &dir, &run_options(display, m.name())?) {
-            Ok(r) => r,
-            Err(RunError::Failed { report, reason }) => {
-                failed.push(format!("{}: {reason}", m.name()));
-                *report
-            }
-            Err(e) => return Err(e.into()),
-        };
+        let (mut report, failure, table) =
+            crate::compare::run_method(&resolved, m, &dir, &run_options(display, m.name())?)?;
+        if let Some(reason) = failure {
+            failed.push(format!("{}: {reason}", m.name()));
+        }
         let csv = dir.join(PROBES_CSV);
-        let table = ProbeTable::read(&csv).map_err(io_failure(&csv))?;
         let svg = dir.join(PROBES_SVG);
-        let figure = crate::plot::probes_figure(&table, &c.title);
+        let figure = crate::plot::probes_figure(&table, &resolved.title);
         if let Err(e) = std::fs::write(&svg, crate::plot::render(&figure)) {
             // As `run` reports it.
             report

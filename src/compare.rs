@@ -2,9 +2,35 @@
 //! difference between each pair, that difference relative to the channel's amplitude,
 //! and each result's dominant frequency; per method, the cost.
 
-use crate::output::{Channel, ProbeTable, Status, Summary};
+use crate::config::{Case, Method};
+use crate::output::{Channel, ProbeTable, Status, Summary, PROBES_CSV};
+use crate::run::{run_case, RunError, RunOptions, RunReport};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
+use std::path::Path;
+
+/// One method's run of `case` into `dir`, for a comparison: the run's report (a failed run
+/// keeps its samples; its reason comes back beside the report) and the probes it wrote.
+pub fn run_method(
+    case: &Case,
+    method: Method,
+    dir: &Path,
+    options: &RunOptions,
+) -> Result<(RunReport, Option<String>, ProbeTable), RunError> {
+    let mut c = case.clone();
+    c.solver.method = method;
+    let (report, failure) = match run_case(&c, dir, options) {
+        Ok(r) => (r, None),
+        Err(RunError::Failed { report, reason }) => (*report, Some(reason)),
+        Err(e) => return Err(e),
+    };
+    let csv = dir.join(PROBES_CSV);
+    let table = ProbeTable::read(&csv).map_err(|source| RunError::Io {
+        what: csv.display().to_string(),
+        source,
+    })?;
+    Ok((report, failure, table))
+}
 
 /// `max_k |a_k - b_k|` over the common length; NaN if any difference is NaN.
 pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {

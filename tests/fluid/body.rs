@@ -3,11 +3,10 @@
 //! cables and bodies, the exact Jacobian blocks, and a body swinging through still water
 //! against the quadratic-drag pendulum.
 
-use crate::support::{residual, Stream};
+use crate::support::{residual, simulate, Stream};
 use drumline::case::parse;
 use drumline::model::CableModel;
 use drumline::problem::{FirstOrderSystem, JacobianBlocks, SecondOrderProblem};
-use drumline::solver::{integrator_for, Recorder};
 use std::f64::consts::PI;
 
 const G: f64 = 9.81;
@@ -201,18 +200,7 @@ fn body_drag_alone_decays_like_the_quadratic_drag_pendulum() {
     );
     let case = parse(&text, &[]).unwrap();
     let model = CableModel::new(&case).unwrap();
-    let mut sys = FirstOrderSystem::new(&model);
-    let mut rec = Recorder::default();
-    let sol = integrator_for(case.solver.method)
-        .integrate(
-            &mut sys,
-            0.0,
-            &model.initial_state(),
-            &case.solver,
-            1e-3,
-            &mut rec,
-        )
-        .unwrap();
+    let (rec, sol) = simulate(&model, 1e-3);
     let nq = model.nq();
     let theta_of = |y: &[f64]| {
         let e = model.displacement_at(&y[..nq], 1.0);

@@ -4,10 +4,10 @@
 //! rest and the normal drag damps the swing. The settled body offset and the angle at the
 //! drum are compared with the steady equations integrated by RK4 in the arc length.
 
+use crate::support::simulate;
 use drumline::case::parse;
 use drumline::model::CableModel;
-use drumline::problem::{FirstOrderSystem, SecondOrderProblem};
-use drumline::solver::{integrator_for, Recorder};
+use drumline::problem::SecondOrderProblem;
 use std::f64::consts::PI;
 
 const G: f64 = 9.81;
@@ -69,18 +69,7 @@ fn settled(u: f64) -> (f64, f64, f64) {
     );
     let case = parse(&text, &[]).unwrap();
     let model = CableModel::new(&case).unwrap();
-    let mut sys = FirstOrderSystem::new(&model);
-    let mut rec = Recorder::default();
-    integrator_for(case.solver.method)
-        .integrate(
-            &mut sys,
-            0.0,
-            &model.initial_state(),
-            &case.solver,
-            100.0,
-            &mut rec,
-        )
-        .unwrap();
+    let (rec, _) = simulate(&model, 100.0);
     let nq = model.nq();
     let offset = |y: &[f64]| model.displacement_at(&y[..nq], 1.0)[1];
     let last = rec.y.last().unwrap();

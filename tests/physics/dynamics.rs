@@ -4,18 +4,10 @@
 use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
-use drumline::problem::FirstOrderSystem;
-use drumline::solver::{integrator_for, Recorder};
+use drumline::solver::Recorder;
 
 fn integrate(model: &CableModel, y0: &[f64], interval: f64) -> Recorder {
-    let case = model.case();
-    let mut sys = FirstOrderSystem::new(model);
-    let mut rec = Recorder::default();
-    let mut method = integrator_for(case.solver.method);
-    method
-        .integrate(&mut sys, 0.0, y0, &case.solver, interval, &mut rec)
-        .unwrap();
-    rec
+    simulate_from(model, y0, interval).0
 }
 
 #[test]

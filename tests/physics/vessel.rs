@@ -32,8 +32,6 @@
 use crate::support::*;
 use drumline::config::*;
 use drumline::model::CableModel;
-use drumline::problem::FirstOrderSystem;
-use drumline::solver::{integrator_for, Recorder};
 use std::f64::consts::PI;
 
 const EPS: f64 = 0.01;
@@ -82,18 +80,7 @@ fn sdof(model: &CableModel) -> (f64, f64) {
 /// The end's axial displacement relative to the sheave, sampled every `dt`.
 fn run(case: &Case, dt: f64) -> (Vec<f64>, Vec<f64>) {
     let model = CableModel::new(case).unwrap();
-    let mut sys = FirstOrderSystem::new(&model);
-    let mut rec = Recorder::default();
-    integrator_for(case.solver.method)
-        .integrate(
-            &mut sys,
-            0.0,
-            &model.initial_state(),
-            &case.solver,
-            dt,
-            &mut rec,
-        )
-        .unwrap();
+    let (rec, _) = simulate(&model, dt);
     let nq = model.layout().nq();
     let u = rec
         .y

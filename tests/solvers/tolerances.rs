@@ -10,11 +10,11 @@
 //! the old fixed `atol = 1e-10` they would not. Then the derived values themselves, for
 //! the laboratory string and the 1000 m ocean deployment, against the documented rule.
 
+use crate::support::simulate;
 use drumline::case::parse;
 use drumline::config::{AbsTolerance, Case, Method};
 use drumline::model::CableModel;
-use drumline::problem::FirstOrderSystem;
-use drumline::solver::{integrator_for, Recorder, Stats};
+use drumline::solver::{Recorder, Stats};
 
 /// The case text with the `[solver]` tolerance keys removed (so they are derived).
 fn without_tolerances(path: &str) -> String {
@@ -29,21 +29,8 @@ fn without_tolerances(path: &str) -> String {
 
 fn run(case: &Case) -> (Recorder, Stats, CableModel) {
     let model = CableModel::new(case).unwrap();
-    let y0 = model.initial_state();
-    let mut sys = FirstOrderSystem::new(&model);
-    let mut rec = Recorder::default();
-    let stats = integrator_for(case.solver.method)
-        .integrate(
-            &mut sys,
-            0.0,
-            &y0,
-            &case.solver,
-            case.output.interval,
-            &mut rec,
-        )
-        .unwrap_or_else(|e| panic!("{e}"))
-        .stats;
-    (rec, stats, model)
+    let (rec, sol) = simulate(&model, case.output.interval);
+    (rec, sol.stats, model)
 }
 
 /// The Fig. 6 string (constant tension 100 N, pay-out 1 m/s, b = 5 mm), scaled by `lambda`.

@@ -9,7 +9,8 @@
 use drumline::banded::Banded;
 use drumline::config::*;
 use drumline::model::CableModel;
-use drumline::problem::{JacobianBlocks, SecondOrderProblem};
+use drumline::problem::{FirstOrderSystem, JacobianBlocks, SecondOrderProblem};
+use drumline::solver::{integrator_for, Recorder, Solution};
 use std::path::{Path, PathBuf};
 use std::process::{self, Command};
 
@@ -66,9 +67,6 @@ pub fn paper_case() -> Case {
             t_end: 0.1,
             max_steps: 10_000_000,
             max_order: 5,
-            initial_step: 0.0,
-            max_step: 0.0,
-            stab_lim_det: true,
             ..SolverOptions::default()
         },
         output: Output {
@@ -97,6 +95,23 @@ pub fn variants() -> Vec<(Dimension, Strain, EndCondition)> {
         }
     }
     v
+}
+
+/// The model's case integrated from `y0` at `t = 0` with its own solver settings, sampled
+/// every `interval`; a failure panics with its message.
+pub fn simulate_from(model: &CableModel, y0: &[f64], interval: f64) -> (Recorder, Solution) {
+    let case = model.case();
+    let mut sys = FirstOrderSystem::new(model);
+    let mut rec = Recorder::default();
+    let sol = integrator_for(case.solver.method)
+        .integrate(&mut sys, 0.0, y0, &case.solver, interval, &mut rec)
+        .unwrap_or_else(|e| panic!("{e}"));
+    (rec, sol)
+}
+
+/// [`simulate_from`] the model's initial state.
+pub fn simulate(model: &CableModel, interval: f64) -> (Recorder, Solution) {
+    simulate_from(model, &model.initial_state(), interval)
 }
 
 /// A deterministic pseudo-random number in `[-0.5, 0.5)`.
@@ -175,8 +190,6 @@ pub fn solver_options(method: Method, t_end: f64) -> SolverOptions {
         t_end,
         max_steps: 100_000,
         max_order: 5,
-        initial_step: 0.0,
-        max_step: 0.0,
         stab_lim_det: false,
         ..SolverOptions::default()
     }
@@ -400,10 +413,7 @@ pub fn fluid_case(
             atol_q: (1e-10).into(),
             atol_p: (1e-8).into(),
             t_end: 0.1,
-            max_steps: 1_000_000,
             max_order: 5,
-            initial_step: 0.0,
-            max_step: 0.0,
             stab_lim_det: false,
             ..SolverOptions::default()
         },

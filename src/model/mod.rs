@@ -408,6 +408,7 @@ impl SecondOrderProblem for CableModel {
         let rho = self.rho;
         let moving = ax.dl != 0.0 || ax.ddl != 0.0;
         // Base excitation `rho l Int N D''` (section 5.4); zero with a fixed sheave.
+        let sheave_moves = self.vessel.moves();
         let base = rho * ax.l * vs.ddd;
         let cg = rho * ax.dl; // gyroscopic/transport factor on p
         let ck = rho * ax.ddl; // on G1 q
@@ -439,7 +440,7 @@ impl SecondOrderProblem for CableModel {
                     f.x += rho * ax.l * ax.ddl * c.f0[i];
                 }
             }
-            if self.vessel.moves() {
+            if sheave_moves {
                 fe[0] += c.f0[0] * base;
                 fe[1] += c.f0[1] * base;
             }
@@ -471,7 +472,7 @@ impl SecondOrderProblem for CableModel {
                 h[i] += self.end_inertia() * ax.ddl;
             }
         }
-        if self.vessel.moves() {
+        if sheave_moves {
             // The end inertia follows the frame's acceleration in its free directions.
             for c in 0..3 {
                 if let (true, Some(i)) = (self.case.end.condition.is_free(c), layout.dof(n, c)) {

@@ -120,6 +120,22 @@ pub struct Cable {
     /// Kelvin-Voigt axial damping `c` [N s]: the tension gains `c d(eps)/dt` (0: none).
     #[serde(default)]
     pub axial_damping: f64,
+    /// Whether the cable can carry compression (`cable.compression`; docs/model.md
+    /// section 12).
+    #[serde(default)]
+    pub compression: Compression,
+}
+
+/// What the cable does where its total tension would be negative (`cable.compression`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Compression {
+    /// A wire rope: an element whose tension `H + k eps + c eps'` would be negative
+    /// carries none (the default with the non-linear strain).
+    Slack,
+    /// The elastic law carries compression (the paper's; the default with the linear
+    /// strain).
+    #[default]
+    Elastic,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

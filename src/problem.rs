@@ -91,6 +91,17 @@ pub trait SecondOrderProblem {
     fn coordinate_name(&self, i: usize) -> String {
         format!("q[{i}]")
     }
+    /// How many switching functions the force law has (0: a smooth law). Each is a
+    /// scalar whose sign selects one of two smooth force laws (a cable element taut or
+    /// slack, a node in contact or not); the forces and Jacobian are evaluated from the
+    /// current signs (no hidden mode state), and the integrators locate every sign change
+    /// and restart there, so that no step straddles a change of law.
+    fn switch_count(&self) -> usize {
+        0
+    }
+    /// The switching functions at `(t, q, p)`: overwrites `g` (length
+    /// [`Self::switch_count`]). Must not allocate (it runs inside root finding).
+    fn switches(&self, _t: f64, _q: &[f64], _p: &[f64], _g: &mut [f64]) {}
 }
 
 /// Why an evaluation of the first-order system could not be completed.
@@ -496,6 +507,18 @@ impl<'a> FirstOrderSystem<'a> {
                 t,
                 source,
             })
+    }
+
+    /// How many switching functions the problem has ([`SecondOrderProblem::switch_count`]).
+    pub fn switch_count(&self) -> usize {
+        self.problem.switch_count()
+    }
+
+    /// The problem's switching functions at `y = (q, p)` into `g`
+    /// ([`SecondOrderProblem::switches`]).
+    pub fn switches(&self, t: f64, y: &[f64], g: &mut [f64]) {
+        let (q, p) = y.split_at(self.nq);
+        self.problem.switches(t, q, p, g);
     }
 
     /// The last evaluated blocks (for tests and diagnostics).

@@ -672,6 +672,7 @@ pub(crate) mod fixtures {
                 axial_stiffness: 1e4,
                 diameter: None,
                 axial_damping: 0.0,
+                compression: Compression::Elastic,
             },
             end: End {
                 condition: EndCondition::Fixed,

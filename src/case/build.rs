@@ -68,7 +68,7 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
     let title = root.string("title")?.unwrap_or("").to_string();
 
     let cable_s = root.section("cable")?;
-    let cable = cable(&cable_s)?;
+    let mut cable = cable(&cable_s)?;
 
     let tension_s = root.section("tension")?;
     let gravity = number(&tension_s, "gravity", GRAVITY)?.unwrap_or(DEFAULT_GRAVITY);
@@ -100,6 +100,7 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
     }
 
     let model = model(&root.section("model")?, end.condition)?;
+    cable.compression = compression(&cable_s, model.strain)?;
     let initial = initial(&root.section("initial")?, model.dimension, cable.length)?;
 
     let fluid_s = root.section("fluid")?;
@@ -175,7 +176,35 @@ fn cable(s: &Section) -> Result<Cable, CaseError> {
         axial_stiffness: required_number(s, "axial_stiffness", AXIAL_STIFFNESS)?,
         diameter: number(s, "diameter", DIAMETER)?,
         axial_damping: number(s, "axial_damping", AXIAL_DAMPING)?.unwrap_or(0.0),
+        // Decided with the model's strain (`compression`).
+        compression: Compression::Elastic,
     })
+}
+
+/// `cable.compression`: `"slack"` (the default with the non-linear strain) or `"elastic"`
+/// (the default with the linear strain, and the only law it has).
+fn compression(s: &Section, strain: Strain) -> Result<Compression, CaseError> {
+    let default = match strain {
+        Strain::Nonlinear => Compression::Slack,
+        Strain::Linear => Compression::Elastic,
+    };
+    let law = s.choice(
+        "compression",
+        &[
+            ("slack", Compression::Slack),
+            ("elastic", Compression::Elastic),
+        ],
+        Some(default),
+    )?;
+    if law == Compression::Slack && strain == Strain::Linear {
+        return Err(CaseError::new(
+            &s.key("compression"),
+            "\"slack\" needs model.strain = \"nonlinear\": the linear model's transverse \
+             stiffness is the prestress H, which has no consistent slack state (use \
+             \"elastic\"; a 1-D model, transverse only, never goes slack and is unaffected)",
+        ));
+    }
+    Ok(law)
 }
 
 fn tension(s: &Section) -> Result<Tension, CaseError> {

@@ -40,6 +40,7 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("axial_stiffness"),
             leaf("diameter"),
             leaf("axial_damping"),
+            leaf("compression"),
         ],
     ),
     table(

@@ -16,12 +16,13 @@ pub mod initial;
 pub mod layout;
 pub mod motion;
 pub mod prestress;
+pub mod slack;
 pub mod spline;
 mod tension;
 pub mod vessel;
 
 use crate::banded::Banded;
-use crate::config::{Case, RateConvention, Shape};
+use crate::config::{Case, Compression, RateConvention, Shape, Strain};
 use crate::problem::{JacobianBlocks, MassStructure, SecondOrderProblem};
 use element::{ElementConstants, ElementKinematics, GAUSS2};
 use fluid::FluidModel;
@@ -45,6 +46,9 @@ pub struct CableModel {
     end_mass: f64,
     /// Kelvin-Voigt axial damping `c` [N s] (0: none).
     axial_damping: f64,
+    /// The tension-only law (`cable.compression = "slack"`, non-linear strain): one
+    /// switching function per element, its total tension ([`slack`]).
+    slack: bool,
     /// The end body's added mass and drag (in water only).
     body: Option<body::EndBody>,
     fluid: Option<FluidModel>,
@@ -89,6 +93,8 @@ impl CableModel {
             rho: case.cable.mass_per_length,
             end_mass: case.end.mass,
             axial_damping: case.cable.axial_damping,
+            slack: case.cable.compression == Compression::Slack
+                && case.model.strain == Strain::Nonlinear,
             body: body::EndBody::new(case),
             fluid,
             case: case.clone(),
@@ -158,7 +164,39 @@ impl CableModel {
     ) -> elastic::ElasticPoint {
         let (hbar, kbar) = self.prestress.element_means(e, l);
         let s = (Vector3::from(*qb) - Vector3::from(*qa)) / (self.elements[e].width() * l);
-        elastic::evaluate(self.case.model.strain, hbar, kbar, &s)
+        let point = elastic::evaluate(self.case.model.strain, hbar, kbar, &s);
+        if self.slack {
+            slack::clamped_point(hbar, kbar, &s, point)
+        } else {
+            point
+        }
+    }
+
+    /// Is the tension-only law on (`cable.compression = "slack"`)?
+    pub fn tension_only(&self) -> bool {
+        self.slack
+    }
+
+    /// The element's total tension `H + k eps + c eps'` from its element means (the
+    /// switching function of the tension-only law), with `s` and its rate `r`.
+    fn element_total_tension(&self, e: usize, l: f64, s: &Vector3<f64>, r: &Vector3<f64>) -> f64 {
+        let (hbar, kbar) = self.prestress.element_means(e, l);
+        slack::element_tension(hbar, kbar, self.axial_damping, s, r)
+    }
+
+    /// `s = d_x` and its rate `r` on element `e` (see [`damping`]).
+    fn element_gradients(
+        &self,
+        e: usize,
+        ax: &AxialState,
+        q: &[f64],
+        p: &[f64],
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let hl = self.elements[e].width() * ax.l;
+        let nodal = |v: &[f64], node| Vector3::from(self.layout.nodal(v, node));
+        let s = (nodal(q, e + 1) - nodal(q, e)) / hl;
+        let r = (nodal(p, e + 1) - nodal(p, e)) / hl - (ax.dl / ax.l) * s;
+        (s, r)
     }
 
     /// Scatter a 3x3 block coupling `row_node` and `col_node`.
@@ -237,6 +275,35 @@ impl CableModel {
             .as_ref()
             .map_or(Vector3::zeros(), |f| f.current.at(ax.l));
         u - v
+    }
+
+    /// The fluid forces' blocks of element `e` (none without a fluid).
+    #[allow(clippy::too_many_arguments)]
+    fn add_fluid_jacobian(
+        &self,
+        e: usize,
+        ax: &AxialState,
+        vs: &VesselState,
+        q: &[f64],
+        p: &[f64],
+        pdot: &[f64],
+        jac: &mut JacobianBlocks,
+    ) {
+        let Some(f) = &self.fluid else {
+            return;
+        };
+        let ek = self.kinematics(e, ax, vs, q, p);
+        let pd = [
+            self.layout.nodal(pdot, e).into(),
+            self.layout.nodal(pdot, e + 1).into(),
+        ];
+        let (bc, bk) = f.element_jacobian(&ek, &pd);
+        for i in 0..2 {
+            for j in 0..2 {
+                self.scatter_block(&mut jac.c, e + i, e + j, &bc[i][j]);
+                self.scatter_block(&mut jac.k, e + i, e + j, &bk[i][j]);
+            }
+        }
     }
 
     /// Is the lower end free axially (the end mass moves with `l''`)?
@@ -348,7 +415,15 @@ impl CableModel {
             let s = (ek.q[1] - ek.q[0]) / hl;
             let r = (ek.p[1] - ek.p[0]) / hl - (ax.dl / ax.l) * s;
             let rate = damping::strain_rate(strain, &s, &r);
-            power += self.axial_damping * rate * rate * hl;
+            if self.slack {
+                // (clamped total tension - the tension the energy stores) eps'.
+                let (hbar, kbar) = self.prestress.element_means(e, ax.l);
+                let total = slack::element_tension(hbar, kbar, self.axial_damping, &s, &r);
+                let stored = slack::stored_tension(hbar, kbar, &s, true);
+                power += (total.max(0.0) - stored) * rate * hl;
+            } else {
+                power += self.axial_damping * rate * rate * hl;
+            }
         }
         power
     }
@@ -448,9 +523,21 @@ impl SecondOrderProblem for CableModel {
             let hl = c.width() * ax.l;
             let s = (qb - qa) / hl;
             let mut force = elastic::force(strain, hbar, kbar, &s);
+            let mut r = Vector3::zeros();
             if self.axial_damping != 0.0 {
-                let r = (pb - pa) / hl - (ax.dl / ax.l) * s;
+                r = (pb - pa) / hl - (ax.dl / ax.l) * s;
                 force += damping::force(strain, self.axial_damping, &s, &r);
+            }
+            if self.slack
+                && slack::is_slack(slack::element_tension(
+                    hbar,
+                    kbar,
+                    self.axial_damping,
+                    &s,
+                    &r,
+                ))
+            {
+                force = slack::slack_force(hbar);
             }
             fe[0] -= force;
             fe[1] += force;
@@ -563,6 +650,16 @@ impl SecondOrderProblem for CableModel {
                 self.scatter_scalar_matrix(&mut jac.k, e, -rho * ax.dl * ax.dl / ax.l, &c.k2);
             }
             let (qa, qb) = (self.layout.nodal(q, e), self.layout.nodal(q, e + 1));
+            // A slack element's force `-H e_x` depends on no unknown: no elastic or damping
+            // blocks (the switch is on the total tension, damping included).
+            let slack_element = self.slack && {
+                let (s, r) = self.element_gradients(e, &ax, q, p);
+                slack::is_slack(self.element_total_tension(e, ax.l, &s, &r))
+            };
+            if slack_element {
+                self.add_fluid_jacobian(e, &ax, &vs, q, p, pdot, jac);
+                continue;
+            }
             let pt = self.element_elastic(e, ax.l, &qa, &qb);
             // s = (q_b - q_a) / (h l): d(force_b)/dq_b = tangent / (h l), and so on.
             let kt = pt.tangent / (c.width() * ax.l);
@@ -591,20 +688,7 @@ impl SecondOrderProblem for CableModel {
                     self.scatter_block(blocks, e + 1, e, &(-d));
                 }
             }
-            if let Some(f) = &self.fluid {
-                let ek = self.kinematics(e, &ax, &vs, q, p);
-                let pd = [
-                    self.layout.nodal(pdot, e).into(),
-                    self.layout.nodal(pdot, e + 1).into(),
-                ];
-                let (bc, bk) = f.element_jacobian(&ek, &pd);
-                for i in 0..2 {
-                    for j in 0..2 {
-                        self.scatter_block(&mut jac.c, e + i, e + j, &bc[i][j]);
-                        self.scatter_block(&mut jac.k, e + i, e + j, &bk[i][j]);
-                    }
-                }
-            }
+            self.add_fluid_jacobian(e, &ax, &vs, q, p, pdot, jac);
         }
         if let Some(b) = &self.body {
             // R_p gains -F(V_r), V_r = U - V_end: dR_p/dp_end = dF/dV_r.
@@ -616,6 +700,25 @@ impl SecondOrderProblem for CableModel {
 
     fn component(&self, i: usize) -> usize {
         self.layout.locate(i).1
+    }
+
+    fn switch_count(&self) -> usize {
+        if self.slack {
+            self.layout.elements()
+        } else {
+            0
+        }
+    }
+
+    fn switches(&self, t: f64, q: &[f64], p: &[f64], g: &mut [f64]) {
+        if !self.slack {
+            return;
+        }
+        let ax = self.motion.at(t);
+        for (e, g) in g.iter_mut().enumerate().take(self.layout.elements()) {
+            let (s, r) = self.element_gradients(e, &ax, q, p);
+            *g = self.element_total_tension(e, ax.l, &s, &r);
+        }
     }
 
     fn coordinate_name(&self, i: usize) -> String {

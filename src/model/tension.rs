@@ -7,8 +7,14 @@
 //! adjacent elements are averaged (the one-sided value is first-order accurate there,
 //! the mean second-order for a smooth field); at the drum and at the lower end the one
 //! element there is used.
+//!
+//! The tension includes the axial damping's `c eps'` (from the element's strain rate), and
+//! with the tension-only law (`cable.compression = "slack"`) it is the clamped one: zero on
+//! a slack element (whose element-mean total tension, the law's switching function, is
+//! negative) and never negative elsewhere.
 
-use super::CableModel;
+use super::motion::AxialState;
+use super::{damping, slack, CableModel};
 use crate::config::Strain;
 use nalgebra::Vector3;
 
@@ -27,21 +33,55 @@ impl CableModel {
         }
     }
 
-    /// `N = H + k eps` at `xi` from the strain of element `e` [N].
-    fn element_tension(&self, y: &[f64], e: usize, xi: f64, l: f64) -> f64 {
-        let q = &y[..self.layout.nq()];
-        let h = self.prestress(xi, l);
-        // Axial damping (`cable.axial_damping`, being added beside this model) contributes
-        // `c eps_dot` to the tension: add it here, from the element's strain rate, so that
-        // `N@P` and `shape.csv` report `H + k eps + c eps_dot`.
-        h + self.axial_modulus(h) * self.element_strain(q, e, l)
+    /// `N = H + k eps + c eps'` at `xi` from the strain of element `e` [N], clamped with
+    /// the tension-only law.
+    fn element_tension(&self, y: &[f64], e: usize, xi: f64, ax: &AxialState) -> f64 {
+        let (q, p) = y.split_at(self.layout.nq());
+        let h = self.prestress(xi, ax.l);
+        let mut n = h + self.axial_modulus(h) * self.element_strain(q, e, ax.l);
+        if self.axial_damping == 0.0 && !self.slack {
+            return n;
+        }
+        let (s, r) = self.element_gradients(e, ax, q, p);
+        if self.axial_damping != 0.0 {
+            n += self.axial_damping * damping::strain_rate(self.case.model.strain, &s, &r);
+        }
+        if !self.slack {
+            n
+        } else if slack::is_slack(self.element_total_tension(e, ax.l, &s, &r)) {
+            0.0
+        } else {
+            n.max(0.0)
+        }
+    }
+
+    /// Is some element slack (its total tension negative) in the state `y` at `t`?
+    /// Always false for a cable that carries compression.
+    pub fn any_slack(&self, t: f64, y: &[f64]) -> bool {
+        self.slack_elements(t, y).next().is_some()
+    }
+
+    /// The slack elements in the state `y` at `t` (none for a cable that carries
+    /// compression).
+    pub fn slack_elements<'a>(&'a self, t: f64, y: &'a [f64]) -> impl Iterator<Item = usize> + 'a {
+        let ax = self.motion.at(t);
+        let (q, p) = y.split_at(self.layout.nq());
+        let n = if self.slack {
+            self.layout.elements()
+        } else {
+            0
+        };
+        (0..n).filter(move |&e| {
+            let (s, r) = self.element_gradients(e, &ax, q, p);
+            slack::is_slack(self.element_total_tension(e, ax.l, &s, &r))
+        })
     }
 
     /// Total tension at `x / l(t) = xi` for the state `y = (q, p)` at time `t` [N].
     pub fn tension_at(&self, t: f64, y: &[f64], xi: f64) -> f64 {
         let n = self.layout.elements();
         let xi = xi.clamp(0.0, 1.0);
-        let l = self.motion.at(t).l;
+        let ax = self.motion.at(t);
         let s = xi * n as f64;
         let node = s.round();
         // A point on an interior node (to round-off): the mean of both sides.
@@ -49,18 +89,21 @@ impl CableModel {
             return self.node_tension(t, y, node as usize);
         }
         let e = (s.floor() as usize).min(n - 1);
-        self.element_tension(y, e, xi, l)
+        self.element_tension(y, e, xi, &ax)
     }
 
     /// Total tension at `node` (0 = drum, `n` = lower end) [N].
     pub fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
         let n = self.layout.elements();
-        let l = self.motion.at(t).l;
+        let ax = self.motion.at(t);
         let xi = node as f64 / n as f64;
         match node {
-            0 => self.element_tension(y, 0, 0.0, l),
-            k if k >= n => self.element_tension(y, n - 1, 1.0, l),
-            k => 0.5 * (self.element_tension(y, k - 1, xi, l) + self.element_tension(y, k, xi, l)),
+            0 => self.element_tension(y, 0, 0.0, &ax),
+            k if k >= n => self.element_tension(y, n - 1, 1.0, &ax),
+            k => {
+                0.5 * (self.element_tension(y, k - 1, xi, &ax)
+                    + self.element_tension(y, k, xi, &ax))
+            }
         }
     }
 }

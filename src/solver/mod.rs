@@ -7,6 +7,7 @@ pub mod cvode;
 pub mod ida;
 pub mod rk45;
 mod sundials_run;
+mod switches;
 
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};
@@ -32,6 +33,14 @@ pub struct Stats {
     pub last_step: f64,
     /// Set when the method's stiffness detection fired.
     pub stiffness_detected: bool,
+    /// Located sign changes of the problem's switching functions (one per function and
+    /// crossing; [`crate::problem::SecondOrderProblem::switches`]).
+    #[serde(default)]
+    pub events: u64,
+    /// Restarts of the integrator at located switches (one per switch time: several
+    /// functions crossing together cost one).
+    #[serde(default)]
+    pub restarts: u64,
 }
 
 impl Stats {
@@ -56,6 +65,20 @@ pub trait SampleSink {
     /// needs (a checkpoint). An error stops the integration as a failed sample does (a
     /// stop request: [`std::io::ErrorKind::Interrupted`]).
     fn step(&mut self, _t: f64, _state: &dyn Fn() -> rk45::StepState) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    /// Called with the state at `t0` and at the end of every accepted step of every method
+    /// (a located switch ends a step), in increasing time, after that step's samples: for
+    /// quantities observed at every step rather than only at samples (tension extremes).
+    fn accepted(&mut self, _t: f64, _y: &[f64]) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    /// Called when switching function `index` changes sign at `t` (`rising`: it
+    /// increased through zero), with the state there, before that step's
+    /// [`Self::accepted`]; the integrator restarts at `t`.
+    fn event(&mut self, _t: f64, _y: &[f64], _index: usize, _rising: bool) -> std::io::Result<()> {
         Ok(())
     }
 }

@@ -8,10 +8,14 @@
 //! - Hairer's initial step selection (`hinit`);
 //! - the 4th-order continuous extension, to sample at fixed intervals without letting the
 //!   sample times shorten the steps;
-//! - the stiffness test of DOPRI5 (`h lambda` estimated from the last two stages).
+//! - the stiffness test of DOPRI5 (`h lambda` estimated from the last two stages);
+//! - the problem's switching functions checked at the end of every accepted step: a sign
+//!   change is located on the continuous extension ([`super::switches`]), the step ends
+//!   there and the method restarts from that state (a fresh first stage).
 //!
 //! It consumes only [`FirstOrderSystem::rhs`]. All vectors are allocated once per call.
 
+use super::switches::SwitchState;
 use super::{
     abs_tolerances, check_inputs, sample_times, FailureKind, Integrator, SampleSink, Solution,
     SolveError, Stats,
@@ -263,6 +267,13 @@ impl Workspace {
     /// The continuous extension at `theta = (t - t_old) / h` into `y_out` (Hairer I,
     /// section II.6; `CONTD5` of dopri5.f).
     fn dense(&mut self, theta: f64, h: f64) {
+        let mut out = std::mem::take(&mut self.y_out);
+        self.dense_to(theta, h, &mut out);
+        self.y_out = out;
+    }
+
+    /// The continuous extension at `theta` into `out`.
+    fn dense_to(&self, theta: f64, h: f64, out: &mut [f64]) {
         let w = self;
         let theta1 = 1.0 - theta;
         for i in 0..w.y.len() {
@@ -276,7 +287,7 @@ impl Workspace {
                     + D5 * w.k5[i]
                     + D6 * w.k6[i]
                     + D7 * w.k7[i]);
-            w.y_out[i] = w.y[i] + theta * (ydiff + theta1 * (bspl + theta * (c4 + theta1 * c5)));
+            out[i] = w.y[i] + theta * (ydiff + theta1 * (bspl + theta * (c4 + theta1 * c5)));
         }
     }
 
@@ -372,7 +383,9 @@ impl StiffnessMonitor {
 }
 
 /// Hand every pending sample time `<= t_new` of the step `[t_old, t_old + h]` to the sink,
-/// from the continuous extension (exactly `y_new` at `t_new` itself).
+/// from the continuous extension (exactly `end`, the state at `t_new`, at `t_new` itself:
+/// `y_new`, or the state at a located switch).
+#[allow(clippy::too_many_arguments)]
 fn emit_samples(
     w: &mut Workspace,
     samples: &mut Peekable<impl Iterator<Item = f64>>,
@@ -380,13 +393,14 @@ fn emit_samples(
     t_old: f64,
     h: f64,
     t_new: f64,
+    end: Option<&[f64]>,
 ) -> std::io::Result<()> {
     while let Some(&ts) = samples.peek() {
         if ts > t_new {
             break;
         }
         if ts == t_new {
-            sink.sample(ts, &w.y_new)?;
+            sink.sample(ts, end.unwrap_or(&w.y_new))?;
         } else {
             w.dense((ts - t_old) / h, h);
             sink.sample(ts, &w.y_out)?;
@@ -447,6 +461,12 @@ impl Integrator for Rk45 {
                 return Err(failure(sys, stats, t0, output(e)));
             }
         }
+        if let Err(e) = sink.accepted(t0, &w.y) {
+            return Err(failure(sys, stats, t0, output(e)));
+        }
+        let mut switches = SwitchState::new(sys, t0, &w.y);
+        // The state at a located switch (allocated once; empty without switches).
+        let mut y_switch = vec![0.0; if switches.active() { w.y.len() } else { 0 }];
         let mut t = t0;
         if t_end > t0 {
             let (mut h, h_max) = match &resume {
@@ -492,7 +512,7 @@ impl Integrator for Rk45 {
                     return Err(failure(sys, stats, t, FailureKind::StepTooSmall(h)));
                 }
                 // Stretch (by at most 1 %) or clip the step to land on t_end exactly.
-                let last = t + 1.01 * h >= t_end;
+                let mut last = t + 1.01 * h >= t_end;
                 if last {
                     h = t_end - t;
                 }
@@ -522,12 +542,48 @@ impl Integrator for Rk45 {
                              `cvode`, `arkode`) is made for it"
                         );
                     }
-                    let t_new = if last { t_end } else { t + h };
-                    if let Err(e) = emit_samples(&mut w, &mut samples, sink, t, h, t_new) {
+                    let mut t_new = if last { t_end } else { t + h };
+                    let switched =
+                        switches.active() && switches.step_switches(sys, t_new, &w.y_new);
+                    if switched {
+                        let theta = switches.locate(sys, t, h, &mut y_switch, |theta, out| {
+                            w.dense_to(theta, h, out)
+                        });
+                        if theta < 1.0 {
+                            w.dense_to(theta, h, &mut y_switch);
+                            t_new = t + theta * h;
+                            last = false;
+                        } else {
+                            y_switch.copy_from_slice(&w.y_new);
+                        }
+                    }
+                    let end = switched.then_some(&y_switch[..]);
+                    if let Err(e) = emit_samples(&mut w, &mut samples, sink, t, h, t_new, end) {
                         return Err(failure(sys, stats, t_new, output(e)));
                     }
-                    w.advance();
+                    if switched {
+                        for (i, rising) in switches.crossings() {
+                            stats.events += 1;
+                            if let Err(e) = sink.event(t_new, &y_switch, i, rising) {
+                                return Err(failure(sys, stats, t_new, output(e)));
+                            }
+                        }
+                        // Restart from the switch: a fresh first stage under the new law.
+                        w.y.copy_from_slice(&y_switch);
+                        if let Err(e) = sys.rhs(t_new, &w.y, &mut w.k1) {
+                            return Err(failure(sys, stats, t_new, e.into()));
+                        }
+                        stats.restarts += 1;
+                    } else {
+                        w.advance();
+                    }
+                    if switches.active() {
+                        switches.advance();
+                    }
                     t = t_new;
+                    if let Err(e) = sink.accepted(t, &w.y) {
+                        return Err(failure(sys, stats, t, output(e)));
+                    }
                     h_new = h_new.min(h_max);
                     if rejected_last {
                         // No growth right after a rejection.

@@ -41,6 +41,13 @@ macro_rules! newton_view {
             fn solve_newton(&mut self, b: &mut [f64]) {
                 self.0.$solve(b)
             }
+            fn switch_count(&self) -> usize {
+                self.0.switch_count()
+            }
+            fn switches(&mut self, t: f64, y: &[f64], g: &mut [f64]) -> Result<(), EvalError> {
+                self.0.switches(t, y, g);
+                Ok(())
+            }
         }
 
         impl Wraps for $name<'_, '_> {
@@ -69,6 +76,24 @@ impl OdeSystem for Ode<'_, '_> {
 impl DaeSystem for Dae<'_, '_> {
     fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64]) -> Result<(), EvalError> {
         self.0.residual(t, y, yp, r)
+    }
+    fn consistent_rates(&mut self, t: f64, y: &[f64], yp: &mut [f64]) -> Result<(), EvalError> {
+        self.0.consistent_rates(t, y, yp)
+    }
+}
+
+/// The run's [`SampleSink`] as the layer's observer.
+struct ToSink<'s>(&'s mut dyn SampleSink);
+
+impl sundials::Observer for ToSink<'_> {
+    fn sample(&mut self, t: f64, y: &[f64]) -> Result<(), String> {
+        self.0.sample(t, y).map_err(|e| e.to_string())
+    }
+    fn accepted(&mut self, t: f64, y: &[f64]) -> Result<(), String> {
+        self.0.accepted(t, y).map_err(|e| e.to_string())
+    }
+    fn event(&mut self, t: f64, y: &[f64], index: usize, rising: bool) -> Result<(), String> {
+        self.0.event(t, y, index, rising).map_err(|e| e.to_string())
     }
 }
 
@@ -163,7 +188,6 @@ where
         max_step: opts.max_step,
     };
     let samples = sample_times(t0, opts.t_end, interval);
-    let mut to_sink = |t: f64, y: &[f64]| sink.sample(t, y).map_err(|e| e.to_string());
     let result = sundials::solve(
         integrator,
         sys,
@@ -172,7 +196,7 @@ where
         &yp0,
         &settings,
         samples,
-        &mut to_sink,
+        &mut ToSink(sink),
     );
     let counts = sys.system().counts;
     match result {
@@ -235,5 +259,7 @@ fn stats_from(c: &Counters, e: EvalCounts, counts0: EvalCounts) -> Stats {
         last_order: c.last_order,
         last_step: c.last_step,
         stiffness_detected: false,
+        events: c.events,
+        restarts: c.restarts,
     }
 }

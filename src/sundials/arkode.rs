@@ -7,9 +7,9 @@
 
 use super::arkode_ffi as ark;
 use super::check_flag;
-use super::driver::ode_rhs;
+use super::driver::{ode_rhs, ode_root};
 use super::failure::Column;
-use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint};
+use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint, Roots};
 use super::system::OdeSystem;
 use std::ffi::{c_int, c_void};
 use std::ptr;
@@ -46,7 +46,8 @@ impl<S: OdeSystem> Integrator<S> for Arkode {
     // `f` is the implicit part; there is no explicit one.
     const CALLS: Calls = calls! { ark, ARKStep; Column::Arkode,
     Create::Implicit { create: ark::ARKStepCreate, fi: ode_rhs::<S> },
-    Advance::Ode(ark::ARKStepEvolve, ark::ARK_NORMAL), None };
+    Advance::Ode(ark::ARKStepEvolve, ark::ARK_ONE_STEP),
+    Roots::Ode(ark::ARKStepRootInit, ode_root::<S>), None };
 
     unsafe fn configure(&self, mem: Mem) -> Result<(), String> {
         let table = Self::table(self.order)?;
@@ -56,6 +57,20 @@ impl<S: OdeSystem> Integrator<S> for Arkode {
         // SAFETY: as above.
         let flag = unsafe { ark::ARKStepSetPredictorMethod(mem, Self::PREDICTOR) };
         check_flag(flag, "ARKStepSetPredictorMethod")
+    }
+
+    unsafe fn restart(
+        &self,
+        mem: Mem,
+        _sys: &mut S,
+        t: f64,
+        y: N_Vector,
+        _yp: N_Vector,
+        _n: usize,
+    ) -> Result<c_int, S::Error> {
+        // SAFETY: per the trait's contract; ARKStep copies `y`. The same `fi` as at
+        // creation, no explicit part.
+        Ok(unsafe { ark::ARKStepReInit(mem, None, Some(ode_rhs::<S>), t, y) })
     }
 
     unsafe fn newton_point(mem: Mem) -> RawPoint {

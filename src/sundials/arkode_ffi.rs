@@ -15,9 +15,12 @@ use sundials_sys::{sunrealtype, N_Vector, SUNContext, SUNLinearSolver, SUNMatrix
 
 /// `ARKRhsFn`: the same signature as `CVRhsFn`.
 pub type ARKRhsFn = sundials_sys::CVRhsFn;
+/// `ARKRootFn`: the same signature as `CVRootFn`.
+pub type ARKRootFn = sundials_sys::CVRootFn;
 
 // arkode.h: return flags (the values CVODE uses for the same conditions).
-pub const ARK_NORMAL: c_int = 1;
+pub const ARK_ONE_STEP: c_int = 2;
+pub const ARK_ROOT_RETURN: c_int = 2;
 pub const ARK_TOO_MUCH_WORK: c_int = -1;
 pub const ARK_TOO_MUCH_ACC: c_int = -2;
 pub const ARK_ERR_FAILURE: c_int = -3;
@@ -48,6 +51,16 @@ extern "C" {
         y0: N_Vector,
         sunctx: SUNContext,
     ) -> *mut c_void;
+    pub fn ARKStepReInit(
+        arkode_mem: *mut c_void,
+        fe: ARKRhsFn,
+        fi: ARKRhsFn,
+        t0: sunrealtype,
+        y0: N_Vector,
+    ) -> c_int;
+    pub fn ARKStepRootInit(arkode_mem: *mut c_void, nrtfn: c_int, g: ARKRootFn) -> c_int;
+    pub fn ARKStepGetRootInfo(arkode_mem: *mut c_void, rootsfound: *mut c_int) -> c_int;
+    pub fn ARKStepSetNoInactiveRootWarn(arkode_mem: *mut c_void) -> c_int;
     pub fn ARKStepFree(arkode_mem: *mut *mut c_void);
     pub fn ARKStepSVtolerances(
         arkode_mem: *mut c_void,

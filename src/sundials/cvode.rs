@@ -2,9 +2,9 @@
 //! `I - gamma J` is the system's (matrix-embedded).
 
 use super::check_flag;
-use super::driver::ode_rhs;
+use super::driver::{ode_rhs, ode_root};
 use super::failure::Column;
-use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint};
+use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint, Roots};
 use super::system::OdeSystem;
 use std::ffi::{c_int, c_void};
 use std::ptr;
@@ -22,7 +22,8 @@ pub struct Cvode {
 impl<S: OdeSystem> Integrator<S> for Cvode {
     const CALLS: Calls = calls! { s, CVode; Column::Cvode,
     Create::Ode { create: s::CVodeCreate, lmm: s::CV_BDF, init: s::CVodeInit, rhs: ode_rhs::<S> },
-    Advance::Ode(s::CVode, s::CV_NORMAL), Some(s::CVodeGetLastOrder) };
+    Advance::Ode(s::CVode, s::CV_ONE_STEP), Roots::Ode(s::CVodeRootInit, ode_root::<S>),
+    Some(s::CVodeGetLastOrder) };
 
     unsafe fn configure(&self, mem: Mem) -> Result<(), String> {
         // SAFETY: per the trait's contract.
@@ -34,6 +35,19 @@ impl<S: OdeSystem> Integrator<S> for Cvode {
             let stab = s::CVodeSetStabLimDet(mem, self.stab_lim_det as c_int);
             check_flag(stab, "CVodeSetStabLimDet")
         }
+    }
+
+    unsafe fn restart(
+        &self,
+        mem: Mem,
+        _sys: &mut S,
+        t: f64,
+        y: N_Vector,
+        _yp: N_Vector,
+        _n: usize,
+    ) -> Result<c_int, S::Error> {
+        // SAFETY: per the trait's contract; CVODE copies `y`.
+        Ok(unsafe { s::CVodeReInit(mem, t, y) })
     }
 
     unsafe fn newton_point(mem: Mem) -> RawPoint {

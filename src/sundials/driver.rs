@@ -3,9 +3,12 @@
 //! spends one step budget over the whole run. An [`Integrator`] supplies only the calls
 //! that differ.
 
+use super::arkode_ffi as ark;
 use super::callback::{wide, JacobianPolicy, Outcome};
 use super::failure::{classify, Failure};
-use super::integrator::{Advance, Calls, Create, GetLong, GetReal, Integrator, Mem, RawPoint};
+use super::integrator::{
+    Advance, Calls, Create, GetLong, GetReal, Integrator, Mem, RawPoint, Roots,
+};
 use super::linsol::{EmbeddedSolve, MatrixEmbeddedSolver};
 use super::memory::{Memory, RawBox};
 use super::nvector::{slice, slice_mut, SerialVector};
@@ -14,7 +17,11 @@ use super::{check_flag, version, Context};
 use std::ffi::{c_int, c_long, c_void};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
-use sundials_sys::{sunrealtype, N_Vector};
+use sundials_sys::{self as s, sunrealtype, N_Vector};
+
+/// The return flag of a solve call that stopped at a located root: the same in all three.
+const ROOT_RETURN: c_int = s::CV_ROOT_RETURN;
+const _: () = assert!(ROOT_RETURN == s::IDA_ROOT_RETURN && ROOT_RETURN == ark::ARK_ROOT_RETURN);
 
 /// The settings every integrator takes the same way.
 #[derive(Debug, Clone, Copy)]
@@ -41,6 +48,36 @@ pub struct Counters {
     pub nonlinear_convergence_failures: u64,
     pub last_order: u32,
     pub last_step: f64,
+    /// Sign changes of switching functions located (one per function and root).
+    pub events: u64,
+    /// Restarts of the integrator at located roots (`*ReInit`).
+    pub restarts: u64,
+}
+
+impl Counters {
+    /// The counters of the current memory added to those accumulated before a restart.
+    fn after(&self, base: &Counters) -> Counters {
+        Counters {
+            steps: base.steps + self.steps,
+            error_test_failures: base.error_test_failures + self.error_test_failures,
+            nonlinear_iterations: base.nonlinear_iterations + self.nonlinear_iterations,
+            nonlinear_convergence_failures: base.nonlinear_convergence_failures
+                + self.nonlinear_convergence_failures,
+            // Right after a restart the memory has no last step yet: keep the old one.
+            last_order: if self.steps > 0 {
+                self.last_order
+            } else {
+                base.last_order
+            },
+            last_step: if self.steps > 0 {
+                self.last_step
+            } else {
+                base.last_step
+            },
+            events: base.events + self.events,
+            restarts: base.restarts + self.restarts,
+        }
+    }
 }
 
 /// A run that reached `t_end`.
@@ -61,8 +98,16 @@ pub struct Stopped<E> {
     pub message: Option<String>,
 }
 
-/// Receives `(t, y)` at each sample time; an error stops the run.
-pub type Sink<'a> = dyn FnMut(f64, &[f64]) -> Result<(), String> + 'a;
+/// What the driver reports while it integrates, in increasing time; an error stops the
+/// run.
+pub trait Observer {
+    /// `y` at a sample time.
+    fn sample(&mut self, t: f64, y: &[f64]) -> Result<(), String>;
+    /// `y` at `t0` and at the end of every accepted step (a located root ends one).
+    fn accepted(&mut self, t: f64, y: &[f64]) -> Result<(), String>;
+    /// Switching function `index` changed sign at `t` (`rising`: it increased through 0).
+    fn event(&mut self, t: f64, y: &[f64], index: usize, rising: bool) -> Result<(), String>;
+}
 
 /// What the callbacks reach through the user-data pointer (one `Box`, see [`RawBox`]).
 struct UserData<'s, S: NewtonSystem> {
@@ -105,6 +150,26 @@ pub(super) unsafe extern "C" fn ode_rhs<S: OdeSystem>(t: sunrealtype, y: N_Vecto
 pub(super) unsafe extern "C" fn dae_residual<S: DaeSystem>(t: sunrealtype, y: N_Vector, yp: N_Vector, r: N_Vector, ud: *mut c_void) -> c_int {
     // SAFETY: `ud` is our user data; IDA passes three distinct serial vectors of length n.
     unsafe { callback::<S>(ud, |sys, n| sys.residual(t, slice(y, n), slice(yp, n), slice_mut(r, n))) }
+}
+
+/// `CVRootFn` = `ARKRootFn`: the switching functions `g(t, y)`.
+#[rustfmt::skip]
+pub(super) unsafe extern "C" fn ode_root<S: NewtonSystem>(t: sunrealtype, y: N_Vector, g: *mut sunrealtype, ud: *mut c_void) -> c_int {
+    // SAFETY: `ud` is our user data; `y` a serial vector of length n; `g` holds the
+    // `switch_count()` entries given to `*RootInit`.
+    unsafe {
+        callback::<S>(ud, |sys, n| {
+            let m = sys.switch_count();
+            sys.switches(t, slice(y, n), std::slice::from_raw_parts_mut(g, m))
+        })
+    }
+}
+
+/// `IDARootFn`: the switching functions `g(t, y)` (they do not depend on `y'`).
+#[rustfmt::skip]
+pub(super) unsafe extern "C" fn dae_root<S: NewtonSystem>(t: sunrealtype, y: N_Vector, _yp: N_Vector, g: *mut sunrealtype, ud: *mut c_void) -> c_int {
+    // SAFETY: as in `ode_root`.
+    unsafe { ode_root::<S>(t, y, g, ud) }
 }
 
 /// A `long int` counter (negative, i.e. never, read as 0).
@@ -179,8 +244,9 @@ impl<S: NewtonSystem> EmbeddedSolve for UserData<'_, S> {
 }
 
 /// Integrate `sys` with `integrator` from `(t0, y0)` (and `yp0` for an integrator with
-/// [`Integrator::RATES`]), handing `y` to `sink` at each of `samples` (increasing; the
-/// first is `t0`, the last `t_end`).
+/// [`Integrator::RATES`]), handing `y` to `observer` at each of `samples` (increasing; the
+/// first is `t0`, the last `t_end`), at every accepted step and at every located sign
+/// change of the system's switching functions, where the integrator restarts.
 ///
 /// Every SUNDIALS object is created and freed here, once, on every path.
 #[allow(clippy::too_many_arguments)]
@@ -192,7 +258,7 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
     yp0: &[f64],
     settings: &Settings,
     samples: impl IntoIterator<Item = f64>,
-    sink: &mut Sink,
+    observer: &mut dyn Observer,
 ) -> Result<Finished, Stopped<S::Error>> {
     let early = |failure| Stopped {
         t: t0,
@@ -203,8 +269,11 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
     version::ensure().map_err(|e| early(Failure::Library(e)))?;
     let internal = |e: String| early(Failure::Setup(e));
     let n = y0.len();
+    let switches = sys.switch_count();
     let ctx = Context::new().map_err(internal)?;
     let mut y = SerialVector::from_slice(&ctx, y0).map_err(internal)?;
+    // The interpolated state at a sample (`y` holds the end of the last step).
+    let mut y_sample = SerialVector::new(&ctx, n).map_err(internal)?;
     let mut yp = match I::RATES {
         true => Some(SerialVector::from_slice(&ctx, yp0).map_err(internal)?),
         false => None,
@@ -237,7 +306,7 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
     // matrix-embedded means a NULL matrix.
     unsafe {
         (*data.as_ptr()).mem = m;
-        configure(integrator, m, &atol, &data, &solver, settings)
+        configure(integrator, m, &atol, &data, &solver, settings, switches)
     }
     .map_err(configure_failed)?;
     let mut run = Run {
@@ -245,9 +314,12 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
         mem: m,
         y: &mut y,
         yp: yp.as_mut(),
+        y_sample: &mut y_sample,
         data: &mut data,
+        base: Counters::default(),
+        roots: vec![0; switches],
     };
-    let result = sample(&mut run, &ctx, t0, y0, settings, samples, sink);
+    let result = sample(&mut run, &ctx, t0, y0, settings, samples, observer);
     drop(mem);
     drop(solver);
     result
@@ -305,6 +377,7 @@ unsafe fn configure<S: NewtonSystem, I: Integrator<S>>(
     data: &RawBox<UserData<S>>,
     solver: &MatrixEmbeddedSolver,
     settings: &Settings,
+    switches: usize,
 ) -> Result<(), String> {
     let c = I::CALLS;
     let call = |flag: c_int, name: &str| check_flag(flag, &format!("{}{name}", c.prefix));
@@ -331,6 +404,17 @@ unsafe fn configure<S: NewtonSystem, I: Integrator<S>>(
         if settings.max_step > 0.0 {
             call((c.set_max_step)(m, settings.max_step), "SetMaxStep")?;
         }
+        if switches > 0 {
+            let count = c_int::try_from(switches).map_err(|e| e.to_string())?;
+            let flag = match c.roots {
+                Roots::Ode(init, g) => init(m, count, Some(g)),
+                Roots::Dae(init, g) => init(m, count, Some(g)),
+            };
+            call(flag, "RootInit")?;
+            // A switching function exactly zero at the start (or at a restart) is
+            // expected: SUNDIALS then waits for it to move away, silently.
+            call((c.set_no_inactive_root_warn)(m), "SetNoInactiveRootWarn")?;
+        }
     }
     Ok(())
 }
@@ -343,7 +427,12 @@ struct Run<'r, 's, 'c, S: NewtonSystem, I> {
     mem: Mem,
     y: &'r mut SerialVector<'c>,
     yp: Option<&'r mut SerialVector<'c>>,
+    y_sample: &'r mut SerialVector<'c>,
     data: &'r mut RawBox<UserData<'s, S>>,
+    /// The counters accumulated before the last restart (`*ReInit` zeroes the memory's).
+    base: Counters,
+    /// `*GetRootInfo`'s output, one entry per switching function.
+    roots: Vec<c_int>,
 }
 
 impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
@@ -354,7 +443,7 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
     fn counters(&self) -> Counters {
         let (c, m) = (I::CALLS, self.mem);
         // SAFETY: the memory is live and no solver call is running (see `Run`).
-        unsafe {
+        let current = unsafe {
             Counters {
                 steps: long(c.get_num_steps, m) as u64,
                 error_test_failures: long(c.get_num_err_test_fails, m) as u64,
@@ -369,8 +458,11 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
                     None => self.integrator.fixed_order(),
                 },
                 last_step: real(c.get_last_step, m),
+                events: 0,
+                restarts: 0,
             }
-        }
+        };
+        current.after(&self.base)
     }
 
     fn advance(&mut self, tout: f64, t_reached: &mut f64) -> c_int {
@@ -390,24 +482,47 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
         }
     }
 
-    /// `y` (and `y'`) at `tout`, which lies within the last step.
+    /// `y` at `tout`, which lies within the last step, into `y_sample`.
     fn interpolate(&mut self, tout: f64) -> c_int {
-        let get_dky = I::CALLS.get_dky;
-        // SAFETY: the memory is live and idle; the vectors are live, of length n,
+        // SAFETY: the memory is live and idle; the vector is live, of length n,
         // exclusively borrowed through `self`.
-        unsafe {
-            let flag = get_dky(self.mem, tout, 0, self.y.as_raw());
-            match &self.yp {
-                Some(yp) if flag >= 0 => get_dky(self.mem, tout, 1, yp.as_raw()),
-                _ => flag,
-            }
-        }
+        unsafe { (I::CALLS.get_dky)(self.mem, tout, 0, self.y_sample.as_raw()) }
     }
 
-    fn set_max_num_steps(&mut self, steps: u64) {
-        let steps = steps.min(c_long::MAX as u64) as c_long;
-        // SAFETY: the memory is live and idle.
-        unsafe { (I::CALLS.set_max_num_steps)(self.mem, steps) };
+    /// The switching functions that changed sign at the root just returned, with their
+    /// directions (`*GetRootInfo`: +1 rising, -1 falling, 0 none), into `roots`.
+    fn root_info(&mut self) -> c_int {
+        // SAFETY: the memory is live and idle; `roots` has the `nrtfn` entries given to
+        // `*RootInit`.
+        unsafe { (I::CALLS.get_root_info)(self.mem, self.roots.as_mut_ptr()) }
+    }
+
+    /// Restart at the current `(t, y)`: the counters so far are kept in `base`, and the
+    /// Jacobian is re-evaluated at the first solve (the force law changed).
+    fn restart(&mut self, t: f64) -> Result<(), Failure<S::Error>> {
+        let mut base = self.counters();
+        base.restarts += 1;
+        let (mem, y, yp) = (self.mem, self.y.as_raw(), self.yp_raw());
+        // SAFETY: no solver call is running (`&mut self`).
+        let data = unsafe { self.data.get() };
+        data.policy.invalidate();
+        // SAFETY: the memory is live and idle; the vectors are live, of length n, and
+        // not otherwise borrowed; `data.sys` is the system behind the user data.
+        let flag = unsafe {
+            self.integrator
+                .restart(mem, &mut *data.sys, t, y, yp, data.n)
+        };
+        match flag {
+            Err(e) => Err(Failure::Callback(e)),
+            Ok(f) if f < 0 => Err(Failure::Configure(format!(
+                "{}ReInit failed with flag {f}",
+                I::CALLS.prefix
+            ))),
+            Ok(_) => {
+                self.base = base;
+                Ok(())
+            }
+        }
     }
 
     fn outcome(&mut self) -> &Outcome<S::Error> {
@@ -416,8 +531,9 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
     }
 }
 
-/// Deliver `y0` at `t0`, then the solution at each later sample time, spending at most
-/// `settings.max_steps` steps over the whole run.
+/// Deliver `y0` at `t0`, then step by step (one-step mode, to the stop time `t_end`): the
+/// samples within each step (interpolated), the step's end, and at a located root its
+/// events and a restart; at most `settings.max_steps` steps over the whole run.
 fn sample<S: NewtonSystem, I: Integrator<S>>(
     run: &mut Run<'_, '_, '_, S, I>,
     ctx: &Context,
@@ -425,60 +541,72 @@ fn sample<S: NewtonSystem, I: Integrator<S>>(
     y0: &[f64],
     settings: &Settings,
     samples: impl IntoIterator<Item = f64>,
-    sink: &mut Sink,
+    observer: &mut dyn Observer,
 ) -> Result<Finished, Stopped<S::Error>> {
-    let mut t_reached = t0;
-    for tout in samples {
-        if tout > t0 {
-            let c = I::CALLS;
-            // SAFETY: the memory is live and idle.
-            let (steps, tcur) = unsafe {
-                (
-                    long(c.get_num_steps, run.mem),
-                    real(c.get_current_time, run.mem),
-                )
-            };
-            let remaining = settings.max_steps.saturating_sub(steps as u64);
-            let flag = if remaining == 0 && tout > tcur {
-                None
-            } else if remaining == 0 {
-                // Within the last step: interpolate, as the solver itself would.
-                t_reached = tout;
-                Some(run.interpolate(tout))
+    let mut samples = samples.into_iter().peekable();
+    let stop = |run: &Run<'_, '_, '_, S, I>, t, failure, message| Stopped {
+        t,
+        failure,
+        counters: run.counters(),
+        message,
+    };
+    let output = |run: &Run<'_, '_, '_, S, I>, t, e| stop(run, t, Failure::Output(e), None);
+    while samples.next_if(|&ts| ts <= t0).is_some() {
+        observer.sample(t0, y0).map_err(|e| output(run, t0, e))?;
+    }
+    observer.accepted(t0, y0).map_err(|e| output(run, t0, e))?;
+    let mut t = t0;
+    while t < settings.t_end {
+        if run.counters().steps >= settings.max_steps {
+            return Err(stop(run, t, Failure::TooMuchWork, ctx.take_message()));
+        }
+        let mut t_reached = t;
+        let flag = run.advance(settings.t_end, &mut t_reached);
+        if flag < 0 {
+            let failure = classify(I::CALLS.column, flag, run.outcome());
+            return Err(stop(run, t_reached, failure, ctx.take_message()));
+        }
+        while let Some(ts) = samples.next_if(|&ts| ts <= t_reached) {
+            let result = if ts == t_reached {
+                observer.sample(ts, run.y.as_slice())
             } else {
-                run.set_max_num_steps(remaining);
-                Some(run.advance(tout, &mut t_reached))
+                let flag = run.interpolate(ts);
+                if flag < 0 {
+                    let failure = Failure::Unknown { flag };
+                    return Err(stop(run, ts, failure, ctx.take_message()));
+                }
+                observer.sample(ts, run.y_sample.as_slice())
             };
-            let failure = match flag {
-                None => Some(Failure::TooMuchWork),
-                Some(f) if f < 0 => Some(classify(I::CALLS.column, f, run.outcome())),
-                Some(_) => None,
-            };
-            if let Some(failure) = failure {
-                return Err(Stopped {
-                    t: t_reached,
-                    failure,
-                    counters: run.counters(),
-                    message: ctx.take_message(),
-                });
+            result.map_err(|e| output(run, ts, e))?;
+        }
+        if flag == ROOT_RETURN {
+            let info = run.root_info();
+            if info < 0 {
+                let failure = Failure::Unknown { flag: info };
+                return Err(stop(run, t_reached, failure, ctx.take_message()));
+            }
+            for i in 0..run.roots.len() {
+                let r = run.roots[i];
+                if r != 0 {
+                    run.base.events += 1;
+                    let y = run.y.as_slice();
+                    let result = observer.event(t_reached, y, i, r > 0);
+                    result.map_err(|e| output(run, t_reached, e))?;
+                }
             }
         }
-        let (t, values) = if tout > t0 {
-            (t_reached, run.y.as_slice())
-        } else {
-            (t0, y0)
-        };
-        if let Err(e) = sink(t, values) {
-            return Err(Stopped {
-                t,
-                failure: Failure::Output(e),
-                counters: run.counters(),
-                message: None,
-            });
+        let y = run.y.as_slice();
+        observer
+            .accepted(t_reached, y)
+            .map_err(|e| output(run, t_reached, e))?;
+        if flag == ROOT_RETURN && t_reached < settings.t_end {
+            run.restart(t_reached)
+                .map_err(|f| stop(run, t_reached, f, ctx.take_message()))?;
         }
+        t = t_reached;
     }
     Ok(Finished {
-        t: t_reached,
+        t,
         y: run.y.as_slice().to_vec(),
         counters: run.counters(),
     })

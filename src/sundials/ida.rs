@@ -2,9 +2,10 @@
 //! `dR/dy + cj dR/dy'` is the system's (matrix-embedded).
 
 use super::check_flag;
-use super::driver::dae_residual;
+use super::driver::{dae_residual, dae_root};
 use super::failure::Column;
-use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint};
+use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint, Roots};
+use super::nvector::{slice, slice_mut};
 use super::system::DaeSystem;
 use std::ffi::{c_int, c_void};
 use std::ptr;
@@ -19,12 +20,30 @@ pub struct Ida {
 impl<S: DaeSystem> Integrator<S> for Ida {
     const CALLS: Calls = calls! { s, IDA; Column::Ida,
     Create::Dae { create: s::IDACreate, init: s::IDAInit, residual: dae_residual::<S> },
-    Advance::Dae(s::IDASolve, s::IDA_NORMAL), Some(s::IDAGetLastOrder) };
+    Advance::Dae(s::IDASolve, s::IDA_ONE_STEP), Roots::Dae(s::IDARootInit, dae_root::<S>),
+    Some(s::IDAGetLastOrder) };
 
     unsafe fn configure(&self, mem: Mem) -> Result<(), String> {
         // SAFETY: per the trait's contract.
         let flag = unsafe { s::IDASetMaxOrd(mem, self.max_order as c_int) };
         check_flag(flag, "IDASetMaxOrd")
+    }
+
+    unsafe fn restart(
+        &self,
+        mem: Mem,
+        sys: &mut S,
+        t: f64,
+        y: N_Vector,
+        yp: N_Vector,
+        n: usize,
+    ) -> Result<c_int, S::Error> {
+        // SAFETY: per the trait's contract: `y`, `yp` are distinct live vectors of length
+        // n, not otherwise borrowed; IDA copies both.
+        unsafe {
+            sys.consistent_rates(t, slice(y, n), slice_mut(yp, n))?;
+            Ok(s::IDAReInit(mem, t, y, yp))
+        }
     }
 
     unsafe fn newton_point(mem: Mem) -> RawPoint {

@@ -20,6 +20,28 @@ pub type RhsFn = unsafe extern "C" fn(sunrealtype, N_Vector, N_Vector, *mut c_vo
 pub type ResFn =
     unsafe extern "C" fn(sunrealtype, N_Vector, N_Vector, N_Vector, *mut c_void) -> c_int;
 
+/// `CVRootFn` = `ARKRootFn`, without the `Option`.
+pub type OdeRootFn =
+    unsafe extern "C" fn(sunrealtype, N_Vector, *mut sunrealtype, *mut c_void) -> c_int;
+/// `IDARootFn`, without the `Option`.
+pub type DaeRootFn =
+    unsafe extern "C" fn(sunrealtype, N_Vector, N_Vector, *mut sunrealtype, *mut c_void) -> c_int;
+
+/// How an integrator is given its switching functions (`*RootInit(mem, nrtfn, g)`).
+#[derive(Clone, Copy)]
+pub enum Roots {
+    /// `CVodeRootInit`, `ARKStepRootInit`: `g(t, y, gout, user_data)`.
+    Ode(
+        unsafe extern "C" fn(Mem, c_int, sundials_sys::CVRootFn) -> c_int,
+        OdeRootFn,
+    ),
+    /// `IDARootInit`: `g(t, y, yp, gout, user_data)`.
+    Dae(
+        unsafe extern "C" fn(Mem, c_int, sundials_sys::IDARootFn) -> c_int,
+        DaeRootFn,
+    ),
+}
+
 /// How an integrator's memory is made and given the system and the initial state.
 #[derive(Clone, Copy)]
 pub enum Create {
@@ -55,7 +77,8 @@ pub enum Create {
     },
 }
 
-/// An integrator's solve call (to `tout`, normal mode), with its normal-mode `itask`.
+/// An integrator's solve call, with its one-step `itask` (one internal step per call, so
+/// that the driver sees every accepted step; samples are interpolated).
 #[derive(Clone, Copy)]
 pub enum Advance {
     /// `CVode`, `ARKStepEvolve`: `(mem, tout, yout, &tret, itask)`.
@@ -104,6 +127,10 @@ pub struct Calls {
     pub create: Create,
     /// The solve call.
     pub advance: Advance,
+    /// Root finding on the switching functions.
+    pub roots: Roots,
+    pub get_root_info: unsafe extern "C" fn(Mem, *mut c_int) -> c_int,
+    pub set_no_inactive_root_warn: unsafe extern "C" fn(Mem) -> c_int,
     /// `*GetLastOrder` of a variable-order method (`None`: a fixed order, see
     /// [`Integrator::fixed_order`]).
     pub get_last_order: Option<GetInt>,
@@ -116,13 +143,17 @@ pub struct Calls {
 /// The [`Calls`] of the integrator whose functions are `$module::$prefix*`, with the
 /// calls whose names do not follow the pattern.
 macro_rules! calls {
-    ($module:ident, $prefix:ident; $column:expr, $create:expr, $advance:expr, $last_order:expr) => {
+    ($module:ident, $prefix:ident; $column:expr, $create:expr, $advance:expr, $roots:expr,
+     $last_order:expr) => {
         paste::paste! {
             $crate::sundials::integrator::Calls {
                 prefix: stringify!($prefix),
                 column: $column,
                 create: $create,
                 advance: $advance,
+                roots: $roots,
+                get_root_info: $module::[<$prefix GetRootInfo>],
+                set_no_inactive_root_warn: $module::[<$prefix SetNoInactiveRootWarn>],
                 get_last_order: $last_order,
                 sv_tolerances: $module::[<$prefix SVtolerances>],
                 set_user_data: $module::[<$prefix SetUserData>],
@@ -178,6 +209,24 @@ pub trait Integrator<S: NewtonSystem> {
     /// # Safety
     /// See the trait.
     unsafe fn newton_point(mem: Mem) -> RawPoint;
+
+    /// Restart the integration at `(t, y)` after a located switch (`*ReInit`: the step
+    /// history, which spans the old force law, is discarded; options and root finding are
+    /// kept). `yp` is the rates vector of an integrator with [`Self::RATES`], which this
+    /// sets consistent with `y` first (NULL otherwise). Returns the `*ReInit` flag.
+    ///
+    /// # Safety
+    /// See the trait; `sys` is the system behind the memory's user data, not otherwise
+    /// borrowed.
+    unsafe fn restart(
+        &self,
+        mem: Mem,
+        sys: &mut S,
+        t: f64,
+        y: N_Vector,
+        yp: N_Vector,
+        n: usize,
+    ) -> Result<c_int, S::Error>;
 
     /// The order of a fixed-order method.
     fn fixed_order(&self) -> u32 {

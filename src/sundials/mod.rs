@@ -31,7 +31,7 @@ pub mod version;
 pub use arkode::Arkode;
 pub use context::Context;
 pub use cvode::Cvode;
-pub use driver::{solve, Counters, Finished, Settings, Stopped};
+pub use driver::{solve, Counters, Finished, Observer, Settings, Stopped};
 pub use failure::Failure;
 pub use ida::Ida;
 pub use integrator::Integrator;

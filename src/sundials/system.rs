@@ -32,6 +32,16 @@ pub trait NewtonSystem {
     fn factored_gamma(&self) -> Option<f64>;
     /// `b <- A^{-1} b` with the current factorisation.
     fn solve_newton(&mut self, b: &mut [f64]);
+    /// How many switching functions the system has (0: no root finding). A switching
+    /// function changes sign where the force law changes (a cable going slack); the
+    /// driver locates each sign change and restarts the integrator there.
+    fn switch_count(&self) -> usize {
+        0
+    }
+    /// The switching functions at `(t, y)`, into `g` (length [`Self::switch_count`]).
+    fn switches(&mut self, _t: f64, _y: &[f64], _g: &mut [f64]) -> Result<(), Self::Error> {
+        Ok(())
+    }
 }
 
 /// An explicit ODE `y' = f(t, y)` (CVODE; ARKODE with `f` as its implicit part).
@@ -43,4 +53,7 @@ pub trait OdeSystem: NewtonSystem {
 pub trait DaeSystem: NewtonSystem {
     fn residual(&mut self, t: f64, y: &[f64], yp: &[f64], r: &mut [f64])
         -> Result<(), Self::Error>;
+    /// The rates `y'` consistent with `y` at `t` (to restart after a located switch,
+    /// where the rates of the old force law no longer solve the residual).
+    fn consistent_rates(&mut self, t: f64, y: &[f64], yp: &mut [f64]) -> Result<(), Self::Error>;
 }

@@ -36,6 +36,7 @@ pub fn paper_case() -> Case {
             axial_stiffness: EA,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: EndCondition::Fixed,
@@ -215,6 +216,7 @@ pub fn cable_case(
             axial_stiffness: ea,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -380,6 +382,7 @@ pub fn fluid_case(
             axial_stiffness: 1.0e4,
             diameter: Some(0.01),
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,

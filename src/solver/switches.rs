@@ -1,0 +1,108 @@
+//! Locating sign changes of a problem's switching functions inside one step of a method
+//! with a continuous extension (RK45): the SUNDIALS integrators do this themselves
+//! (`*RootInit`), with the same conventions.
+//!
+//! A function is on its negative side when `g < 0` and on the other when `g >= 0` (the
+//! two force laws agree at `g = 0`). A step "switches" when some function's side at its
+//! end differs from the side at its start; the switch time is found by bisection on the
+//! continuous extension to CVODE's root tolerance `100 eps (|t| + |h|)`, and the state
+//! is restarted at the upper end of the final bracket, where the side has changed (as
+//! CVODE returns `thi`).
+
+use crate::problem::FirstOrderSystem;
+
+/// The switching functions at the start and end of a step, and scratch for bisection.
+#[derive(Debug, Clone, Default)]
+pub struct SwitchState {
+    /// `g` at the start of the current step.
+    pub start: Vec<f64>,
+    /// `g` at a trial point (the end of the step, then the bisection's upper end).
+    pub trial: Vec<f64>,
+    probe: Vec<f64>,
+}
+
+/// Is `g` on its negative side?
+#[inline]
+fn negative(g: f64) -> bool {
+    g < 0.0
+}
+
+impl SwitchState {
+    /// Empty for a problem without switching functions (then nothing is evaluated).
+    pub fn new(sys: &FirstOrderSystem, t0: f64, y0: &[f64]) -> Self {
+        let m = sys.switch_count();
+        let mut s = Self {
+            start: vec![0.0; m],
+            trial: vec![0.0; m],
+            probe: vec![0.0; m],
+        };
+        sys.switches(t0, y0, &mut s.start);
+        s
+    }
+
+    /// Whether the problem has switching functions.
+    pub fn active(&self) -> bool {
+        !self.start.is_empty()
+    }
+
+    /// Did some function change side between `start` and `g`?
+    fn changed(start: &[f64], g: &[f64]) -> bool {
+        start
+            .iter()
+            .zip(g)
+            .any(|(a, b)| negative(*a) != negative(*b))
+    }
+
+    /// Evaluate `g` at the end `(t, y)` of a step into `trial`; true if a side changed.
+    pub fn step_switches(&mut self, sys: &FirstOrderSystem, t: f64, y: &[f64]) -> bool {
+        sys.switches(t, y, &mut self.trial);
+        Self::changed(&self.start, &self.trial)
+    }
+
+    /// The first switch in the step `[t, t + h]` (whose end switched): bisection in the
+    /// step fraction `theta` with `state(theta, out)` writing the continuous extension at
+    /// `theta` into `out`. Returns the `theta` of the bracket's upper end, with `trial`
+    /// holding `g` there.
+    pub fn locate(
+        &mut self,
+        sys: &FirstOrderSystem,
+        t: f64,
+        h: f64,
+        out: &mut [f64],
+        mut state: impl FnMut(f64, &mut [f64]),
+    ) -> f64 {
+        let tol = 100.0 * f64::EPSILON * (t.abs() + h.abs());
+        let (mut lo, mut hi) = (0.0, 1.0);
+        while (hi - lo) * h > tol {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            state(mid, out);
+            sys.switches(t + mid * h, out, &mut self.probe);
+            if Self::changed(&self.start, &self.probe) {
+                hi = mid;
+                std::mem::swap(&mut self.trial, &mut self.probe);
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    }
+
+    /// The functions whose side differs between `start` and `trial`, with their
+    /// direction (`true`: rising, to `g >= 0`).
+    pub fn crossings(&self) -> impl Iterator<Item = (usize, bool)> + '_ {
+        self.start
+            .iter()
+            .zip(&self.trial)
+            .enumerate()
+            .filter(|(_, (a, b))| negative(**a) != negative(**b))
+            .map(|(i, (_, b))| (i, !negative(*b)))
+    }
+
+    /// The step ended (at a switch or not): its end is the next step's start.
+    pub fn advance(&mut self) {
+        std::mem::swap(&mut self.start, &mut self.trial);
+    }
+}

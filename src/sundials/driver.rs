@@ -519,6 +519,20 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
                 I::CALLS.prefix
             ))),
             Ok(_) => {
+                // Resume with the step size the run had reached rather than SUNDIALS'
+                // cautious first-step estimate: the law changed, not the time scale (the
+                // first steps after a restart are of order 1 and the error test will
+                // shorten a step that is too long).
+                if base.last_step > 0.0 {
+                    // SAFETY: the memory is live and idle.
+                    let flag = unsafe { (I::CALLS.set_init_step)(mem, base.last_step) };
+                    if flag < 0 {
+                        return Err(Failure::Configure(format!(
+                            "{}SetInitStep failed with flag {flag}",
+                            I::CALLS.prefix
+                        )));
+                    }
+                }
                 self.base = base;
                 Ok(())
             }

@@ -349,6 +349,7 @@ fn run_options(display: &DisplayArgs, label: &str) -> Result<RunOptions, Failure
         plot: true,
         checkpoint_every: display.checkpoint_every,
         stop: Some(stop_flag()),
+        keep: false,
     })
 }
 

@@ -13,6 +13,7 @@
 // Every `unsafe` block states why it is sound (the FFI layer in `sundials` has most of them).
 #![deny(clippy::undocumented_unsafe_blocks)]
 
+pub mod api;
 pub mod banded;
 pub mod case;
 pub mod cli;

@@ -12,8 +12,8 @@ use crate::config::{Case, Method};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::{
-    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
+    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
+    PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
 };
 use crate::problem::{EvalError, FirstOrderSystem};
 use crate::progress::{Progress, Snapshot};
@@ -50,15 +50,23 @@ pub struct RunOptions {
     /// Set from elsewhere (the SIGINT handler) to stop after the current step: the
     /// outputs are flushed, a checkpoint written, `summary.json` says "interrupted".
     pub stop: Option<Arc<AtomicBool>>,
+    /// Keep the rows of `probes.csv` and `shape.csv` in memory too
+    /// ([`RunReport::probes`], [`RunReport::shape`]); always so for [`run_in_memory`].
+    pub keep: bool,
 }
 
 /// A finished (or failed, see [`RunError::Failed`]) run.
 #[derive(Debug, Clone)]
 pub struct RunReport {
+    /// The output directory (empty for a run held in memory).
     pub dir: PathBuf,
     pub summary: Summary,
     /// Things worth telling the user that did not stop the run.
     pub warnings: Vec<String>,
+    /// The rows of `probes.csv`, the same numbers (when kept: [`RunOptions::keep`]).
+    pub probes: Option<ProbeTable>,
+    /// The rows of `shape.csv`, the same numbers (when kept).
+    pub shape: Option<ProbeTable>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -119,7 +127,26 @@ pub fn run_with(
     out_dir: &Path,
     options: &RunOptions,
 ) -> Result<RunReport, RunError> {
-    execute(case, integrator, out_dir, options, None)
+    execute(case, integrator, Some(out_dir), options, None)
+}
+
+/// Run `case` with a given integrator writing no file: the samples come back in the
+/// report ([`RunReport::probes`], [`RunReport::shape`]) and `summary.json`'s content in
+/// [`RunReport::summary`]. The same code path as [`run_with`], so that the numbers are
+/// those the files would hold, bit for bit. A stop request ends the run as
+/// [`RunError::Interrupted`] with no checkpoint.
+pub fn run_in_memory(
+    case: &Case,
+    integrator: &mut dyn Integrator,
+    options: &RunOptions,
+) -> Result<RunReport, RunError> {
+    let options = RunOptions {
+        keep: true,
+        plot: false,
+        checkpoint_every: None,
+        ..options.clone()
+    };
+    execute(case, integrator, None, &options, None)
 }
 
 /// Read a checkpoint; a file of another format or version is bad input (exit 2).
@@ -164,12 +191,13 @@ pub fn resume(
         (Some(state), Method::Rk45) => Box::new(Rk45::resuming(state.clone())),
         _ => integrator_for(case.solver.method),
     };
-    execute(&case, integrator.as_mut(), &dir, options, Some(cp))
+    execute(&case, integrator.as_mut(), Some(&dir), options, Some(cp))
 }
 
 /// When checkpoints are due and where they go.
 struct Checkpoints<'a> {
-    path: PathBuf,
+    /// None for a run held in memory: none are written.
+    path: Option<PathBuf>,
     case: &'a Case,
     method: &'static str,
     every: Option<f64>,
@@ -225,6 +253,9 @@ impl Sink<'_, '_> {
         if let Some(e) = c.every {
             c.next = (t / e * (1.0 + 1e-12)).floor() as u64 + 1;
         }
+        let Some(path) = &c.path else {
+            return Ok(());
+        };
         Checkpoint {
             format: FORMAT,
             drumline_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -240,7 +271,7 @@ impl Sink<'_, '_> {
             next_checkpoint: c.next,
             wall_seconds: c.wall_before + c.start.elapsed().as_secs_f64(),
         }
-        .write(&c.path)?;
+        .write(path)?;
         self.last_checkpoint = Some(t);
         Ok(())
     }
@@ -291,21 +322,29 @@ fn snapshot(physics: &dyn Physics, t: f64, y: &[f64]) -> Snapshot {
     }
 }
 
+/// The run; `out_dir` None: in memory, no file written (and `from` None).
 fn execute(
     case: &Case,
     integrator: &mut dyn Integrator,
-    out_dir: &Path,
+    out_dir: Option<&Path>,
     options: &RunOptions,
     from: Option<Checkpoint>,
 ) -> Result<RunReport, RunError> {
     let model = CableModel::new(case).map_err(|e| RunError::Input(e.to_string()))?;
-    std::fs::create_dir_all(out_dir)
-        .map_err(RunError::io(format!("cannot create {}", out_dir.display())))?;
-    let csv = out_dir.join(PROBES_CSV);
-    let shape_csv = out_dir.join(SHAPE_CSV);
+    if let Some(out_dir) = out_dir {
+        std::fs::create_dir_all(out_dir)
+            .map_err(RunError::io(format!("cannot create {}", out_dir.display())))?;
+    }
+    let dir = out_dir.unwrap_or(Path::new(""));
+    let csv = dir.join(PROBES_CSV);
+    let shape_csv = dir.join(SHAPE_CSV);
     let probes = &case.output.probes;
     let (shape_every, t_end) = (case.output.shape_interval, case.solver.t_end);
-    let (mut writer, mut shape) = match &from {
+    let (writer, shape) = match &from {
+        _ if out_dir.is_none() => (
+            ProbeWriter::in_memory(&model, probes),
+            ShapeWriter::in_memory(&model, shape_every, t_end),
+        ),
         None => (
             ProbeWriter::create(&csv, &model, probes)
                 .map_err(RunError::io(format!("cannot write {}", csv.display())))?,
@@ -325,6 +364,10 @@ fn execute(
             )
             .map_err(cannot_resume)?,
         ),
+    };
+    let (mut writer, mut shape) = match options.keep {
+        true => (writer.keep(), shape.keep()),
+        false => (writer, shape),
     };
     let (t0, y0) = match &from {
         None => (0.0, model.initial_state()),
@@ -368,22 +411,24 @@ fn execute(
             ),
         ]),
     };
-    let state_json = out_dir.join(STATE_JSON);
-    let summary_json = out_dir.join(SUMMARY_JSON);
-    State {
-        t: t0,
-        y: y0.clone(),
-        case: case.clone(),
+    let state_json = dir.join(STATE_JSON);
+    let summary_json = dir.join(SUMMARY_JSON);
+    if out_dir.is_some() {
+        State {
+            t: t0,
+            y: y0.clone(),
+            case: case.clone(),
+        }
+        .write(&state_json)
+        .map_err(RunError::io(format!(
+            "cannot write {}",
+            state_json.display()
+        )))?;
+        summary.write(&summary_json).map_err(RunError::io(format!(
+            "cannot write {}",
+            summary_json.display()
+        )))?;
     }
-    .write(&state_json)
-    .map_err(RunError::io(format!(
-        "cannot write {}",
-        state_json.display()
-    )))?;
-    summary.write(&summary_json).map_err(RunError::io(format!(
-        "cannot write {}",
-        summary_json.display()
-    )))?;
     let start = Instant::now();
     let mut sink = Sink {
         physics: &model,
@@ -391,7 +436,7 @@ fn execute(
         shape: &mut shape,
         progress: progress.as_mut(),
         checkpoints: Checkpoints {
-            path: out_dir.join(CHECKPOINT_JSON),
+            path: out_dir.map(|d| d.join(CHECKPOINT_JSON)),
             case,
             method: case.solver.method.name(),
             every: options
@@ -462,7 +507,7 @@ fn execute(
             let resume = match last_checkpoint {
                 Some(tc) => format!(
                     "; `drumline resume {}` continues from t = {tc} s",
-                    out_dir.join(CHECKPOINT_JSON).display()
+                    dir.join(CHECKPOINT_JSON).display()
                 ),
                 None => String::new(),
             };
@@ -476,6 +521,7 @@ fn execute(
             Some(describe(&e))
         }
     };
+    let (kept_probes, kept_shape) = (writer.take_kept(), shape.take_kept());
     drop(writer);
     drop(shape);
     let mut later = Vec::new();
@@ -484,15 +530,19 @@ fn execute(
         Some(_) => later.push(what),
     };
     // The final state first: if the summary cannot be written either, it is still there.
-    if let Err(e) = state.write(&state_json) {
-        note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
+    if out_dir.is_some() {
+        if let Err(e) = state.write(&state_json) {
+            note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
+        }
     }
     if let Some(reason) = &failure {
         summary.status = Status::Failed;
         summary.reason = Some(reason.clone());
     }
-    if let Err(e) = summary.write(&summary_json) {
-        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
+    if out_dir.is_some() {
+        if let Err(e) = summary.write(&summary_json) {
+            note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
+        }
     }
 
     let mut warnings = Vec::new();
@@ -502,13 +552,15 @@ fn execute(
             summary.method
         ));
     }
-    if options.plot {
+    if let Some(out_dir) = out_dir.filter(|_| options.plot) {
         plot_outputs(out_dir, &case.title, &mut warnings);
     }
     let report = RunReport {
-        dir: out_dir.to_path_buf(),
+        dir: dir.to_path_buf(),
         summary,
         warnings,
+        probes: kept_probes,
+        shape: kept_shape,
     };
     match failure {
         None if interrupted => {

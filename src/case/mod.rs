@@ -97,8 +97,14 @@ impl std::error::Error for CaseError {}
 pub fn load(path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CaseError::new("", format!("cannot read {}: {e}", path.display())))?;
+    parse_file(&text, path, overrides)
+}
+
+/// [`load`] with the file's text already read: a refusal names `path` (and where in it),
+/// and the files the case names are read relative to `path`'s directory.
+pub fn parse_file(text: &str, path: &Path, overrides: &[String]) -> Result<Case, CaseError> {
     let base = path.parent().unwrap_or(Path::new(""));
-    parse_in(&text, overrides, base).map_err(|mut e| {
+    parse_in(text, overrides, base).map_err(|mut e| {
         if let Some(at) = &mut e.location {
             at.file = Some(path.display().to_string());
         } else if e.key.is_empty() {
@@ -123,10 +129,7 @@ pub fn parse(text: &str, overrides: &[String]) -> Result<Case, CaseError> {
 /// [`parse`], with the files the case names relative to `base` (as [`load`] reads them
 /// relative to the case file).
 pub fn parse_in(text: &str, overrides: &[String], base: &Path) -> Result<Case, CaseError> {
-    let mut doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| CaseError {
-        location: e.span().map(|s| location::position(text, s.start)),
-        ..CaseError::new("", format!("not valid TOML: {}", e.to_string().trim_end()))
-    })?;
+    let mut doc = parse_document(text)?;
     let checked = overrides::apply(&mut doc, overrides)
         .and_then(|()| schema::check_keys(doc.as_table()))
         .and_then(|()| build::case(doc.as_table(), base));
@@ -135,5 +138,22 @@ pub fn parse_in(text: &str, overrides: &[String], base: &Path) -> Result<Case, C
             e.location = location::of_key(text, &e.key, overrides);
         }
         e
+    })
+}
+
+/// The case text with `overrides` applied, as TOML (comments and layout of the text kept;
+/// an overridden value is written where the key is, or in its section). Not validated:
+/// [`parse`] the result for that.
+pub fn overridden_text(text: &str, overrides: &[String]) -> Result<String, CaseError> {
+    let mut doc = parse_document(text)?;
+    overrides::apply(&mut doc, overrides)?;
+    Ok(doc.to_string())
+}
+
+/// The TOML document of `text`; a syntax error says where.
+fn parse_document(text: &str) -> Result<DocumentMut, CaseError> {
+    text.parse().map_err(|e: toml_edit::TomlError| CaseError {
+        location: e.span().map(|s| location::position(text, s.start)),
+        ..CaseError::new("", format!("not valid TOML: {}", e.to_string().trim_end()))
     })
 }

@@ -17,24 +17,59 @@ pub fn header(probes: &[Probe]) -> String {
     names.join(",")
 }
 
-/// A [`SampleSink`] that appends one CSV row per sample and remembers the last one.
+/// A [`SampleSink`] that appends one CSV row per sample and remembers the last one;
+/// optionally it also keeps every row's values in memory ([`ProbeWriter::keep`]), the very
+/// numbers it prints, so that a run held in memory and its file agree bit for bit.
 pub struct ProbeWriter<'m> {
     physics: &'m dyn Physics,
     columns: Vec<Channel>,
     file: RowFile,
-    /// Reused row buffer (no allocation per sample once it has grown).
+    /// Reused row buffers (no allocation per sample once they have grown).
     line: String,
+    values: Vec<f64>,
     last_t: Option<f64>,
     last_y: Vec<f64>,
+    /// The rows written, column-major, when asked for.
+    kept: Option<ProbeTable>,
 }
 
 impl<'m> ProbeWriter<'m> {
     /// Create (truncate) `path` and write the header.
     pub fn create(path: &Path, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
-        let mut file = RowFile::create(path)?;
+        Self::start(RowFile::create(path)?, physics, probes)
+    }
+
+    /// A writer that writes no file: with [`ProbeWriter::keep`], a run held in memory.
+    pub fn in_memory(physics: &'m dyn Physics, probes: &[Probe]) -> Self {
+        let file = RowFile::discarding();
+        Self::start(file, physics, probes).expect("a discarding file does not fail")
+    }
+
+    /// Write the header to a new file.
+    fn start(mut file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
         file.push(&(header(probes) + "\n"))?;
         file.flush()?;
         Ok(Self::with_file(file, physics, probes))
+    }
+
+    /// Also keep the values of every row written from now on ([`ProbeWriter::kept`]).
+    pub fn keep(mut self) -> Self {
+        self.kept = Some(ProbeTable {
+            names: self.columns.iter().map(Channel::name).collect(),
+            columns: vec![Vec::new(); self.columns.len()],
+        });
+        self
+    }
+
+    /// The rows kept since [`ProbeWriter::keep`]: every row accepted (after a write error
+    /// the file may hold fewer, see [`ProbeWriter::rows`]).
+    pub fn kept(&self) -> Option<&ProbeTable> {
+        self.kept.as_ref()
+    }
+
+    /// Take the kept rows.
+    pub fn take_kept(&mut self) -> Option<ProbeTable> {
+        self.kept.take()
     }
 
     /// Continue `path` after its first `len` bytes (header included), as a resumed run.
@@ -66,10 +101,12 @@ impl<'m> ProbeWriter<'m> {
         Self {
             physics,
             line: String::with_capacity(24 * columns.len()),
+            values: Vec::with_capacity(columns.len()),
             columns,
             file,
             last_t: None,
             last_y: Vec::new(),
+            kept: None,
         }
     }
 
@@ -129,17 +166,27 @@ impl<'m> ProbeWriter<'m> {
 impl SampleSink for ProbeWriter<'_> {
     fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
         let mut line = std::mem::take(&mut self.line);
+        let mut values = std::mem::take(&mut self.values);
         line.clear();
+        values.clear();
         for (i, column) in self.columns.iter().enumerate() {
             if i > 0 {
                 line.push(',');
             }
-            push_f64(&mut line, self.value(column, t, y));
+            let v = self.value(column, t, y);
+            push_f64(&mut line, v);
+            values.push(v);
         }
         line.push('\n');
         let pushed = self.file.push(&line);
         self.line = line;
         pushed?;
+        if let Some(kept) = &mut self.kept {
+            for (col, &v) in kept.columns.iter_mut().zip(&values) {
+                col.push(v);
+            }
+        }
+        self.values = values;
         self.last_t = Some(t);
         if self.last_y.len() == y.len() {
             self.last_y.copy_from_slice(y);

@@ -23,6 +23,12 @@ pub trait Target: Write {
     fn truncate_to(&mut self, len: u64) -> io::Result<()>;
 }
 
+impl Target for io::Sink {
+    fn truncate_to(&mut self, _len: u64) -> io::Result<()> {
+        Ok(())
+    }
+}
+
 impl Target for File {
     fn truncate_to(&mut self, len: u64) -> io::Result<()> {
         self.set_len(len)?;
@@ -71,6 +77,11 @@ impl RowFile {
         let mut f = Self::new(path, Box::new(file), len);
         f.committed_rows = rows;
         Ok(f)
+    }
+
+    /// A file that writes nowhere (a run held in memory): every write succeeds.
+    pub fn discarding() -> Self {
+        Self::new(Path::new("(memory)"), Box::new(io::sink()), 0)
     }
 
     pub fn new(path: &Path, target: Box<dyn Target>, committed: u64) -> Self {

@@ -8,6 +8,7 @@
 use super::channels::SHAPE_COLUMNS;
 use super::format::push_f64;
 use super::physics::Physics;
+use super::probes::ProbeTable;
 use super::rows::RowFile;
 use crate::solver::SampleSink;
 use std::io;
@@ -28,6 +29,8 @@ pub struct ShapeWriter<'m> {
     last_t: Option<f64>,
     snapshots: u64,
     line: String,
+    /// The rows written, column-major ([`SHAPE_COLUMNS`]), when asked for.
+    kept: Option<ProbeTable>,
 }
 
 impl<'m> ShapeWriter<'m> {
@@ -38,10 +41,38 @@ impl<'m> ShapeWriter<'m> {
         interval: f64,
         t_end: f64,
     ) -> io::Result<Self> {
-        let mut file = RowFile::create(path)?;
+        Self::start(RowFile::create(path)?, physics, interval, t_end)
+    }
+
+    /// A writer that writes no file: with [`ShapeWriter::keep`], a run held in memory.
+    pub fn in_memory(physics: &'m dyn Physics, interval: f64, t_end: f64) -> Self {
+        Self::start(RowFile::discarding(), physics, interval, t_end)
+            .expect("a discarding file does not fail")
+    }
+
+    fn start(
+        mut file: RowFile,
+        physics: &'m dyn Physics,
+        interval: f64,
+        t_end: f64,
+    ) -> io::Result<Self> {
         file.push(&(header() + "\n"))?;
         file.flush()?;
         Ok(Self::with_file(file, physics, interval, t_end, 0))
+    }
+
+    /// Also keep the values of every row written from now on ([`ShapeWriter::take_kept`]).
+    pub fn keep(mut self) -> Self {
+        self.kept = Some(ProbeTable {
+            names: SHAPE_COLUMNS.iter().map(|(n, _)| n.to_string()).collect(),
+            columns: vec![Vec::new(); SHAPE_COLUMNS.len()],
+        });
+        self
+    }
+
+    /// Take the rows kept since [`ShapeWriter::keep`] (every row accepted).
+    pub fn take_kept(&mut self) -> Option<ProbeTable> {
+        self.kept.take()
     }
 
     /// Continue `path` after its first `len` bytes, the next snapshot due at
@@ -73,6 +104,7 @@ impl<'m> ShapeWriter<'m> {
             last_t: None,
             snapshots: 0,
             line: String::new(),
+            kept: None,
         }
     }
 
@@ -105,21 +137,32 @@ impl SampleSink for ShapeWriter<'_> {
         let p = self.physics;
         let n = p.elements();
         for node in 0..=n {
+            let [x, y_, z] = p.node_position(t, y, node);
+            // In the order of SHAPE_COLUMNS; the node index prints as an integer (`2`).
+            let row = [
+                t,
+                node as f64,
+                node as f64 / n as f64,
+                x,
+                y_,
+                z,
+                p.node_tension(t, y, node),
+            ];
             let line = &mut self.line;
             line.clear();
-            push_f64(line, t);
-            line.push(',');
-            line.push_str(&node.to_string());
-            line.push(',');
-            push_f64(line, node as f64 / n as f64);
-            for v in p.node_position(t, y, node) {
-                line.push(',');
-                push_f64(line, v);
+            for (i, v) in row.iter().enumerate() {
+                if i > 0 {
+                    line.push(',');
+                }
+                push_f64(line, *v);
             }
-            line.push(',');
-            push_f64(line, p.node_tension(t, y, node));
             line.push('\n');
             self.file.push(&self.line)?;
+            if let Some(kept) = &mut self.kept {
+                for (col, v) in kept.columns.iter_mut().zip(row) {
+                    col.push(v);
+                }
+            }
         }
         self.snapshots += 1;
         self.last_t = Some(t);

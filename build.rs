@@ -12,12 +12,39 @@
 //! - `cfg(drumline_sundials = "6" | "7")`: the API generation, for the few calls that differ
 //!   (error handlers).
 //!
+//! It records the source commit (`DRUMLINE_SOURCE_COMMIT`, for `summary.json`): `git
+//! rev-parse HEAD`, or `unknown` when the sources are not a git checkout (a tarball, a
+//! `cargo install` from a registry).
+//!
 //! It also adds an rpath for a SUNDIALS installed outside the linker's default search path
 //! (`SUNDIALS_LIBRARY_DIR`), so that the binaries run outside cargo.
 
 use std::env;
 use std::fs;
 use std::path::PathBuf;
+
+/// Hand the commit of the sources to the crate, and rebuild when it changes.
+fn source_commit() {
+    let git = |args: &[&str]| -> Option<String> {
+        let out = std::process::Command::new("git").args(args).output().ok()?;
+        let text = String::from_utf8(out.stdout).ok()?;
+        (out.status.success() && !text.trim().is_empty()).then(|| text.trim().to_string())
+    };
+    let commit = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".to_string());
+    println!("cargo:rustc-env=DRUMLINE_SOURCE_COMMIT={commit}");
+    // HEAD moves with a checkout (the worktree's own HEAD), the branch it names with a
+    // commit (a loose ref or, after `git gc`, packed-refs in the common directory).
+    // Only files that exist: cargo reruns the script on every build for a missing one.
+    let branch = git(&["symbolic-ref", "-q", "HEAD"]);
+    let watched = ["HEAD", branch.as_deref().unwrap_or("HEAD"), "packed-refs"];
+    for name in watched {
+        if let Some(path) = git(&["rev-parse", "--git-path", name]) {
+            if PathBuf::from(&path).exists() {
+                println!("cargo:rerun-if-changed={path}");
+            }
+        }
+    }
+}
 
 /// The SUNDIALS that sundials-sys 0.6.2 bundles (its `vendor/` directory).
 const BUNDLED_MAJOR: u32 = 7;
@@ -27,6 +54,7 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-env-changed=SUNDIALS_INCLUDE_DIR");
     println!("cargo:rerun-if-env-changed=SUNDIALS_LIBRARY_DIR");
+    source_commit();
 
     if env::var_os("CARGO_FEATURE_BUNDLED_SUNDIALS").is_some() {
         println!("cargo:rustc-env=DRUMLINE_SUNDIALS_EXPECTED=bundled");

@@ -84,10 +84,18 @@ pub enum Command {
         #[command(flatten)]
         display: DisplayArgs,
     },
-    /// Validate a case and print it resolved (JSON, SI units).
+    /// Validate a case and print it resolved: every default filled in, SI units, as a
+    /// case file (TOML) that runs to the same results; how the tolerances were derived
+    /// goes to stderr.
     Check {
         #[command(flatten)]
         case: CaseArgs,
+        /// Print the resolved case as JSON (the case file's keys and spellings).
+        #[arg(long)]
+        json: bool,
+        /// Write the resolved case file to FILE (`drumline run FILE` gives the same results).
+        #[arg(long, value_name = "FILE")]
+        resolved: Option<PathBuf>,
     },
     /// Run a case with several methods and compare the results.
     Compare {
@@ -233,7 +241,10 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 resolved.solver.method = m;
             }
             let out = out.unwrap_or_else(|| default_out(&case.case, ""));
-            let options = run_options(&display, "")?;
+            let options = RunOptions {
+                case_dir: case.case.parent().map(Path::to_path_buf),
+                ..run_options(&display, "")?
+            };
             let report = run_case(&resolved, &out, &options);
             finish_run(report, &display)
         }
@@ -260,11 +271,24 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             let report = crate::run::resume(&checkpoint, cp, given, &options);
             finish_run(report, &display)
         }
-        Command::Check { case } => {
+        Command::Check {
+            case,
+            json,
+            resolved: file,
+        } => {
             let resolved = case::load(&case.case, &case.overrides)?;
-            let json = serde_json::to_string_pretty(&resolved)
-                .map_err(|e| bad_input(format!("cannot print the case: {e}")))?;
-            println!("{json}");
+            let base = case.case.parent().unwrap_or(Path::new(""));
+            if json {
+                let v = case::resolved::to_json(&resolved, base);
+                println!("{v:#}");
+            } else if file.is_none() {
+                print!("{}", case::resolved::to_toml(&resolved, base));
+            }
+            if let Some(file) = &file {
+                std::fs::write(file, case::resolved::to_toml(&resolved, base))
+                    .map_err(io_failure(file))?;
+                eprintln!("wrote {}", file.display());
+            }
             eprint!("{}", case::tolerance::describe(&resolved));
             if let Some(record) = &resolved.vessel.record {
                 eprint!("{}", case::describe_record(record));
@@ -348,6 +372,7 @@ fn run_options(display: &DisplayArgs, label: &str) -> Result<RunOptions, Failure
         label: label.to_string(),
         plot: true,
         checkpoint_every: display.checkpoint_every,
+        case_dir: None,
         stop: Some(stop_flag()),
     })
 }

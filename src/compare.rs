@@ -426,6 +426,7 @@ mod tests {
             let summary = Summary {
                 title: "t".into(),
                 drumline_version: "0".into(),
+                source_commit: String::new(),
                 method: method.into(),
                 status: Status::Ok,
                 reason: None,
@@ -437,6 +438,7 @@ mod tests {
                 stats: Default::default(),
                 wall_seconds: 0.0,
                 columns: Default::default(),
+                case: None,
             };
             (summary, ProbeTable::parse(&text).unwrap())
         };

@@ -4,8 +4,9 @@
 //! - `probes.csv`: one row per sample ([`ProbeWriter`], a [`SampleSink`](crate::solver::SampleSink)),
 //!   one typed column per [`Channel`](channels::Channel);
 //! - `shape.csv`: every node at intervals, long format ([`ShapeWriter`]);
-//! - `summary.json`: what ran, how it ended, the solver statistics, the columns and their
-//!   units ([`Summary`]);
+//! - `summary.json`: what ran (the resolved case, version, source commit), how it ended,
+//!   the solver statistics, the columns and their units ([`Summary`]);
+//! - `case.toml`: the resolved case, every default filled in (it runs to the same results);
 //! - `state.json`: the last good state with its case ([`State`]);
 //! - `checkpoint.json`: what `drumline resume` continues from ([`Checkpoint`]).
 //!
@@ -31,7 +32,7 @@ pub use physics::Physics;
 pub use probes::{ProbeTable, ProbeWriter};
 pub use shape::ShapeWriter;
 pub use state::State;
-pub use summary::{Status, Summary};
+pub use summary::{Status, Summary, SOURCE_COMMIT};
 
 /// File names inside a run directory.
 pub const PROBES_CSV: &str = "probes.csv";
@@ -41,6 +42,9 @@ pub const STATE_JSON: &str = "state.json";
 pub const SHAPE_CSV: &str = "shape.csv";
 pub const SHAPE_SVG: &str = "shape.svg";
 pub const CHECKPOINT_JSON: &str = "checkpoint.json";
+/// The resolved case ([`crate::case::resolved`]): `drumline run DIR/case.toml` repeats the
+/// run.
+pub const CASE_TOML: &str = "case.toml";
 
 /// Write `value` as JSON (pretty or compact) with a final newline. serde_json prints
 /// floats in shortest round-trip form, so [`read_json`] gives back the same bits.

@@ -12,8 +12,8 @@ use crate::config::{Case, Method};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::{
-    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
+    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CASE_TOML, CHECKPOINT_JSON,
+    PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, STATE_JSON, SUMMARY_JSON,
 };
 use crate::problem::{EvalError, FirstOrderSystem};
 use crate::progress::{Progress, Snapshot};
@@ -47,6 +47,10 @@ pub struct RunOptions {
     /// Write `checkpoint.json` every this many seconds of simulated time (a resumed run
     /// keeps its checkpoint's schedule unless this is given).
     pub checkpoint_every: Option<f64>,
+    /// The directory the case's own files (`vessel.file`) are relative to: the case
+    /// file's, for the resolved case in `summary.json` and `case.toml` (default: the
+    /// working directory).
+    pub case_dir: Option<PathBuf>,
     /// Set from elsewhere (the SIGINT handler) to stop after the current step: the
     /// outputs are flushed, a checkpoint written, `summary.json` says "interrupted".
     pub stop: Option<Arc<AtomicBool>>,
@@ -341,12 +345,14 @@ fn execute(
         )),
     };
     let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
+    let case_dir = options.case_dir.as_deref().unwrap_or(Path::new(""));
     // `summary.json` (status "running") and `state.json` exist from the start: a run
     // killed outright says so, and on a disk that fills up the final versions reuse
     // the space these hold.
     let mut summary = Summary {
         title: case.title.clone(),
         drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+        source_commit: SOURCE_COMMIT.to_string(),
         method: case.solver.method.to_string(),
         status: Status::Running,
         reason: None,
@@ -367,7 +373,12 @@ fn execute(
                     .collect(),
             ),
         ]),
+        case: Some(crate::case::resolved::to_json(case, case_dir)),
     };
+    let case_toml = out_dir.join(CASE_TOML);
+    std::fs::write(&case_toml, crate::case::resolved::to_toml(case, case_dir)).map_err(
+        RunError::io(format!("cannot write {}", case_toml.display())),
+    )?;
     let state_json = out_dir.join(STATE_JSON);
     let summary_json = out_dir.join(SUMMARY_JSON);
     State {

@@ -2,6 +2,7 @@
 //! section, refusing the first value out of range or combination that does not fit.
 
 use super::limits::{self, MEMORY_LIMIT_BYTES};
+use super::names::*;
 use super::ranges::{check, short, Range};
 use super::reader::{value_number, value_vector3, wrong_type, wrong_value_type, Section};
 use super::tolerance;
@@ -179,11 +180,7 @@ fn cable(s: &Section) -> Result<Cable, CaseError> {
 }
 
 fn tension(s: &Section) -> Result<Tension, CaseError> {
-    let model = s.choice(
-        "model",
-        &[("gravity", false), ("constant", true)],
-        Some(false),
-    )?;
+    let model = s.choice("model", &TENSION_MODELS, Some(false))?;
     if model {
         Ok(Tension::Constant {
             value: required_number(s, "value", TENSION)?,
@@ -198,15 +195,7 @@ fn tension(s: &Section) -> Result<Tension, CaseError> {
 }
 
 fn end(s: &Section, gravity: f64) -> Result<End, CaseError> {
-    let condition = s.choice(
-        "condition",
-        &[
-            ("fixed", EndCondition::Fixed),
-            ("free", EndCondition::Free),
-            ("guided", EndCondition::Guided),
-        ],
-        None,
-    )?;
+    let condition = s.choice("condition", &END_CONDITIONS, None)?;
     let mass = number(s, "mass", END_MASS)?;
     let weight = number(s, "weight", END_WEIGHT)?;
     let mass = match (mass, weight) {
@@ -221,11 +210,7 @@ fn end(s: &Section, gravity: f64) -> Result<End, CaseError> {
         (None, Some(w)) => Some(check("end.weight", w / gravity, END_MASS)?),
         (None, None) => None,
     };
-    let name = match condition {
-        EndCondition::Fixed => "fixed",
-        EndCondition::Free => "free",
-        EndCondition::Guided => "guided",
-    };
+    let name = name_of(&END_CONDITIONS, condition);
     let mass = match (condition, mass) {
         (EndCondition::Fixed, m) => m.unwrap_or(0.0),
         (_, None) => {
@@ -346,23 +331,8 @@ fn check_submerged(cable: &Cable, end: &End, fluid: Option<&Fluid>) -> Result<()
     Ok(())
 }
 
-#[derive(Clone, Copy)]
-enum Law {
-    Fixed,
-    ConstantSpeed,
-    Sinusoidal,
-}
-
 fn motion(s: &Section, big_omega: f64) -> Result<Motion, CaseError> {
-    let law = s.choice(
-        "law",
-        &[
-            ("fixed", Law::Fixed),
-            ("constant-speed", Law::ConstantSpeed),
-            ("sinusoidal", Law::Sinusoidal),
-        ],
-        Some(Law::Fixed),
-    )?;
+    let law = s.choice("law", &MOTION_LAWS, Some(Law::Fixed))?;
     let no_frequency = |law: &str| {
         format!("the motion law \"{law}\" has no frequency; use motion.law = \"sinusoidal\"")
     };
@@ -422,11 +392,7 @@ fn model(s: &Section, end: EndCondition) -> Result<Discretisation, CaseError> {
             ))
         }
     };
-    let strain = s.choice(
-        "strain",
-        &[("nonlinear", Strain::Nonlinear), ("linear", Strain::Linear)],
-        Some(Strain::Nonlinear),
-    )?;
+    let strain = s.choice("strain", &STRAINS, Some(Strain::Nonlinear))?;
     let n = s.integer("elements")?.unwrap_or(DEFAULT_ELEMENTS);
     if n < 2 {
         return Err(CaseError::new(
@@ -451,16 +417,6 @@ fn model(s: &Section, end: EndCondition) -> Result<Discretisation, CaseError> {
         strain,
         elements: n as usize,
     })
-}
-
-/// The shape kinds a case may name.
-#[derive(Clone, Copy, PartialEq)]
-enum ShapeKind {
-    Zero,
-    Sine,
-    Linear,
-    TensionConsistent,
-    Static,
 }
 
 /// Parse `initial.<name>`; `v_amplitude` is the transverse amplitude for
@@ -558,14 +514,7 @@ fn shape(s: &Section, name: &str, l0: f64, v_amplitude: Option<f64>) -> Result<S
 }
 
 fn shape_kind(key: &str, text: &str) -> Result<ShapeKind, CaseError> {
-    const KINDS: [(&str, ShapeKind); 5] = [
-        ("zero", ShapeKind::Zero),
-        ("sine", ShapeKind::Sine),
-        ("linear", ShapeKind::Linear),
-        ("tension-consistent", ShapeKind::TensionConsistent),
-        ("static", ShapeKind::Static),
-    ];
-    KINDS
+    SHAPES
         .iter()
         .find(|(n, _)| *n == text)
         .map(|(_, k)| *k)
@@ -580,14 +529,7 @@ fn shape_kind(key: &str, text: &str) -> Result<ShapeKind, CaseError> {
 }
 
 fn initial(s: &Section, dimension: Dimension, l0: f64) -> Result<Initial, CaseError> {
-    let rate = s.choice(
-        "rate",
-        &[
-            ("fixed-x", RateConvention::FixedX),
-            ("fixed-node", RateConvention::FixedNode),
-        ],
-        Some(RateConvention::FixedX),
-    )?;
+    let rate = s.choice("rate", &RATES, Some(RateConvention::FixedX))?;
     let v = shape(s, "v", l0, None)?;
     let v_amplitude = match v {
         Shape::Sine { amplitude } | Shape::Linear { amplitude } => Some(amplitude),
@@ -641,7 +583,7 @@ fn fluid(s: &Section) -> Result<Fluid, CaseError> {
     let coefficients = match s.item("coefficients") {
         None => Coefficients::Webster,
         Some(item) if item.is_str() => {
-            s.choice("coefficients", &[("webster", Coefficients::Webster)], None)?
+            s.choice("coefficients", &[(WEBSTER, Coefficients::Webster)], None)?
         }
         Some(item) if item.is_table_like() => {
             let c = s.section("coefficients")?;

@@ -16,10 +16,12 @@
 mod build;
 mod limits;
 mod location;
+mod names;
 mod overrides;
 mod ranges;
 mod reader;
 mod record;
+pub mod resolved;
 mod schema;
 pub mod tolerance;
 mod vessel;

@@ -1,5 +1,6 @@
-//! `summary.json`: what ran, how it ended, the solver's statistics, and the columns of
-//! each CSV file with their units.
+//! `summary.json`: what ran (the resolved case, the drumline version and source commit),
+//! how it ended, the solver's statistics, and the columns of each CSV file with their
+//! units.
 
 use super::channels::ColumnUnit;
 use crate::solver::Stats;
@@ -23,6 +24,9 @@ pub enum Status {
 pub struct Summary {
     pub title: String,
     pub drumline_version: String,
+    /// The git commit drumline was built from (`unknown` outside a git checkout).
+    #[serde(default)]
+    pub source_commit: String,
     pub method: String,
     pub status: Status,
     /// Why the run failed (what, when, what to try); absent on success.
@@ -44,7 +48,14 @@ pub struct Summary {
     /// with their SI units.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub columns: BTreeMap<String, Vec<ColumnUnit>>,
+    /// The resolved case, key for key as a case file writes it
+    /// ([`crate::case::resolved`]): with it the run can be repeated from this file alone.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub case: Option<serde_json::Value>,
 }
+
+/// The commit the running drumline was built from (`unknown` without git at build time).
+pub const SOURCE_COMMIT: &str = env!("DRUMLINE_SOURCE_COMMIT");
 
 impl Summary {
     pub fn write(&self, path: &Path) -> io::Result<()> {
@@ -65,6 +76,7 @@ mod tests {
         let s = Summary {
             title: "x".into(),
             drumline_version: env!("CARGO_PKG_VERSION").into(),
+            source_commit: SOURCE_COMMIT.into(),
             method: "rk45".into(),
             status: Status::Failed,
             reason: Some("boom".into()),
@@ -82,8 +94,10 @@ mod tests {
                 "probes.csv".to_string(),
                 vec![ColumnUnit::new("t", "s"), ColumnUnit::new("N@0", "N")],
             )]),
+            case: Some(serde_json::json!({ "cable": { "length": 0.5 } })),
         };
         let v: serde_json::Value = serde_json::to_value(&s).unwrap();
+        assert_eq!(v["case"]["cable"]["length"], 0.5);
         assert_eq!(v["status"], "failed");
         assert_eq!(v["steps"], 5);
         assert_eq!(v["rhs_evals"], 0);

@@ -51,23 +51,3 @@ fn unknown_method_missing_file_and_bad_usage_exit_2() {
     let o = drumline(&["--help"], dir.path());
     assert_eq!(o.status.code(), Some(0));
 }
-
-#[test]
-fn check_prints_the_resolved_case() {
-    let dir = tempfile::tempdir().unwrap();
-    let case = write_case(dir.path(), "tiny.toml", TINY);
-    let o = drumline(
-        &[
-            "check",
-            case.to_str().unwrap(),
-            "--set",
-            "model.elements=12",
-        ],
-        dir.path(),
-    );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(v["model"]["elements"], 12);
-    assert_eq!(v["cable"]["length"], 0.5);
-    assert_eq!(v["title"], "tiny string");
-}

@@ -244,11 +244,22 @@ impl From<RunReport> for RunResult {
 /// [`RunError::Input`] (nothing run); a run that stops early is [`RunError::Failed`] or
 /// [`RunError::Interrupted`], with what it computed.
 pub fn run(case: &LoadedCase, settings: &RunSettings) -> Result<RunResult, RunError> {
-    run_case(case.case(), settings)
+    let case_dir = case.source().and_then(Path::parent).map(Path::to_path_buf);
+    run_resolved(case.case(), settings, case_dir)
 }
 
 /// [`run`] for a case built in code (a [`Case`] value rather than a case file).
 pub fn run_case(case: &Case, settings: &RunSettings) -> Result<RunResult, RunError> {
+    run_resolved(case, settings, None)
+}
+
+/// [`run_case`] with the folder that the case's relative file names (a vessel record)
+/// resolve against, for the resolved case the summary records.
+fn run_resolved(
+    case: &Case,
+    settings: &RunSettings,
+    case_dir: Option<PathBuf>,
+) -> Result<RunResult, RunError> {
     let mut case = case.clone();
     if let Some(m) = settings.method {
         case.solver.method = m;
@@ -260,6 +271,7 @@ pub fn run_case(case: &Case, settings: &RunSettings) -> Result<RunResult, RunErr
         checkpoint_every: None,
         stop: settings.stop.clone(),
         keep: true,
+        case_dir,
     };
     let mut integrator = integrator_for(case.solver.method);
     let report = match &settings.out {

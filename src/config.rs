@@ -500,6 +500,10 @@ pub struct Output {
     pub probes: Vec<Probe>,
     /// Interval between the snapshots of the whole cable in `shape.csv` [s].
     pub shape_interval: f64,
+    /// `summary.json`'s `tension_statistics` cover `t >= statistics_from` [s] (default 0),
+    /// so that a start or a ramp can be left out.
+    #[serde(default)]
+    pub statistics_from: f64,
 }
 
 /// A complete, validated case.

@@ -24,6 +24,7 @@ pub mod rows;
 pub mod shape;
 pub mod state;
 pub mod summary;
+pub mod tension_statistics;
 
 pub use channels::Channel;
 pub use checkpoint::Checkpoint;

@@ -11,6 +11,7 @@ use crate::case::CaseError;
 use crate::config::{Case, Method};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
+use crate::output::tension_statistics::TensionObserver;
 use crate::output::{
     Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
     PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
@@ -204,6 +205,8 @@ struct Sink<'a, 'm> {
     interrupted: bool,
     /// Time of the last checkpoint written.
     last_checkpoint: Option<f64>,
+    /// The tension statistics, fed at every accepted step.
+    tension: TensionObserver<'m>,
 }
 
 impl Sink<'_, '_> {
@@ -265,6 +268,11 @@ impl SampleSink for Sink<'_, '_> {
                 self.checkpoint(t, y, None)?;
             }
         }
+        Ok(())
+    }
+
+    fn accepted(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
+        self.tension.observe(t, y);
         Ok(())
     }
 
@@ -356,6 +364,8 @@ fn execute(
         elements: case.model.elements,
         unknowns: sys.len(),
         stats: Default::default(),
+        tension_statistics: None,
+        warnings: Vec::new(),
         wall_seconds: wall_before,
         columns: BTreeMap::from([
             (PROBES_CSV.to_string(), writer.column_units()),
@@ -406,6 +416,7 @@ fn execute(
         skip_first: from.is_some(),
         interrupted: false,
         last_checkpoint: None,
+        tension: TensionObserver::new(&model),
     };
     let result = integrator.integrate(
         &mut sys,
@@ -417,6 +428,7 @@ fn execute(
     );
     let interrupted = sink.interrupted;
     let last_checkpoint = sink.last_checkpoint;
+    let tension = sink.tension;
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
     let flushed = writer.flush();
@@ -491,17 +503,19 @@ fn execute(
         summary.status = Status::Failed;
         summary.reason = Some(reason.clone());
     }
-    if let Err(e) = summary.write(&summary_json) {
-        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
-    }
-
-    let mut warnings = Vec::new();
+    let (statistics, mut warnings) = tension.finish(state.t);
+    summary.tension_statistics = Some(statistics);
     if summary.stats.stiffness_detected {
         warnings.push(format!(
             "{} detected stiffness: the implicit methods (ida, the default, cvode, arkode) should be much cheaper here",
             summary.method
         ));
     }
+    summary.warnings = warnings.clone();
+    if let Err(e) = summary.write(&summary_json) {
+        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
+    }
+
     if options.plot {
         plot_outputs(out_dir, &case.title, &mut warnings);
     }
@@ -708,6 +722,7 @@ pub(crate) mod fixtures {
             output: Output {
                 interval: 1e-3,
                 shape_interval: 5e-3,
+                statistics_from: 0.0,
                 probes: [("0.25", 0.25), ("0.5", 0.5), ("1.0", 1.0)]
                     .map(|(label, xi)| Probe {
                         label: label.into(),

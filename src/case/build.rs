@@ -866,10 +866,23 @@ fn output(s: &Section, t_end: f64) -> Result<Output, CaseError> {
             ),
         ));
     }
+    let statistics_from =
+        number(s, "statistics_from", Range::non_negative(t_end, "s"))?.unwrap_or(0.0);
+    if statistics_from >= t_end {
+        return Err(CaseError::new(
+            "output.statistics_from",
+            format!(
+                "{} s leaves nothing of the run (solver.t_end = {} s) for the tension statistics",
+                short(statistics_from),
+                short(t_end)
+            ),
+        ));
+    }
     Ok(Output {
         interval,
         probes,
         shape_interval,
+        statistics_from,
     })
 }
 

@@ -112,7 +112,12 @@ pub(crate) const ROOT: &[Key] = &[
     ),
     table(
         "output",
-        &[leaf("interval"), leaf("probes"), leaf("shape_interval")],
+        &[
+            leaf("interval"),
+            leaf("probes"),
+            leaf("shape_interval"),
+            leaf("statistics_from"),
+        ],
     ),
 ];
 

@@ -61,6 +61,17 @@ impl CableModel {
         self.slack_elements(t, y).next().is_some()
     }
 
+    /// Is element `e` slack (its total tension negative) in the state `y` at `t`?
+    pub fn element_slack(&self, t: f64, y: &[f64], e: usize) -> bool {
+        if !self.slack {
+            return false;
+        }
+        let ax = self.motion.at(t);
+        let (q, p) = y.split_at(self.layout.nq());
+        let (s, r) = self.element_gradients(e, &ax, q, p);
+        slack::is_slack(self.element_total_tension(e, ax.l, &s, &r))
+    }
+
     /// The slack elements in the state `y` at `t` (none for a cable that carries
     /// compression).
     pub fn slack_elements<'a>(&'a self, t: f64, y: &'a [f64]) -> impl Iterator<Item = usize> + 'a {

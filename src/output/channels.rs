@@ -67,6 +67,8 @@ pub enum Channel {
     EndPosition { axis: usize },
     /// `speed@end`: the speed of the lower end [m/s].
     EndSpeed,
+    /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
+    Slack,
     /// A column this version does not know (kept when reading).
     Other(String),
 }
@@ -83,6 +85,7 @@ impl Channel {
             Channel::Tension { at } => format!("N@{}", at.label),
             Channel::EndPosition { axis } => format!("{}@{END}", AXES[*axis]),
             Channel::EndSpeed => format!("speed@{END}"),
+            Channel::Slack => "slack".into(),
             Channel::Other(name) => name.clone(),
         }
     }
@@ -93,6 +96,7 @@ impl Channel {
             "t" => return Channel::Time,
             "l" => return Channel::Length,
             "energy" => return Channel::Energy,
+            "slack" => return Channel::Slack,
             _ => {}
         }
         let Some((quantity, label)) = name.split_once('@') else {
@@ -124,6 +128,7 @@ impl Channel {
             Channel::Energy => "J",
             Channel::Tension { .. } => "N",
             Channel::EndSpeed => "m/s",
+            Channel::Slack => "1",
             Channel::Other(_) => "",
         }
     }
@@ -135,7 +140,8 @@ impl Channel {
 
 /// The columns of `probes.csv` for a case's probes, in file order: `t, l, energy`, the
 /// displacement triple of every probe (the original columns, unchanged), then the
-/// tension at the drum and at every probe, then the lower end's position and speed.
+/// tension at the drum and at every probe, then the lower end's position and speed, and
+/// whether some part of the cable is slack.
 pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
     let mut cols = vec![Channel::Time, Channel::Length, Channel::Energy];
     for p in probes {
@@ -154,6 +160,7 @@ pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
         cols.push(Channel::EndPosition { axis });
     }
     cols.push(Channel::EndSpeed);
+    cols.push(Channel::Slack);
     cols
 }
 
@@ -205,7 +212,7 @@ mod tests {
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack"
         );
         for c in &cols {
             assert_eq!(&Channel::parse(&c.name()), c, "{}", c.name());

@@ -23,6 +23,10 @@ pub trait Physics {
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64;
     /// Absolute velocity of the lower end (earth-fixed axes) [m/s].
     fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3];
+    /// Is some part of the cable slack (the tension-only law)?
+    fn slack(&self, _t: f64, _y: &[f64]) -> bool {
+        false
+    }
 }
 
 impl Physics for CableModel {
@@ -60,6 +64,10 @@ impl Physics for CableModel {
 
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
         CableModel::node_tension(self, t, y, node)
+    }
+
+    fn slack(&self, t: f64, y: &[f64]) -> bool {
+        self.any_slack(t, y)
     }
 
     /// `V = D' + l' e_x + d_t|_xi` at the lower end, where the transport term `beta d_xi`

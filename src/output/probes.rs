@@ -121,6 +121,7 @@ impl<'m> ProbeWriter<'m> {
                 let v = p.end_velocity(t, y);
                 (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
             }
+            Channel::Slack => f64::from(u8::from(p.slack(t, y))),
             Channel::Other(_) => f64::NAN,
         }
     }

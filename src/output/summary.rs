@@ -2,6 +2,7 @@
 //! each CSV file with their units.
 
 use super::channels::ColumnUnit;
+use super::tension_statistics::TensionStatistics;
 use crate::solver::Stats;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -39,6 +40,13 @@ pub struct Summary {
     pub unknowns: usize,
     #[serde(flatten)]
     pub stats: Stats,
+    /// The tension's extremes, slack and snap loads over the run (at every accepted
+    /// step, from `output.statistics_from`); absent while the run is in progress.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tension_statistics: Option<TensionStatistics>,
+    /// What the run warned about (also printed on stderr): slack, long slack, stiffness.
+    #[serde(default)]
+    pub warnings: Vec<String>,
     pub wall_seconds: f64,
     /// The columns of each CSV file written (`probes.csv`, `shape.csv`), in file order,
     /// with their SI units.
@@ -77,6 +85,8 @@ mod tests {
                 steps: 5,
                 ..Stats::default()
             },
+            tension_statistics: None,
+            warnings: Vec::new(),
             wall_seconds: 0.1,
             columns: BTreeMap::from([(
                 "probes.csv".to_string(),

@@ -73,6 +73,7 @@ pub fn paper_case() -> Case {
         output: Output {
             interval: 1e-3,
             shape_interval: 1e-3,
+            statistics_from: 0.0,
             probes: vec![Probe {
                 label: "0.5".into(),
                 xi: 0.5,
@@ -250,6 +251,7 @@ pub fn cable_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }
@@ -423,6 +425,7 @@ pub fn fluid_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }

@@ -37,7 +37,7 @@ fn central(model: &CableModel, t: f64, y: [&[f64]; 3], which: usize, j: usize, d
 /// linear in `p, p'`, so the extrapolation has no truncation error at all; what remains
 /// is round-off, about `eps max|R| / d` per difference, amplified by at most
 /// `(4 * 2 + 1) / 3 = 3` by the extrapolation: the bound `8 eps max|R| / d` covers it.
-fn check_block(
+pub(crate) fn check_block(
     model: &CableModel,
     t: f64,
     y: [&[f64]; 3],

@@ -1,0 +1,448 @@
+//! The tension-only cable (`cable.compression = "slack"`, docs/model.md section 12): the
+//! Jacobian on both sides of the switch, energy through slack-taut cycles, the bilinear
+//! oscillator against an independent tension-only SDOF, a start exactly on the switch,
+//! and RK45 against the default implicit method through snaps.
+
+use crate::jacobian::check_block;
+use crate::support::*;
+use drumline::config::*;
+use drumline::model::CableModel;
+use drumline::output::tension_statistics::{TensionObserver, TensionStatistics};
+use drumline::problem::{FirstOrderSystem, JacobianBlocks, SecondOrderProblem};
+use drumline::solver::{integrator_for, Recorder, SampleSink, Solution};
+
+/// Records the samples and feeds every accepted step to the tension statistics.
+struct Observed<'m> {
+    rec: Recorder,
+    tension: TensionObserver<'m>,
+    events: Vec<(f64, usize, bool)>,
+}
+
+impl SampleSink for Observed<'_> {
+    fn sample(&mut self, t: f64, y: &[f64]) -> std::io::Result<()> {
+        self.rec.sample(t, y)
+    }
+    fn accepted(&mut self, t: f64, y: &[f64]) -> std::io::Result<()> {
+        self.tension.observe(t, y);
+        Ok(())
+    }
+    fn event(&mut self, t: f64, _y: &[f64], index: usize, rising: bool) -> std::io::Result<()> {
+        self.events.push((t, index, rising));
+        Ok(())
+    }
+}
+
+/// Integrate the model's case with its solver settings and the tension statistics.
+fn run(model: &CableModel, interval: f64) -> (Recorder, Solution, TensionStatistics) {
+    let case = model.case();
+    let mut sys = FirstOrderSystem::new(model);
+    let mut sink = Observed {
+        rec: Recorder::default(),
+        tension: TensionObserver::new(model),
+        events: Vec::new(),
+    };
+    let y0 = model.initial_state();
+    let sol = integrator_for(case.solver.method)
+        .integrate(&mut sys, 0.0, &y0, &case.solver, interval, &mut sink)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (stats, _) = sink.tension.finish(sol.t_end);
+    (sink.rec, sol, stats)
+}
+
+/// A state with the given axial strain `s_x` on each element (transverse displacements
+/// and all rates small and pseudo-random).
+fn strained_state(model: &CableModel, strains: &[f64], seed: u64) -> (Vec<f64>, Vec<f64>) {
+    let layout = model.layout();
+    let n = layout.elements();
+    let l = model.case().cable.length;
+    let mut r = Stream::new(seed);
+    let mut q = vec![0.0; layout.nq()];
+    let mut p = vec![0.0; layout.nq()];
+    let mut u = 0.0;
+    for node in 0..=n {
+        if node > 0 {
+            u += strains[node - 1] * l / n as f64;
+        }
+        for c in 0..3 {
+            if let Some(i) = layout.dof(node, c) {
+                q[i] = if c == 0 { u } else { 1e-4 * r.signed() };
+                p[i] = 0.05 * r.signed();
+            }
+        }
+    }
+    (q, p)
+}
+
+/// Every block against finite differences in states with both slack and taut elements,
+/// each far from its switch: the laws on either side are smooth (the slack one constant).
+#[test]
+fn jacobian_matches_finite_differences_on_both_sides_of_the_switch() {
+    for damping in [0.0, 3.0] {
+        for end in [
+            EndCondition::Free,
+            EndCondition::Fixed,
+            EndCondition::Guided,
+        ] {
+            let mut c = paper_case();
+            c.model = Discretisation {
+                dimension: Dimension::Three,
+                strain: Strain::Nonlinear,
+                elements: 6,
+            };
+            c.end.condition = end;
+            c.cable.compression = Compression::Slack;
+            c.cable.axial_damping = damping;
+            c.motion = Motion::Sinusoidal {
+                v0: 0.2,
+                v1: 0.5,
+                omega: 40.0,
+            };
+            let model = CableModel::new(&c).unwrap();
+            // H ~ 100-105 N, k ~ EA = 1e4 N: s_x = -0.03 gives N ~ -200 N (slack), 0.01
+            // gives ~ +200 N. A difference step of 1e-5 m on an element of h l ~ 0.08 m
+            // changes N by k 1e-5 / 0.08 ~ 1 N, and the damping term c eps' ~ 3 * 1 N:
+            // both sides stay 100 times further from the switch than that.
+            let strains = [0.01, -0.03, 0.01, -0.03, -0.03, 0.01];
+            let (q, p) = strained_state(&model, &strains, 5);
+            let n = model.nq();
+            let pd: Vec<f64> = Stream::new(9).vec(n, 10.0);
+            let t = 0.137;
+            let mut y = q.clone();
+            y.extend_from_slice(&p);
+            let slack: Vec<usize> = model.slack_elements(t, &y).collect();
+            assert_eq!(slack, vec![1, 3, 4], "{end:?} c = {damping}");
+            let mut jac = JacobianBlocks::zeros(n, model.half_bandwidth());
+            model.jacobian(t, &q, &p, &pd, &mut jac);
+            let name = format!("slack {end:?} c = {damping}");
+            check_block(&model, t, [&q, &p, &pd], 0, &jac.k, &format!("K {name}"));
+            check_block(&model, t, [&q, &p, &pd], 1, &jac.c, &format!("C {name}"));
+            check_block(&model, t, [&q, &p, &pd], 2, &jac.m, &format!("M {name}"));
+        }
+    }
+}
+
+/// A hanging pendulum (end mass 10.2 kg on 0.5 m, EA = 1e4 N) at constant length, no
+/// fluid, no damping, thrown upward: the cable goes slack (the mass flies freely), snaps
+/// taut again, several times. `T + U` (with the clamped law's energy) is conserved
+/// through every cycle: no energy is created or lost at a switch.
+#[test]
+fn energy_is_conserved_through_slack_taut_cycles() {
+    for method in [Method::Rk45, Method::Ida, Method::Cvode] {
+        let mut c = paper_case();
+        c.model = Discretisation {
+            dimension: Dimension::Two,
+            strain: Strain::Nonlinear,
+            elements: 8,
+        };
+        c.end.condition = EndCondition::Free;
+        c.cable.compression = Compression::Slack;
+        c.initial.v = Shape::Linear { amplitude: 0.01 };
+        c.solver.method = method;
+        c.solver.rtol = 1e-10;
+        c.solver.atol_q = 1e-13.into();
+        c.solver.atol_p = 1e-11.into();
+        c.solver.max_steps = 2_000_000;
+        c.solver.max_order = 5;
+        c.solver.t_end = 0.8;
+        let model = CableModel::new(&c).unwrap();
+        let mut y0 = model.initial_state();
+        // Every node moves up (x is down) at up to 1.5 m/s, linearly from the drum: the
+        // spring-mass with omega = sqrt(k / (l m)) ~ 44 rad/s swings by 1.5/44 = 34 mm,
+        // far beyond the 5 mm static stretch H l / k: the cable goes slack and the mass
+        // flies up ~v^2/(2g) ~ 0.1 m for 2 v / g ~ 0.3 s, falls back and snaps, twice.
+        let layout = model.layout();
+        let n = layout.elements();
+        for node in 1..=n {
+            let i = layout.dof(node, 0).unwrap();
+            y0[layout.nq() + i] = -1.5 * node as f64 / n as f64;
+        }
+        let mut sys = FirstOrderSystem::new(&model);
+        let mut sink = Observed {
+            rec: Recorder::default(),
+            tension: TensionObserver::new(&model),
+            events: Vec::new(),
+        };
+        let sol = integrator_for(method)
+            .integrate(&mut sys, 0.0, &y0, &c.solver, 1e-3, &mut sink)
+            .unwrap_or_else(|e| panic!("{e}"));
+        let (stats, _) = sink.tension.finish(sol.t_end);
+        let e0 = model.energy(0.0, &y0);
+        let drift = sink
+            .rec
+            .t
+            .iter()
+            .zip(&sink.rec.y)
+            .map(|(t, y)| ((model.energy(*t, y) - e0) / e0).abs())
+            .fold(0.0, f64::max);
+        // Each accepted step adds a local error of at most ~rtol of the state, and each
+        // restart one interpolated state of the same order: the energy, a smooth function
+        // of the state on each side, drifts by at most (steps + restarts) rtol.
+        let bound = (sol.stats.steps + sol.stats.restarts) as f64 * c.solver.rtol;
+        println!(
+            "{method}: {} slack events, {} s slack, {} switches, {} steps, energy drift \
+             {drift:.2e} (bound {bound:.2e})",
+            stats.slack_events, stats.slack_seconds, sol.stats.events, sol.stats.steps
+        );
+        // Slack, then taut again (a snap), more than once.
+        assert!(stats.snap_max_N.is_some(), "{method}: {stats:?}");
+        assert!(sol.stats.restarts >= 4, "{method}: {:?}", sol.stats);
+        assert!(drift < bound, "{method}: drift {drift:e} vs {bound:e}");
+    }
+}
+
+/// The tension-only SDOF `M z'' = M g - max(0, T0 + k z + c z') - M D''(t)` (z down, from
+/// the static position, `T0 = M g`, from `z0`, `v0`), integrated with classical RK4 at a fixed step, each sign
+/// change of the tension located by bisection on the step length (re-stepping from the
+/// step's start), so that no step straddles a switch. Returns the samples of `z` every
+/// `dt_out`, the tension's largest value, the slack time and the slack intervals (merged
+/// as the model's statistics merge them: a new one only if it starts more than `gap`
+/// after the last ended).
+#[allow(clippy::too_many_arguments)]
+fn tension_only_sdof(
+    m: f64,
+    k: f64,
+    damping: f64,
+    g: f64,
+    heave: (f64, f64),
+    (z0, v0): (f64, f64),
+    t_end: f64,
+    dt_out: f64,
+    gap: f64,
+) -> (Vec<f64>, f64, f64, u64) {
+    let (a, omega) = heave;
+    let t0 = m * g;
+    let tension = |z: f64, v: f64| t0 + k * z + damping * v;
+    let acc = |t: f64, z: f64, v: f64| {
+        g - tension(z, v).max(0.0) / m + a * omega * omega * (omega * t).sin()
+    };
+    let rk4 = |t: f64, (z, v): (f64, f64), h: f64| {
+        let (k1z, k1v) = (v, acc(t, z, v));
+        let (k2z, k2v) = (
+            v + 0.5 * h * k1v,
+            acc(t + 0.5 * h, z + 0.5 * h * k1z, v + 0.5 * h * k1v),
+        );
+        let (k3z, k3v) = (
+            v + 0.5 * h * k2v,
+            acc(t + 0.5 * h, z + 0.5 * h * k2z, v + 0.5 * h * k2v),
+        );
+        let (k4z, k4v) = (v + h * k3v, acc(t + h, z + h * k3z, v + h * k3v));
+        (
+            z + h / 6.0 * (k1z + 2.0 * k2z + 2.0 * k3z + k4z),
+            v + h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v),
+        )
+    };
+    let slack = |(z, v): (f64, f64)| tension(z, v) < 0.0;
+    let h: f64 = 1e-5;
+    let (mut t, mut s) = (0.0, (z0, v0));
+    let mut samples = vec![z0];
+    let mut next_out = dt_out;
+    let (mut max_n, mut slack_time, mut events) = (t0, 0.0, 0u64);
+    let mut taut_since: Option<f64> = None;
+    while t < t_end {
+        let mut step = h.min(t_end - t);
+        let mut end = rk4(t, s, step);
+        if slack(end) != slack(s) {
+            let (mut lo, mut hi) = (0.0, step);
+            while hi - lo > 1e-14 {
+                let mid = 0.5 * (lo + hi);
+                if slack(rk4(t, s, mid)) != slack(s) {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            step = hi;
+            end = rk4(t, s, step);
+        }
+        if slack(s) {
+            slack_time += step;
+        }
+        let t_new = t + step;
+        if slack(end) && !slack(s) && taut_since.is_none_or(|since| t_new - since > gap) {
+            events += 1;
+        }
+        if !slack(end) && slack(s) {
+            taut_since = Some(t_new);
+        }
+        // Samples from the step's end (the step is 1e-5 s: the sample time is off by
+        // less than that, and z' is below 20 m/s: < 2e-4 m, checked against below).
+        while next_out <= t_new + 1e-12 {
+            samples.push(end.0);
+            next_out += dt_out;
+        }
+        max_n = max_n.max(tension(end.0, end.1));
+        t = t_new;
+        s = end;
+    }
+    (samples, max_n, slack_time, events)
+}
+
+/// The bilinear oscillator: a 1000 kg body on 10 m of a light cable (rho L / M = 1e-4, in
+/// air) under a heave of 0.26 m at 1 s (peak acceleration 10.3 m/s^2 > g: slack in part
+/// of every cycle), against the tension-only SDOF. The body's own period, 2 pi sqrt(M L /
+/// EA) = 0.2 s, is well below the heave's, so the motion is nearly quasi-static and the
+/// slack intervals short. The rope has Kelvin-Voigt damping `c = 126500 N s`, the SDOF
+/// its equivalent `c / L` (20 % of critical for the body): lightly damped, each snap is a
+/// nearly elastic impact that throws the body up again, and the slack-snap sequence of an
+/// impact oscillator is chaotic (a difference of `1e-2` grows to `O(1)` within two
+/// cycles), so no bound would hold; and the nearly massless cable's element-scale modes
+/// (~8e4 rad/s) would chatter about zero tension after every snap, each chatter a
+/// located switch. Damped, they are overdamped (`zeta = c omega / (2 EA)` ~ 500).
+///
+/// The bound: the cable's axial modes are far faster than the body's (wave transit time
+/// L / c = 0.3 ms against 2 pi sqrt(M L / EA) = 0.2 s), so between snaps the cable is a
+/// massless spring to `O(rho L / M)`. At a snap the body meets the rope with a relative
+/// speed `v`: the SDOF's tension rises as `sqrt(k M) v sin(omega t)`, the cable's at
+/// first as its wave impedance `sqrt(EA rho) v`, a ripple of relative size
+/// `sqrt(EA rho) / sqrt(k M) = sqrt(rho L / M) = 1e-2` of the snap load, ringing at the
+/// cable's own period. Tension peaks and the body's motion (which that ripple moves by
+/// `ripple / (M omega_cable^2)`, far less) agree to `3 sqrt(rho L / M)` of their scales;
+/// the slack time to that fraction plus one transit per event; the events exactly.
+#[test]
+fn bilinear_oscillator_matches_the_tension_only_sdof() {
+    let (m, l, rho, ea, g) = (1000.0, 10.0, 0.01, 1e7, 9.81);
+    let (a, period) = (0.26, 1.0);
+    let omega = 2.0 * std::f64::consts::PI / period;
+    let mut c = paper_case();
+    c.cable.length = l;
+    c.cable.mass_per_length = rho;
+    c.cable.axial_stiffness = ea;
+    c.cable.compression = Compression::Slack;
+    let damping = 126_500.0;
+    c.cable.axial_damping = damping;
+    c.end = End {
+        condition: EndCondition::Free,
+        mass: m,
+        body: Body::default(),
+    };
+    c.gravity = g;
+    c.model = Discretisation {
+        dimension: Dimension::Two,
+        strain: Strain::Nonlinear,
+        elements: 8,
+    };
+    c.initial.u = Shape::Static;
+    c.vessel = Vessel {
+        x: vec![wave(a, period, 0.0)],
+        ..Vessel::default()
+    };
+    c.solver = SolverOptions {
+        method: Method::Ida,
+        rtol: 1e-8,
+        atol_q: 1e-10.into(),
+        atol_p: 1e-9.into(),
+        t_end: 3.0,
+        max_steps: 2_000_000,
+        max_order: 2,
+        ..SolverOptions::default()
+    };
+    let model = CableModel::new(&c).unwrap();
+    let dt = 0.01;
+    let (rec, sol, stats) = run(&model, dt);
+    // The SDOF's stiffness is the model's, k(H) / L with H = T0 (its modulus at the
+    // static tension, EA (1 + H / EA)^3), and its static tension the model's at the body.
+    let t0 = model.prestress(1.0, l);
+    let k = model.axial_modulus(t0) / l;
+    let gap = TensionObserver::new(&model).period();
+    let layout = model.layout();
+    let end_u = layout.dof(layout.elements(), 0).unwrap();
+    // The static start moves with the quasi-static load (`initial.u = "static"`: the end
+    // drifts at -M D'''(0) / k), and its damping force c v0 / L is part of the initial
+    // equilibrium: the SDOF starts with the body's rate, at z0 = -(c / L) v0 / k.
+    let v0 = rec.y[0][layout.nq() + end_u];
+    let z0 = -(damping / l) * v0 / k;
+    let (z, max_n, slack_time, events) = tension_only_sdof(
+        m,
+        k,
+        damping / l,
+        t0 / m,
+        (a, omega),
+        (z0, v0),
+        c.solver.t_end,
+        dt,
+        gap,
+    );
+    let ratio = (rho * l / m).sqrt();
+    let u0 = rec.y[0][end_u];
+    let z_range = z.iter().fold(0.0_f64, |r, v| r.max(v.abs()));
+    let motion_error = rec
+        .y
+        .iter()
+        .zip(&z)
+        .map(|(y, z)| (y[end_u] - u0 + z0 - z).abs())
+        .fold(0.0, f64::max);
+    let max_model = stats.max_N.unwrap();
+    let slack_model = stats.slack_seconds;
+    println!(
+        "model: max N {max_model:.1} N, slack {slack_model:.4} s, {} events ({} switches); \
+         SDOF: max N {max_n:.1} N, slack {slack_time:.4} s, {events} events; body motion \
+         error {motion_error:.2e} m of {z_range:.3} m",
+        stats.slack_events, sol.stats.events
+    );
+    assert!(events >= 2, "the SDOF goes slack in every cycle: {events}");
+    assert_eq!(stats.slack_events, events);
+    assert!(
+        (max_model - max_n).abs() <= 3.0 * ratio * max_n,
+        "tension peak {max_model} vs {max_n}"
+    );
+    // Plus the SDOF's sampling offset (< 2e-4 m, see `tension_only_sdof`).
+    assert!(
+        motion_error <= 3.0 * ratio * z_range + 2e-4,
+        "body motion {motion_error} of {z_range}"
+    );
+    let transit = l / (ea / rho).sqrt();
+    assert!(
+        (slack_model - slack_time).abs() <= 3.0 * ratio * slack_time + events as f64 * transit,
+        "slack time {slack_model} vs {slack_time}"
+    );
+}
+
+/// A cable without prestress and at rest in its natural length sits exactly on the switch
+/// of every element (`N = H + k eps = 0`) at the first sample; set contracting, it goes
+/// slack at once. Every method starts there, locates what it must, and the four agree.
+#[test]
+fn a_start_exactly_on_the_switch_runs_with_every_method() {
+    let mut finals = Vec::new();
+    for method in [Method::Rk45, Method::Ida, Method::Cvode, Method::Arkode] {
+        let mut c = paper_case();
+        c.tension = Tension::Constant { value: 0.0 };
+        c.cable.compression = Compression::Slack;
+        c.end.condition = EndCondition::Free;
+        c.model.elements = 4;
+        c.solver.method = method;
+        c.solver.rtol = 1e-8;
+        c.solver.atol_q = 1e-11.into();
+        c.solver.atol_p = 1e-10.into();
+        c.solver.t_end = 0.02;
+        let model = CableModel::new(&c).unwrap();
+        let mut y0 = model.initial_state();
+        let mut g = vec![1.0; model.switch_count()];
+        model.switches(0.0, &y0[..model.nq()], &y0[model.nq()..], &mut g);
+        assert!(g.iter().all(|&g| g == 0.0), "{g:?}");
+        // The end moves up at 0.1 m/s: the elements shorten, N < 0, all slack; the
+        // cable then coasts (no prestress returns, no weight: constant velocities).
+        let layout = model.layout();
+        let n = layout.elements();
+        for node in 1..=n {
+            let i = layout.dof(node, 0).unwrap();
+            y0[layout.nq() + i] = -0.1 * node as f64 / n as f64;
+        }
+        let mut sys = FirstOrderSystem::new(&model);
+        let mut rec = Recorder::default();
+        let sol = integrator_for(method)
+            .integrate(&mut sys, 0.0, &y0, &c.solver, 0.01, &mut rec)
+            .unwrap_or_else(|e| panic!("{method}: {e}"));
+        assert_eq!(rec.t[0], 0.0);
+        finals.push((method, sol.y_end));
+    }
+    // Free coasting: u_end(t) = -0.1 t exactly; every method within its tolerance.
+    let (_, reference) = &finals[0];
+    for (method, y) in &finals {
+        let d = y
+            .iter()
+            .zip(reference)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(d < 1e-7, "{method}: {d:e}");
+    }
+}

@@ -121,7 +121,7 @@ pub struct Cable {
     #[serde(default)]
     pub axial_damping: f64,
     /// Whether the cable can carry compression (`cable.compression`; docs/model.md
-    /// section 12).
+    /// section 14).
     #[serde(default)]
     pub compression: Compression,
 }

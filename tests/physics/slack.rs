@@ -1,4 +1,4 @@
-//! The tension-only cable (`cable.compression = "slack"`, docs/model.md section 12): the
+//! The tension-only cable (`cable.compression = "slack"`, docs/model.md section 14): the
 //! Jacobian on both sides of the switch, energy through slack-taut cycles, the bilinear
 //! oscillator against an independent tension-only SDOF, a start exactly on the switch,
 //! and RK45 against the default implicit method through snaps.
@@ -445,4 +445,107 @@ fn a_start_exactly_on_the_switch_runs_with_every_method() {
             .fold(0.0, f64::max);
         assert!(d < 1e-7, "{method}: {d:e}");
     }
+}
+
+/// Load a shipped case, its end time capped at `horizon`.
+fn shipped(path: &std::path::Path, horizon: f64) -> Case {
+    let mut case = drumline::case::load(path, &[]).unwrap_or_else(|e| panic!("{e}"));
+    case.solver.t_end = case.solver.t_end.min(horizon);
+    case.output.interval = case.output.interval.min(case.solver.t_end);
+    case
+}
+
+/// RK45 and the default implicit method (IDA) through the first slack intervals and snaps
+/// of the shipped snap case, both at `rtol = 1e-7`: the explicit/implicit cross-check
+/// where it matters most. The snap load is the peak of an oscillation resolved in ~1e3
+/// steps after the slack interval; each method's global error on it is at most ~1e3 local
+/// errors of `rtol`, so the two agree to `2e3 rtol` (as do the slack times; the switch
+/// counts exactly).
+#[test]
+fn rk45_and_the_default_implicit_method_agree_on_the_snap_case() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ocean/snap-heave.toml");
+    let mut results = Vec::new();
+    for method in [Method::Rk45, Method::Ida] {
+        let mut case = shipped(&path, 8.0);
+        case.solver.method = method;
+        case.solver.rtol = 1e-7;
+        let model = CableModel::new(&case).unwrap();
+        let (_, sol, stats) = run(&model, case.output.interval);
+        println!(
+            "{method}: snap {:?} N, slack {} s in {} events, {} switches, {} steps",
+            stats.snap_max_N,
+            stats.slack_seconds,
+            stats.slack_events,
+            sol.stats.events,
+            sol.stats.steps
+        );
+        results.push((stats, sol.stats.events));
+    }
+    let ((a, ea), (b, eb)) = (&results[0], &results[1]);
+    let (sa, sb) = (a.snap_max_N.unwrap(), b.snap_max_N.unwrap());
+    let bound = 2e3 * 1e-7;
+    assert!((sa - sb).abs() <= bound * sb, "snap {sa} vs {sb}");
+    assert!((a.slack_seconds - b.slack_seconds).abs() <= bound * b.slack_seconds);
+    assert_eq!(a.slack_events, b.slack_events);
+    assert_eq!(ea, eb);
+}
+
+/// Every shipped case, over its first moments (0.02 s of the paper's 0.3-0.5 s runs, 20 s
+/// of the ocean ones; the stiff variants are only checked for their law), with the tension statistics: which go slack (or, carrying
+/// compression, would). The paper's cases keep the paper's law; of the ocean cases only
+/// the snap case goes slack, so the others keep their results.
+#[test]
+fn every_shipped_case_reports_whether_it_goes_slack() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+    let mut files = Vec::new();
+    for dir in ["paper", "stiff", "ocean"] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                files.push((dir, path));
+            }
+        }
+    }
+    files.sort();
+    let mut compressed = Vec::new();
+    for (dir, path) in &files {
+        let name = path.file_stem().unwrap().to_string_lossy().to_string();
+        let horizon = if *dir == "ocean" { 20.0 } else { 0.02 };
+        let case = shipped(path, horizon);
+        let model = CableModel::new(&case).unwrap();
+        if *dir == "stiff" {
+            // The paper's Fig. 6 and 9 at EA up to 1e10 N: the paper's law, and no run (their
+            // first 0.02 s alone cost 1e6 BDF steps at EA = 1e10 N).
+            assert_eq!(case.cable.compression, Compression::Elastic, "{name}");
+            assert_eq!(model.switch_count(), 0);
+            continue;
+        }
+        let (_, _, stats) = run(&model, case.output.interval);
+        let min_n = stats.min_N.unwrap();
+        let law = case.cable.compression;
+        println!(
+            "{dir}/{name}: {law:?}, min N {min_n:.1} N, slack events {}, first slack {:?}",
+            stats.slack_events, stats.first_slack_t
+        );
+        if *dir == "ocean" {
+            assert_eq!(law, Compression::Slack, "{name}");
+            assert_eq!(
+                stats.slack_events > 0,
+                name == "snap-heave",
+                "{name}: {stats:?}"
+            );
+        } else {
+            assert_eq!(law, Compression::Elastic, "{name}");
+            assert_eq!(model.switch_count(), 0);
+            if min_n < 0.0 {
+                compressed.push(name);
+            }
+        }
+    }
+    println!("paper cases in compression (elastic law): {compressed:?}");
+    // The example: fig05_2d_u0 goes into compression from t = 0.007 s.
+    assert!(
+        compressed.iter().any(|n| n == "fig05_2d_u0"),
+        "{compressed:?}"
+    );
 }

@@ -121,7 +121,7 @@ pub struct Cable {
     #[serde(default)]
     pub axial_damping: f64,
     /// Whether the cable can carry compression (`cable.compression`; docs/model.md
-    /// section 12).
+    /// section 14).
     #[serde(default)]
     pub compression: Compression,
 }
@@ -500,6 +500,10 @@ pub struct Output {
     pub probes: Vec<Probe>,
     /// Interval between the snapshots of the whole cable in `shape.csv` [s].
     pub shape_interval: f64,
+    /// `summary.json`'s `tension_statistics` cover `t >= statistics_from` [s] (default 0),
+    /// so that a start or a ramp can be left out.
+    #[serde(default)]
+    pub statistics_from: f64,
 }
 
 /// A complete, validated case.

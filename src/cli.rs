@@ -8,11 +8,14 @@
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
 use crate::config::Method;
+use crate::exit::ExitStatus;
+pub use crate::exit::Failure;
 use crate::output::{
-    ProbeTable, Summary, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
-    SUMMARY_JSON,
+    write_json, ProbeTable, Summary, CHECKPOINT_JSON, COMPARISON_JSON, COMPARISON_SVG,
+    CONVERGENCE_JSON, CONVERGENCE_PNG, CONVERGENCE_SVG, MODES_JSON, PROBES_CSV, PROBES_SVG,
+    SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
 };
-use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport, EXIT_INTERRUPTED};
+use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport};
 use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -160,19 +163,9 @@ pub enum Command {
     },
 }
 
-/// A command-line failure with its exit status.
-#[derive(Debug)]
-pub struct Failure {
-    pub code: i32,
-    pub message: String,
-}
-
 impl From<RunError> for Failure {
     fn from(e: RunError) -> Self {
-        Failure {
-            code: e.exit_code(),
-            message: e.to_string(),
-        }
+        Failure::new(e.status(), e.to_string())
     }
 }
 
@@ -188,17 +181,11 @@ fn parse_method(name: &str) -> Result<Method, Failure> {
 }
 
 fn bad_input(message: impl Into<String>) -> Failure {
-    Failure {
-        code: 2,
-        message: message.into(),
-    }
+    Failure::bad_input(message)
 }
 
 fn io_failure(what: &Path) -> impl FnOnce(std::io::Error) -> Failure + '_ {
-    move |e| Failure {
-        code: 1,
-        message: format!("{}: {e}", what.display()),
-    }
+    move |e| Failure::failed(format!("{}: {e}", what.display()))
 }
 
 /// Parse the process arguments, run, and return the exit status.
@@ -208,14 +195,18 @@ pub fn main() -> i32 {
         Err(e) => {
             // Help and version go to stdout with status 0; usage errors are bad input.
             let _ = e.print();
-            return if e.use_stderr() { 2 } else { 0 };
+            return if e.use_stderr() {
+                ExitStatus::BadInput.code()
+            } else {
+                0
+            };
         }
     };
     match execute(cli.command) {
         Ok(()) => 0,
         Err(f) => {
             eprintln!("error: {}", f.message);
-            f.code
+            f.code()
         }
     }
 }
@@ -314,7 +305,7 @@ fn stop_flag() -> Arc<AtomicBool> {
         let handler_flag = flag.clone();
         let installed = ctrlc::set_handler(move || {
             if handler_flag.swap(true, Ordering::SeqCst) {
-                std::process::exit(EXIT_INTERRUPTED);
+                std::process::exit(ExitStatus::Interrupted.code());
             }
             eprintln!("\nstopping after the current step (Ctrl-C again to quit at once)");
         });
@@ -356,9 +347,9 @@ fn run_options(display: &DisplayArgs, label: &str) -> Result<RunOptions, Failure
 fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Result<(), Failure> {
     let (report, error) = match report {
         Ok(r) => (r, None),
-        Err(RunError::Failed { report, reason }) => (*report, Some((1, reason))),
+        Err(RunError::Failed { report, reason }) => (*report, Some((ExitStatus::Failed, reason))),
         Err(RunError::Interrupted { report, reason }) => {
-            (*report, Some((EXIT_INTERRUPTED, reason)))
+            (*report, Some((ExitStatus::Interrupted, reason)))
         }
         Err(e) => return Err(e.into()),
     };
@@ -373,7 +364,7 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
             s.method,
             match error {
                 None => "ok",
-                Some((EXIT_INTERRUPTED, _)) => "INTERRUPTED",
+                Some((ExitStatus::Interrupted, _)) => "INTERRUPTED",
                 Some(_) => "FAILED",
             },
             s.t_reached,
@@ -385,7 +376,7 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
             s.wall_seconds
         );
         println!(
-            "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/state.json, {dir}/{PROBES_SVG}"
+            "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/{STATE_JSON}, {dir}/{PROBES_SVG}"
         );
         println!("wrote {dir}/{SHAPE_CSV}, {dir}/{SHAPE_SVG}");
         if report.dir.join(CHECKPOINT_JSON).exists() {
@@ -394,10 +385,7 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
     }
     match error {
         None => Ok(()),
-        Some((code, reason)) => Err(Failure {
-            code,
-            message: reason,
-        }),
+        Some((status, reason)) => Err(Failure::new(status, reason)),
     }
 }
 
@@ -496,10 +484,7 @@ fn compare(
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(Failure {
-            code: 1,
-            message: failed.join("; "),
-        })
+        Err(Failure::failed(failed.join("; ")))
     }
 }
 
@@ -508,13 +493,8 @@ fn write_comparison(
     comparison: &Comparison,
     runs: &[(Summary, ProbeTable)],
 ) -> Result<(), Failure> {
-    let json_path = out.join("comparison.json");
-    let mut json = serde_json::to_string_pretty(comparison).map_err(|e| Failure {
-        code: 1,
-        message: format!("cannot encode the comparison: {e}"),
-    })?;
-    json.push('\n');
-    std::fs::write(&json_path, json).map_err(io_failure(&json_path))?;
+    let json_path = out.join(COMPARISON_JSON);
+    write_json(comparison, &json_path, true).map_err(io_failure(&json_path))?;
     if let Some(worst) = comparison.worst_channel() {
         let n = comparison.samples;
         let series: Vec<(String, &[f64], &[f64])> = runs
@@ -524,7 +504,7 @@ fn write_comparison(
                 Some((s.method.clone(), &t.time()[..n], &col[..n]))
             })
             .collect();
-        let svg = out.join("comparison.svg");
+        let svg = out.join(COMPARISON_SVG);
         crate::plot::plot_comparison(&worst.channel, &series, &svg, &comparison.title)
             .map_err(io_failure(&svg))?;
     }
@@ -548,13 +528,11 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let json_path = dir.join("comparison.json");
+    let json_path = dir.join(COMPARISON_JSON);
     if json_path.exists() {
         let text = std::fs::read_to_string(&json_path).map_err(io_failure(&json_path))?;
-        let comparison: Comparison = serde_json::from_str(&text).map_err(|e| Failure {
-            code: 1,
-            message: format!("{}: {e}", json_path.display()),
-        })?;
+        let comparison: Comparison = serde_json::from_str(&text)
+            .map_err(|e| Failure::failed(format!("{}: {e}", json_path.display())))?;
         let mut runs = Vec::new();
         for m in &comparison.methods {
             let sub = dir.join(&m.method);
@@ -566,7 +544,7 @@ fn plot(dir: &Path) -> Result<(), Failure> {
             runs.push((summary, table));
         }
         write_comparison(dir, &comparison, &runs)?;
-        println!("wrote {}", dir.join("comparison.svg").display());
+        println!("wrote {}", dir.join(COMPARISON_SVG).display());
         return Ok(());
     }
     Err(bad_input(format!(
@@ -580,32 +558,16 @@ fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failur
         return Err(bad_input("--count must be at least 1"));
     }
     let resolved = case::load(&args.case, &args.overrides)?;
-    let modes = crate::modes::compute(&resolved, count).map_err(|e| Failure {
-        code: 2,
-        message: e.to_string(),
-    })?;
+    let modes =
+        crate::modes::compute(&resolved, count).map_err(|e| Failure::bad_input(e.to_string()))?;
     print!("{}", modes.table());
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(io_failure(dir))?;
-        let path = dir.join("modes.json");
-        let mut json = serde_json::to_string_pretty(&modes.to_json()).map_err(|e| Failure {
-            code: 1,
-            message: format!("cannot encode the modes: {e}"),
-        })?;
-        json.push('\n');
-        std::fs::write(&path, json).map_err(io_failure(&path))?;
+        let path = dir.join(MODES_JSON);
+        write_json(&modes.to_json(), &path, true).map_err(io_failure(&path))?;
         println!("wrote {}", path.display());
     }
     Ok(())
-}
-
-impl From<crate::figures::batch::ToolError> for Failure {
-    fn from(e: crate::figures::batch::ToolError) -> Self {
-        Failure {
-            code: e.code,
-            message: e.message,
-        }
-    }
 }
 
 fn figures(
@@ -641,10 +603,7 @@ fn figures(
     if outcome.problems.is_empty() {
         Ok(())
     } else {
-        Err(Failure {
-            code: 1,
-            message: outcome.problems.join("; "),
-        })
+        Err(Failure::failed(outcome.problems.join("; ")))
     }
 }
 
@@ -663,31 +622,22 @@ fn converge(
     let load = |n: usize| {
         let mut o = overrides.clone();
         o.push(format!("model.elements={n}"));
-        let mut c = case::load(&args.case, &o)
-            .map_err(|e| crate::figures::batch::ToolError::bad_input(e.to_string()))?;
+        let mut c = case::load(&args.case, &o).map_err(|e| Failure::bad_input(e.to_string()))?;
         if let Some(m) = method {
             c.solver.method = m;
         }
         Ok(c)
     };
     let (study, runs) = crate::converge::study(elements, load, &out, !display.quiet)?;
-    let json_path = out.join("convergence.json");
-    let mut json = serde_json::to_string_pretty(&study).map_err(|e| Failure {
-        code: 1,
-        message: format!("cannot encode the study: {e}"),
-    })?;
-    json.push('\n');
-    std::fs::write(&json_path, json).map_err(io_failure(&json_path))?;
+    let json_path = out.join(CONVERGENCE_JSON);
+    write_json(&study, &json_path, true).map_err(io_failure(&json_path))?;
     let svg = study.plot(&runs);
-    let svg_path = out.join("convergence.svg");
+    let svg_path = out.join(CONVERGENCE_SVG);
     std::fs::write(&svg_path, &svg).map_err(io_failure(&svg_path))?;
-    let png_path = out.join("convergence.png");
+    let png_path = out.join(CONVERGENCE_PNG);
     let png = crate::figures::raster::Rasteriser::new()
         .png(&svg, 1000)
-        .map_err(|e| Failure {
-            code: 1,
-            message: format!("{}: {e}", png_path.display()),
-        })?;
+        .map_err(|e| Failure::failed(format!("{}: {e}", png_path.display())))?;
     std::fs::write(&png_path, png).map_err(io_failure(&png_path))?;
     if !display.quiet {
         print!("{}", study.table());
@@ -699,9 +649,6 @@ fn converge(
     if study.failed.is_empty() {
         Ok(())
     } else {
-        Err(Failure {
-            code: 1,
-            message: study.failed.join("; "),
-        })
+        Err(Failure::failed(study.failed.join("; ")))
     }
 }

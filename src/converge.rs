@@ -14,7 +14,8 @@
 
 use crate::compare::{amplitude, dominant_frequency, max_abs_diff, uniform_len};
 use crate::config::Case;
-use crate::figures::batch::{self, Done, Job, ToolError};
+use crate::exit::Failure;
+use crate::figures::batch::{self, Done, Job};
 use crate::figures::spec::Style;
 use crate::plot::{Figure, Panel, Series};
 use serde::{Deserialize, Serialize};
@@ -52,17 +53,17 @@ pub struct Convergence {
 }
 
 /// Check and sort the element counts (at least two distinct, each at least 2).
-pub fn element_list(elements: &[usize]) -> Result<Vec<usize>, ToolError> {
+pub fn element_list(elements: &[usize]) -> Result<Vec<usize>, Failure> {
     let mut e = elements.to_vec();
     e.sort_unstable();
     e.dedup();
     if e.len() < 2 {
-        return Err(ToolError::bad_input(
+        return Err(Failure::bad_input(
             "--elements needs at least two different numbers, e.g. 4,8,16,32,64",
         ));
     }
     if e[0] < 2 {
-        return Err(ToolError::bad_input(format!(
+        return Err(Failure::bad_input(format!(
             "--elements: {} is too few (model.elements >= 2)",
             e[0]
         )));
@@ -73,10 +74,10 @@ pub fn element_list(elements: &[usize]) -> Result<Vec<usize>, ToolError> {
 /// Run `load(n)` for every `n` into `out/n<N>/` and study the results.
 pub fn study(
     elements: &[usize],
-    load: impl Fn(usize) -> Result<Case, ToolError>,
+    load: impl Fn(usize) -> Result<Case, Failure>,
     out: &Path,
     progress: bool,
-) -> Result<(Convergence, Vec<Done>), ToolError> {
+) -> Result<(Convergence, Vec<Done>), Failure> {
     let elements = element_list(elements)?;
     let jobs: Vec<Job> = elements
         .iter()
@@ -87,7 +88,7 @@ pub fn study(
                 dir: out.join(format!("n{n}")),
             })
         })
-        .collect::<Result<_, ToolError>>()?;
+        .collect::<Result<_, Failure>>()?;
     let done: Vec<Done> = batch::run_all(&jobs, progress)
         .into_iter()
         .collect::<Result<_, _>>()?;

@@ -19,6 +19,7 @@ pub mod cli;
 pub mod compare;
 pub mod config;
 pub mod converge;
+pub mod exit;
 pub mod figures;
 pub mod model;
 pub mod modes;
@@ -28,6 +29,7 @@ pub mod problem;
 pub mod progress;
 pub mod run;
 pub mod solver;
+pub mod stats;
 pub mod sundials;
 
 #[cfg(test)]

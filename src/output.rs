@@ -17,7 +17,9 @@
 
 pub mod channels;
 pub mod checkpoint;
+pub mod files;
 pub mod format;
+pub mod lock;
 pub mod physics;
 pub mod probes;
 pub mod rows;
@@ -33,18 +35,40 @@ pub use shape::ShapeWriter;
 pub use state::State;
 pub use summary::{Status, Summary};
 
-/// File names inside a run directory.
+/// `probes.csv`: one row per sample (in a run directory, as all the names below).
 pub const PROBES_CSV: &str = "probes.csv";
+/// `probes.svg`: the probe channels against time.
 pub const PROBES_SVG: &str = "probes.svg";
+/// `summary.json`: what ran and how it ended ([`Summary`]).
 pub const SUMMARY_JSON: &str = "summary.json";
+/// `state.json`: the last good state with its case ([`State`]).
 pub const STATE_JSON: &str = "state.json";
+/// `shape.csv`: every node at intervals.
 pub const SHAPE_CSV: &str = "shape.csv";
+/// `shape.svg`: the cable's shape at intervals.
 pub const SHAPE_SVG: &str = "shape.svg";
+/// `checkpoint.json`: what `drumline resume` continues from ([`Checkpoint`]).
 pub const CHECKPOINT_JSON: &str = "checkpoint.json";
+/// `drumline.lock`: the lock of a directory being written ([`lock::DirLock`]).
+pub const LOCK_FILE: &str = "drumline.lock";
+/// `comparison.json` of `drumline compare`.
+pub const COMPARISON_JSON: &str = "comparison.json";
+/// `comparison.svg` of `drumline compare`.
+pub const COMPARISON_SVG: &str = "comparison.svg";
+/// `modes.json` of `drumline modes --out`.
+pub const MODES_JSON: &str = "modes.json";
+/// `convergence.json` of `drumline converge`.
+pub const CONVERGENCE_JSON: &str = "convergence.json";
+/// `convergence.svg` of `drumline converge`.
+pub const CONVERGENCE_SVG: &str = "convergence.svg";
+/// `convergence.png` of `drumline converge`.
+pub const CONVERGENCE_PNG: &str = "convergence.png";
 
-/// Write `value` as JSON (pretty or compact) with a final newline. serde_json prints
-/// floats in shortest round-trip form, so [`read_json`] gives back the same bits.
-pub(crate) fn write_json<T: serde::Serialize>(
+/// Write `value` as JSON (pretty or compact) with a final newline, whole or not at all:
+/// into a temporary file beside `path`, then renamed over it (a reader, or a run killed
+/// while writing, never sees half a file). serde_json prints floats in shortest
+/// round-trip form, so [`read_json`] gives back the same bits.
+pub fn write_json<T: serde::Serialize + ?Sized>(
     value: &T,
     path: &std::path::Path,
     pretty: bool,
@@ -56,7 +80,20 @@ pub(crate) fn write_json<T: serde::Serialize>(
     };
     let mut text = text.map_err(std::io::Error::other)?;
     text.push('\n');
-    std::fs::write(path, text)
+    write_atomically(path, text.as_bytes())
+}
+
+/// Write `bytes` to `path` through a temporary file in the same directory and a rename,
+/// so that `path` holds either its old content or all of the new.
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".tmp");
+    let tmp = path.with_file_name(name);
+    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
+    if written.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 /// Read a JSON file written by [`write_json`], naming the file in a parse error.

@@ -9,16 +9,19 @@
 
 use crate::case::CaseError;
 use crate::config::{Case, Method};
+use crate::exit::ExitStatus;
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
+use crate::output::files::{OpenError, RunFiles};
 use crate::output::{
     Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
+    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SUMMARY_JSON,
 };
-use crate::problem::{EvalError, FirstOrderSystem};
+use crate::problem::FirstOrderSystem;
 use crate::progress::{Progress, Snapshot};
+pub use crate::solver::hint::{describe, failure_hint};
 use crate::solver::rk45::{Rk45, StepState};
-use crate::solver::{integrator_for, FailureKind, Integrator, SampleSink, Solution, SolveError};
+use crate::solver::{integrator_for, Integrator, SampleSink};
 use std::collections::BTreeMap;
 use std::io;
 use std::path::{Path, PathBuf};
@@ -87,22 +90,32 @@ pub enum RunError {
 }
 
 /// The exit status of a run stopped by SIGINT (128 + 2, as the shells report it).
-pub const EXIT_INTERRUPTED: i32 = 130;
+pub const EXIT_INTERRUPTED: i32 = ExitStatus::Interrupted.code();
 
 impl RunError {
-    /// Process exit status: 2 for input refused before any work, 1 for a failed run,
-    /// 130 for an interrupted one.
-    pub fn exit_code(&self) -> i32 {
+    /// What kind of failure: bad input refused before any work, a failed run, or an
+    /// interrupted one.
+    pub fn status(&self) -> ExitStatus {
         match self {
-            RunError::Case(_) | RunError::Input(_) => 2,
-            RunError::Io { .. } | RunError::Failed { .. } => 1,
-            RunError::Interrupted { .. } => EXIT_INTERRUPTED,
+            RunError::Case(_) | RunError::Input(_) => ExitStatus::BadInput,
+            RunError::Io { .. } | RunError::Failed { .. } => ExitStatus::Failed,
+            RunError::Interrupted { .. } => ExitStatus::Interrupted,
         }
     }
 
-    fn io(what: impl Into<String>) -> impl FnOnce(io::Error) -> RunError {
-        let what = what.into();
-        move |source| RunError::Io { what, source }
+    /// Process exit status: 2 for input refused before any work, 1 for a failed run,
+    /// 130 for an interrupted one.
+    pub fn exit_code(&self) -> i32 {
+        self.status().code()
+    }
+}
+
+impl From<OpenError> for RunError {
+    fn from(e: OpenError) -> Self {
+        match e {
+            OpenError::Refused(reason) => RunError::Input(reason),
+            OpenError::Io { what, source } => RunError::Io { what, source },
+        }
     }
 }
 
@@ -160,6 +173,24 @@ pub fn resume(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    if cp.finished && case.solver.t_end <= cp.t {
+        // Nothing to do, and nothing is touched (not even the lock file).
+        let summary_json = dir.join(SUMMARY_JSON);
+        let summary = Summary::read(&summary_json).map_err(|source| RunError::Io {
+            what: format!("cannot read {}", summary_json.display()),
+            source,
+        })?;
+        return Ok(RunReport {
+            warnings: vec![format!(
+                "{}: the run is finished (t = {} s, its solver.t_end): nothing to do; give \
+                 the case with a later solver.t_end to continue it",
+                path.display(),
+                cp.t
+            )],
+            dir,
+            summary,
+        });
+    }
     let mut integrator: Box<dyn Integrator> = match (&cp.rk45, case.solver.method) {
         (Some(state), Method::Rk45) => Box::new(Rk45::resuming(state.clone())),
         _ => integrator_for(case.solver.method),
@@ -187,6 +218,38 @@ impl Checkpoints<'_> {
         self.every
             .is_some_and(|e| t >= self.next as f64 * e * (1.0 - 1e-12))
     }
+
+    /// The checkpoint of `(t, y)` with the outputs as far as they are flushed; the next
+    /// one is then due at the first multiple of `every` after `t`.
+    fn make(
+        &mut self,
+        t: f64,
+        y: &[f64],
+        rk45: Option<StepState>,
+        probes: &ProbeWriter,
+        shape: &ShapeWriter,
+    ) -> Checkpoint {
+        let (probes_bytes, probes_rows) = probes.committed();
+        if let Some(e) = self.every {
+            self.next = (t / e * (1.0 + 1e-12)).floor() as u64 + 1;
+        }
+        Checkpoint {
+            format: FORMAT,
+            drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+            method: self.method.to_string(),
+            t,
+            y: y.to_vec(),
+            case: self.case.clone(),
+            rk45,
+            probes_bytes,
+            probes_rows,
+            shape: Some(shape.position()),
+            checkpoint_every: self.every,
+            next_checkpoint: self.next,
+            wall_seconds: self.wall_before + self.start.elapsed().as_secs_f64(),
+            finished: false,
+        }
+    }
 }
 
 /// Forwards samples to the CSV writers and the progress line, writes checkpoints, and
@@ -197,7 +260,7 @@ struct Sink<'a, 'm> {
     probes: &'a mut ProbeWriter<'m>,
     shape: &'a mut ShapeWriter<'m>,
     progress: Option<&'a mut Progress>,
-    checkpoints: Checkpoints<'a>,
+    checkpoints: Checkpoints<'m>,
     stop: Option<&'a AtomicBool>,
     /// A resumed run: its first sample is the checkpoint's state, already written.
     skip_first: bool,
@@ -220,27 +283,8 @@ impl Sink<'_, '_> {
     fn checkpoint(&mut self, t: f64, y: &[f64], rk45: Option<StepState>) -> io::Result<()> {
         self.probes.flush()?;
         self.shape.flush()?;
-        let (probes_bytes, probes_rows) = self.probes.committed();
         let c = &mut self.checkpoints;
-        if let Some(e) = c.every {
-            c.next = (t / e * (1.0 + 1e-12)).floor() as u64 + 1;
-        }
-        Checkpoint {
-            format: FORMAT,
-            drumline_version: env!("CARGO_PKG_VERSION").to_string(),
-            method: c.method.to_string(),
-            t,
-            y: y.to_vec(),
-            case: c.case.clone(),
-            rk45,
-            probes_bytes,
-            probes_rows,
-            shape: Some(self.shape.position()),
-            checkpoint_every: c.every,
-            next_checkpoint: c.next,
-            wall_seconds: c.wall_before + c.start.elapsed().as_secs_f64(),
-        }
-        .write(&c.path)?;
+        c.make(t, y, rk45, self.probes, self.shape).write(&c.path)?;
         self.last_checkpoint = Some(t);
         Ok(())
     }
@@ -299,33 +343,7 @@ fn execute(
     from: Option<Checkpoint>,
 ) -> Result<RunReport, RunError> {
     let model = CableModel::new(case).map_err(|e| RunError::Input(e.to_string()))?;
-    std::fs::create_dir_all(out_dir)
-        .map_err(RunError::io(format!("cannot create {}", out_dir.display())))?;
-    let csv = out_dir.join(PROBES_CSV);
-    let shape_csv = out_dir.join(SHAPE_CSV);
-    let probes = &case.output.probes;
-    let (shape_every, t_end) = (case.output.shape_interval, case.solver.t_end);
-    let (mut writer, mut shape) = match &from {
-        None => (
-            ProbeWriter::create(&csv, &model, probes)
-                .map_err(RunError::io(format!("cannot write {}", csv.display())))?,
-            ShapeWriter::create(&shape_csv, &model, shape_every, t_end).map_err(RunError::io(
-                format!("cannot write {}", shape_csv.display()),
-            ))?,
-        ),
-        Some(cp) => (
-            ProbeWriter::resume(&csv, &model, probes, cp.probes_bytes, cp.probes_rows)
-                .map_err(cannot_resume)?,
-            ShapeWriter::resume(
-                &shape_csv,
-                &model,
-                shape_every,
-                t_end,
-                cp.shape.unwrap_or((0, 0)),
-            )
-            .map_err(cannot_resume)?,
-        ),
-    };
+    let mut files = RunFiles::open(out_dir, &model, case, from.as_ref())?;
     let (t0, y0) = match &from {
         None => (0.0, model.initial_state()),
         Some(cp) => (cp.t, cp.y.clone()),
@@ -341,54 +359,18 @@ fn execute(
         )),
     };
     let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
-    // `summary.json` (status "running") and `state.json` exist from the start: a run
-    // killed outright says so, and on a disk that fills up the final versions reuse
-    // the space these hold.
-    let mut summary = Summary {
-        title: case.title.clone(),
-        drumline_version: env!("CARGO_PKG_VERSION").to_string(),
-        method: case.solver.method.to_string(),
-        status: Status::Running,
-        reason: None,
-        t_end: case.solver.t_end,
-        t_reached: t0,
-        samples: writer.rows(),
-        elements: case.model.elements,
-        unknowns: sys.len(),
-        stats: Default::default(),
-        wall_seconds: wall_before,
-        columns: BTreeMap::from([
-            (PROBES_CSV.to_string(), writer.column_units()),
-            (
-                SHAPE_CSV.to_string(),
-                crate::output::channels::SHAPE_COLUMNS
-                    .iter()
-                    .map(|(n, u)| crate::output::channels::ColumnUnit::new(n, u))
-                    .collect(),
-            ),
-        ]),
-    };
-    let state_json = out_dir.join(STATE_JSON);
-    let summary_json = out_dir.join(SUMMARY_JSON);
-    State {
+    let mut summary = initial_summary(case, &files, sys.len(), t0, wall_before);
+    let mut state = State {
         t: t0,
         y: y0.clone(),
         case: case.clone(),
-    }
-    .write(&state_json)
-    .map_err(RunError::io(format!(
-        "cannot write {}",
-        state_json.display()
-    )))?;
-    summary.write(&summary_json).map_err(RunError::io(format!(
-        "cannot write {}",
-        summary_json.display()
-    )))?;
+    };
+    files.write_initial(&summary, &state)?;
     let start = Instant::now();
     let mut sink = Sink {
         physics: &model,
-        probes: &mut writer,
-        shape: &mut shape,
+        probes: &mut files.probes,
+        shape: &mut files.shape,
         progress: progress.as_mut(),
         checkpoints: Checkpoints {
             path: out_dir.join(CHECKPOINT_JSON),
@@ -415,13 +397,16 @@ fn execute(
         case.output.interval,
         &mut sink,
     );
-    let interrupted = sink.interrupted;
-    let last_checkpoint = sink.last_checkpoint;
+    let Sink {
+        interrupted,
+        last_checkpoint,
+        mut checkpoints,
+        ..
+    } = sink;
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
-    let flushed = writer.flush();
-    let flushed = flushed.and(shape.flush());
-    let (t_last, y_last) = match writer.last() {
+    let flushed = files.flush();
+    let (t_last, y_last) = match files.probes.last() {
         Some((t, y)) => (t, y.to_vec()),
         None => (t0, y0),
     };
@@ -431,25 +416,13 @@ fn execute(
 
     summary.status = Status::Ok;
     summary.t_reached = t_last;
-    summary.samples = writer.rows();
+    summary.samples = files.probes.rows();
     summary.wall_seconds = wall_seconds;
-    let mut state = State {
-        t: t_last,
-        y: y_last,
-        case: case.clone(),
-    };
+    (state.t, state.y) = (t_last, y_last);
     let mut failure = match (result, flushed) {
-        (
-            Ok(Solution {
-                t_end,
-                y_end,
-                stats,
-            }),
-            Ok(()),
-        ) => {
-            summary.stats = stats;
-            state.t = t_end;
-            state.y = y_end;
+        (Ok(solution), Ok(())) => {
+            summary.stats = solution.stats;
+            (state.t, state.y) = (solution.t_end, solution.y_end);
             None
         }
         (Ok(sol), Err(e)) => {
@@ -476,24 +449,20 @@ fn execute(
             Some(describe(&e))
         }
     };
-    drop(writer);
-    drop(shape);
-    let mut later = Vec::new();
-    let mut note = |failure: &mut Option<String>, what: String| match failure {
-        None => *failure = Some(what),
-        Some(_) => later.push(what),
-    };
-    // The final state first: if the summary cannot be written either, it is still there.
-    if let Err(e) = state.write(&state_json) {
-        note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
+    // A run that keeps checkpoints ends with one marked finished, so that resuming it
+    // again says so instead of cutting the outputs back to an earlier checkpoint.
+    if failure.is_none() && !interrupted && (checkpoints.every.is_some() || from.is_some()) {
+        let finished = checkpoints.make(state.t, &state.y, None, &files.probes, &files.shape);
+        if let Err(e) = (Checkpoint {
+            finished: true,
+            ..finished
+        })
+        .write(&checkpoints.path)
+        {
+            failure = Some(format!("cannot write {CHECKPOINT_JSON}: {e}"));
+        }
     }
-    if let Some(reason) = &failure {
-        summary.status = Status::Failed;
-        summary.reason = Some(reason.clone());
-    }
-    if let Err(e) = summary.write(&summary_json) {
-        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
-    }
+    let failure = files.finish(&state, &mut summary, failure);
 
     let mut warnings = Vec::new();
     if summary.stats.stiffness_detected {
@@ -505,6 +474,7 @@ fn execute(
     if options.plot {
         plot_outputs(out_dir, &case.title, &mut warnings);
     }
+    drop(files);
     let report = RunReport {
         dir: out_dir.to_path_buf(),
         summary,
@@ -519,30 +489,44 @@ fn execute(
             })
         }
         None => Ok(report),
-        Some(first) => {
-            let reason = if later.is_empty() {
-                first
-            } else {
-                format!("{first} (then also: {})", later.join("; "))
-            };
-            Err(RunError::Failed {
-                report: Box::new(report),
-                reason,
-            })
-        }
+        Some(reason) => Err(RunError::Failed {
+            report: Box::new(report),
+            reason,
+        }),
     }
 }
 
-/// Outputs that do not match their checkpoint (another case's columns, a file shorter
-/// than recorded) are bad input; anything else is an I/O failure.
-fn cannot_resume(e: io::Error) -> RunError {
-    if e.kind() == io::ErrorKind::InvalidData {
-        RunError::Input(format!("cannot resume: {e}"))
-    } else {
-        RunError::Io {
-            what: "cannot resume".into(),
-            source: e,
-        }
+/// `summary.json` as it is while the run is going ("running" from `t0`).
+fn initial_summary(
+    case: &Case,
+    files: &RunFiles,
+    unknowns: usize,
+    t0: f64,
+    wall_before: f64,
+) -> Summary {
+    Summary {
+        title: case.title.clone(),
+        drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+        method: case.solver.method.to_string(),
+        status: Status::Running,
+        reason: None,
+        t_end: case.solver.t_end,
+        t_reached: t0,
+        samples: files.probes.rows(),
+        elements: case.model.elements,
+        unknowns,
+        stats: Default::default(),
+        wall_seconds: wall_before,
+        columns: BTreeMap::from([
+            (PROBES_CSV.to_string(), files.probes.column_units()),
+            (
+                SHAPE_CSV.to_string(),
+                crate::output::channels::SHAPE_COLUMNS
+                    .iter()
+                    .map(|(n, u)| crate::output::channels::ColumnUnit::new(n, u))
+                    .collect(),
+            ),
+        ]),
     }
 }
 
@@ -560,100 +544,6 @@ fn plot_outputs(dir: &Path, title: &str, warnings: &mut Vec<String>) {
     if let Err(e) = crate::plot::plot_shape(&shape, &svg, title) {
         let _ = std::fs::remove_file(&svg);
         warnings.push(format!("cannot plot {}: {e}", shape.display()));
-    }
-}
-
-/// The reason recorded for a solver failure: what, where, what to try, and what the
-/// solver library said.
-pub fn describe(e: &SolveError) -> String {
-    let mut reason = format!("{e}. {}", failure_hint(e));
-    if let Some(detail) = &e.detail {
-        reason.push_str(&format!(" (SUNDIALS: {detail})"));
-    }
-    reason
-}
-
-/// The method the hints recommend for stiff cases.
-const STIFF: Method = Method::Cvode;
-
-/// What to try after a failure, in terms of the case file's keys.
-pub fn failure_hint(e: &SolveError) -> String {
-    let explicit = e.method == Method::Rk45;
-    let smaller_steps = "Try a smaller solver.initial_step or solver.max_step, or tighter \
-        tolerances (solver.rtol)";
-    let last = |r: &Option<EvalError>| {
-        r.as_ref()
-            .map(|e| format!(" The last recoverable evaluation failure was: {e}."))
-            .unwrap_or_default()
-    };
-    let order = match e.method {
-        Method::Arkode => "; a lower solver.order can help",
-        _ => "; for CVODE a lower solver.max_order or solver.stab_lim_det = true can help",
-    };
-    match &e.kind {
-        FailureKind::TooManySteps(_) if explicit && e.stats.stiffness_detected => {
-            format!("The problem is stiff: use method = \"{STIFF}\" (or raise solver.max_steps).")
-        }
-        FailureKind::TooManySteps(_) if explicit => {
-            format!("Raise solver.max_steps, or use method = \"{STIFF}\" if the problem is stiff.")
-        }
-        FailureKind::TooManySteps(_) => "Raise solver.max_steps, or loosen the tolerances \
-            (solver.rtol, solver.atol_q, solver.atol_p) if the run is needlessly accurate."
-            .into(),
-        FailureKind::StepTooSmall(_) => "The solution may be singular near this time, or the \
-             tolerances too tight for double precision: check the case, or loosen \
-             solver.rtol / solver.atol."
-            .into(),
-        FailureKind::TooMuchAccuracy => {
-            "Loosen the tolerances (solver.rtol, solver.atol_q, solver.atol_p).".into()
-        }
-        FailureKind::ErrorTest { last_recoverable } => format!(
-            "The local error test failed repeatedly at the minimum step: the solution is not \
-             smooth here. {smaller_steps}{order}.{}",
-            last(last_recoverable)
-        ),
-        FailureKind::Convergence { last_recoverable } => format!(
-            "Newton's iteration failed repeatedly at the minimum step. {smaller_steps}.{}",
-            last(last_recoverable)
-        ),
-        FailureKind::LinearSolver { last_recoverable } => {
-            format!("{smaller_steps}.{}", last(last_recoverable))
-        }
-        FailureKind::RepeatedEval { .. } => {
-            format!("The model could not be evaluated repeatedly. {smaller_steps}.")
-        }
-        FailureKind::Eval(EvalError::NonFinite { .. }) if explicit => format!(
-            "The solution diverged: check the case's physical parameters; an explicit method \
-             blowing up can also mean stiffness (try method = \"{STIFF}\")."
-        ),
-        FailureKind::Eval(EvalError::NonFinite { .. }) => "The solution diverged \
-            (unrecoverable). Try tighter tolerances (smaller solver.rtol, solver.atol_q, \
-            solver.atol_p), a smaller solver.max_step, or a smaller solver.initial_step; check \
-            the case for a physically unstable setup."
-            .into(),
-        FailureKind::Eval(EvalError::Singular { what, .. }) if *what == "mass matrix" => {
-            "The mass matrix is singular: check cable.mass_per_length, the end mass and the \
-             cable length (model.min_length)."
-                .into()
-        }
-        FailureKind::Eval(EvalError::Singular { .. }) => "The Newton matrix stayed singular \
-            even for small steps. Try a smaller solver.max_step or solver.initial_step."
-            .into(),
-        FailureKind::Initial(_) => {
-            "The initial state cannot be evaluated; check the case's initial shapes.".into()
-        }
-        FailureKind::Panic(_) => {
-            "This is a bug in drumline; please report it with the case file.".into()
-        }
-        FailureKind::Output(_) => {
-            "Check that the output directory is writable and the disk not full.".into()
-        }
-        FailureKind::Input(_) => "Check the [solver] and [output] settings of the case.".into(),
-        FailureKind::Library(_) => "Rebuild drumline (see vendor-notes.md).".into(),
-        FailureKind::Setup(_) => "SUNDIALS set-up failed.".into(),
-        FailureKind::Unknown(_) => {
-            "Unexpected SUNDIALS failure; please report it with the case file.".into()
-        }
     }
 }
 
@@ -722,8 +612,10 @@ pub(crate) mod fixtures {
 mod tests {
     use super::fixtures::string_case;
     use super::*;
+    use crate::output::lock::DirLock;
     use crate::output::ProbeTable;
-    use crate::solver::{sample_times, FailureKind, Stats};
+    use crate::output::STATE_JSON;
+    use crate::solver::{sample_times, FailureKind, Solution, SolveError, Stats};
 
     /// Semi-implicit Euler with 20 substeps per sample: just enough of an integrator to
     /// exercise the run plumbing (samples, failure at `max_steps`) independently of RK45.
@@ -870,6 +762,94 @@ mod tests {
         let table = ProbeTable::read(&dir.path().join(PROBES_CSV)).unwrap();
         assert_eq!(table.rows(), 11);
         assert_eq!(table.time()[..2], [0.0, 1e-3]);
+    }
+
+    #[test]
+    fn a_busy_directory_or_a_file_as_directory_is_refused_before_any_work() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = string_case();
+        let held = DirLock::acquire(dir.path()).unwrap();
+        let err = run_with(&case, &mut Euler, dir.path(), &opts()).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        let text = err.to_string();
+        assert!(text.contains(&crate::output::lock::holder()), "{text}");
+        assert!(!dir.path().join(PROBES_CSV).exists(), "no work done");
+        drop(held);
+        run_with(&case, &mut Euler, dir.path(), &opts()).unwrap();
+
+        let file = dir.path().join("a-file");
+        std::fs::write(&file, "mine").unwrap();
+        let err = run_with(&case, &mut Euler, &file, &opts()).unwrap_err();
+        assert_eq!(err.exit_code(), 2);
+        assert!(err.to_string().contains("not a directory"), "{err}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "mine");
+    }
+
+    #[test]
+    fn a_finished_resume_says_so_and_changes_nothing_and_a_later_end_continues() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = string_case();
+        let options = RunOptions {
+            checkpoint_every: Some(4e-3),
+            ..opts()
+        };
+        run_with(&case, &mut Euler, dir.path(), &options).unwrap();
+        let path = dir.path().join(CHECKPOINT_JSON);
+        let cp = load_checkpoint(&path).unwrap();
+        // The last checkpoint is the end (not the one at 8 ms), marked finished.
+        assert!(cp.finished);
+        assert_eq!((cp.t, cp.probes_rows), (0.01, 11));
+        let files = [
+            PROBES_CSV,
+            SHAPE_CSV,
+            SUMMARY_JSON,
+            STATE_JSON,
+            CHECKPOINT_JSON,
+        ];
+        let before: Vec<Vec<u8>> = files
+            .iter()
+            .map(|f| std::fs::read(dir.path().join(f)).unwrap())
+            .collect();
+        for _ in 0..2 {
+            let cp = load_checkpoint(&path).unwrap();
+            let report = resume(&path, cp, Some((&case, case.solver.t_end)), &opts()).unwrap();
+            assert!(
+                report.warnings[0].contains("finished"),
+                "{:?}",
+                report.warnings
+            );
+            assert_eq!(report.summary.t_reached, 0.01);
+        }
+        let after: Vec<Vec<u8>> = files
+            .iter()
+            .map(|f| std::fs::read(dir.path().join(f)).unwrap())
+            .collect();
+        assert!(before == after, "a finished resume changed the outputs");
+
+        // Asked to go on to 15 ms, it appends the 5 samples after 10 ms.
+        let cp = load_checkpoint(&path).unwrap();
+        let report = resume(&path, cp, Some((&case, 0.015)), &opts()).unwrap();
+        assert_eq!(report.summary.t_reached, 0.015);
+        let table = ProbeTable::read(&dir.path().join(PROBES_CSV)).unwrap();
+        assert_eq!(table.rows(), 16);
+        let cp = load_checkpoint(&path).unwrap();
+        assert!(cp.finished && cp.t == 0.015 && cp.probes_rows == 16);
+    }
+
+    #[test]
+    fn a_new_run_removes_an_earlier_runs_checkpoint() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = string_case();
+        let stop = Arc::new(AtomicBool::new(true));
+        let stopped = RunOptions {
+            stop: Some(stop),
+            ..opts()
+        };
+        let _ = run_with(&case, &mut Euler, dir.path(), &stopped).unwrap_err();
+        assert!(dir.path().join(CHECKPOINT_JSON).exists());
+        // Resuming the old checkpoint would cut this run's probes.csv back to its rows.
+        run_with(&case, &mut Euler, dir.path(), &opts()).unwrap();
+        assert!(!dir.path().join(CHECKPOINT_JSON).exists());
     }
 
     #[test]

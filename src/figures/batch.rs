@@ -6,40 +6,13 @@
 //! (`std::thread::scope`), so a slow case does not hold up the others.
 
 use crate::config::Case;
+use crate::exit::Failure;
 use crate::output::{ProbeTable, Status, Summary, PROBES_CSV};
 use crate::run::{run_case, RunError, RunOptions};
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
-
-/// A failure of a batch tool with its process exit status (2: bad input, 1: a run failed).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ToolError {
-    pub code: i32,
-    pub message: String,
-}
-
-impl ToolError {
-    pub fn bad_input(message: impl Into<String>) -> Self {
-        Self {
-            code: 2,
-            message: message.into(),
-        }
-    }
-    pub fn failed(message: impl Into<String>) -> Self {
-        Self {
-            code: 1,
-            message: message.into(),
-        }
-    }
-}
-
-impl std::fmt::Display for ToolError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.message)
-    }
-}
 
 /// One case to run.
 #[derive(Debug, Clone)]
@@ -70,10 +43,10 @@ pub fn workers(jobs: usize) -> usize {
 /// returns its (partial) table; `Err` only for jobs that could not run at all (bad input,
 /// unwritable output) or whose outputs cannot be read back. With `progress`, one line
 /// per finished job goes to stderr.
-pub fn run_all(jobs: &[Job], progress: bool) -> Vec<Result<Done, ToolError>> {
+pub fn run_all(jobs: &[Job], progress: bool) -> Vec<Result<Done, Failure>> {
     let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<Done, ToolError>>>> =
+    let results: Mutex<Vec<Option<Result<Done, Failure>>>> =
         Mutex::new((0..jobs.len()).map(|_| None).collect());
     std::thread::scope(|s| {
         for _ in 0..workers(jobs.len()) {
@@ -94,11 +67,11 @@ pub fn run_all(jobs: &[Job], progress: bool) -> Vec<Result<Done, ToolError>> {
         .into_inner()
         .unwrap_or_else(|e| e.into_inner())
         .into_iter()
-        .map(|r| r.unwrap_or_else(|| Err(ToolError::failed("a worker stopped"))))
+        .map(|r| r.unwrap_or_else(|| Err(Failure::failed("a worker stopped"))))
         .collect()
 }
 
-fn run_one(job: &Job) -> Result<Done, ToolError> {
+fn run_one(job: &Job) -> Result<Done, Failure> {
     let options = RunOptions {
         plot: false,
         ..Default::default()
@@ -106,16 +79,11 @@ fn run_one(job: &Job) -> Result<Done, ToolError> {
     let summary = match run_case(&job.case, &job.dir, &options) {
         Ok(r) => r.summary,
         Err(RunError::Failed { report, .. }) => report.summary,
-        Err(e) => {
-            return Err(ToolError {
-                code: e.exit_code(),
-                message: format!("{}: {e}", job.name),
-            })
-        }
+        Err(e) => return Err(Failure::new(e.status(), format!("{}: {e}", job.name))),
     };
     let csv = job.dir.join(PROBES_CSV);
     let table = ProbeTable::read(&csv)
-        .map_err(|e| ToolError::failed(format!("{}: {}: {e}", job.name, csv.display())))?;
+        .map_err(|e| Failure::failed(format!("{}: {}: {e}", job.name, csv.display())))?;
     Ok(Done {
         name: job.name.clone(),
         summary,
@@ -123,7 +91,7 @@ fn run_one(job: &Job) -> Result<Done, ToolError> {
     })
 }
 
-fn progress_line(k: usize, n: usize, job: &Job, result: &Result<Done, ToolError>) -> String {
+fn progress_line(k: usize, n: usize, job: &Job, result: &Result<Done, Failure>) -> String {
     match result {
         Ok(d) => {
             let s = &d.summary;

@@ -15,8 +15,9 @@ pub mod spec;
 pub mod style;
 
 use crate::config::{Case, Method};
+use crate::exit::Failure;
 use crate::plot::{Figure, Panel, Series};
-use batch::{Done, Job, ToolError};
+use batch::{Done, Job};
 use spec::{FigureSpec, FIGURES, RUNS};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -64,18 +65,18 @@ pub fn load_run(
     cases: &Path,
     run: &spec::RunSpec,
     method: Option<Method>,
-) -> Result<Case, ToolError> {
+) -> Result<Case, Failure> {
     let path = cases.join(format!("{}.toml", run.case));
     let mut set: Vec<String> = run.set.iter().map(|s| s.to_string()).collect();
     if let Some(m) = method {
         set.push(format!("solver.method=\"{}\"", m.name()));
     }
     crate::case::load(&path, &set)
-        .map_err(|e| ToolError::bad_input(format!("{}: {e}", path.display())))
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", path.display())))
 }
 
 /// The jobs of every run of the figures.
-pub fn jobs(opts: &Options) -> Result<Vec<Job>, ToolError> {
+pub fn jobs(opts: &Options) -> Result<Vec<Job>, Failure> {
     RUNS.iter()
         .map(|r| {
             let mut case = load_run(&opts.cases, r, opts.method)?;
@@ -92,10 +93,10 @@ pub fn jobs(opts: &Options) -> Result<Vec<Job>, ToolError> {
 }
 
 /// Run everything and draw every figure.
-pub fn make_all(opts: &Options) -> Result<Outcome, ToolError> {
+pub fn make_all(opts: &Options) -> Result<Outcome, Failure> {
     let jobs = jobs(opts)?;
     std::fs::create_dir_all(&opts.out)
-        .map_err(|e| ToolError::failed(format!("{}: {e}", opts.out.display())))?;
+        .map_err(|e| Failure::failed(format!("{}: {e}", opts.out.display())))?;
     let mut runs = HashMap::new();
     let mut problems = Vec::new();
     for (job, result) in jobs.iter().zip(batch::run_all(&jobs, opts.progress)) {
@@ -127,7 +128,7 @@ pub fn make_all(opts: &Options) -> Result<Outcome, ToolError> {
         let png_path = opts.out.join(format!("{}.png", fig.id));
         let io = |p: &Path| {
             let p = p.display().to_string();
-            move |e: std::io::Error| ToolError::failed(format!("{p}: {e}"))
+            move |e: std::io::Error| Failure::failed(format!("{p}: {e}"))
         };
         std::fs::write(&svg_path, &svg).map_err(io(&svg_path))?;
         let png = if opts.png_palette {
@@ -135,15 +136,14 @@ pub fn make_all(opts: &Options) -> Result<Outcome, ToolError> {
         } else {
             raster.png(&svg, opts.png_width)
         };
-        let png = png.map_err(|e| ToolError::failed(format!("{}: {e}", png_path.display())))?;
+        let png = png.map_err(|e| Failure::failed(format!("{}: {e}", png_path.display())))?;
         std::fs::write(&png_path, png).map_err(io(&png_path))?;
         files.push((svg_path, png_path));
     }
     let claims = claims::evaluate(&runs);
     let text = claims::report(&claims);
     let path = opts.out.join("claims.txt");
-    std::fs::write(&path, text)
-        .map_err(|e| ToolError::failed(format!("{}: {e}", path.display())))?;
+    std::fs::write(&path, text).map_err(|e| Failure::failed(format!("{}: {e}", path.display())))?;
     Ok(Outcome {
         files,
         runs,

@@ -46,6 +46,10 @@ pub struct Checkpoint {
     pub next_checkpoint: u64,
     /// Wall time spent on the run so far [s].
     pub wall_seconds: f64,
+    /// The run reached `case.solver.t_end`: `(t, y)` is its final state and the outputs
+    /// are complete. Resuming it to the same end changes nothing; a later end continues.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub finished: bool,
 }
 
 /// A checkpoint that cannot be used: which key, and why.
@@ -64,13 +68,7 @@ pub enum CheckpointError {
 impl Checkpoint {
     /// Write `path` whole or not at all (temporary file, then rename).
     pub fn write(&self, path: &Path) -> io::Result<()> {
-        let tmp = path.with_extension("json.tmp");
-        let named = |e| super::rows::named(path, e);
-        super::write_json(self, &tmp, false).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            named(e)
-        })?;
-        std::fs::rename(&tmp, path).map_err(named)
+        super::write_json(self, path, false).map_err(|e| super::rows::named(path, e))
     }
 
     /// Read a checkpoint written by this drumline version.
@@ -182,6 +180,7 @@ mod tests {
             checkpoint_every: Some(0.5),
             next_checkpoint: 1,
             wall_seconds: 0.25,
+            finished: false,
         }
     }
 

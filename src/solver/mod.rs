@@ -4,6 +4,7 @@
 
 pub mod arkode;
 pub mod cvode;
+pub mod hint;
 pub mod ida;
 pub mod rk45;
 mod sundials_run;

@@ -1,0 +1,201 @@
+//! The files of one run directory, from opening to the end ([`RunFiles`]): the directory
+//! checked, created and locked; `probes.csv` and `shape.csv` created (or continued from a
+//! checkpoint); `state.json` and `summary.json` written at the start (a run killed
+//! outright says "running") and at the end.
+
+use super::lock::{DirLock, LockError};
+use super::{
+    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
+    SHAPE_CSV, STATE_JSON, SUMMARY_JSON,
+};
+use crate::config::Case;
+use crate::output::Checkpoint;
+use std::io;
+use std::path::{Path, PathBuf};
+
+/// Why a run directory could not be opened.
+#[derive(Debug, thiserror::Error)]
+pub enum OpenError {
+    /// Bad input (exit 2): the path is a file, the directory is busy, or its outputs do
+    /// not match the checkpoint.
+    #[error("{0}")]
+    Refused(String),
+    /// The outputs could not be created.
+    #[error("{what}: {source}")]
+    Io {
+        /// What was being done.
+        what: String,
+        /// What the OS said.
+        source: io::Error,
+    },
+}
+
+fn io_error(what: String) -> impl FnOnce(io::Error) -> OpenError {
+    move |source| OpenError::Io { what, source }
+}
+
+/// An open run directory: held (locked) until dropped, with its two CSV writers.
+pub struct RunFiles<'m> {
+    dir: PathBuf,
+    /// The probe table, one row per sample.
+    pub probes: ProbeWriter<'m>,
+    /// The shape table, every node at intervals.
+    pub shape: ShapeWriter<'m>,
+    _lock: DirLock,
+}
+
+impl<'m> RunFiles<'m> {
+    /// Open `dir` for the run of `case` (continuing `from`, a checkpoint in `dir`).
+    /// Refused at once when `dir` names an existing file or another process writes it.
+    /// A new run removes a checkpoint left in `dir` by an earlier run, which would
+    /// otherwise resume into this run's files.
+    pub fn open(
+        dir: &Path,
+        physics: &'m dyn Physics,
+        case: &Case,
+        from: Option<&Checkpoint>,
+    ) -> Result<Self, OpenError> {
+        refuse_a_file(dir)?;
+        std::fs::create_dir_all(dir)
+            .map_err(io_error(format!("cannot create {}", dir.display())))?;
+        let lock = DirLock::acquire(dir).map_err(|e| match e {
+            LockError::Busy { .. } => OpenError::Refused(e.to_string()),
+            LockError::Io { path, source } => OpenError::Io {
+                what: format!("cannot lock {path}"),
+                source,
+            },
+        })?;
+        let (csv, shape_csv) = (dir.join(PROBES_CSV), dir.join(SHAPE_CSV));
+        let probes = &case.output.probes;
+        let (shape_every, t_end) = (case.output.shape_interval, case.solver.t_end);
+        let (probes, shape) = match from {
+            None => {
+                remove_if_present(&dir.join(CHECKPOINT_JSON))?;
+                (
+                    ProbeWriter::create(&csv, physics, probes)
+                        .map_err(io_error(format!("cannot write {}", csv.display())))?,
+                    ShapeWriter::create(&shape_csv, physics, shape_every, t_end)
+                        .map_err(io_error(format!("cannot write {}", shape_csv.display())))?,
+                )
+            }
+            Some(cp) => (
+                ProbeWriter::resume(&csv, physics, probes, cp.probes_bytes, cp.probes_rows)
+                    .map_err(cannot_resume)?,
+                ShapeWriter::resume(
+                    &shape_csv,
+                    physics,
+                    shape_every,
+                    t_end,
+                    cp.shape.unwrap_or((0, 0)),
+                )
+                .map_err(cannot_resume)?,
+            ),
+        };
+        Ok(RunFiles {
+            dir: dir.to_path_buf(),
+            probes,
+            shape,
+            _lock: lock,
+        })
+    }
+
+    /// The run directory.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// `dir/name`.
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.dir.join(name)
+    }
+
+    /// `state.json` and `summary.json` (status "running") at the start: a run killed
+    /// outright says so, and its state is the one it started from.
+    pub fn write_initial(&self, summary: &Summary, state: &State) -> Result<(), OpenError> {
+        for (name, written) in [
+            (STATE_JSON, state.write(&self.path(STATE_JSON))),
+            (SUMMARY_JSON, summary.write(&self.path(SUMMARY_JSON))),
+        ] {
+            written.map_err(io_error(format!(
+                "cannot write {}",
+                self.path(name).display()
+            )))?;
+        }
+        Ok(())
+    }
+
+    /// Flush both tables; the first error is the one returned.
+    pub fn flush(&mut self) -> io::Result<()> {
+        let probes = self.probes.flush();
+        probes.and(self.shape.flush())
+    }
+
+    /// The final `state.json` and `summary.json` (the state first: if the summary cannot
+    /// be written either, the state is still there). `failure` is the first thing that
+    /// went wrong, if anything did: the summary then says "failed" with it as the reason.
+    /// Returns the reason, with whatever else failed while writing appended.
+    pub fn finish(
+        &self,
+        state: &State,
+        summary: &mut Summary,
+        mut failure: Option<String>,
+    ) -> Option<String> {
+        let mut later = Vec::new();
+        let mut note = |failure: &mut Option<String>, what: String| match failure {
+            None => *failure = Some(what),
+            Some(_) => later.push(what),
+        };
+        if let Err(e) = state.write(&self.path(STATE_JSON)) {
+            note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
+        }
+        if let Some(reason) = &failure {
+            summary.status = Status::Failed;
+            summary.reason = Some(reason.clone());
+        }
+        if let Err(e) = summary.write(&self.path(SUMMARY_JSON)) {
+            note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
+        }
+        failure.map(|first| {
+            if later.is_empty() {
+                first
+            } else {
+                format!("{first} (then also: {})", later.join("; "))
+            }
+        })
+    }
+}
+
+/// An output path that names an existing file (not a directory) is bad input.
+pub fn refuse_a_file(dir: &Path) -> Result<(), OpenError> {
+    match std::fs::metadata(dir) {
+        Ok(m) if !m.is_dir() => Err(OpenError::Refused(format!(
+            "{}: an existing file, not a directory: the outputs need a directory of their \
+             own (--out DIR)",
+            dir.display()
+        ))),
+        _ => Ok(()),
+    }
+}
+
+fn remove_if_present(path: &Path) -> Result<(), OpenError> {
+    match std::fs::remove_file(path) {
+        Err(e) if e.kind() != io::ErrorKind::NotFound => Err(OpenError::Io {
+            what: format!("cannot remove the stale {}", path.display()),
+            source: e,
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Outputs that do not match their checkpoint (another case's columns, a file shorter
+/// than recorded) are bad input; anything else is an I/O failure.
+fn cannot_resume(e: io::Error) -> OpenError {
+    if e.kind() == io::ErrorKind::InvalidData {
+        OpenError::Refused(format!("cannot resume: {e}"))
+    } else {
+        OpenError::Io {
+            what: "cannot resume".into(),
+            source: e,
+        }
+    }
+}

@@ -1,4 +1,5 @@
-//! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`.
+//! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`, `figures`,
+//! `converge`, `modes`, `sweep`.
 //!
 //! Exit status: 0 success; 1 a run failed (its outputs up to the failure are on disk);
 //! 2 bad input refused before any work (case file, options, checkpoint); 130 a run
@@ -150,6 +151,53 @@ pub enum Command {
         #[command(flatten)]
         display: DisplayArgs,
     },
+    /// Run a case over a grid of key values (or the rows of a samples file) on threads:
+    /// DIR/runs/<id>/ (each run's outputs), DIR/sweep.csv (one row per run),
+    /// DIR/summary.csv (with --seeds: the most probable maxima). Rerun the same command
+    /// to resume it.
+    Sweep {
+        /// The case file (TOML); not needed for --merge, or to --plot an existing sweep.
+        case: Option<PathBuf>,
+        /// Override a case key for every run, e.g. `--set solver.t_end=600`.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE", requires = "case")]
+        overrides: Vec<String>,
+        /// A swept key and its values (TOML, split at top-level commas), e.g.
+        /// `--grid cable.length=500,1000,1500`; several --grid: their Cartesian product.
+        #[arg(long, value_name = "KEY=V1,V2,...", requires = "case")]
+        grid: Vec<String>,
+        /// One run per row: a header of case keys, then their values.
+        #[arg(
+            long,
+            value_name = "FILE.csv",
+            requires = "case",
+            conflicts_with = "grid"
+        )]
+        samples: Option<PathBuf>,
+        /// Repeat every point with the sea-state seeds 1..=K (`sea.seed`; the case needs a
+        /// [sea]) and write DIR/summary.csv with each tension channel's most probable
+        /// maximum (Gumbel fit).
+        #[arg(long, value_name = "K", requires = "case")]
+        seeds: Option<u64>,
+        /// Runs at once [default: the machine's cores].
+        #[arg(long, value_name = "J")]
+        jobs: Option<usize>,
+        /// Run only the I-th of N slices (runs I, I+N, ...), e.g. a Slurm array task.
+        #[arg(long, value_name = "I/N", requires = "case")]
+        shard: Option<String>,
+        /// Join the tables of the shards DIR1 DIR2 ... into --out.
+        #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with = "case")]
+        merge: Vec<PathBuf>,
+        /// Draw DIR/operability-KEY1-KEY2-STAT.svg and .png: STAT (a column of
+        /// summary.csv or sweep.csv) over two swept keys.
+        #[arg(long, num_args = 3, value_names = ["KEY1", "KEY2", "STAT"])]
+        plot: Vec<String>,
+        /// The sweep's directory [default: out/<case file stem>-sweep].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Natural frequencies and mode shapes of the model linearised at t = 0.
     Modes {
         #[command(flatten)]
@@ -293,6 +341,33 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             display,
         } => converge(&case, &elements, method.as_deref(), out, &display),
         Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
+        Command::Sweep {
+            case,
+            overrides,
+            grid,
+            samples,
+            seeds,
+            jobs,
+            shard,
+            merge,
+            plot,
+            out,
+            quiet,
+        } => sweep(
+            SweepArgs {
+                case,
+                overrides,
+                grid,
+                samples,
+                seeds,
+                jobs,
+                shard,
+                merge,
+                plot,
+                out,
+            },
+            quiet,
+        ),
     }
 }
 
@@ -651,4 +726,80 @@ fn converge(
     } else {
         Err(Failure::failed(study.failed.join("; ")))
     }
+}
+
+/// The options of `drumline sweep`, as parsed.
+struct SweepArgs {
+    case: Option<PathBuf>,
+    overrides: Vec<String>,
+    grid: Vec<String>,
+    samples: Option<PathBuf>,
+    seeds: Option<u64>,
+    jobs: Option<usize>,
+    shard: Option<String>,
+    merge: Vec<PathBuf>,
+    plot: Vec<String>,
+    out: Option<PathBuf>,
+}
+
+fn sweep(args: SweepArgs, quiet: bool) -> Result<(), Failure> {
+    use crate::sweep::{self, Plan, SweepOptions};
+    if args.jobs == Some(0) {
+        return Err(bad_input("--jobs 0: at least one run at a time"));
+    }
+    let out_needed = |what: &str| bad_input(format!("{what} needs --out DIR"));
+    let (outcome, out) = if !args.merge.is_empty() {
+        let out = args.out.ok_or_else(|| out_needed("--merge"))?;
+        (Some(sweep::merge(&args.merge, &out)?), out)
+    } else if let Some(path) = &args.case {
+        let mut plan = Plan::from_file(path, &args.overrides)?.grid(&args.grid)?;
+        if let Some(samples) = &args.samples {
+            let text = std::fs::read_to_string(samples)
+                .map_err(|e| bad_input(format!("cannot read {}: {e}", samples.display())))?;
+            plan = plan.samples(&text, &samples.display().to_string())?;
+        }
+        if let Some(k) = args.seeds {
+            plan = plan.with_seeds(k)?;
+        }
+        let options = SweepOptions {
+            out: args.out.unwrap_or_else(|| default_out(path, "-sweep")),
+            jobs: args.jobs.unwrap_or(0),
+            shard: args.shard.as_deref().map(sweep::parse_shard).transpose()?,
+            progress: !quiet,
+            stop: Some(stop_flag()),
+        };
+        (Some(sweep::run(&plan, &options)?), options.out)
+    } else if !args.plot.is_empty() {
+        (
+            None,
+            args.out.ok_or_else(|| out_needed("--plot without CASE"))?,
+        )
+    } else {
+        return Err(bad_input(
+            "sweep: give a CASE (with --grid or --samples), --merge DIR1 DIR2 ..., or --plot \
+             KEY1 KEY2 STAT --out DIR",
+        ));
+    };
+    if let Some(o) = &outcome {
+        if !quiet {
+            println!(
+                "{} runs: {} run now, {} already finished, {} did not finish",
+                o.table.rows.len(),
+                o.ran,
+                o.skipped,
+                o.failed.len()
+            );
+            println!("wrote {}", out.join(sweep::SWEEP_CSV).display());
+            if o.summary.is_some() {
+                println!("wrote {}", out.join(sweep::SUMMARY_CSV).display());
+            }
+        }
+    }
+    if let [k1, k2, stat] = args.plot.as_slice() {
+        let (svg, png) = sweep::heatmap::draw(&out, k1, k2, stat)?;
+        if !quiet {
+            println!("wrote {}, {}", svg.display(), png.display());
+        }
+    }
+    outcome.map_or(Ok(()), |o| o.result())
 }

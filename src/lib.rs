@@ -24,6 +24,7 @@ pub mod figures;
 pub mod model;
 pub mod modes;
 pub mod output;
+pub mod parallel;
 pub mod plot;
 pub mod problem;
 pub mod progress;
@@ -31,6 +32,7 @@ pub mod run;
 pub mod solver;
 pub mod stats;
 pub mod sundials;
+pub mod sweep;
 
 #[cfg(test)]
 mod doc_references;

@@ -97,9 +97,7 @@ pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result
 }
 
 /// Read a JSON file written by [`write_json`], naming the file in a parse error.
-pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
-    path: &std::path::Path,
-) -> std::io::Result<T> {
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &std::path::Path) -> std::io::Result<T> {
     let text = std::fs::read_to_string(path)?;
     serde_json::from_str(&text).map_err(|e| {
         std::io::Error::new(

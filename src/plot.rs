@@ -635,6 +635,146 @@ fn tick_label(v: f64, step: f64) -> String {
     }
 }
 
+/// A heatmap: one statistic over two swept keys (an operability chart).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Heatmap {
+    /// The title line.
+    pub title: String,
+    /// The key along x, and its values (column labels), left to right.
+    pub x: (String, Vec<String>),
+    /// The key along y, and its values (row labels), bottom to top.
+    pub y: (String, Vec<String>),
+    /// `cells[j][i]`: the value at `(x[i], y[j])`; `None` where there is none.
+    pub cells: Vec<Vec<Option<f64>>>,
+    /// What the colours show (the statistic and its unit).
+    pub legend: String,
+}
+
+/// Draw a [`Heatmap`] as SVG: cells coloured from low (dark blue) to high (yellow), each
+/// labelled with its value (4 significant digits); a cell without a value is grey.
+pub fn render_heatmap(h: &Heatmap) -> String {
+    let (nx, ny) = (h.x.1.len().max(1), h.y.1.len().max(1));
+    let cw = (640.0 / nx as f64).clamp(48.0, 140.0);
+    let ch = (420.0 / ny as f64).clamp(28.0, 80.0);
+    let (left, top) = (150.0, 60.0);
+    let (w, hgt) = (left + cw * nx as f64 + 140.0, top + ch * ny as f64 + 80.0);
+    let range = finite_range(h.cells.iter().flatten().flatten().copied());
+    let mut svg = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w:.0}\" height=\"{hgt:.0}\" \
+         font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" \
+         fill=\"white\"/>\n<text x=\"{left}\" y=\"30\" font-size=\"16\">{}</text>\n",
+        esc(&h.title)
+    );
+    for (j, row) in h.cells.iter().enumerate() {
+        // Row 0 at the bottom.
+        let y = top + ch * (ny - 1 - j) as f64;
+        for (i, v) in row.iter().enumerate() {
+            let x = left + cw * i as f64;
+            let (fill, text) = match (v, range) {
+                (Some(v), Some((lo, hi))) => {
+                    let f = if hi > lo { (v - lo) / (hi - lo) } else { 0.5 };
+                    (colour(f), significant(*v))
+                }
+                _ => ("#cccccc".to_string(), "-".to_string()),
+            };
+            svg.push_str(&format!(
+                "<rect x=\"{x:.1}\" y=\"{y:.1}\" width=\"{cw:.1}\" height=\"{ch:.1}\" fill=\"{fill}\" \
+                 stroke=\"white\"/>\n<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\" \
+                 fill=\"{}\">{}</text>\n",
+                x + cw / 2.0,
+                y + ch / 2.0 + 4.0,
+                if v.zip(range).is_some_and(|(v, (lo, hi))| hi > lo && (v - lo) / (hi - lo) > 0.6) { "black" } else { "white" },
+                esc(&text)
+            ));
+        }
+    }
+    for (i, label) in h.x.1.iter().enumerate() {
+        svg.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n",
+            left + cw * (i as f64 + 0.5),
+            top + ch * ny as f64 + 20.0,
+            esc(label)
+        ));
+    }
+    for (j, label) in h.y.1.iter().enumerate() {
+        svg.push_str(&format!(
+            "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"end\">{}</text>\n",
+            left - 8.0,
+            top + ch * (ny - 1 - j) as f64 + ch / 2.0 + 4.0,
+            esc(label)
+        ));
+    }
+    svg.push_str(&format!(
+        "<text x=\"{:.1}\" y=\"{:.1}\" text-anchor=\"middle\">{}</text>\n\
+         <text x=\"20\" y=\"{:.1}\" transform=\"rotate(-90 20 {:.1})\" text-anchor=\"middle\">{}</text>\n",
+        left + cw * nx as f64 / 2.0,
+        top + ch * ny as f64 + 45.0,
+        esc(&h.x.0),
+        top + ch * ny as f64 / 2.0,
+        top + ch * ny as f64 / 2.0,
+        esc(&h.y.0)
+    ));
+    // The colour bar: five steps with the values at its ends.
+    let bx = left + cw * nx as f64 + 30.0;
+    for k in 0..5 {
+        svg.push_str(&format!(
+            "<rect x=\"{bx:.1}\" y=\"{:.1}\" width=\"20\" height=\"{:.1}\" fill=\"{}\"/>\n",
+            top + ch * ny as f64 * (4 - k) as f64 / 5.0,
+            ch * ny as f64 / 5.0,
+            colour(k as f64 / 4.0)
+        ));
+    }
+    if let Some((lo, hi)) = range {
+        for (v, y) in [(hi, top + 10.0), (lo, top + ch * ny as f64)] {
+            svg.push_str(&format!(
+                "<text x=\"{:.1}\" y=\"{y:.1}\">{}</text>\n",
+                bx + 26.0,
+                esc(&significant(v))
+            ));
+        }
+    }
+    svg.push_str(&format!(
+        "<text x=\"{bx:.1}\" y=\"{:.1}\">{}</text>\n</svg>\n",
+        top - 10.0,
+        esc(&h.legend)
+    ));
+    svg
+}
+
+/// `v` with 4 significant digits (no exponent for moderate magnitudes).
+fn significant(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    if (1e-3..1e7).contains(&v.abs()) {
+        format!("{v:.digits$}")
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
+/// A sequential colour for `f` in [0, 1]: dark blue, teal, green, yellow.
+fn colour(f: f64) -> String {
+    const STOPS: [(f64, f64, f64); 4] = [
+        (40.0, 40.0, 120.0),
+        (30.0, 120.0, 140.0),
+        (80.0, 180.0, 90.0),
+        (250.0, 220.0, 40.0),
+    ];
+    let f = f.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let k = (f.floor() as usize).min(STOPS.len() - 2);
+    let t = f - k as f64;
+    let (a, b) = (STOPS[k], STOPS[k + 1]);
+    let mix = |x: f64, y: f64| (x + (y - x) * t).round() as u8;
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(a.0, b.0),
+        mix(a.1, b.1),
+        mix(a.2, b.2)
+    )
+}
+
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")

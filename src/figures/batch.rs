@@ -44,24 +44,18 @@ pub fn workers(jobs: usize) -> usize {
 /// unwritable output) or whose outputs cannot be read back. With `progress`, one line
 /// per finished job goes to stderr.
 pub fn run_all(jobs: &[Job], progress: bool) -> Vec<Result<Done, Failure>> {
-    let next = AtomicUsize::new(0);
     let finished = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<Done, Failure>>>> =
         Mutex::new((0..jobs.len()).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..workers(jobs.len()) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::SeqCst);
-                let Some(job) = jobs.get(i) else { break };
-                let result = run_one(job);
-                if progress {
-                    let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
-                    let line = progress_line(k, jobs.len(), job, &result);
-                    let _ = writeln!(std::io::stderr().lock(), "{line}");
-                }
-                results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(result);
-            });
+    crate::parallel::for_each(jobs.len(), workers(jobs.len()), |i| {
+        let job = &jobs[i];
+        let result = run_one(job);
+        if progress {
+            let k = finished.fetch_add(1, Ordering::SeqCst) + 1;
+            let line = progress_line(k, jobs.len(), job, &result);
+            let _ = writeln!(std::io::stderr().lock(), "{line}");
         }
+        results.lock().unwrap_or_else(|e| e.into_inner())[i] = Some(result);
     });
     results
         .into_inner()

@@ -1,0 +1,363 @@
+//! What a sweep runs: a case, the keys it varies and their values at each point (a grid's
+//! Cartesian product, or the rows of a samples file), and the sea-state seeds repeated at
+//! each point. Every run's case is loaded and validated before any run starts.
+
+use crate::case;
+use crate::config::Case;
+use crate::exit::Failure;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// The key a sweep's `--seeds` varies.
+pub const SEED_KEY: &str = "sea.seed";
+
+/// The runs of a sweep, before any is run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Plan {
+    /// The case text (TOML).
+    pub case_text: String,
+    /// The directory the files the case names are read from (its file's directory).
+    #[serde(skip)]
+    pub base: PathBuf,
+    /// `key=value` overrides applied to every run (before the swept keys).
+    pub overrides: Vec<String>,
+    /// The swept keys, in column order.
+    pub keys: Vec<String>,
+    /// The values (TOML text) of the keys at each point.
+    pub points: Vec<Vec<String>>,
+    /// Sea-state seeds `1..=seeds` repeated at every point (0: no seeds).
+    pub seeds: u64,
+}
+
+/// One run of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedRun {
+    /// Its name: the directory `runs/<id>` and the `run` column (zero-padded index).
+    pub id: String,
+    /// Index of its grid point in [`Plan::points`].
+    pub point: usize,
+    /// The values of the swept keys (TOML text).
+    pub values: Vec<String>,
+    /// The sea-state seed, with `--seeds`.
+    pub seed: Option<u64>,
+    /// The validated case.
+    pub case: Case,
+}
+
+impl Plan {
+    /// A plan of one run of the case file at `path` with `overrides`; add keys with
+    /// [`Plan::grid`] or [`Plan::samples`].
+    pub fn from_file(path: &Path, overrides: &[String]) -> Result<Plan, Failure> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Failure::bad_input(format!("cannot read {}: {e}", path.display())))?;
+        let base = path.parent().unwrap_or(Path::new("")).to_path_buf();
+        Ok(Plan::from_text(&text, &base, overrides))
+    }
+
+    /// A plan of one run of the case `text` (its files read relative to `base`).
+    pub fn from_text(text: &str, base: &Path, overrides: &[String]) -> Plan {
+        Plan {
+            case_text: text.to_string(),
+            base: base.to_path_buf(),
+            overrides: overrides.to_vec(),
+            keys: Vec::new(),
+            points: vec![Vec::new()],
+            seeds: 0,
+        }
+    }
+
+    /// Add `--grid KEY=V1,V2,...` axes: the Cartesian product with the points so far
+    /// (the last key varies fastest). Values are TOML, split at top-level commas only.
+    pub fn grid(mut self, specs: &[String]) -> Result<Plan, Failure> {
+        for spec in specs {
+            let bad = |why: &str| Failure::bad_input(format!("--grid {spec}: {why}"));
+            let (key, values) = spec
+                .split_once('=')
+                .ok_or_else(|| bad("expected KEY=V1,V2,... (e.g. cable.length=500,1000)"))?;
+            let key = key.trim();
+            let values = split_top_level(values);
+            if key.is_empty() {
+                return Err(bad("no key before `=`"));
+            }
+            if values.iter().any(|v| v.is_empty()) {
+                return Err(bad("an empty value (two commas, or one at an end)"));
+            }
+            self.add_key(key).map_err(|why| bad(&why))?;
+            self.points = self
+                .points
+                .iter()
+                .flat_map(|p| {
+                    values.iter().map(move |v| {
+                        let mut q = p.clone();
+                        q.push(v.clone());
+                        q
+                    })
+                })
+                .collect();
+        }
+        Ok(self)
+    }
+
+    /// Take the points from a samples file: a header of keys, then one row of values per
+    /// run (TOML values split at top-level commas, as `--grid`). `name` is the file's
+    /// name in messages.
+    pub fn samples(mut self, text: &str, name: &str) -> Result<Plan, Failure> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+        let Some((_, header)) = lines.next() else {
+            return Err(Failure::bad_input(format!(
+                "{name}: empty: expected a header of case keys, then one row per run"
+            )));
+        };
+        for key in split_top_level(header) {
+            self.add_key(&key)
+                .map_err(|why| Failure::bad_input(format!("{name}:1: {why}")))?;
+        }
+        let width = self.keys.len();
+        let mut points = Vec::new();
+        for (i, line) in lines {
+            let row = split_top_level(line);
+            if row.len() != width || row.iter().any(|v| v.is_empty()) {
+                return Err(Failure::bad_input(format!(
+                    "{name}:{}: {} values for {width} keys ({})",
+                    i + 1,
+                    row.len(),
+                    self.keys.join(", ")
+                )));
+            }
+            points.push(row);
+        }
+        if points.is_empty() {
+            return Err(Failure::bad_input(format!(
+                "{name}: no rows after the header"
+            )));
+        }
+        self.points = points;
+        Ok(self)
+    }
+
+    /// Repeat every point with the sea-state seeds `1..=k` (`sea.seed`); refused when the
+    /// case has no `[sea]` section, or for fewer than two seeds (a Gumbel fit needs two
+    /// maxima).
+    pub fn with_seeds(mut self, k: u64) -> Result<Plan, Failure> {
+        if k < 2 {
+            return Err(Failure::bad_input(format!(
+                "--seeds {k}: at least 2 (the most probable maximum is fitted to the maxima \
+                 of several seeds)"
+            )));
+        }
+        let doc: toml_edit::DocumentMut = self
+            .case_text
+            .parse()
+            .map_err(|e| Failure::bad_input(format!("the case is not valid TOML: {e}")))?;
+        if !doc.get("sea").is_some_and(|s| s.is_table_like()) {
+            return Err(Failure::bad_input(
+                "--seeds: the case has no [sea] section: seeds vary the irregular sea \
+                 state's `sea.seed`, and this case has none",
+            ));
+        }
+        if self.keys.iter().any(|key| key == SEED_KEY) {
+            return Err(Failure::bad_input(format!(
+                "--seeds: `{SEED_KEY}` is also a swept key"
+            )));
+        }
+        self.seeds = k;
+        Ok(self)
+    }
+
+    fn add_key(&mut self, key: &str) -> Result<(), String> {
+        if key.is_empty() {
+            return Err("an empty key".into());
+        }
+        if key == SEED_KEY && self.seeds > 0 || self.keys.iter().any(|k| k == key) {
+            return Err(format!("`{key}` is swept twice"));
+        }
+        self.keys.push(key.to_string());
+        Ok(())
+    }
+
+    /// How many runs.
+    pub fn len(&self) -> usize {
+        self.points.len() * self.seeds.max(1) as usize
+    }
+
+    /// A plan always has at least one run.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The run ids, zero-padded to one width (`01` ... `16`), in run order.
+    pub fn ids(&self) -> Vec<String> {
+        let width = self.len().to_string().len();
+        (1..=self.len()).map(|i| format!("{i:0width$}")).collect()
+    }
+
+    /// Every run with its case, loaded and validated: the first refused one is bad input
+    /// naming the run, its values and the key.
+    pub fn runs(&self) -> Result<Vec<PlannedRun>, Failure> {
+        let seeds: Vec<Option<u64>> = if self.seeds == 0 {
+            vec![None]
+        } else {
+            (1..=self.seeds).map(Some).collect()
+        };
+        let ids = self.ids();
+        let mut runs = Vec::with_capacity(ids.len());
+        for (point, values) in self.points.iter().enumerate() {
+            for seed in &seeds {
+                let id = ids[runs.len()].clone();
+                let mut overrides = self.overrides.clone();
+                overrides.extend(
+                    self.keys
+                        .iter()
+                        .zip(values)
+                        .map(|(k, v)| format!("{k}={v}")),
+                );
+                if let Some(s) = seed {
+                    overrides.push(format!("{SEED_KEY}={s}"));
+                }
+                let case =
+                    case::parse_in(&self.case_text, &overrides, &self.base).map_err(|e| {
+                        Failure::bad_input(format!("run {id} ({}): {e}", describe(&overrides)))
+                    })?;
+                runs.push(PlannedRun {
+                    id,
+                    point,
+                    values: values.clone(),
+                    seed: *seed,
+                    case,
+                });
+            }
+        }
+        Ok(runs)
+    }
+}
+
+fn describe(overrides: &[String]) -> String {
+    overrides.join(", ")
+}
+
+/// Split at the commas outside brackets, braces and quoted strings, trimming each part:
+/// `500,[1, 2],"a,b"` is `500`, `[1, 2]`, `"a,b"`.
+pub fn split_top_level(text: &str) -> Vec<String> {
+    let mut parts = Vec::new();
+    let (mut depth, mut quote, mut escaped) = (0i32, None::<char>, false);
+    let mut current = String::new();
+    for c in text.chars() {
+        match quote {
+            Some(q) => {
+                if escaped {
+                    escaped = false;
+                } else if c == '\\' && q == '"' {
+                    escaped = true;
+                } else if c == q {
+                    quote = None;
+                }
+            }
+            None => match c {
+                '"' | '\'' => quote = Some(c),
+                '[' | '{' => depth += 1,
+                ']' | '}' => depth -= 1,
+                ',' if depth == 0 => {
+                    parts.push(current.trim().to_string());
+                    current.clear();
+                    continue;
+                }
+                _ => {}
+            },
+        }
+        current.push(c);
+    }
+    parts.push(current.trim().to_string());
+    parts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CASE: &str = include_str!("../../tests/bad-cases/base.toml.ok");
+
+    #[test]
+    fn values_split_at_top_level_commas_only() {
+        assert_eq!(
+            split_top_level(r#" 500 ,[1, 2],{a = 1, b = [3,4]},"x,\"y",'p,q'"#),
+            ["500", "[1, 2]", "{a = 1, b = [3,4]}", r#""x,\"y""#, "'p,q'"]
+        );
+    }
+
+    #[test]
+    fn a_grid_is_the_cartesian_product_with_the_last_key_fastest() {
+        let plan = Plan::from_text(CASE, Path::new(""), &[])
+            .grid(&[
+                "model.elements=4,8".into(),
+                "solver.rtol=1e-6,1e-8,1e-9".into(),
+            ])
+            .unwrap();
+        assert_eq!(plan.keys, ["model.elements", "solver.rtol"]);
+        assert_eq!(plan.len(), 6);
+        assert_eq!(plan.points[1], ["4", "1e-8"]);
+        assert_eq!(plan.points[3], ["8", "1e-6"]);
+        assert_eq!(plan.ids(), ["1", "2", "3", "4", "5", "6"]);
+        let runs = plan.runs().unwrap();
+        assert_eq!(runs[4].case.model.elements, 8);
+        assert_eq!(runs[4].case.solver.rtol, 1e-8);
+    }
+
+    #[test]
+    fn a_refused_value_names_the_run_and_the_key_before_any_work() {
+        let plan = Plan::from_text(CASE, Path::new(""), &[])
+            .grid(&["cable.length=1,-2".into()])
+            .unwrap();
+        let e = plan.runs().unwrap_err();
+        assert_eq!(e.code(), 2);
+        assert!(
+            e.message.contains("run 2") && e.message.contains("`cable.length`"),
+            "{e}"
+        );
+        for bad in ["cable.length", "=1,2", "cable.length=1,,2"] {
+            let e = Plan::from_text(CASE, Path::new(""), &[])
+                .grid(&[bad.into()])
+                .unwrap_err();
+            assert!(e.message.starts_with(&format!("--grid {bad}:")), "{e}");
+        }
+        let e = Plan::from_text(CASE, Path::new(""), &[])
+            .grid(&["model.elements=4".into(), "model.elements=8".into()])
+            .unwrap_err();
+        assert!(e.message.contains("swept twice"), "{e}");
+    }
+
+    #[test]
+    fn samples_give_one_run_per_row_and_a_short_row_names_its_line() {
+        let text = "model.elements, cable.length\n4, 0.5\n\n8, 0.75\n";
+        let plan = Plan::from_text(CASE, Path::new(""), &[])
+            .samples(text, "s.csv")
+            .unwrap();
+        assert_eq!(plan.points, [["4", "0.5"], ["8", "0.75"]]);
+        let e = Plan::from_text(CASE, Path::new(""), &[])
+            .samples("model.elements, cable.length\n4, 0.5\n8\n", "s.csv")
+            .unwrap_err();
+        assert!(e.message.starts_with("s.csv:3:"), "{e}");
+    }
+
+    #[test]
+    fn seeds_are_refused_for_a_case_without_a_sea() {
+        let e = Plan::from_text(CASE, Path::new(""), &[])
+            .with_seeds(5)
+            .unwrap_err();
+        assert_eq!(e.code(), 2);
+        assert!(e.message.contains("no [sea] section"), "{e}");
+        let with_sea = format!("{CASE}\n[sea]\nseed = 1\n");
+        let plan = Plan::from_text(&with_sea, Path::new(""), &[])
+            .grid(&["model.elements=4,8".into()])
+            .unwrap()
+            .with_seeds(3)
+            .unwrap();
+        assert_eq!((plan.len(), plan.keys.len(), plan.seeds), (6, 1, 3));
+        let e = Plan::from_text(&with_sea, Path::new(""), &[])
+            .with_seeds(1)
+            .unwrap_err();
+        assert!(e.message.contains("at least 2"), "{e}");
+    }
+}

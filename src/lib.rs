@@ -20,16 +20,20 @@ pub mod cli;
 pub mod compare;
 pub mod config;
 pub mod converge;
+pub mod exit;
 pub mod figures;
 pub mod model;
 pub mod modes;
 pub mod output;
+pub mod parallel;
 pub mod plot;
 pub mod problem;
 pub mod progress;
 pub mod run;
 pub mod solver;
+pub mod stats;
 pub mod sundials;
+pub mod sweep;
 
 #[cfg(test)]
 mod doc_references;

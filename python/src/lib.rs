@@ -288,6 +288,20 @@ fn modes(case: &Case, count: usize) -> PyResult<String> {
     serde_json::to_string(&m.to_json()).map_err(|e| PyValueError::new_err(e.to_string()))
 }
 
+/// The most probable maximum of `maxima` (the library's Gumbel fit, [`drumline::stats`]).
+#[pyfunction]
+fn mpm(maxima: Vec<f64>) -> PyResult<f64> {
+    drumline::stats::mpm(&maxima).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// The Gumbel law fitted to `maxima`: `(location, scale)`.
+#[pyfunction]
+fn gumbel_fit(maxima: Vec<f64>) -> PyResult<(f64, f64)> {
+    drumline::stats::Gumbel::fit_moments(&maxima)
+        .map(|g| (g.location, g.scale))
+        .map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
 /// The native module `drumline._native`.
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -296,6 +310,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(modes, m)?)?;
+    m.add_function(wrap_pyfunction!(mpm, m)?)?;
+    m.add_function(wrap_pyfunction!(gumbel_fit, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

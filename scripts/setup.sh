@@ -9,6 +9,11 @@ set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 
 packages=(libsundials-dev libclang-dev libclang-common-14-dev pkg-config valgrind fonts-dejavu-core)
+# The Python package's tests (scripts/test.sh) make a virtual environment: Debian's python3
+# has no venv module without python3-venv.
+if ! python3 -c "import venv, ensurepip" >/dev/null 2>&1; then
+    packages+=(python3-venv)
+fi
 
 as_root() {
     if [ "$(id -u)" -eq 0 ]; then

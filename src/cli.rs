@@ -507,18 +507,8 @@ fn compare(
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
-    let mut methods: Vec<Method> = Vec::new();
-    for &m in names {
-        if methods.contains(&m) {
-            return Err(bad_input(format!("method `{}` given twice", m.name())));
-        }
-        methods.push(m);
-    }
-    if methods.len() < 2 {
-        return Err(bad_input(
-            "--methods needs at least two methods, e.g. cvode,rk45",
-        ));
-    }
+    crate::api::check_methods(names)?;
+    let methods = names.to_vec();
     // The case is read once, before any run, so bad input costs nothing.
     let resolved = case::load(&args.case, &args.overrides)?;
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));

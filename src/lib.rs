@@ -1,5 +1,10 @@
 //! drumline: dynamics of an underwater cable whose length changes in time.
 //!
+//! **Start at [`api`]**: load a case (a file or TOML text) with overrides, run it in
+//! memory (or into a directory) with a chosen method, and read the samples, the summary
+//! and the statistics; natural modes; comparisons of methods. The same API backs the
+//! Python package (`python/`, `docs/python.md`).
+//!
 //! The model (equations, as implemented, and the corrections to the paper of Wang, Fung
 //! & Lee, J. Sound Vib. 1998) is `docs/model.md`. Layers, from the bottom:
 //!

@@ -14,8 +14,8 @@ use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
 use crate::output::{
-    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SUMMARY_JSON,
+    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
+    PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SUMMARY_JSON,
 };
 use crate::problem::FirstOrderSystem;
 use crate::progress::{Progress, Snapshot};

@@ -1,0 +1,59 @@
+"""Sweeps (threads, and a Dask LocalCluster with two workers) and the Gumbel MPM."""
+
+import math
+
+import numpy as np
+import pytest
+
+import drumline
+
+
+def test_a_sweep_is_the_runs_it_lists(string_case):
+    grid = {"model.elements": [4, 6], "tension.value": [40.0, 90.0]}
+    table = drumline.sweep(string_case, grid=grid, method="rk45")
+    assert list(table["run"]) == [0, 1, 2, 3]
+    assert list(table["model.elements"]) == [4, 4, 6, 6]
+    assert list(table["tension.value"]) == [40.0, 90.0, 40.0, 90.0]
+    assert set(table["status"]) == {"ok"}
+    # Each row's statistics are those of the run it names.
+    r = drumline.run(string_case, set={"model.elements": 6, "tension.value": 90.0}, method="rk45")
+    n0 = r.probes["N@0"].to_numpy()
+    row = table.iloc[3]
+    assert row["N@0.max"] == n0.max() and row["N@0.min"] == n0.min()
+    assert row["N@0.mean"] == n0.mean() and row["N@0.std"] == n0.std()
+    assert row["steps"] == r.summary["steps"]
+
+
+def test_a_failed_point_is_recorded_and_the_sweep_goes_on(string_case):
+    table = drumline.sweep(string_case, grid={"solver.max_steps": [30, 100000]}, method="rk45")
+    assert list(table["status"]) == ["failed", "ok"]
+    assert "steps" in table["message"][0]
+
+
+def test_a_sweep_on_a_dask_cluster_equals_the_local_one(string_case):
+    distributed = pytest.importorskip("distributed")
+    grid = {"model.elements": [4, 6, 8]}
+    local = drumline.sweep(string_case, grid=grid, method="cvode")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            remote = drumline.sweep(drumline.load(string_case), grid=grid, client=client, method="cvode")
+    same = [c for c in local.columns if c != "wall_seconds"]
+    assert list(remote.columns) == list(local.columns)
+    assert remote[same].equals(local[same])
+
+
+def test_mpm_is_the_mode_of_the_moment_fitted_gumbel_law():
+    # Mean 2 and standard deviation 1 (n - 1): beta = sqrt(6) / pi, mu = 2 - gamma beta.
+    beta = math.sqrt(6) / math.pi
+    gamma = 0.5772156649015329
+    assert drumline.stats.mpm([1.0, 2.0, 3.0]) == pytest.approx(2 - gamma * beta, rel=1e-15)
+    loc, scale = drumline.stats.gumbel(np.array([1.0, 2.0, 3.0]))
+    assert scale == pytest.approx(beta, rel=1e-15) and loc == drumline.stats.mpm([1, 2, 3])
+    # Maxima of many seeds drawn from a Gumbel law (mode 10, scale 2): the fitted mode
+    # is within a few standard errors (~ 1.1 beta / sqrt(n) for the method of moments).
+    rng = np.random.default_rng(7)
+    maxima = rng.gumbel(10.0, 2.0, size=4000)
+    assert abs(drumline.stats.mpm(maxima) - 10.0) < 4 * 1.1 * 2.0 / math.sqrt(4000)
+    with pytest.raises(ValueError, match="at least 2"):
+        drumline.stats.mpm([1.0])

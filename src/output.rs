@@ -4,8 +4,9 @@
 //! - `probes.csv`: one row per sample ([`ProbeWriter`], a [`SampleSink`](crate::solver::SampleSink)),
 //!   one typed column per [`Channel`](channels::Channel);
 //! - `shape.csv`: every node at intervals, long format ([`ShapeWriter`]);
-//! - `summary.json`: what ran, how it ended, the solver statistics, the columns and their
-//!   units ([`Summary`]);
+//! - `summary.json`: what ran (the resolved case, version, source commit), how it ended,
+//!   the solver statistics, the columns and their units ([`Summary`]);
+//! - `case.toml`: the resolved case, every default filled in (it runs to the same results);
 //! - `state.json`: the last good state with its case ([`State`]);
 //! - `checkpoint.json`: what `drumline resume` continues from ([`Checkpoint`]).
 //!
@@ -33,7 +34,7 @@ pub use physics::Physics;
 pub use probes::{ProbeTable, ProbeWriter};
 pub use shape::ShapeWriter;
 pub use state::State;
-pub use summary::{Status, Summary};
+pub use summary::{Status, Summary, SOURCE_COMMIT};
 
 /// `probes.csv`: one row per sample (in a run directory, as all the names below).
 pub const PROBES_CSV: &str = "probes.csv";
@@ -63,6 +64,9 @@ pub const CONVERGENCE_JSON: &str = "convergence.json";
 pub const CONVERGENCE_SVG: &str = "convergence.svg";
 /// `convergence.png` of `drumline converge`.
 pub const CONVERGENCE_PNG: &str = "convergence.png";
+/// The resolved case ([`crate::case::resolved`]): `drumline run DIR/case.toml` repeats the
+/// run.
+pub const CASE_TOML: &str = "case.toml";
 
 /// Write `value` as JSON (pretty or compact) with a final newline, whole or not at all:
 /// into a temporary file beside `path`, then renamed over it (a reader, or a run killed

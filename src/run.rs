@@ -14,8 +14,8 @@ use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
 use crate::output::{
-    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
-    PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SUMMARY_JSON,
+    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CASE_TOML,
+    CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
 };
 use crate::problem::FirstOrderSystem;
 use crate::progress::{Progress, Snapshot};
@@ -50,6 +50,10 @@ pub struct RunOptions {
     /// Write `checkpoint.json` every this many seconds of simulated time (a resumed run
     /// keeps its checkpoint's schedule unless this is given).
     pub checkpoint_every: Option<f64>,
+    /// The directory the case's own files (`vessel.file`) are relative to: the case
+    /// file's, for the resolved case in `summary.json` and `case.toml` (default: the
+    /// working directory).
+    pub case_dir: Option<PathBuf>,
     /// Set from elsewhere (the SIGINT handler) to stop after the current step: the
     /// outputs are flushed, a checkpoint written, `summary.json` says "interrupted".
     pub stop: Option<Arc<AtomicBool>>,
@@ -398,12 +402,21 @@ fn execute(
         )),
     };
     let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
-    let mut summary = initial_summary(case, &files, sys.len(), t0, wall_before);
+    let case_dir = options.case_dir.as_deref().unwrap_or(Path::new(""));
+    let mut summary = initial_summary(case, &files, sys.len(), t0, wall_before, case_dir);
     let mut state = State {
         t: t0,
         y: y0.clone(),
         case: case.clone(),
     };
+    if let Some(case_toml) = files.path(CASE_TOML) {
+        std::fs::write(&case_toml, crate::case::resolved::to_toml(case, case_dir)).map_err(
+            |source| RunError::Io {
+                what: format!("cannot write {}", case_toml.display()),
+                source,
+            },
+        )?;
+    }
     files.write_initial(&summary, &state)?;
     let start = Instant::now();
     let mut sink = Sink {
@@ -547,10 +560,12 @@ fn initial_summary(
     unknowns: usize,
     t0: f64,
     wall_before: f64,
+    case_dir: &Path,
 ) -> Summary {
     Summary {
         title: case.title.clone(),
         drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+        source_commit: SOURCE_COMMIT.to_string(),
         method: case.solver.method.to_string(),
         status: Status::Running,
         reason: None,
@@ -571,6 +586,7 @@ fn initial_summary(
                     .collect(),
             ),
         ]),
+        case: Some(crate::case::resolved::to_json(case, case_dir)),
     }
 }
 
@@ -606,6 +622,7 @@ pub(crate) mod fixtures {
                 axial_stiffness: 1e4,
                 diameter: None,
                 axial_damping: 0.0,
+                compression: Compression::Elastic,
             },
             end: End {
                 condition: EndCondition::Fixed,

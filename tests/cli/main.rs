@@ -9,3 +9,4 @@ mod long_runs;
 mod ocean_cases;
 mod ocean_outputs;
 mod run;
+mod sweep;

@@ -1,0 +1,279 @@
+//! `drumline sweep` (grid, resume, shards and merge, failures, seeds, plot) and the
+//! output directory lock of `run` and `sweep`.
+
+use crate::support::*;
+use drumline::output::lock::{holder, DirLock};
+use drumline::output::ProbeTable;
+use drumline::sweep::Table;
+use std::path::Path;
+
+fn sweep(dir: &Path, extra: &[&str]) -> std::process::Output {
+    let mut args = vec!["sweep", "tiny.toml", "--quiet"];
+    args.extend_from_slice(extra);
+    drumline(&args, dir)
+}
+
+const GRID: [&str; 4] = [
+    "--grid",
+    "model.elements=4,6",
+    "--grid",
+    "cable.length=0.5,0.6",
+];
+
+/// The table without its wall times (the one column a rerun may change).
+fn without_wall(t: &Table) -> Table {
+    let i = t.columns.iter().position(|c| c == "wall_seconds").unwrap();
+    let mut t = t.clone();
+    for r in &mut t.rows {
+        r[i].clear();
+    }
+    t
+}
+
+#[test]
+fn a_grid_sweep_tabulates_every_run_and_resumes_to_the_same_table() {
+    let dir = tempfile::tempdir().unwrap();
+    write_case(dir.path(), "tiny.toml", TINY);
+    let mut args = GRID.to_vec();
+    args.extend(["--jobs", "2", "--out", "s"]);
+    let o = sweep(dir.path(), &args);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.path().join("s");
+    let t = Table::read(&out.join("sweep.csv")).unwrap();
+    assert_eq!(
+        t.columns[..7],
+        [
+            "run",
+            "model.elements",
+            "cable.length",
+            "status",
+            "steps",
+            "wall_seconds",
+            "duration_s"
+        ]
+    );
+    assert_eq!(t.rows.len(), 4);
+    assert_eq!(t.column("run").unwrap(), ["1", "2", "3", "4"]);
+    assert_eq!(t.column("model.elements").unwrap(), ["4", "4", "6", "6"]);
+    assert_eq!(
+        t.column("cable.length").unwrap(),
+        ["0.5", "0.6", "0.5", "0.6"]
+    );
+    assert!(t.column("status").unwrap().iter().all(|s| *s == "ok"));
+    // Each row's statistics are those of its own probes.csv, computed here again.
+    for (k, id) in t.column("run").unwrap().iter().enumerate() {
+        let run = out.join("runs").join(id);
+        let p = ProbeTable::read(&run.join("probes.csv")).unwrap();
+        let n0 = p.column("N@0").unwrap();
+        let max = n0.iter().copied().fold(f64::MIN, f64::max);
+        let mean = n0.iter().sum::<f64>() / n0.len() as f64;
+        let cell = |c: &str| t.column(c).unwrap()[k].parse::<f64>().unwrap();
+        assert_eq!(cell("N@0.max"), max);
+        assert!((cell("N@0.mean") - mean).abs() <= 1e-12 * mean.abs());
+        assert_eq!(cell("duration_s"), 0.01);
+        let s = json(&run.join("summary.json"));
+        assert_eq!(cell("steps"), s["steps"].as_f64().unwrap());
+        assert_eq!(
+            json(&run.join("state.json"))["case"]["model"]["elements"],
+            [4, 4, 6, 6][k]
+        );
+    }
+    for c in [
+        "N@0.min",
+        "N@0.std",
+        "N@0.25.max",
+        "N@1.0.std",
+        "offset.max",
+    ] {
+        assert!(t.column(c).is_some(), "no column {c}: {:?}", t.columns);
+    }
+
+    // Rerun: everything is skipped, the table is the same to the byte.
+    let before = std::fs::read(out.join("sweep.csv")).unwrap();
+    let o = drumline(
+        &[&["sweep", "tiny.toml"], &GRID[..], &["--out", "s"]].concat(),
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("4 of 4 runs already finished"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(std::fs::read(out.join("sweep.csv")).unwrap(), before);
+
+    // A run killed midway (its summary still says "running") runs again on resume,
+    // and the table is the same but for the wall times.
+    let summary = out.join("runs/3/summary.json");
+    let text = std::fs::read_to_string(&summary).unwrap();
+    std::fs::write(&summary, text.replace("\"ok\"", "\"running\"")).unwrap();
+    std::fs::remove_file(out.join("sweep.csv")).unwrap();
+    let o = sweep(dir.path(), &[&GRID[..], &["--out", "s"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let again = Table::read(&out.join("sweep.csv")).unwrap();
+    assert_eq!(without_wall(&again), without_wall(&t));
+
+    // One thread gives the table of two (runs are re-entrant).
+    let o = sweep(
+        dir.path(),
+        &[&GRID[..], &["--jobs", "1", "--out", "s1"]].concat(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let serial = Table::read(&dir.path().join("s1/sweep.csv")).unwrap();
+    assert_eq!(without_wall(&serial), without_wall(&t));
+
+    // Another sweep into the same directory is refused.
+    let o = sweep(dir.path(), &["--grid", "model.elements=4,8", "--out", "s"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("holds another sweep"), "{}", stderr(&o));
+
+    // The operability chart over the two keys.
+    let o = drumline(
+        &[
+            "sweep",
+            "--plot",
+            "model.elements",
+            "cable.length",
+            "N@0.max",
+            "--out",
+            "s",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg =
+        std::fs::read_to_string(out.join("operability-model.elements-cable.length-N@0.max.svg"))
+            .unwrap();
+    assert_eq!(
+        svg.matches("<rect").count(),
+        1 + 4 + 5,
+        "background, 4 cells, colour bar"
+    );
+    assert!(out
+        .join("operability-model.elements-cable.length-N@0.max.png")
+        .exists());
+}
+
+#[test]
+fn shards_merge_into_the_unsharded_table() {
+    let dir = tempfile::tempdir().unwrap();
+    write_case(dir.path(), "tiny.toml", TINY);
+    for (shard, out) in [("1/3", "a"), ("2/3", "b"), ("3/3", "c")] {
+        let o = sweep(
+            dir.path(),
+            &[&GRID[..], &["--shard", shard, "--out", out]].concat(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let a = Table::read(&dir.path().join("a/sweep.csv")).unwrap();
+    assert_eq!(a.column("run").unwrap(), ["1", "4"]);
+    let o = drumline(&["sweep", "--merge", "a", "b", "--out", "m"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("lack 1 of 4 runs (first: run 3)"),
+        "{}",
+        stderr(&o)
+    );
+    let o = drumline(
+        &["sweep", "--merge", "c", "a", "b", "--out", "m"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = sweep(dir.path(), &[&GRID[..], &["--out", "whole"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let merged = Table::read(&dir.path().join("m/sweep.csv")).unwrap();
+    let whole = Table::read(&dir.path().join("whole/sweep.csv")).unwrap();
+    assert_eq!(without_wall(&merged), without_wall(&whole));
+}
+
+#[test]
+fn a_failed_run_is_recorded_and_the_sweep_goes_on_then_exits_1() {
+    let dir = tempfile::tempdir().unwrap();
+    write_case(dir.path(), "tiny.toml", TINY);
+    let o = sweep(
+        dir.path(),
+        &["--grid", "solver.max_steps=3,100000", "--out", "s"],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("run 1:"), "{}", stderr(&o));
+    let t = Table::read(&dir.path().join("s/sweep.csv")).unwrap();
+    assert_eq!(t.column("status").unwrap(), ["failed", "ok"]);
+    let message = t.column("message").unwrap();
+    assert!(
+        message[0].contains("maximum number of steps (3)"),
+        "{message:?}"
+    );
+    assert_eq!(message[1], "");
+}
+
+#[test]
+fn bad_sweep_input_is_refused_before_any_run() {
+    let dir = tempfile::tempdir().unwrap();
+    write_case(dir.path(), "tiny.toml", TINY);
+    for (args, says) in [
+        (vec!["--seeds", "4"], "no [sea] section"),
+        (
+            vec!["--grid", "cable.length=0.5,-1"],
+            "run 2 (cable.length=-1)",
+        ),
+        (vec!["--grid", "cable.lenght=0.5"], "cable.lenght"),
+        (vec!["--grid", "cable.length"], "expected KEY=V1,V2"),
+        (vec!["--shard", "3/2"], "--shard 3/2"),
+        (vec!["--jobs", "0"], "--jobs 0"),
+    ] {
+        let o = sweep(dir.path(), &[&args[..], &["--out", "s"]].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(says), "{args:?}: {}", stderr(&o));
+        assert!(
+            !dir.path().join("s/runs").exists(),
+            "{args:?}: no run started"
+        );
+    }
+}
+
+#[test]
+fn a_busy_directory_is_refused_naming_its_holder_and_a_file_is_no_directory() {
+    let dir = tempfile::tempdir().unwrap();
+    write_case(dir.path(), "tiny.toml", TINY);
+    let busy = dir.path().join("busy");
+    std::fs::create_dir(&busy).unwrap();
+    // This test process holds the lock, as a running `drumline run` would.
+    let held = DirLock::acquire(&busy).unwrap();
+    for args in [
+        vec!["run", "tiny.toml", "--out", "busy"],
+        vec![
+            "sweep",
+            "tiny.toml",
+            "--grid",
+            "model.elements=4",
+            "--out",
+            "busy",
+        ],
+    ] {
+        let o = drumline(&args, dir.path());
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert!(
+            e.contains("busy is in use by") && e.contains(&holder()),
+            "{e}"
+        );
+        assert!(!busy.join("probes.csv").exists() && !busy.join("sweep.csv").exists());
+    }
+    drop(held);
+    let o = drumline(
+        &["run", "tiny.toml", "--out", "busy", "--quiet"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    std::fs::write(dir.path().join("taken"), "keep me").unwrap();
+    for cmd in ["run", "sweep"] {
+        let o = drumline(&[cmd, "tiny.toml", "--out", "taken"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{cmd}");
+        assert!(stderr(&o).contains("not a directory"), "{}", stderr(&o));
+    }
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("taken")).unwrap(),
+        "keep me"
+    );
+}

@@ -14,8 +14,8 @@ use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
 use crate::output::{
-    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SUMMARY_JSON,
+    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
+    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
 };
 use crate::problem::FirstOrderSystem;
 use crate::progress::{Progress, Snapshot};
@@ -50,18 +50,30 @@ pub struct RunOptions {
     /// Write `checkpoint.json` every this many seconds of simulated time (a resumed run
     /// keeps its checkpoint's schedule unless this is given).
     pub checkpoint_every: Option<f64>,
+    /// The directory the case's own files (`vessel.file`) are relative to: the case
+    /// file's, for the resolved case in `summary.json` and `case.toml` (default: the
+    /// working directory).
+    pub case_dir: Option<PathBuf>,
     /// Set from elsewhere (the SIGINT handler) to stop after the current step: the
     /// outputs are flushed, a checkpoint written, `summary.json` says "interrupted".
     pub stop: Option<Arc<AtomicBool>>,
+    /// Keep the rows of `probes.csv` and `shape.csv` in memory too
+    /// ([`RunReport::probes`], [`RunReport::shape`]); always so for [`run_in_memory`].
+    pub keep: bool,
 }
 
 /// A finished (or failed, see [`RunError::Failed`]) run.
 #[derive(Debug, Clone)]
 pub struct RunReport {
+    /// The output directory (empty for a run held in memory).
     pub dir: PathBuf,
     pub summary: Summary,
     /// Things worth telling the user that did not stop the run.
     pub warnings: Vec<String>,
+    /// The rows of `probes.csv`, the same numbers (when kept: [`RunOptions::keep`]).
+    pub probes: Option<ProbeTable>,
+    /// The rows of `shape.csv`, the same numbers (when kept).
+    pub shape: Option<ProbeTable>,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -132,7 +144,26 @@ pub fn run_with(
     out_dir: &Path,
     options: &RunOptions,
 ) -> Result<RunReport, RunError> {
-    execute(case, integrator, out_dir, options, None)
+    execute(case, integrator, Some(out_dir), options, None)
+}
+
+/// Run `case` with a given integrator writing no file: the samples come back in the
+/// report ([`RunReport::probes`], [`RunReport::shape`]) and `summary.json`'s content in
+/// [`RunReport::summary`]. The same code path as [`run_with`], so that the numbers are
+/// those the files would hold, bit for bit. A stop request ends the run as
+/// [`RunError::Interrupted`] with no checkpoint.
+pub fn run_in_memory(
+    case: &Case,
+    integrator: &mut dyn Integrator,
+    options: &RunOptions,
+) -> Result<RunReport, RunError> {
+    let options = RunOptions {
+        keep: true,
+        plot: false,
+        checkpoint_every: None,
+        ..options.clone()
+    };
+    execute(case, integrator, None, &options, None)
 }
 
 /// Read a checkpoint; a file of another format or version is bad input (exit 2).
@@ -189,18 +220,21 @@ pub fn resume(
             )],
             dir,
             summary,
+            probes: None,
+            shape: None,
         });
     }
     let mut integrator: Box<dyn Integrator> = match (&cp.rk45, case.solver.method) {
         (Some(state), Method::Rk45) => Box::new(Rk45::resuming(state.clone())),
         _ => integrator_for(case.solver.method),
     };
-    execute(&case, integrator.as_mut(), &dir, options, Some(cp))
+    execute(&case, integrator.as_mut(), Some(&dir), options, Some(cp))
 }
 
 /// When checkpoints are due and where they go.
 struct Checkpoints<'a> {
-    path: PathBuf,
+    /// None for a run held in memory: none are written.
+    path: Option<PathBuf>,
     case: &'a Case,
     method: &'static str,
     every: Option<f64>,
@@ -279,12 +313,16 @@ impl Sink<'_, '_> {
         io::Error::new(io::ErrorKind::Interrupted, "interrupted")
     }
 
-    /// Flush the outputs and write `checkpoint.json` for `(t, y)`.
+    /// Flush the outputs and write `checkpoint.json` for `(t, y)` (in memory: none).
     fn checkpoint(&mut self, t: f64, y: &[f64], rk45: Option<StepState>) -> io::Result<()> {
         self.probes.flush()?;
         self.shape.flush()?;
         let c = &mut self.checkpoints;
-        c.make(t, y, rk45, self.probes, self.shape).write(&c.path)?;
+        let checkpoint = c.make(t, y, rk45, self.probes, self.shape);
+        let Some(path) = &c.path else {
+            return Ok(());
+        };
+        checkpoint.write(path)?;
         self.last_checkpoint = Some(t);
         Ok(())
     }
@@ -335,15 +373,20 @@ fn snapshot(physics: &dyn Physics, t: f64, y: &[f64]) -> Snapshot {
     }
 }
 
+/// The run; `out_dir` None: in memory, no file written (and `from` None).
 fn execute(
     case: &Case,
     integrator: &mut dyn Integrator,
-    out_dir: &Path,
+    out_dir: Option<&Path>,
     options: &RunOptions,
     from: Option<Checkpoint>,
 ) -> Result<RunReport, RunError> {
     let model = CableModel::new(case).map_err(|e| RunError::Input(e.to_string()))?;
-    let mut files = RunFiles::open(out_dir, &model, case, from.as_ref())?;
+    let files = match out_dir {
+        Some(dir) => RunFiles::open(dir, &model, case, from.as_ref())?,
+        None => RunFiles::in_memory(&model, case),
+    };
+    let mut files = if options.keep { files.keep() } else { files };
     let (t0, y0) = match &from {
         None => (0.0, model.initial_state()),
         Some(cp) => (cp.t, cp.y.clone()),
@@ -359,21 +402,27 @@ fn execute(
         )),
     };
     let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
-    let mut summary = initial_summary(case, &files, sys.len(), t0, wall_before);
+    let case_dir = options.case_dir.as_deref().unwrap_or(Path::new(""));
+    let mut summary = initial_summary(case, &files, sys.len(), t0, wall_before, case_dir);
     let mut state = State {
         t: t0,
         y: y0.clone(),
         case: case.clone(),
     };
-    files.write_initial(&summary, &state)?;
+    let case_toml = match out_dir {
+        Some(_) => crate::case::resolved::to_toml(case, case_dir),
+        None => String::new(),
+    };
+    files.write_initial(&summary, &state, &case_toml)?;
     let start = Instant::now();
+    let checkpoint_path = files.path(CHECKPOINT_JSON);
     let mut sink = Sink {
         physics: &model,
         probes: &mut files.probes,
         shape: &mut files.shape,
         progress: progress.as_mut(),
         checkpoints: Checkpoints {
-            path: out_dir.join(CHECKPOINT_JSON),
+            path: checkpoint_path,
             case,
             method: case.solver.method.name(),
             every: options
@@ -432,12 +481,12 @@ fn execute(
         (Err(e), _) if interrupted => {
             summary.stats = e.stats;
             summary.status = Status::Interrupted;
-            let resume = match last_checkpoint {
-                Some(tc) => format!(
+            let resume = match (last_checkpoint, &checkpoints.path) {
+                (Some(tc), Some(path)) => format!(
                     "; `drumline resume {}` continues from t = {tc} s",
-                    out_dir.join(CHECKPOINT_JSON).display()
+                    path.display()
                 ),
-                None => String::new(),
+                _ => String::new(),
             };
             summary.reason = Some(format!(
                 "interrupted at t = {t_last} s (the last sample written){resume}"
@@ -451,17 +500,20 @@ fn execute(
     };
     // A run that keeps checkpoints ends with one marked finished, so that resuming it
     // again says so instead of cutting the outputs back to an earlier checkpoint.
-    if failure.is_none() && !interrupted && (checkpoints.every.is_some() || from.is_some()) {
-        let finished = checkpoints.make(state.t, &state.y, None, &files.probes, &files.shape);
-        if let Err(e) = (Checkpoint {
-            finished: true,
-            ..finished
-        })
-        .write(&checkpoints.path)
-        {
-            failure = Some(format!("cannot write {CHECKPOINT_JSON}: {e}"));
+    let keeps_checkpoints = checkpoints.every.is_some() || from.is_some();
+    if let Some(path) = checkpoints.path.clone().filter(|_| keeps_checkpoints) {
+        if failure.is_none() && !interrupted {
+            let last = checkpoints.make(state.t, &state.y, None, &files.probes, &files.shape);
+            let finished = Checkpoint {
+                finished: true,
+                ..last
+            };
+            if let Err(e) = finished.write(&path) {
+                failure = Some(format!("cannot write {CHECKPOINT_JSON}: {e}"));
+            }
         }
     }
+    let (kept_probes, kept_shape) = (files.probes.take_kept(), files.shape.take_kept());
     let failure = files.finish(&state, &mut summary, failure);
 
     let mut warnings = Vec::new();
@@ -471,14 +523,16 @@ fn execute(
             summary.method
         ));
     }
-    if options.plot {
+    if let Some(out_dir) = out_dir.filter(|_| options.plot) {
         plot_outputs(out_dir, &case.title, &mut warnings);
     }
     drop(files);
     let report = RunReport {
-        dir: out_dir.to_path_buf(),
+        dir: out_dir.map(Path::to_path_buf).unwrap_or_default(),
         summary,
         warnings,
+        probes: kept_probes,
+        shape: kept_shape,
     };
     match failure {
         None if interrupted => {
@@ -503,10 +557,12 @@ fn initial_summary(
     unknowns: usize,
     t0: f64,
     wall_before: f64,
+    case_dir: &Path,
 ) -> Summary {
     Summary {
         title: case.title.clone(),
         drumline_version: env!("CARGO_PKG_VERSION").to_string(),
+        source_commit: SOURCE_COMMIT.to_string(),
         method: case.solver.method.to_string(),
         status: Status::Running,
         reason: None,
@@ -527,6 +583,7 @@ fn initial_summary(
                     .collect(),
             ),
         ]),
+        case: Some(crate::case::resolved::to_json(case, case_dir)),
     }
 }
 
@@ -562,6 +619,7 @@ pub(crate) mod fixtures {
                 axial_stiffness: 1e4,
                 diameter: None,
                 axial_damping: 0.0,
+                compression: Compression::Elastic,
             },
             end: End {
                 condition: EndCondition::Fixed,

@@ -5,8 +5,8 @@
 
 use super::lock::{DirLock, LockError};
 use super::{
-    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    SHAPE_CSV, STATE_JSON, SUMMARY_JSON,
+    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CASE_TOML, CHECKPOINT_JSON,
+    PROBES_CSV, SHAPE_CSV, STATE_JSON, SUMMARY_JSON,
 };
 use crate::config::Case;
 use crate::output::Checkpoint;
@@ -34,14 +34,15 @@ fn io_error(what: String) -> impl FnOnce(io::Error) -> OpenError {
     move |source| OpenError::Io { what, source }
 }
 
-/// An open run directory: held (locked) until dropped, with its two CSV writers.
+/// An open run directory: held (locked) until dropped, with its two CSV writers; or, for
+/// a run held in memory, the writers alone (nothing is written).
 pub struct RunFiles<'m> {
-    dir: PathBuf,
+    dir: Option<PathBuf>,
     /// The probe table, one row per sample.
     pub probes: ProbeWriter<'m>,
     /// The shape table, every node at intervals.
     pub shape: ShapeWriter<'m>,
-    _lock: DirLock,
+    _lock: Option<DirLock>,
 }
 
 impl<'m> RunFiles<'m> {
@@ -92,33 +93,65 @@ impl<'m> RunFiles<'m> {
             ),
         };
         Ok(RunFiles {
-            dir: dir.to_path_buf(),
+            dir: Some(dir.to_path_buf()),
             probes,
             shape,
-            _lock: lock,
+            _lock: Some(lock),
         })
     }
 
-    /// The run directory.
-    pub fn dir(&self) -> &Path {
-        &self.dir
+    /// The writers of a run held in memory: no directory, nothing written.
+    pub fn in_memory(physics: &'m dyn Physics, case: &Case) -> Self {
+        RunFiles {
+            dir: None,
+            probes: ProbeWriter::in_memory(physics, &case.output.probes),
+            shape: ShapeWriter::in_memory(physics, case.output.shape_interval, case.solver.t_end),
+            _lock: None,
+        }
     }
 
-    /// `dir/name`.
-    pub fn path(&self, name: &str) -> PathBuf {
-        self.dir.join(name)
+    /// Keep the rows in memory too (`take_kept` of the writers).
+    pub fn keep(self) -> Self {
+        RunFiles {
+            probes: self.probes.keep(),
+            shape: self.shape.keep(),
+            ..self
+        }
     }
 
-    /// `state.json` and `summary.json` (status "running") at the start: a run killed
-    /// outright says so, and its state is the one it started from.
-    pub fn write_initial(&self, summary: &Summary, state: &State) -> Result<(), OpenError> {
+    /// The run directory (`None` in memory).
+    pub fn dir(&self) -> Option<&Path> {
+        self.dir.as_deref()
+    }
+
+    /// `dir/name` (`None` in memory).
+    pub fn path(&self, name: &str) -> Option<PathBuf> {
+        self.dir.as_ref().map(|d| d.join(name))
+    }
+
+    /// `case.toml` (the resolved case, `case_toml`), `state.json` and `summary.json`
+    /// (status "running") at the start: a run killed outright says so, and its state is
+    /// the one it started from.
+    pub fn write_initial(
+        &self,
+        summary: &Summary,
+        state: &State,
+        case_toml: &str,
+    ) -> Result<(), OpenError> {
+        let Some(dir) = &self.dir else {
+            return Ok(());
+        };
         for (name, written) in [
-            (STATE_JSON, state.write(&self.path(STATE_JSON))),
-            (SUMMARY_JSON, summary.write(&self.path(SUMMARY_JSON))),
+            (
+                CASE_TOML,
+                super::write_atomically(&dir.join(CASE_TOML), case_toml.as_bytes()),
+            ),
+            (STATE_JSON, state.write(&dir.join(STATE_JSON))),
+            (SUMMARY_JSON, summary.write(&dir.join(SUMMARY_JSON))),
         ] {
             written.map_err(io_error(format!(
                 "cannot write {}",
-                self.path(name).display()
+                dir.join(name).display()
             )))?;
         }
         Ok(())
@@ -145,14 +178,14 @@ impl<'m> RunFiles<'m> {
             None => *failure = Some(what),
             Some(_) => later.push(what),
         };
-        if let Err(e) = state.write(&self.path(STATE_JSON)) {
+        if let Some(Err(e)) = self.path(STATE_JSON).map(|p| state.write(&p)) {
             note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
         }
         if let Some(reason) = &failure {
             summary.status = Status::Failed;
             summary.reason = Some(reason.clone());
         }
-        if let Err(e) = summary.write(&self.path(SUMMARY_JSON)) {
+        if let Some(Err(e)) = self.path(SUMMARY_JSON).map(|p| summary.write(&p)) {
             note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
         }
         failure.map(|first| {

@@ -69,6 +69,7 @@ fn case(method: Method) -> Case {
         },
         fluid: None,
         vessel: Default::default(),
+        seabed: None,
         solver: SolverOptions {
             method,
             rtol: 1e-6,

@@ -436,6 +436,7 @@ mod tests {
                 unknowns: 6,
                 stats: Default::default(),
                 wall_seconds: 0.0,
+                seabed: None,
                 columns: Default::default(),
             };
             (summary, ProbeTable::parse(&text).unwrap())

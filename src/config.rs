@@ -504,8 +504,34 @@ pub struct Case {
     /// Prescribed motion of the sheave (empty: a fixed sheave).
     #[serde(default)]
     pub vessel: Vessel,
+    /// A flat seabed the end body and the cable can land on (`None`: no seabed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seabed: Option<Seabed>,
     pub solver: SolverOptions,
     pub output: Output,
+}
+
+/// A flat, horizontal seabed (docs/model.md section 14): penalty spring-dampers normal to
+/// it at the end body and at the cable's nodes, and regularised Coulomb friction along it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Seabed {
+    /// Depth of the seabed below the sheave's mean position [m] (earth-fixed, `x` down).
+    pub depth: f64,
+    /// Normal stiffness under the end body [N/m].
+    pub body_stiffness: f64,
+    /// Normal stiffness under the cable, per metre of cable [N/m^2].
+    pub cable_stiffness: f64,
+    /// Normal damping under the body, as a fraction of the critical damping
+    /// `2 sqrt(k_b m_b)` of the body (end mass plus added mass) on its seabed spring.
+    pub body_damping: f64,
+    /// Normal damping under the cable, as a fraction of the critical damping
+    /// `2 sqrt(k_c (rho + m_a))` per metre of a cable lying on its seabed spring.
+    pub cable_damping: f64,
+    /// Coulomb friction coefficient `mu` (regularised, on the material velocity).
+    pub friction: f64,
+    /// Regularisation speed `v_s` of the friction [m/s]: the force is
+    /// `mu N v / sqrt(|v|^2 + v_s^2)`, so a held body creeps at about `v_s F / (mu N)`.
+    pub friction_speed: f64,
 }
 
 /// One sinusoid `A sin(2 pi t / T + phase)` of a vessel displacement.

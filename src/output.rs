@@ -21,6 +21,7 @@ pub mod format;
 pub mod physics;
 pub mod probes;
 pub mod rows;
+pub mod seabed;
 pub mod shape;
 pub mod state;
 pub mod summary;

@@ -11,6 +11,7 @@ use crate::case::CaseError;
 use crate::config::{Case, Method};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
+use crate::output::seabed::SeabedMonitor;
 use crate::output::{
     Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
     PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
@@ -204,6 +205,8 @@ struct Sink<'a, 'm> {
     interrupted: bool,
     /// Time of the last checkpoint written.
     last_checkpoint: Option<f64>,
+    /// Landing and lift-off (with a seabed).
+    seabed: Option<SeabedMonitor<'m>>,
 }
 
 impl Sink<'_, '_> {
@@ -253,6 +256,9 @@ impl SampleSink for Sink<'_, '_> {
         }
         self.probes.sample(t, y)?;
         self.shape.sample(t, y)?;
+        if let Some(m) = self.seabed.as_mut() {
+            m.observe(t, y);
+        }
         if let Some(p) = self.progress.as_deref_mut() {
             p.update(snapshot(self.physics, t, y));
         }
@@ -357,6 +363,7 @@ fn execute(
         unknowns: sys.len(),
         stats: Default::default(),
         wall_seconds: wall_before,
+        seabed: None,
         columns: BTreeMap::from([
             (PROBES_CSV.to_string(), writer.column_units()),
             (
@@ -406,6 +413,7 @@ fn execute(
         skip_first: from.is_some(),
         interrupted: false,
         last_checkpoint: None,
+        seabed: SeabedMonitor::new(&model),
     };
     let result = integrator.integrate(
         &mut sys,
@@ -417,6 +425,7 @@ fn execute(
     );
     let interrupted = sink.interrupted;
     let last_checkpoint = sink.last_checkpoint;
+    let seabed = sink.seabed.take();
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
     let flushed = writer.flush();
@@ -430,6 +439,7 @@ fn execute(
     }
 
     summary.status = Status::Ok;
+    summary.seabed = seabed.as_ref().map(|m| m.summary().clone());
     summary.t_reached = t_last;
     summary.samples = writer.rows();
     summary.wall_seconds = wall_seconds;
@@ -496,6 +506,7 @@ fn execute(
     }
 
     let mut warnings = Vec::new();
+    warnings.extend(seabed.as_ref().and_then(SeabedMonitor::warning));
     if summary.stats.stiffness_detected {
         warnings.push(format!(
             "{} detected stiffness: the implicit methods (ida, the default, cvode, arkode) should be much cheaper here",
@@ -695,6 +706,7 @@ pub(crate) mod fixtures {
             },
             fluid: None,
             vessel: Default::default(),
+            seabed: None,
             solver: SolverOptions {
                 method: Method::Rk45,
                 rtol: 1e-8,

@@ -51,13 +51,14 @@ const DEFAULT_PROBES: [(&str, f64); 4] =
     [("0.25", 0.25), ("0.5", 0.5), ("0.75", 0.75), ("1.0", 1.0)];
 
 /// A number at `name`, checked against `range`.
-fn number(s: &Section, name: &str, range: Range) -> Result<Option<f64>, CaseError> {
+pub(super) fn number(s: &Section, name: &str, range: Range) -> Result<Option<f64>, CaseError> {
     s.number(name)?
         .map(|x| check(&s.key(name), x, range))
         .transpose()
 }
 
-fn required_number(s: &Section, name: &str, range: Range) -> Result<f64, CaseError> {
+/// The number at `name`, which must be given, checked against `range`.
+pub(super) fn required_number(s: &Section, name: &str, range: Range) -> Result<f64, CaseError> {
     let x = number(s, name, range)?;
     s.required(name, x)
 }
@@ -132,6 +133,16 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         base,
     )?;
 
+    let seabed = super::seabed::seabed(
+        &root.section("seabed")?,
+        &super::seabed::Setting {
+            condition: end.condition,
+            dimension: model.dimension,
+            length: cable.length,
+            vessel: &vessel,
+        },
+    )?;
+
     limits::check_length(cable.length, motion, min_length, solver.t_end)?;
 
     let mut case = Case {
@@ -146,6 +157,7 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         initial,
         fluid,
         vessel,
+        seabed,
         solver,
         output,
     };

@@ -21,6 +21,7 @@ mod ranges;
 mod reader;
 mod record;
 mod schema;
+mod seabed;
 pub mod tolerance;
 mod vessel;
 

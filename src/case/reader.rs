@@ -17,6 +17,11 @@ impl<'a> Section<'a> {
         }
     }
 
+    /// The dotted path of this section (empty at the root).
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+
     /// The dotted path of `name` in this section.
     pub fn key(&self, name: &str) -> String {
         if self.path.is_empty() {

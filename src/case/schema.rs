@@ -93,6 +93,18 @@ pub(crate) const ROOT: &[Key] = &[
     ),
     table("vessel", &[leaf("x"), leaf("y"), leaf("z"), leaf("file")]),
     table(
+        "seabed",
+        &[
+            leaf("depth"),
+            leaf("body_stiffness"),
+            leaf("cable_stiffness"),
+            leaf("body_damping"),
+            leaf("cable_damping"),
+            leaf("friction"),
+            leaf("friction_speed"),
+        ],
+    ),
+    table(
         "solver",
         &[
             leaf("method"),

@@ -16,6 +16,7 @@ pub mod initial;
 pub mod layout;
 pub mod motion;
 pub mod prestress;
+pub mod seabed;
 pub mod spline;
 mod tension;
 pub mod vessel;
@@ -29,6 +30,7 @@ use layout::Layout;
 use motion::{AxialMotion, AxialState};
 use nalgebra::{Matrix3, Vector3};
 use prestress::Prestress;
+use seabed::SeabedContact;
 use vessel::{VesselMotion, VesselState};
 
 /// The cable of one case, discretised.
@@ -48,6 +50,8 @@ pub struct CableModel {
     /// The end body's added mass and drag (in water only).
     body: Option<body::EndBody>,
     fluid: Option<FluidModel>,
+    /// Contact with the seabed (`[seabed]`; docs/model.md section 14).
+    seabed: Option<SeabedContact>,
     /// `y0 = (q0, p0)`, computed once (it may need a solve).
     initial: Vec<f64>,
 }
@@ -91,9 +95,20 @@ impl CableModel {
             axial_damping: case.cable.axial_damping,
             body: body::EndBody::new(case),
             fluid,
+            seabed: None,
             case: case.clone(),
             initial: Vec::new(),
         };
+        if let Some(sb) = &case.seabed {
+            let widths = model.elements.iter().map(|e| e.width()).collect();
+            let cable_mass = model.rho + model.fluid.as_ref().map_or(0.0, |f| f.added_mass);
+            model.seabed = Some(SeabedContact::new(
+                sb,
+                widths,
+                model.end_inertia(),
+                cable_mass,
+            ));
+        }
         let mut y0 = model.shaped_initial_state();
         if case.initial.u == Shape::Static {
             initial::relax_axial(&model, &mut y0)?;
@@ -116,6 +131,53 @@ impl CableModel {
     }
     pub fn vessel(&self) -> &VesselMotion {
         &self.vessel
+    }
+    /// The seabed contact (`None` without `[seabed]`).
+    pub fn seabed(&self) -> Option<&SeabedContact> {
+        self.seabed.as_ref()
+    }
+
+    /// The seabed's normal force on the end body at `(t, y)` [N] (0 without a seabed or
+    /// clear of it).
+    pub fn end_contact(&self, t: f64, y: &[f64]) -> f64 {
+        let Some(s) = &self.seabed else {
+            return 0.0;
+        };
+        let (q, p) = y.split_at(self.layout.nq());
+        s.body_normal(&self.contact_state(t, q, p))
+    }
+
+    /// The cable resting on the seabed at `(t, y)`: its length and the largest horizontal
+    /// distance of its nodes from the body [m] (zeros without a seabed).
+    pub fn laid_cable(&self, t: f64, y: &[f64]) -> (f64, f64) {
+        let Some(s) = &self.seabed else {
+            return (0.0, 0.0);
+        };
+        let (q, p) = y.split_at(self.layout.nq());
+        s.laid(&self.contact_state(t, q, p))
+    }
+
+    /// Number of the seabed's switching functions (0 without a seabed).
+    pub fn seabed_switch_count(&self) -> usize {
+        self.seabed.as_ref().map_or(0, SeabedContact::count)
+    }
+
+    /// The seabed's switching functions at `(t, q, p)` into `g` (docs/model.md section 14.3).
+    pub fn seabed_switches(&self, t: f64, q: &[f64], p: &[f64], g: &mut [f64]) {
+        if let Some(s) = &self.seabed {
+            s.fill(&self.contact_state(t, q, p), g);
+        }
+    }
+
+    /// The state the seabed's laws are evaluated at.
+    fn contact_state<'a>(&'a self, t: f64, q: &'a [f64], p: &'a [f64]) -> seabed::At<'a> {
+        seabed::At {
+            layout: &self.layout,
+            ax: self.motion.at(t),
+            vs: self.vessel.at(t),
+            q,
+            p,
+        }
     }
 
     /// Static tension `H` at `xi` when the length is `l`.
@@ -321,6 +383,9 @@ impl CableModel {
             let free = (0..3).filter(|&c| self.case.end.condition.is_free(c));
             kinetic += 0.5 * b.added_mass * free.map(|c| vr[c] * vr[c]).sum::<f64>();
         }
+        if let Some(s) = &self.seabed {
+            strain += s.energy(&self.contact_state(t, q, p));
+        }
         (kinetic, strain)
     }
 
@@ -488,6 +553,9 @@ impl SecondOrderProblem for CableModel {
                 }
             }
         }
+        if let Some(s) = &self.seabed {
+            s.add_forces(&self.contact_state(t, q, p), h);
+        }
     }
 
     /// Without added mass `M(t) = l(t) M_1 + E`: `M_1 = rho M0` on every component, `E` the
@@ -611,6 +679,12 @@ impl SecondOrderProblem for CableModel {
             let (_, d) = b.drag(&self.body_relative_velocity(&ax, &vs, p));
             let n = self.layout.elements();
             self.scatter_block(&mut jac.c, n, n, &d);
+        }
+        if let Some(s) = &self.seabed {
+            let (c, k) = (&mut jac.c, &mut jac.k);
+            s.add_jacobian(&self.contact_state(t, q, p), &mut |is_k, row, col, b| {
+                self.scatter_block(if is_k { &mut *k } else { &mut *c }, row, col, b)
+            });
         }
     }
 

@@ -67,6 +67,8 @@ pub enum Channel {
     EndPosition { axis: usize },
     /// `speed@end`: the speed of the lower end [m/s].
     EndSpeed,
+    /// `contact@end`: the seabed's normal force on the end body [N] (with `[seabed]`).
+    EndContact,
     /// A column this version does not know (kept when reading).
     Other(String),
 }
@@ -83,6 +85,7 @@ impl Channel {
             Channel::Tension { at } => format!("N@{}", at.label),
             Channel::EndPosition { axis } => format!("{}@{END}", AXES[*axis]),
             Channel::EndSpeed => format!("speed@{END}"),
+            Channel::EndContact => format!("contact@{END}"),
             Channel::Other(name) => name.clone(),
         }
     }
@@ -105,6 +108,9 @@ impl Channel {
             if quantity == "speed" {
                 return Channel::EndSpeed;
             }
+            if quantity == "contact" {
+                return Channel::EndContact;
+            }
         }
         let at = Point::from_label(label);
         if let Some(component) = COMPONENTS.iter().position(|c| *c == quantity) {
@@ -122,7 +128,7 @@ impl Channel {
             Channel::Time => "s",
             Channel::Length | Channel::Displacement { .. } | Channel::EndPosition { .. } => "m",
             Channel::Energy => "J",
-            Channel::Tension { .. } => "N",
+            Channel::Tension { .. } | Channel::EndContact => "N",
             Channel::EndSpeed => "m/s",
             Channel::Other(_) => "",
         }
@@ -135,8 +141,9 @@ impl Channel {
 
 /// The columns of `probes.csv` for a case's probes, in file order: `t, l, energy`, the
 /// displacement triple of every probe (the original columns, unchanged), then the
-/// tension at the drum and at every probe, then the lower end's position and speed.
-pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
+/// tension at the drum and at every probe, then the lower end's position and speed, and
+/// with a seabed the normal force on the end body.
+pub fn probe_columns(probes: &[Probe], seabed: bool) -> Vec<Channel> {
     let mut cols = vec![Channel::Time, Channel::Length, Channel::Energy];
     for p in probes {
         for component in 0..3 {
@@ -154,6 +161,9 @@ pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
         cols.push(Channel::EndPosition { axis });
     }
     cols.push(Channel::EndSpeed);
+    if seabed {
+        cols.push(Channel::EndContact);
+    }
     cols
 }
 
@@ -200,13 +210,14 @@ mod tests {
             label: l.into(),
             xi,
         });
-        let cols = probe_columns(&probes);
+        let cols = probe_columns(&probes, true);
         let names: Vec<String> = cols.iter().map(Channel::name).collect();
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,contact@end"
         );
+        assert_eq!(probe_columns(&probes, false).len(), cols.len() - 1);
         for c in &cols {
             assert_eq!(&Channel::parse(&c.name()), c, "{}", c.name());
         }
@@ -214,5 +225,6 @@ mod tests {
         assert_eq!(Channel::parse("q@end"), Channel::Other("q@end".into()));
         assert_eq!(Channel::parse("N@0").unit(), "N");
         assert_eq!(Channel::parse("speed@end").unit(), "m/s");
+        assert_eq!(Channel::parse("contact@end").unit(), "N");
     }
 }

@@ -23,11 +23,27 @@ pub trait Physics {
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64;
     /// Absolute velocity of the lower end (earth-fixed axes) [m/s].
     fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3];
+    /// Is there a seabed (and so a `contact@end` column)?
+    fn has_seabed(&self) -> bool {
+        false
+    }
+    /// The seabed's normal force on the end body [N] (0 without a seabed).
+    fn end_contact(&self, _t: f64, _y: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 impl Physics for CableModel {
     fn length(&self, t: f64) -> f64 {
         self.motion().at(t).l
+    }
+
+    fn has_seabed(&self) -> bool {
+        self.seabed().is_some()
+    }
+
+    fn end_contact(&self, t: f64, y: &[f64]) -> f64 {
+        CableModel::end_contact(self, t, y)
     }
 
     fn energy(&self, t: f64, y: &[f64]) -> f64 {

@@ -11,9 +11,12 @@ use crate::solver::SampleSink;
 use std::io;
 use std::path::Path;
 
-/// The CSV header for a case's probes (see [`probe_columns`]).
-pub fn header(probes: &[Probe]) -> String {
-    let names: Vec<String> = probe_columns(probes).iter().map(Channel::name).collect();
+/// The CSV header for a case's probes, with or without a seabed (see [`probe_columns`]).
+pub fn header(probes: &[Probe], seabed: bool) -> String {
+    let names: Vec<String> = probe_columns(probes, seabed)
+        .iter()
+        .map(Channel::name)
+        .collect();
     names.join(",")
 }
 
@@ -32,7 +35,7 @@ impl<'m> ProbeWriter<'m> {
     /// Create (truncate) `path` and write the header.
     pub fn create(path: &Path, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
         let mut file = RowFile::create(path)?;
-        file.push(&(header(probes) + "\n"))?;
+        file.push(&(header(probes, physics.has_seabed()) + "\n"))?;
         file.flush()?;
         Ok(Self::with_file(file, physics, probes))
     }
@@ -45,7 +48,7 @@ impl<'m> ProbeWriter<'m> {
         len: u64,
         rows: u64,
     ) -> io::Result<Self> {
-        let head = header(probes);
+        let head = header(probes, physics.has_seabed());
         let mut first = String::new();
         std::fs::File::open(path)
             .and_then(|f| io::BufRead::read_line(&mut io::BufReader::new(f), &mut first))
@@ -62,7 +65,7 @@ impl<'m> ProbeWriter<'m> {
     }
 
     fn with_file(file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> Self {
-        let columns = probe_columns(probes);
+        let columns = probe_columns(probes, physics.has_seabed());
         Self {
             physics,
             line: String::with_capacity(24 * columns.len()),
@@ -121,6 +124,7 @@ impl<'m> ProbeWriter<'m> {
                 let v = p.end_velocity(t, y);
                 (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
             }
+            Channel::EndContact => p.end_contact(t, y),
             Channel::Other(_) => f64::NAN,
         }
     }
@@ -256,7 +260,7 @@ mod tests {
     #[test]
     fn header_keeps_the_displacement_triples_first_then_the_new_columns() {
         assert_eq!(
-            header(&probes(&["0.5", "1"])),
+            header(&probes(&["0.5", "1"]), false),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
         );
     }
@@ -330,6 +334,12 @@ mod tests {
         fn end_velocity(&self, _t: f64, _y: &[f64]) -> [f64; 3] {
             [3.0, 4.0, 0.0]
         }
+        fn has_seabed(&self) -> bool {
+            true
+        }
+        fn end_contact(&self, t: f64, _y: &[f64]) -> f64 {
+            100.0 * t
+        }
     }
 
     #[test]
@@ -342,11 +352,11 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(
             text,
-            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end\n\
-             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5\n"
+            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end,contact@end\n\
+             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5,200\n"
         );
         let units: Vec<String> = w.column_units().iter().map(|c| c.unit.clone()).collect();
-        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s");
+        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s N");
     }
 
     #[test]

@@ -40,6 +40,9 @@ pub struct Summary {
     #[serde(flatten)]
     pub stats: Stats,
     pub wall_seconds: f64,
+    /// Landing and lift-off of the end body (with `[seabed]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seabed: Option<super::seabed::SeabedSummary>,
     /// The columns of each CSV file written (`probes.csv`, `shape.csv`), in file order,
     /// with their SI units.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
@@ -78,6 +81,7 @@ mod tests {
                 ..Stats::default()
             },
             wall_seconds: 0.1,
+            seabed: None,
             columns: BTreeMap::from([(
                 "probes.csv".to_string(),
                 vec![ColumnUnit::new("t", "s"), ColumnUnit::new("N@0", "N")],

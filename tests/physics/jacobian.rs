@@ -19,7 +19,14 @@ fn residual(model: &CableModel, t: f64, q: &[f64], p: &[f64], pd: &[f64]) -> Vec
 }
 
 /// Central difference of `R_p` along unknown `j` of argument `which` (0 = q, 1 = p, 2 = p').
-fn central(model: &CableModel, t: f64, y: [&[f64]; 3], which: usize, j: usize, d: f64) -> Vec<f64> {
+pub(crate) fn central(
+    model: &CableModel,
+    t: f64,
+    y: [&[f64]; 3],
+    which: usize,
+    j: usize,
+    d: f64,
+) -> Vec<f64> {
     let mut plus: Vec<Vec<f64>> = y.iter().map(|v| v.to_vec()).collect();
     let mut minus = plus.clone();
     plus[which][j] += d;

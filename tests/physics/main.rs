@@ -8,5 +8,6 @@ mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;
+mod seabed;
 mod static_init;
 mod vessel;

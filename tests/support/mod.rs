@@ -59,6 +59,7 @@ pub fn paper_case() -> Case {
         },
         fluid: None,
         vessel: Default::default(),
+        seabed: None,
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-10,
@@ -244,6 +245,7 @@ pub fn cable_case(
         },
         fluid: None,
         vessel: Default::default(),
+        seabed: None,
         solver: solver_options(Method::Cvode, 0.1),
         output: Output {
             interval: 0.01,
@@ -407,6 +409,7 @@ pub fn fluid_case(
         },
         fluid,
         vessel: Default::default(),
+        seabed: None,
         solver: SolverOptions {
             method: Method::Rk45,
             rtol: 1e-8,

@@ -1,0 +1,103 @@
+//! What a run reports of the seabed: `summary.json`'s `seabed` object (when the body
+//! landed and last lifted off, the largest contact force) and the warning for cable piling
+//! up on the seabed, which the model cannot represent (docs/model.md section 14.4).
+
+use crate::model::CableModel;
+use serde::{Deserialize, Serialize};
+
+/// Cable resting on the seabed beyond its horizontal extent by more than this many element
+/// lengths is piling up: a real cable forms loops there (issue 15), and this model, without
+/// bending stiffness, heaps it onto a few nodes. A landing's over-pay-out of a few element
+/// lengths stays below it.
+pub const PILE_ELEMENTS: f64 = 5.0;
+
+/// `summary.json`'s `seabed` object (present with `[seabed]`). Times are those of the
+/// states observed (every sample, and every located contact change).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct SeabedSummary {
+    /// The first time the seabed carried the body [s] (null if it never landed).
+    pub landed_t: Option<f64>,
+    /// The last time the body left the seabed [s] (null if it never did, or is on it at
+    /// the end of the run).
+    pub lift_off_t: Option<f64>,
+    /// The largest normal force of the seabed on the body [N].
+    #[serde(rename = "max_contact_N")]
+    pub max_contact_n: f64,
+    /// How many times the body came down onto the seabed (bounces count).
+    pub touchdowns: u64,
+    /// The most cable resting on the seabed at once [m].
+    pub max_laid_m: f64,
+    /// The most cable on the seabed beyond the horizontal extent of the laid cable [m]:
+    /// cable heaped rather than laid out.
+    pub max_piled_m: f64,
+    /// When the heap first exceeded [`PILE_ELEMENTS`] element lengths [s] (null if never).
+    pub piled_t: Option<f64>,
+}
+
+/// Watches the states of a run with a seabed and fills a [`SeabedSummary`].
+#[derive(Debug, Clone)]
+pub struct SeabedMonitor<'m> {
+    model: &'m CableModel,
+    summary: SeabedSummary,
+    in_contact: bool,
+    /// [`PILE_ELEMENTS`] element lengths when the heap first exceeded them [m].
+    pile_limit: f64,
+}
+
+impl<'m> SeabedMonitor<'m> {
+    /// A monitor for `model` (`None` without a seabed).
+    pub fn new(model: &'m CableModel) -> Option<Self> {
+        model.seabed()?;
+        Some(Self {
+            model,
+            summary: SeabedSummary::default(),
+            in_contact: false,
+            pile_limit: 0.0,
+        })
+    }
+
+    /// Record the state `(t, y)`.
+    pub fn observe(&mut self, t: f64, y: &[f64]) {
+        let contact = self.model.end_contact(t, y);
+        let s = &mut self.summary;
+        s.max_contact_n = s.max_contact_n.max(contact);
+        let touching = contact > 0.0;
+        if touching && !self.in_contact {
+            s.touchdowns += 1;
+            s.landed_t.get_or_insert(t);
+            s.lift_off_t = None;
+        } else if !touching && self.in_contact {
+            s.lift_off_t = Some(t);
+        }
+        self.in_contact = touching;
+        let (laid, extent) = self.model.laid_cable(t, y);
+        let piled = (laid - extent).max(0.0);
+        s.max_laid_m = s.max_laid_m.max(laid);
+        s.max_piled_m = s.max_piled_m.max(piled);
+        let element = self.model.motion().at(t).l / self.model.layout().elements() as f64;
+        if s.piled_t.is_none() && piled > PILE_ELEMENTS * element {
+            s.piled_t = Some(t);
+            self.pile_limit = PILE_ELEMENTS * element;
+        }
+    }
+
+    /// What was observed.
+    pub fn summary(&self) -> &SeabedSummary {
+        &self.summary
+    }
+
+    /// The warning for cable piled up on the seabed, if it did.
+    pub fn warning(&self) -> Option<String> {
+        let s = &self.summary;
+        let t = s.piled_t?;
+        Some(format!(
+            "cable piled up on the seabed from t = {t:.6} s: up to {:.3} m of cable rests \
+             there beyond its horizontal extent, more than {PILE_ELEMENTS} element lengths \
+             ({:.3} m); a real cable forms loops there, which this model (no bending \
+             stiffness) cannot represent: its heap and the tensions near it are not \
+             physical. Pay out less after landing (the over-pay-out of a landing should be \
+             a few element lengths)",
+            s.max_piled_m, self.pile_limit
+        ))
+    }
+}

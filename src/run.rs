@@ -12,6 +12,7 @@ use crate::config::{Case, Method};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::seabed::SeabedMonitor;
+use crate::output::tension_statistics::TensionObserver;
 use crate::output::{
     Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
     PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
@@ -205,6 +206,8 @@ struct Sink<'a, 'm> {
     interrupted: bool,
     /// Time of the last checkpoint written.
     last_checkpoint: Option<f64>,
+    /// The tension statistics, fed at every accepted step.
+    tension: TensionObserver<'m>,
     /// Landing and lift-off (with a seabed).
     seabed: Option<SeabedMonitor<'m>>,
 }
@@ -256,9 +259,6 @@ impl SampleSink for Sink<'_, '_> {
         }
         self.probes.sample(t, y)?;
         self.shape.sample(t, y)?;
-        if let Some(m) = self.seabed.as_mut() {
-            m.observe(t, y);
-        }
         if let Some(p) = self.progress.as_deref_mut() {
             p.update(snapshot(self.physics, t, y));
         }
@@ -270,6 +270,21 @@ impl SampleSink for Sink<'_, '_> {
             if self.checkpoints.due(t) {
                 self.checkpoint(t, y, None)?;
             }
+        }
+        Ok(())
+    }
+
+    fn accepted(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
+        self.tension.observe(t, y);
+        if let Some(m) = self.seabed.as_mut() {
+            m.observe(t, y);
+        }
+        Ok(())
+    }
+
+    fn event(&mut self, t: f64, _y: &[f64], index: usize, rising: bool) -> io::Result<()> {
+        if let Some(m) = self.seabed.as_mut() {
+            m.event(t, index, rising);
         }
         Ok(())
     }
@@ -362,6 +377,8 @@ fn execute(
         elements: case.model.elements,
         unknowns: sys.len(),
         stats: Default::default(),
+        tension_statistics: None,
+        warnings: Vec::new(),
         wall_seconds: wall_before,
         seabed: None,
         columns: BTreeMap::from([
@@ -413,6 +430,7 @@ fn execute(
         skip_first: from.is_some(),
         interrupted: false,
         last_checkpoint: None,
+        tension: TensionObserver::new(&model),
         seabed: SeabedMonitor::new(&model),
     };
     let result = integrator.integrate(
@@ -425,6 +443,7 @@ fn execute(
     );
     let interrupted = sink.interrupted;
     let last_checkpoint = sink.last_checkpoint;
+    let tension = sink.tension;
     let seabed = sink.seabed.take();
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
@@ -501,11 +520,8 @@ fn execute(
         summary.status = Status::Failed;
         summary.reason = Some(reason.clone());
     }
-    if let Err(e) = summary.write(&summary_json) {
-        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
-    }
-
-    let mut warnings = Vec::new();
+    let (statistics, mut warnings) = tension.finish(state.t);
+    summary.tension_statistics = Some(statistics);
     warnings.extend(seabed.as_ref().and_then(SeabedMonitor::warning));
     if summary.stats.stiffness_detected {
         warnings.push(format!(
@@ -513,6 +529,11 @@ fn execute(
             summary.method
         ));
     }
+    summary.warnings = warnings.clone();
+    if let Err(e) = summary.write(&summary_json) {
+        note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
+    }
+
     if options.plot {
         plot_outputs(out_dir, &case.title, &mut warnings);
     }
@@ -683,6 +704,7 @@ pub(crate) mod fixtures {
                 axial_stiffness: 1e4,
                 diameter: None,
                 axial_damping: 0.0,
+                compression: Compression::Elastic,
             },
             end: End {
                 condition: EndCondition::Fixed,
@@ -719,6 +741,7 @@ pub(crate) mod fixtures {
             output: Output {
                 interval: 1e-3,
                 shape_interval: 5e-3,
+                statistics_from: 0.0,
                 probes: [("0.25", 0.25), ("0.5", 0.5), ("1.0", 1.0)]
                     .map(|(label, xi)| Probe {
                         label: label.into(),

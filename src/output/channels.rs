@@ -67,6 +67,8 @@ pub enum Channel {
     EndPosition { axis: usize },
     /// `speed@end`: the speed of the lower end [m/s].
     EndSpeed,
+    /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
+    Slack,
     /// `contact@end`: the seabed's normal force on the end body [N] (with `[seabed]`).
     EndContact,
     /// A column this version does not know (kept when reading).
@@ -85,6 +87,7 @@ impl Channel {
             Channel::Tension { at } => format!("N@{}", at.label),
             Channel::EndPosition { axis } => format!("{}@{END}", AXES[*axis]),
             Channel::EndSpeed => format!("speed@{END}"),
+            Channel::Slack => "slack".into(),
             Channel::EndContact => format!("contact@{END}"),
             Channel::Other(name) => name.clone(),
         }
@@ -96,6 +99,7 @@ impl Channel {
             "t" => return Channel::Time,
             "l" => return Channel::Length,
             "energy" => return Channel::Energy,
+            "slack" => return Channel::Slack,
             _ => {}
         }
         let Some((quantity, label)) = name.split_once('@') else {
@@ -130,6 +134,7 @@ impl Channel {
             Channel::Energy => "J",
             Channel::Tension { .. } | Channel::EndContact => "N",
             Channel::EndSpeed => "m/s",
+            Channel::Slack => "1",
             Channel::Other(_) => "",
         }
     }
@@ -142,7 +147,8 @@ impl Channel {
 /// The columns of `probes.csv` for a case's probes, in file order: `t, l, energy`, the
 /// displacement triple of every probe (the original columns, unchanged), then the
 /// tension at the drum and at every probe, then the lower end's position and speed, and
-/// with a seabed the normal force on the end body.
+/// whether some part of the cable is slack, and with a seabed the normal force on the end
+/// body.
 pub fn probe_columns(probes: &[Probe], seabed: bool) -> Vec<Channel> {
     let mut cols = vec![Channel::Time, Channel::Length, Channel::Energy];
     for p in probes {
@@ -161,6 +167,7 @@ pub fn probe_columns(probes: &[Probe], seabed: bool) -> Vec<Channel> {
         cols.push(Channel::EndPosition { axis });
     }
     cols.push(Channel::EndSpeed);
+    cols.push(Channel::Slack);
     if seabed {
         cols.push(Channel::EndContact);
     }
@@ -215,7 +222,7 @@ mod tests {
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,contact@end"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack,contact@end"
         );
         assert_eq!(probe_columns(&probes, false).len(), cols.len() - 1);
         for c in &cols {

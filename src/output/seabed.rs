@@ -11,8 +11,9 @@ use serde::{Deserialize, Serialize};
 /// lengths stays below it.
 pub const PILE_ELEMENTS: f64 = 5.0;
 
-/// `summary.json`'s `seabed` object (present with `[seabed]`). Times are those of the
-/// states observed (every sample, and every located contact change).
+/// `summary.json`'s `seabed` object (present with `[seabed]`). Touch-down and lift-off times
+/// are the located sign changes of the body's switching function; the extremes are over
+/// every accepted step.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct SeabedSummary {
     /// The first time the seabed carried the body [s] (null if it never landed).
@@ -56,12 +57,18 @@ impl<'m> SeabedMonitor<'m> {
         })
     }
 
-    /// Record the state `(t, y)`.
-    pub fn observe(&mut self, t: f64, y: &[f64]) {
-        let contact = self.model.end_contact(t, y);
+    /// A located sign change of switching function `index` at `t` (`rising`: it increased
+    /// through zero). The body's (at the model's seabed offset) falls through zero at a
+    /// touch-down and rises at a lift-off.
+    pub fn event(&mut self, t: f64, index: usize, rising: bool) {
+        if index == self.model.seabed_switch_offset() {
+            self.contact_changes(t, !rising);
+        }
+    }
+
+    /// The body came down onto the seabed (`touching`) or left it, at `t`.
+    fn contact_changes(&mut self, t: f64, touching: bool) {
         let s = &mut self.summary;
-        s.max_contact_n = s.max_contact_n.max(contact);
-        let touching = contact > 0.0;
         if touching && !self.in_contact {
             s.touchdowns += 1;
             s.landed_t.get_or_insert(t);
@@ -70,6 +77,13 @@ impl<'m> SeabedMonitor<'m> {
             s.lift_off_t = Some(t);
         }
         self.in_contact = touching;
+    }
+
+    /// Record the state `(t, y)` of an accepted step (every integrator locates the
+    /// switches, so touch-downs and lift-offs come from [`Self::event`]).
+    pub fn observe(&mut self, t: f64, y: &[f64]) {
+        let s = &mut self.summary;
+        s.max_contact_n = s.max_contact_n.max(self.model.end_contact(t, y));
         let (laid, extent) = self.model.laid_cable(t, y);
         let piled = (laid - extent).max(0.0);
         s.max_laid_m = s.max_laid_m.max(laid);

@@ -426,6 +426,7 @@ mod tests {
             let summary = Summary {
                 title: "t".into(),
                 drumline_version: "0".into(),
+                source_commit: String::new(),
                 method: method.into(),
                 status: Status::Ok,
                 reason: None,
@@ -438,6 +439,7 @@ mod tests {
                 wall_seconds: 0.0,
                 seabed: None,
                 columns: Default::default(),
+                case: None,
             };
             (summary, ProbeTable::parse(&text).unwrap())
         };

@@ -8,6 +8,7 @@ mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;
+mod landing;
 mod seabed;
 mod static_init;
 mod vessel;

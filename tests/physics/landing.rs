@@ -1,0 +1,144 @@
+//! Landing a package on the seabed and lifting it off again (issue 15, section 3): the
+//! drum tension and the body's rest depth on the seabed against statics, and the landing
+//! and lift-off times against the length history.
+
+use drumline::api::{load_str, run, RunSettings};
+
+/// A 50 kg package (0.01 m^3, so `W_b = (50 - 10.25) g = 389.9 N` in water) on 10 m of
+/// 1 kg/m rope, lowered by `l = l0 + A (1 - cos(omega t))` (`A = v1 / omega = 0.8 m`, period
+/// 60 s) onto a seabed at 10.8 m, and recovered: at the top (`t = 30 s`, `l = 11.6 m`,
+/// `l' = 0`) 0.8 m of rope (0.7 element lengths) has been paid out beyond landing.
+const CASE: &str = r#"
+title = "landing test"
+[cable]
+length = 10.0
+mass_per_length = 1.0
+axial_stiffness = 1.0e6
+diameter = 0.01
+axial_damping = 2.0e3
+[end]
+condition = "free"
+mass = 50.0
+volume = 0.01
+added_mass = 20.0
+drag = { area = 0.2, coefficient = 1.0 }
+[tension]
+model = "gravity"
+[motion]
+law = "sinusoidal"
+v1 = 0.08377580409572781
+omega = 0.10471975511965977
+[initial]
+u = "static"
+[model]
+dimension = 2
+elements = 10
+[fluid]
+density = 1025.0
+viscosity = 1.08e-3
+coefficients = { normal = 1.2, tangential = 0.01, added_mass = 1.0 }
+[seabed]
+depth = 10.8
+body_stiffness = 1.0e5
+cable_stiffness = 1.0e4
+[solver]
+t_end = 60.0
+[output]
+interval = 0.5
+probes = [1.0]
+"#;
+
+const G: f64 = 9.81;
+
+#[test]
+fn a_package_lands_rests_on_the_seabed_and_lifts_off_on_recovery() {
+    let case = load_str(CASE).unwrap();
+    let r = run(&case, &RunSettings::default()).unwrap();
+    let c = case.case();
+    let sb = c.seabed.unwrap();
+    let n = c.model.elements as f64;
+    let rho_sub = 1.0 - 1025.0 * std::f64::consts::PI * 0.01_f64.powi(2) / 4.0;
+    let w_body = (50.0 - 1025.0 * 0.01) * G;
+    let col = |name: &str| r.probes.column(name).unwrap();
+    let t = r.probes.time();
+    let top = t.iter().position(|&t| t == 30.0).unwrap();
+    let l_top = col("l")[top];
+    assert!((l_top - 11.6).abs() < 1e-9, "l = {l_top}");
+
+    // Rest depth. At the top the body is at rest (l' = 0; the landing transient decays
+    // within a few contact periods 2 pi sqrt(m_b / k_b) = 0.17 s at half critical). The rope
+    // just above it is slack, so the end node carries the body's submerged weight and the
+    // half element of rope that rests on it (its weight returns to the nodes), on the two
+    // seabed springs there: d = (W_b + w_c l h/2) / (k_b + k_c l h/2), within 1 % (the
+    // residual motion of the heap of rope beside it, drag on it).
+    let half = 0.5 * l_top / n;
+    let d_ref = (w_body + rho_sub * G * half) / (sb.body_stiffness + sb.cable_stiffness * half);
+    let x_end = col("x@end")[top];
+    let d = x_end - sb.depth;
+    assert!(
+        (d - d_ref).abs() <= 0.01 * d_ref,
+        "rest depth {x_end} m: penetration {d:e} m, statics {d_ref:e} m \
+         (W_b / k_b = {:e} m)",
+        w_body / sb.body_stiffness
+    );
+    let contact = col("contact@end")[top];
+    assert!(
+        (contact - sb.body_stiffness * d).abs() <= 1e-6 * contact,
+        "contact@end {contact} N is k_b d at rest"
+    );
+
+    // Drum tension: the submerged weight of the hanging rope, from the sheave to the seabed
+    // (its length in P is the depth less the rope's penetration), within one element's
+    // weight: which node's share carries the touch-down point is a matter of the mesh.
+    let d_rope = rho_sub * G / sb.cable_stiffness;
+    let hanging = rho_sub * G * (sb.depth - d_rope);
+    let drum = col("N@0")[top];
+    let element = rho_sub * G * l_top / n;
+    assert!(
+        (drum - hanging).abs() <= element,
+        "drum {drum} N after landing, hanging rope {hanging} N, one element {element} N"
+    );
+    let slack = col("slack")[top];
+    assert_eq!(slack, 1.0, "the rope above the landed body is slack");
+
+    // Landing and lift-off: the body (at x = l, the static stretch is in P) reaches the
+    // seabed when l(t) = depth, on the way down and up: t1 = acos(1 - (depth - l0)/A)/omega
+    // and T - t1. The dynamic stretch (drag at 0.08 m/s, l'' inertia: N/EA < 1e-6 m) and the
+    // penetration (4 mm) shift the contact by at most 1 cm of length, at l' = v1 sin(omega t1).
+    let s = r.summary.seabed.as_ref().expect("a seabed summary");
+    let (a, omega) = (0.8, 0.10471975511965977);
+    let t1 = (1.0 - (sb.depth - 10.0) / a).acos() / omega;
+    let t2 = 60.0 - t1;
+    let dt = 0.01 / (a * omega * (omega * t1).sin());
+    let landed = s.landed_t.expect("landed");
+    let lifted = s.lift_off_t.expect("lifted off");
+    assert!(
+        (landed - t1).abs() <= dt,
+        "landed at {landed} s, expected {t1} +- {dt} s"
+    );
+    assert!(
+        (lifted - t2).abs() <= dt,
+        "lifted off at {lifted} s, expected {t2} +- {dt} s"
+    );
+    assert!(s.max_contact_n >= w_body, "{s:?}");
+    assert!(
+        s.max_piled_m < 5.0 * l_top / n && s.piled_t.is_none(),
+        "{s:?}"
+    );
+    assert!(
+        !r.warnings.iter().any(|w| w.contains("piled")),
+        "{:?}",
+        r.warnings
+    );
+
+    // Recovered: hanging clear at t = 60 s (l = l0, l' = 0), the drum carries the whole
+    // submerged weight again, to the drag and inertia of the slow recovery (< 1 %).
+    let last = t.len() - 1;
+    assert_eq!(col("contact@end")[last], 0.0);
+    let full = rho_sub * G * 10.0 + w_body;
+    let drum = col("N@0")[last];
+    assert!(
+        (drum - full).abs() <= 0.01 * full,
+        "drum {drum} N, static {full} N"
+    );
+}

@@ -121,7 +121,7 @@ pub struct Cable {
     #[serde(default)]
     pub axial_damping: f64,
     /// Whether the cable can carry compression (`cable.compression`; docs/model.md
-    /// section 12).
+    /// section 14).
     #[serde(default)]
     pub compression: Compression,
 }
@@ -531,7 +531,7 @@ pub struct Case {
     pub output: Output,
 }
 
-/// A flat, horizontal seabed (docs/model.md section 14): penalty spring-dampers normal to
+/// A flat, horizontal seabed (docs/model.md section 15): penalty spring-dampers normal to
 /// it at the end body and at the cable's nodes, and regularised Coulomb friction along it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Seabed {

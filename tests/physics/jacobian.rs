@@ -44,7 +44,7 @@ pub(crate) fn central(
 /// linear in `p, p'`, so the extrapolation has no truncation error at all; what remains
 /// is round-off, about `eps max|R| / d` per difference, amplified by at most
 /// `(4 * 2 + 1) / 3 = 3` by the extrapolation: the bound `8 eps max|R| / d` covers it.
-fn check_block(
+pub(crate) fn check_block(
     model: &CableModel,
     t: f64,
     y: [&[f64]; 3],

@@ -10,5 +10,6 @@ mod frequencies;
 mod jacobian;
 mod landing;
 mod seabed;
+mod slack;
 mod static_init;
 mod vessel;

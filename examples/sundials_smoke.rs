@@ -46,6 +46,7 @@ fn case(method: Method) -> Case {
             axial_stiffness: 1e6,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: EndCondition::Fixed,
@@ -84,6 +85,7 @@ fn case(method: Method) -> Case {
             interval: 0.005,
             shape_interval: 0.005,
             probes: vec![],
+            statistics_from: 0.0,
         },
     }
 }

@@ -438,6 +438,8 @@ mod tests {
                 stats: Default::default(),
                 wall_seconds: 0.0,
                 seabed: None,
+                tension_statistics: None,
+                warnings: Vec::new(),
                 columns: Default::default(),
                 case: None,
             };

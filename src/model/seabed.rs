@@ -50,6 +50,10 @@ pub struct SeabedContact {
     widths: Vec<f64>,
 }
 
+/// Where [`SeabedContact::add_jacobian`] puts a 3x3 block: `(is_k, row_node, col_node,
+/// block)`, into `K` when `is_k`, else into `C`.
+pub type Scatter<'a> = dyn FnMut(bool, usize, usize, &Matrix3<f64>) + 'a;
+
 /// The state the contact laws are evaluated at.
 #[derive(Debug, Clone, Copy)]
 pub struct At<'a> {
@@ -231,11 +235,7 @@ impl SeabedContact {
 
     /// The seabed's `C = dh/dp` and `K = dh/dq` blocks, handed to `scatter(is_k, row_node,
     /// col_node, block)`.
-    pub fn add_jacobian(
-        &self,
-        at: &At,
-        scatter: &mut dyn FnMut(bool, usize, usize, &Matrix3<f64>),
-    ) {
+    pub fn add_jacobian(&self, at: &At, scatter: &mut Scatter) {
         let n = self.widths.len();
         for (node, _, reactions) in self.below(at) {
             if reactions.iter().all(Option::is_none) {

@@ -273,6 +273,7 @@ impl Workspace {
     }
 
     /// The continuous extension at `theta` into `out`.
+    #[allow(clippy::needless_range_loop)] // nine arrays indexed alike
     fn dense_to(&self, theta: f64, h: f64, out: &mut [f64]) {
         let w = self;
         let theta1 = 1.0 - theta;

@@ -24,6 +24,7 @@ pub mod lock;
 pub mod physics;
 pub mod probes;
 pub mod rows;
+pub mod seabed;
 pub mod shape;
 pub mod state;
 pub mod summary;

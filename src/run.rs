@@ -13,6 +13,7 @@ use crate::exit::ExitStatus;
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
+use crate::output::seabed::SeabedMonitor;
 use crate::output::tension_statistics::TensionObserver;
 use crate::output::{
     Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
@@ -304,6 +305,8 @@ struct Sink<'a, 'm> {
     last_checkpoint: Option<f64>,
     /// The tension statistics, fed at every accepted step.
     tension: TensionObserver<'m>,
+    /// Landing and lift-off (with a seabed).
+    seabed: Option<SeabedMonitor<'m>>,
 }
 
 impl Sink<'_, '_> {
@@ -355,6 +358,16 @@ impl SampleSink for Sink<'_, '_> {
 
     fn accepted(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
         self.tension.observe(t, y);
+        if let Some(m) = self.seabed.as_mut() {
+            m.observe(t, y);
+        }
+        Ok(())
+    }
+
+    fn event(&mut self, t: f64, _y: &[f64], index: usize, rising: bool) -> io::Result<()> {
+        if let Some(m) = self.seabed.as_mut() {
+            m.event(t, index, rising);
+        }
         Ok(())
     }
 
@@ -446,6 +459,7 @@ fn execute(
         interrupted: false,
         last_checkpoint: None,
         tension: TensionObserver::new(&model),
+        seabed: SeabedMonitor::new(&model),
     };
     let result = integrator.integrate(
         &mut sys,
@@ -460,8 +474,10 @@ fn execute(
         last_checkpoint,
         mut checkpoints,
         tension,
+        mut seabed,
         ..
     } = sink;
+    let seabed = seabed.take();
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
     let flushed = files.flush();
@@ -474,6 +490,7 @@ fn execute(
     }
 
     summary.status = Status::Ok;
+    summary.seabed = seabed.as_ref().map(|m| m.summary().clone());
     summary.t_reached = t_last;
     summary.samples = files.probes.rows();
     summary.wall_seconds = wall_seconds;
@@ -525,6 +542,7 @@ fn execute(
     }
     let (statistics, mut warnings) = tension.finish(state.t);
     summary.tension_statistics = Some(statistics);
+    warnings.extend(seabed.as_ref().and_then(SeabedMonitor::warning));
     if summary.stats.stiffness_detected {
         warnings.push(format!(
             "{} detected stiffness: the implicit methods (ida, the default, cvode, arkode) should be much cheaper here",
@@ -587,6 +605,7 @@ fn initial_summary(
         tension_statistics: None,
         warnings: Vec::new(),
         wall_seconds: wall_before,
+        seabed: None,
         columns: BTreeMap::from([
             (PROBES_CSV.to_string(), files.probes.column_units()),
             (
@@ -657,6 +676,7 @@ pub(crate) mod fixtures {
             },
             fluid: None,
             vessel: Default::default(),
+            seabed: None,
             solver: SolverOptions {
                 method: Method::Rk45,
                 rtol: 1e-8,

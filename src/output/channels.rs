@@ -69,6 +69,8 @@ pub enum Channel {
     EndSpeed,
     /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
     Slack,
+    /// `contact@end`: the seabed's normal force on the end body [N] (with `[seabed]`).
+    EndContact,
     /// A column this version does not know (kept when reading).
     Other(String),
 }
@@ -86,6 +88,7 @@ impl Channel {
             Channel::EndPosition { axis } => format!("{}@{END}", AXES[*axis]),
             Channel::EndSpeed => format!("speed@{END}"),
             Channel::Slack => "slack".into(),
+            Channel::EndContact => format!("contact@{END}"),
             Channel::Other(name) => name.clone(),
         }
     }
@@ -109,6 +112,9 @@ impl Channel {
             if quantity == "speed" {
                 return Channel::EndSpeed;
             }
+            if quantity == "contact" {
+                return Channel::EndContact;
+            }
         }
         let at = Point::from_label(label);
         if let Some(component) = COMPONENTS.iter().position(|c| *c == quantity) {
@@ -126,7 +132,7 @@ impl Channel {
             Channel::Time => "s",
             Channel::Length | Channel::Displacement { .. } | Channel::EndPosition { .. } => "m",
             Channel::Energy => "J",
-            Channel::Tension { .. } => "N",
+            Channel::Tension { .. } | Channel::EndContact => "N",
             Channel::EndSpeed => "m/s",
             Channel::Slack => "1",
             Channel::Other(_) => "",
@@ -141,8 +147,9 @@ impl Channel {
 /// The columns of `probes.csv` for a case's probes, in file order: `t, l, energy`, the
 /// displacement triple of every probe (the original columns, unchanged), then the
 /// tension at the drum and at every probe, then the lower end's position and speed, and
-/// whether some part of the cable is slack.
-pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
+/// whether some part of the cable is slack, and with a seabed the normal force on the end
+/// body.
+pub fn probe_columns(probes: &[Probe], seabed: bool) -> Vec<Channel> {
     let mut cols = vec![Channel::Time, Channel::Length, Channel::Energy];
     for p in probes {
         for component in 0..3 {
@@ -161,6 +168,9 @@ pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
     }
     cols.push(Channel::EndSpeed);
     cols.push(Channel::Slack);
+    if seabed {
+        cols.push(Channel::EndContact);
+    }
     cols
 }
 
@@ -207,13 +217,14 @@ mod tests {
             label: l.into(),
             xi,
         });
-        let cols = probe_columns(&probes);
+        let cols = probe_columns(&probes, true);
         let names: Vec<String> = cols.iter().map(Channel::name).collect();
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack,contact@end"
         );
+        assert_eq!(probe_columns(&probes, false).len(), cols.len() - 1);
         for c in &cols {
             assert_eq!(&Channel::parse(&c.name()), c, "{}", c.name());
         }
@@ -221,5 +232,6 @@ mod tests {
         assert_eq!(Channel::parse("q@end"), Channel::Other("q@end".into()));
         assert_eq!(Channel::parse("N@0").unit(), "N");
         assert_eq!(Channel::parse("speed@end").unit(), "m/s");
+        assert_eq!(Channel::parse("contact@end").unit(), "N");
     }
 }

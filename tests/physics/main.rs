@@ -8,6 +8,8 @@ mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;
+mod landing;
+mod seabed;
 mod slack;
 mod static_init;
 mod vessel;

@@ -474,10 +474,9 @@ fn execute(
         last_checkpoint,
         mut checkpoints,
         tension,
-        mut seabed,
+        seabed,
         ..
     } = sink;
-    let seabed = seabed.take();
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
     let flushed = files.flush();
@@ -604,8 +603,8 @@ fn initial_summary(
         stats: Default::default(),
         tension_statistics: None,
         warnings: Vec::new(),
-        wall_seconds: wall_before,
         seabed: None,
+        wall_seconds: wall_before,
         columns: BTreeMap::from([
             (PROBES_CSV.to_string(), files.probes.column_units()),
             (

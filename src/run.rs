@@ -13,9 +13,10 @@ use crate::exit::ExitStatus;
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
+use crate::output::tension_statistics::TensionObserver;
 use crate::output::{
-    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
+    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
+    PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
 };
 use crate::problem::FirstOrderSystem;
 use crate::progress::{Progress, Snapshot};
@@ -301,6 +302,8 @@ struct Sink<'a, 'm> {
     interrupted: bool,
     /// Time of the last checkpoint written.
     last_checkpoint: Option<f64>,
+    /// The tension statistics, fed at every accepted step.
+    tension: TensionObserver<'m>,
 }
 
 impl Sink<'_, '_> {
@@ -347,6 +350,11 @@ impl SampleSink for Sink<'_, '_> {
                 self.checkpoint(t, y, None)?;
             }
         }
+        Ok(())
+    }
+
+    fn accepted(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
+        self.tension.observe(t, y);
         Ok(())
     }
 
@@ -437,6 +445,7 @@ fn execute(
         skip_first: from.is_some(),
         interrupted: false,
         last_checkpoint: None,
+        tension: TensionObserver::new(&model),
     };
     let result = integrator.integrate(
         &mut sys,
@@ -450,6 +459,7 @@ fn execute(
         interrupted,
         last_checkpoint,
         mut checkpoints,
+        tension,
         ..
     } = sink;
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
@@ -514,15 +524,17 @@ fn execute(
         }
     }
     let (kept_probes, kept_shape) = (files.probes.take_kept(), files.shape.take_kept());
-    let failure = files.finish(&state, &mut summary, failure);
-
-    let mut warnings = Vec::new();
+    let (statistics, mut warnings) = tension.finish(state.t);
+    summary.tension_statistics = Some(statistics);
     if summary.stats.stiffness_detected {
         warnings.push(format!(
             "{} detected stiffness: the implicit methods (ida, the default, cvode, arkode) should be much cheaper here",
             summary.method
         ));
     }
+    summary.warnings = warnings.clone();
+    let failure = files.finish(&state, &mut summary, failure);
+
     if let Some(out_dir) = out_dir.filter(|_| options.plot) {
         plot_outputs(out_dir, &case.title, &mut warnings);
     }
@@ -572,6 +584,8 @@ fn initial_summary(
         elements: case.model.elements,
         unknowns,
         stats: Default::default(),
+        tension_statistics: None,
+        warnings: Vec::new(),
         wall_seconds: wall_before,
         columns: BTreeMap::from([
             (PROBES_CSV.to_string(), files.probes.column_units()),
@@ -655,6 +669,7 @@ pub(crate) mod fixtures {
             output: Output {
                 interval: 1e-3,
                 shape_interval: 5e-3,
+                statistics_from: 0.0,
                 probes: [("0.25", 0.25), ("0.5", 0.5), ("1.0", 1.0)]
                     .map(|(label, xi)| Probe {
                         label: label.into(),

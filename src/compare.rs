@@ -436,6 +436,8 @@ mod tests {
                 elements: 4,
                 unknowns: 6,
                 stats: Default::default(),
+                tension_statistics: None,
+                warnings: Vec::new(),
                 wall_seconds: 0.0,
                 seabed: None,
                 tension_statistics: None,

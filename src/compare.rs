@@ -440,8 +440,6 @@ mod tests {
                 warnings: Vec::new(),
                 wall_seconds: 0.0,
                 seabed: None,
-                tension_statistics: None,
-                warnings: Vec::new(),
                 columns: Default::default(),
                 case: None,
             };

@@ -31,6 +31,9 @@ pub fn to_toml(case: &Case, base: &Path) -> String {
     if case.vessel.moves() {
         doc["vessel"] = Item::Table(vessel(&case.vessel, base));
     }
+    if let Some(b) = &case.seabed {
+        doc["seabed"] = Item::Table(seabed(b));
+    }
     doc["solver"] = Item::Table(solver(&case.solver));
     doc["output"] = Item::Table(output(&case.output));
     let mut text = format!(
@@ -95,6 +98,11 @@ fn cable(c: &Cable) -> Table {
         entries.push(("diameter", num(d)));
     }
     entries.push(("axial_damping", num(c.axial_damping)));
+    let compression = match c.compression {
+        Compression::Slack => "slack",
+        Compression::Elastic => "elastic",
+    };
+    entries.push(("compression", value(compression)));
     table(entries)
 }
 
@@ -301,6 +309,19 @@ fn output(o: &Output) -> Table {
         ("interval", num(o.interval)),
         ("probes", Item::Value(Value::Array(probes))),
         ("shape_interval", num(o.shape_interval)),
+        ("statistics_from", num(o.statistics_from)),
+    ])
+}
+
+fn seabed(b: &Seabed) -> Table {
+    table(vec![
+        ("depth", num(b.depth)),
+        ("body_stiffness", num(b.body_stiffness)),
+        ("cable_stiffness", num(b.cable_stiffness)),
+        ("body_damping", num(b.body_damping)),
+        ("cable_damping", num(b.cable_damping)),
+        ("friction", num(b.friction)),
+        ("friction_speed", num(b.friction_speed)),
     ])
 }
 

@@ -309,7 +309,7 @@ mod tests {
     fn header_keeps_the_displacement_triples_first_then_the_new_columns() {
         assert_eq!(
             header(&probes(&["0.5", "1"]), false),
-            "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
+            "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack"
         );
     }
 
@@ -332,7 +332,7 @@ mod tests {
         let table = ProbeTable::read(&path).unwrap();
         // t, l, energy, 3 per probe, N at the drum and per probe, x, y, z, speed at the end.
         let np = case.output.probes.len();
-        assert_eq!(table.names.len(), 3 + 3 * np + 1 + np + 4);
+        assert_eq!(table.names.len(), 3 + 3 * np + 1 + np + 5);
         assert_eq!(table.time(), &times);
         // The midpoint probe of a sine of amplitude b on nodes at xi = k/4 reads b exactly
         // (node 2 sits at xi = 0.5); energy is printed exactly as the model computes it.
@@ -400,11 +400,11 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(
             text,
-            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end,contact@end\n\
-             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5,200\n"
+            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end,slack,contact@end\n\
+             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5,0,200\n"
         );
         let units: Vec<String> = w.column_units().iter().map(|c| c.unit.clone()).collect();
-        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s N");
+        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s 1 N");
     }
 
     #[test]

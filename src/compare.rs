@@ -434,6 +434,7 @@ mod tests {
                 samples: 200,
                 elements: 4,
                 unknowns: 6,
+                mesh_changes: Vec::new(),
                 stats: Default::default(),
                 wall_seconds: 0.0,
                 columns: Default::default(),

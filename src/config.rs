@@ -197,8 +197,16 @@ fn default_buoyancy() -> bool {
 pub struct Discretisation {
     pub dimension: Dimension,
     pub strain: Strain,
-    /// Number of elements `n >= 2`.
+    /// Number of elements `n >= 2` at the start (the mesh may change, see below).
     pub elements: usize,
+    /// `model.max_element_length` [m]: when `l(t) / n` would exceed it (pay-out) every
+    /// element is bisected, `n -> 2n` (docs/long-payouts.md). `None`: the mesh is fixed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_element_length: Option<f64>,
+    /// `model.min_element_length` [m]: when `l(t) / n` would fall below it (recovery)
+    /// neighbouring elements are merged in pairs, `n -> n/2`. `None`: no merging.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_element_length: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -20,6 +20,7 @@ pub mod compare;
 pub mod config;
 pub mod converge;
 pub mod figures;
+pub mod mesh;
 pub mod model;
 pub mod modes;
 pub mod output;

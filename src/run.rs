@@ -9,13 +9,14 @@
 
 use crate::case::CaseError;
 use crate::config::{Case, Method};
+use crate::mesh::{MeshSink, Meshes};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::{
     Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
     PROBES_SVG, SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
 };
-use crate::problem::{EvalError, FirstOrderSystem};
+use crate::problem::{EvalError, SecondOrderProblem};
 use crate::progress::{Progress, Snapshot};
 use crate::solver::rk45::{Rk45, StepState};
 use crate::solver::{integrator_for, FailureKind, Integrator, SampleSink, Solution, SolveError};
@@ -160,8 +161,12 @@ pub fn resume(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    // At a mesh change the run goes on from the next mesh: RK45's step state is the old
+    // mesh's, and the integrator starts afresh there.
+    let at_change = crate::mesh::Plan::of_case(&case)
+        .map_or(false, |plan| plan.changes().iter().any(|c| c.t == cp.t));
     let mut integrator: Box<dyn Integrator> = match (&cp.rk45, case.solver.method) {
-        (Some(state), Method::Rk45) => Box::new(Rk45::resuming(state.clone())),
+        (Some(state), Method::Rk45) if !at_change => Box::new(Rk45::resuming(state.clone())),
         _ => integrator_for(case.solver.method),
     };
     execute(&case, integrator.as_mut(), &dir, options, Some(cp))
@@ -246,6 +251,14 @@ impl Sink<'_, '_> {
     }
 }
 
+impl<'m> MeshSink<'m> for Sink<'_, 'm> {
+    fn use_model(&mut self, model: &'m CableModel) {
+        self.physics = model;
+        self.probes.set_physics(model);
+        self.shape.set_physics(model);
+    }
+}
+
 impl SampleSink for Sink<'_, '_> {
     fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
         if std::mem::take(&mut self.skip_first) {
@@ -298,7 +311,19 @@ fn execute(
     options: &RunOptions,
     from: Option<Checkpoint>,
 ) -> Result<RunReport, RunError> {
-    let model = CableModel::new(case).map_err(|e| RunError::Input(e.to_string()))?;
+    let meshes = Meshes::new(case).map_err(|e| RunError::Input(e.to_string()))?;
+    let first = match &from {
+        None => 0,
+        Some(cp) => meshes.segment_of(cp.t, &cp.y).ok_or_else(|| {
+            RunError::Input(format!(
+                "cannot resume: the checkpoint's state at t = {} s ({} entries) is on none of \
+                 this case's meshes",
+                cp.t,
+                cp.y.len()
+            ))
+        })?,
+    };
+    let model = meshes.model(first);
     std::fs::create_dir_all(out_dir)
         .map_err(RunError::io(format!("cannot create {}", out_dir.display())))?;
     let csv = out_dir.join(PROBES_CSV);
@@ -307,18 +332,18 @@ fn execute(
     let (shape_every, t_end) = (case.output.shape_interval, case.solver.t_end);
     let (mut writer, mut shape) = match &from {
         None => (
-            ProbeWriter::create(&csv, &model, probes)
+            ProbeWriter::create(&csv, model, probes)
                 .map_err(RunError::io(format!("cannot write {}", csv.display())))?,
-            ShapeWriter::create(&shape_csv, &model, shape_every, t_end).map_err(RunError::io(
+            ShapeWriter::create(&shape_csv, model, shape_every, t_end).map_err(RunError::io(
                 format!("cannot write {}", shape_csv.display()),
             ))?,
         ),
         Some(cp) => (
-            ProbeWriter::resume(&csv, &model, probes, cp.probes_bytes, cp.probes_rows)
+            ProbeWriter::resume(&csv, model, probes, cp.probes_bytes, cp.probes_rows)
                 .map_err(cannot_resume)?,
             ShapeWriter::resume(
                 &shape_csv,
-                &model,
+                model,
                 shape_every,
                 t_end,
                 cp.shape.unwrap_or((0, 0)),
@@ -330,7 +355,6 @@ fn execute(
         None => (0.0, model.initial_state()),
         Some(cp) => (cp.t, cp.y.clone()),
     };
-    let mut sys = FirstOrderSystem::new(&model);
     let mut progress = match options.progress {
         ProgressMode::Off => None,
         mode => Some(Progress::new(
@@ -354,7 +378,8 @@ fn execute(
         t_reached: t0,
         samples: writer.rows(),
         elements: case.model.elements,
-        unknowns: sys.len(),
+        unknowns: 2 * meshes.model(0).nq(),
+        mesh_changes: meshes.plan().changes_until(t0),
         stats: Default::default(),
         wall_seconds: wall_before,
         columns: BTreeMap::from([
@@ -386,7 +411,7 @@ fn execute(
     )))?;
     let start = Instant::now();
     let mut sink = Sink {
-        physics: &model,
+        physics: model,
         probes: &mut writer,
         shape: &mut shape,
         progress: progress.as_mut(),
@@ -407,8 +432,10 @@ fn execute(
         interrupted: false,
         last_checkpoint: None,
     };
-    let result = integrator.integrate(
-        &mut sys,
+    let result = crate::mesh::integrate(
+        &meshes,
+        first,
+        integrator,
         t0,
         &y0,
         &case.solver,
@@ -426,13 +453,15 @@ fn execute(
         None => (t0, y0),
     };
     if let Some(p) = progress.as_mut() {
-        p.finish(snapshot(&model, t_last, &y_last));
+        let last_model = meshes.model_of_state(y_last.len()).unwrap_or(model);
+        p.finish(snapshot(last_model, t_last, &y_last));
     }
 
     summary.status = Status::Ok;
     summary.t_reached = t_last;
     summary.samples = writer.rows();
     summary.wall_seconds = wall_seconds;
+    summary.mesh_changes = meshes.plan().changes_until(t_last);
     let mut state = State {
         t: t_last,
         y: y_last,
@@ -686,6 +715,8 @@ pub(crate) mod fixtures {
                 dimension: Dimension::One,
                 strain: Strain::Linear,
                 elements: 4,
+                max_element_length: None,
+                min_element_length: None,
             },
             initial: Initial {
                 rate: RateConvention::FixedX,

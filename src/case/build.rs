@@ -149,6 +149,7 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         solver,
         output,
     };
+    check_mesh_plan(&case)?;
     resolve_tolerances(&mut case);
     case.solver
         .check()
@@ -446,11 +447,51 @@ fn model(s: &Section, end: EndCondition) -> Result<Discretisation, CaseError> {
             ),
         ));
     }
+    let max_element_length = number(s, "max_element_length", LENGTH)?;
+    let min_element_length = number(s, "min_element_length", LENGTH)?;
+    if let (Some(max), Some(min)) = (max_element_length, min_element_length) {
+        // A bisection leaves elements of max/2 and a merge of 2 min: with min >= max/2
+        // the next change would be due at once, and the mesh would oscillate.
+        if min >= 0.5 * max {
+            return Err(CaseError::new(
+                "model.min_element_length",
+                format!(
+                    "{} m must be below half of model.max_element_length = {} m (a bisection \
+                     leaves elements of {} m, which would have to be merged again)",
+                    short(min),
+                    short(max),
+                    short(0.5 * max)
+                ),
+            ));
+        }
+    }
     Ok(Discretisation {
         dimension,
         strain,
         elements: n as usize,
+        max_element_length,
+        min_element_length,
     })
+}
+
+/// The mesh changes of `case` fit its length history: the limits hold at the start, the
+/// history does not cross them without end, and the finest mesh fits in memory.
+fn check_mesh_plan(case: &Case) -> Result<(), CaseError> {
+    let plan = crate::mesh::Plan::of_case(case).map_err(|e| CaseError::new(e.key, e.reason))?;
+    let n = plan.max_elements();
+    let bytes = limits::memory_bytes(n as f64, case.model.dimension, case.end.condition);
+    if bytes > MEMORY_LIMIT_BYTES {
+        return Err(CaseError::new(
+            "model.max_element_length",
+            format!(
+                "the pay-out to solver.t_end bisects the mesh to {n} elements, which need about \
+                 {} of memory, more than the {} limit: raise the limit or shorten the run",
+                limits::bytes_text(bytes),
+                limits::bytes_text(MEMORY_LIMIT_BYTES)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The shape kinds a case may name.

@@ -67,7 +67,13 @@ pub(crate) const ROOT: &[Key] = &[
     ),
     table(
         "model",
-        &[leaf("dimension"), leaf("strain"), leaf("elements")],
+        &[
+            leaf("dimension"),
+            leaf("strain"),
+            leaf("elements"),
+            leaf("max_element_length"),
+            leaf("min_element_length"),
+        ],
     ),
     table(
         "initial",

@@ -23,8 +23,9 @@ use crate::problem::{JacobianBlocks, SecondOrderProblem};
 /// Newton iterations before giving up (quadratic convergence needs 3-5 for a taut cable).
 const MAX_NEWTON: usize = 30;
 
-/// Replace the axial part of `y = (q, p)` by its discrete equilibrium at `t = 0`.
-pub fn relax_axial(model: &CableModel, y: &mut [f64]) -> Result<(), ModelError> {
+/// Replace the axial part of `y = (q, p)` by its discrete equilibrium at time `t` (0 for
+/// the initial state; the time of a mesh change for the re-projection onto a new mesh).
+pub fn relax_axial(model: &CableModel, t: f64, y: &mut [f64]) -> Result<(), ModelError> {
     let nq = model.nq();
     let axial: Vec<usize> = (0..nq)
         .filter(|&i| model.layout().locate(i).1 == 0)
@@ -44,8 +45,8 @@ pub fn relax_axial(model: &CableModel, y: &mut [f64]) -> Result<(), ModelError> 
         let mut converged = false;
         for _ in 0..MAX_NEWTON {
             let (q, p) = y.split_at(nq);
-            model.forces(0.0, q, p, &mut h);
-            model.jacobian(0.0, q, p, &zero, &mut jac);
+            model.forces(t, q, p, &mut h);
+            model.jacobian(t, q, p, &zero, &mut jac);
             axial_block(&jac.k, &axial, &mut kuu)?;
             lu.factor(&kuu).map_err(|e| singular(e.column))?;
             for (r, &i) in rhs.iter_mut().zip(&axial) {
@@ -81,8 +82,8 @@ pub fn relax_axial(model: &CableModel, y: &mut [f64]) -> Result<(), ModelError> 
         let dt = 1e-6 * model.case().cable.length / (model.case().cable.length + 1.0);
         let mut hp = vec![0.0; nq];
         let mut hm = vec![0.0; nq];
-        model.forces(dt, q, &p_t, &mut hp);
-        model.forces(-dt, q, &p_t, &mut hm);
+        model.forces(t + dt, q, &p_t, &mut hp);
+        model.forces(t - dt, q, &p_t, &mut hm);
         let mut kp = vec![0.0; nq];
         jac.k.mul_add(1.0, &p_t, &mut kp);
         for (r, &i) in rhs.iter_mut().zip(&axial) {

@@ -61,6 +61,26 @@ pub enum ModelError {
 
 impl CableModel {
     pub fn new(case: &Case) -> Result<Self, ModelError> {
+        let mut model = Self::discretised(case)?;
+        let mut y0 = model.shaped_initial_state();
+        if case.initial.u == Shape::Static {
+            initial::relax_axial(&model, 0.0, &mut y0)?;
+        }
+        model.initial = y0;
+        Ok(model)
+    }
+
+    /// The same cable on a uniform mesh of `n` elements, for a mesh change during a run
+    /// (docs/long-payouts.md): its state comes from the previous mesh, so none is
+    /// computed here ([`Self::initial_state`] is empty).
+    pub fn with_elements(&self, n: usize) -> Result<Self, ModelError> {
+        let mut case = self.case.clone();
+        case.model.elements = n;
+        Self::discretised(&case)
+    }
+
+    /// The model of `case` without its initial state.
+    fn discretised(case: &Case) -> Result<Self, ModelError> {
         let n = case.model.elements;
         if n < 2 {
             return Err(ModelError::Invalid(format!(
@@ -80,7 +100,7 @@ impl CableModel {
                 ))
             }
         };
-        let mut model = Self {
+        Ok(Self {
             layout,
             prestress: Prestress::new(case, &elements),
             elements,
@@ -93,13 +113,7 @@ impl CableModel {
             fluid,
             case: case.clone(),
             initial: Vec::new(),
-        };
-        let mut y0 = model.shaped_initial_state();
-        if case.initial.u == Shape::Static {
-            initial::relax_axial(&model, &mut y0)?;
-        }
-        model.initial = y0;
-        Ok(model)
+        })
     }
 
     pub fn case(&self) -> &Case {

@@ -73,6 +73,11 @@ impl<'m> ProbeWriter<'m> {
         }
     }
 
+    /// From now on the samples are states of `physics` (a run whose mesh changes).
+    pub fn set_physics(&mut self, physics: &'m dyn Physics) {
+        self.physics = physics;
+    }
+
     pub fn path(&self) -> &Path {
         self.file.path()
     }

@@ -76,6 +76,11 @@ impl<'m> ShapeWriter<'m> {
         }
     }
 
+    /// From now on the samples are states of `physics` (a run whose mesh changes).
+    pub fn set_physics(&mut self, physics: &'m dyn Physics) {
+        self.physics = physics;
+    }
+
     /// Snapshots written by this writer.
     pub fn snapshots(&self) -> u64 {
         self.snapshots

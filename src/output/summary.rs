@@ -34,9 +34,14 @@ pub struct Summary {
     pub t_reached: f64,
     /// Rows in `probes.csv`.
     pub samples: u64,
+    /// Elements at the start (`model.elements`; see `mesh_changes`).
     pub elements: usize,
-    /// Size of the first-order system `y = (q, p)`.
+    /// Size of the first-order system `y = (q, p)` at the start.
     pub unknowns: usize,
+    /// The mesh changes made up to `t_reached` (`model.max_element_length`,
+    /// `model.min_element_length`), in time order; empty for a fixed mesh.
+    #[serde(default)]
+    pub mesh_changes: Vec<crate::mesh::MeshChange>,
     #[serde(flatten)]
     pub stats: Stats,
     pub wall_seconds: f64,
@@ -73,6 +78,7 @@ mod tests {
             samples: 6,
             elements: 4,
             unknowns: 6,
+            mesh_changes: Vec::new(),
             stats: Stats {
                 steps: 5,
                 ..Stats::default()

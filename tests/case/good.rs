@@ -45,7 +45,9 @@ fn defaults_fill_every_optional_key() {
         Discretisation {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,
-            elements: 16
+            elements: 16,
+            max_element_length: None,
+            min_element_length: None,
         }
     );
     assert_eq!(

@@ -18,6 +18,8 @@ fn energy_is_conserved_at_constant_length_for_every_variant() {
             dimension,
             strain,
             elements: 8,
+            max_element_length: None,
+            min_element_length: None,
         };
         c.end.condition = end;
         c.solver.t_end = 0.05;
@@ -150,6 +152,8 @@ fn dalembert_error(c: f64, n: usize) -> f64 {
         dimension: Dimension::One,
         strain: Strain::Linear,
         elements: n,
+        max_element_length: None,
+        min_element_length: None,
     };
     case.tension = Tension::Constant { value: 100.0 };
     case.motion = Motion::ConstantSpeed { v0: c };

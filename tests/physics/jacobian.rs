@@ -76,6 +76,8 @@ fn check_variants(motions: &[Motion], damping: f64, vessel: &Vessel, mut seed: u
                 dimension,
                 strain,
                 elements: 5,
+                max_element_length: None,
+                min_element_length: None,
             };
             c.end.condition = end;
             c.motion = motion;

@@ -8,5 +8,6 @@ mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;
+mod mesh;
 mod static_init;
 mod vessel;

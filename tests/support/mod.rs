@@ -50,6 +50,8 @@ pub fn paper_case() -> Case {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,
             elements: 16,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,
@@ -229,6 +231,8 @@ pub fn cable_case(
             dimension,
             strain,
             elements,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,
@@ -398,6 +402,8 @@ pub fn fluid_case(
             dimension,
             strain,
             elements,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,

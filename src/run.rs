@@ -754,6 +754,7 @@ mod tests {
     use super::fixtures::string_case;
     use super::*;
     use crate::output::ProbeTable;
+    use crate::problem::FirstOrderSystem;
     use crate::solver::{sample_times, FailureKind, Stats};
 
     /// Semi-implicit Euler with 20 substeps per sample: just enough of an integrator to

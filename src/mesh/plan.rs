@@ -93,23 +93,24 @@ impl Plan {
     ) -> Result<Self, PlanError> {
         let l0 = motion.at(0.0).l;
         let h0 = l0 / n0 as f64;
-        if let Some(max) = limits.max.filter(|&m| h0 > m) {
+        // Equal counts as broken: the change would be due at once, before the first step.
+        if let Some(max) = limits.max.filter(|&m| h0 >= m) {
             return Err(PlanError {
                 key: "model.max_element_length",
                 reason: format!(
-                    "{max} m is below the element length at the start, l0 / n = {h0} m: set \
-                     model.elements to at least {}",
-                    (l0 / max).ceil()
+                    "{max} m is not above the element length at the start, l0 / n = {h0} m: \
+                     set model.elements to at least {}",
+                    (l0 / max).floor() + 1.0
                 ),
             });
         }
-        if let Some(min) = limits.min.filter(|&m| h0 < m) {
+        if let Some(min) = limits.min.filter(|&m| h0 <= m) {
             return Err(PlanError {
                 key: "model.min_element_length",
                 reason: format!(
-                    "{min} m is above the element length at the start, l0 / n = {h0} m: set \
-                     model.elements to at most {}",
-                    (l0 / min).floor()
+                    "{min} m is not below the element length at the start, l0 / n = {h0} m: \
+                     set model.elements to at most {}",
+                    (l0 / min).ceil() - 1.0
                 ),
             });
         }
@@ -304,7 +305,7 @@ mod tests {
         };
         let e = Plan::new(&m, 10, tight, 10.0, 0.1).unwrap_err();
         assert_eq!(e.key, "model.max_element_length");
-        assert!(e.reason.contains("at least 20"), "{e}");
+        assert!(e.reason.contains("at least 21"), "{e}");
         let loose = Limits {
             max: None,
             min: Some(2.0),
@@ -317,7 +318,7 @@ mod tests {
     fn a_fixed_length_keeps_its_mesh() {
         let m = AxialMotion::new(10.0, Motion::Fixed);
         let limits = Limits {
-            max: Some(1.0),
+            max: Some(1.5),
             min: Some(0.4),
         };
         let plan = Plan::new(&m, 10, limits, 10.0, 0.1).unwrap();

@@ -92,15 +92,19 @@ fn a_bisection_keeps_displacements_and_velocities_as_functions_of_x() {
 /// `e_n = 4/3 |A_n - A_2n|`. At the end both runs are on the same 32 elements; the
 /// bisected one's past coarser meshes are remembered only over the transverse relaxation
 /// time (`l / c ~ 10 s`, far less than the 370 s since the last change), so its end values
-/// must agree with the 32-element run within `e_32`. After the first change it never has
-/// fewer than 16 elements: at every sample from then on it must be within `e_16` of the
-/// 32-element run (a ring at the change, as interpolated new nodes give, is ten times
-/// that: 130 N in the drum tension against e_16 ~ 10 N).
+/// must agree with the 32-element run within `e_32`. The tension is axially quasi-static
+/// (the axial modes are 100 times faster than the pay-out): it has the error of the mesh
+/// of the moment, and after the first change the run never has fewer than 16 elements,
+/// so from then on its drum tension must be within `e_16` of the 32-element run (a ring
+/// at the change, as interpolated new nodes give, is 130 N, ten times that). The offsets
+/// of the end are transverse, with a memory: after the change they still carry the
+/// 8-element mesh's error and relax towards the finer mesh's, so they are held to `e_8`.
 #[test]
 fn a_bisected_payout_agrees_with_the_final_mesh_from_the_start() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let (bis_dir, bis) = run(d, "bisected", &payout(&BISECTED));
+    let (_, f8) = run(d, "f8", &payout(&["model.elements=8"]));
     let (_, f16) = run(d, "f16", &payout(&["model.elements=16"]));
     let (_, f32) = run(d, "f32", &payout(&["model.elements=32"]));
     let (_, f64_) = run(d, "f64", &payout(&["model.elements=64"]));
@@ -114,8 +118,9 @@ fn a_bisected_payout_agrees_with_the_final_mesh_from_the_start() {
     assert_eq!(bis.time(), f32.time());
     let first = bis.time().iter().position(|&t| t >= 310.0).unwrap();
     for name in ["N@0", "y@end", "x@end"] {
-        let (b, a16, a32, a64) = (
+        let (b, a8, a16, a32, a64) = (
             bis.column(name).unwrap(),
+            f8.column(name).unwrap(),
             f16.column(name).unwrap(),
             f32.column(name).unwrap(),
             f64_.column(name).unwrap(),
@@ -124,12 +129,14 @@ fn a_bisected_payout_agrees_with_the_final_mesh_from_the_start() {
         let e32 = 4.0 / 3.0 * (a32[last] - a64[last]).abs();
         let end = (b[last] - a32[last]).abs();
         assert!(end <= e32, "{name} at the end: {end} > e_32 = {e32}");
-        let e16 = 4.0 / 3.0 * max_diff(&a16[first..], &a32[first..]);
+        let bound = if name == "N@0" {
+            4.0 / 3.0 * max_diff(&a16[first..], &a32[first..])
+        } else {
+            4.0 / 3.0 * max_diff(&a8[first..], &a16[first..])
+        };
         let after = max_diff(&b[first..], &a32[first..]);
-        assert!(
-            after <= e16,
-            "{name} after the change: {after} > e_16 = {e16}"
-        );
+        eprintln!("{name}: end {end} (e_32 {e32}), after the change {after} (bound {bound})");
+        assert!(after <= bound, "{name} after the change: {after} > {bound}");
     }
 }
 

@@ -120,6 +120,22 @@ pub struct Cable {
     /// Kelvin-Voigt axial damping `c` [N s]: the tension gains `c d(eps)/dt` (0: none).
     #[serde(default)]
     pub axial_damping: f64,
+    /// Whether the cable can carry compression (`cable.compression`; docs/model.md
+    /// section 14).
+    #[serde(default)]
+    pub compression: Compression,
+}
+
+/// What the cable does where its total tension would be negative (`cable.compression`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Compression {
+    /// A wire rope: an element whose tension `H + k eps + c eps'` would be negative
+    /// carries none (the default with the non-linear strain).
+    Slack,
+    /// The elastic law carries compression (the paper's; the default with the linear
+    /// strain).
+    #[default]
+    Elastic,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -492,6 +508,10 @@ pub struct Output {
     pub probes: Vec<Probe>,
     /// Interval between the snapshots of the whole cable in `shape.csv` [s].
     pub shape_interval: f64,
+    /// `summary.json`'s `tension_statistics` cover `t >= statistics_from` [s] (default 0),
+    /// so that a start or a ramp can be left out.
+    #[serde(default)]
+    pub statistics_from: f64,
 }
 
 /// A complete, validated case.

@@ -40,6 +40,7 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("axial_stiffness"),
             leaf("diameter"),
             leaf("axial_damping"),
+            leaf("compression"),
         ],
     ),
     table(
@@ -117,7 +118,12 @@ pub(crate) const ROOT: &[Key] = &[
     ),
     table(
         "output",
-        &[leaf("interval"), leaf("probes"), leaf("shape_interval")],
+        &[
+            leaf("interval"),
+            leaf("probes"),
+            leaf("shape_interval"),
+            leaf("statistics_from"),
+        ],
     ),
 ];
 

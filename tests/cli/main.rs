@@ -3,9 +3,11 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod check;
 mod compare;
 mod input;
 mod long_runs;
 mod ocean_cases;
 mod ocean_outputs;
 mod run;
+mod sweep;

@@ -9,5 +9,6 @@ mod dynamics;
 mod frequencies;
 mod jacobian;
 mod mesh;
+mod slack;
 mod static_init;
 mod vessel;

@@ -36,6 +36,7 @@ pub fn paper_case() -> Case {
             axial_stiffness: EA,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: EndCondition::Fixed,
@@ -74,6 +75,7 @@ pub fn paper_case() -> Case {
         output: Output {
             interval: 1e-3,
             shape_interval: 1e-3,
+            statistics_from: 0.0,
             probes: vec![Probe {
                 label: "0.5".into(),
                 xi: 0.5,
@@ -217,6 +219,7 @@ pub fn cable_case(
             axial_stiffness: ea,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -252,6 +255,7 @@ pub fn cable_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }
@@ -384,6 +388,7 @@ pub fn fluid_case(
             axial_stiffness: 1.0e4,
             diameter: Some(0.01),
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -426,6 +431,7 @@ pub fn fluid_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }

@@ -60,6 +60,8 @@ fn case(method: Method) -> Case {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,
             elements: 8,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,

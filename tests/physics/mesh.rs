@@ -157,7 +157,8 @@ fn a_checkpoint_at_a_mesh_change_resumes_and_shape_csv_stays_one_table() {
     tight.solver.atol_q = tighter(tight.solver.atol_q);
     tight.solver.atol_p = tighter(tight.solver.atol_p);
     let (_, tight) = run(d, "tight", &tight);
-    let part_case = payout(&[BISECTED[0], BISECTED[1], "solver.t_end=400"]);
+    // A run that ends at the first change leaves its final checkpoint there.
+    let part_case = payout(&[BISECTED[0], BISECTED[1], "solver.t_end=310"]);
     let part = d.join("part");
     let options = RunOptions {
         checkpoint_every: Some(310.0),
@@ -211,6 +212,6 @@ fn a_checkpoint_at_a_mesh_change_resumes_and_shape_csv_stays_one_table() {
         k += n + 1;
         snapshots += 1;
     }
-    // Every 40 s (t_end / 10 of the checkpoint's 400 s case) from 0 to 680 s, and 700 s.
-    assert_eq!(snapshots, 19);
+    // Every 31 s (t_end / 10 of the checkpoint's 310 s case) from 0 to 682 s, and 700 s.
+    assert_eq!(snapshots, 24);
 }

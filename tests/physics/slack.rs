@@ -88,6 +88,8 @@ fn jacobian_matches_finite_differences_on_both_sides_of_the_switch() {
                 dimension: Dimension::Three,
                 strain: Strain::Nonlinear,
                 elements: 6,
+                max_element_length: None,
+                min_element_length: None,
             };
             c.end.condition = end;
             c.cable.compression = Compression::Slack;
@@ -133,6 +135,8 @@ fn energy_is_conserved_through_slack_taut_cycles() {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,
             elements: 8,
+            max_element_length: None,
+            min_element_length: None,
         };
         c.end.condition = EndCondition::Free;
         c.cable.compression = Compression::Slack;
@@ -320,6 +324,8 @@ fn bilinear_oscillator_matches_the_tension_only_sdof() {
         dimension: Dimension::Two,
         strain: Strain::Nonlinear,
         elements: 8,
+        max_element_length: None,
+        min_element_length: None,
     };
     c.initial.u = Shape::Static;
     c.vessel = Vessel {

@@ -438,6 +438,9 @@ mod tests {
                 mesh_changes: Vec::new(),
                 stats: Default::default(),
                 wall_seconds: 0.0,
+                seabed: None,
+                tension_statistics: None,
+                warnings: Vec::new(),
                 columns: Default::default(),
                 case: None,
             };

@@ -23,6 +23,7 @@ mod reader;
 mod record;
 pub mod resolved;
 mod schema;
+mod seabed;
 pub mod tolerance;
 mod vessel;
 

@@ -144,11 +144,22 @@ fn motion(case: &Case) -> Table {
 
 fn model(m: &Discretisation) -> Table {
     let dimension = m.dimension.components().len() as i64;
-    table(vec![
+    let mut entries = vec![
         ("dimension", value(dimension)),
         ("strain", value(name_of(&STRAINS, m.strain))),
         ("elements", value(m.elements as i64)),
-    ])
+    ];
+    // The mesh limits only where set (docs/long-payouts.md).
+    let limits = [
+        ("max_element_length", m.max_element_length),
+        ("min_element_length", m.min_element_length),
+    ];
+    entries.extend(
+        limits
+            .into_iter()
+            .filter_map(|(k, x)| x.map(|x| (k, num(x)))),
+    );
+    table(entries)
 }
 
 fn shape(s: Shape) -> Item {

@@ -435,6 +435,7 @@ mod tests {
                 samples: 200,
                 elements: 4,
                 unknowns: 6,
+                mesh_changes: Vec::new(),
                 stats: Default::default(),
                 tension_statistics: None,
                 warnings: Vec::new(),

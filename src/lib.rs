@@ -27,6 +27,7 @@ pub mod config;
 pub mod converge;
 pub mod exit;
 pub mod figures;
+pub mod mesh;
 pub mod model;
 pub mod modes;
 pub mod output;

@@ -10,6 +10,7 @@
 use crate::case::CaseError;
 use crate::config::{Case, Method};
 use crate::exit::ExitStatus;
+use crate::mesh::{MeshSink, Meshes};
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
@@ -19,7 +20,7 @@ use crate::output::{
     Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
     PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
 };
-use crate::problem::FirstOrderSystem;
+use crate::problem::SecondOrderProblem;
 use crate::progress::{Progress, Snapshot};
 pub use crate::solver::hint::{describe, failure_hint};
 use crate::solver::rk45::{Rk45, StepState};
@@ -206,6 +207,10 @@ pub fn resume(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    // At a mesh change the run goes on from the next mesh: RK45's step state is the old
+    // mesh's, and the integrator starts afresh there.
+    let at_change = crate::mesh::Plan::of_case(&case)
+        .map_or(false, |plan| plan.changes().iter().any(|c| c.t == cp.t));
     if cp.finished && case.solver.t_end <= cp.t {
         // Nothing to do, and nothing is touched (not even the lock file).
         let summary_json = dir.join(SUMMARY_JSON);
@@ -227,7 +232,7 @@ pub fn resume(
         });
     }
     let mut integrator: Box<dyn Integrator> = match (&cp.rk45, case.solver.method) {
-        (Some(state), Method::Rk45) => Box::new(Rk45::resuming(state.clone())),
+        (Some(state), Method::Rk45) if !at_change => Box::new(Rk45::resuming(state.clone())),
         _ => integrator_for(case.solver.method),
     };
     execute(&case, integrator.as_mut(), Some(&dir), options, Some(cp))
@@ -334,6 +339,18 @@ impl Sink<'_, '_> {
     }
 }
 
+impl<'m> MeshSink<'m> for Sink<'_, 'm> {
+    fn use_model(&mut self, model: &'m CableModel) {
+        self.physics = model;
+        self.probes.set_physics(model);
+        self.shape.set_physics(model);
+        self.tension.use_model(model);
+        if let Some(m) = self.seabed.as_mut() {
+            m.use_model(model);
+        }
+    }
+}
+
 impl SampleSink for Sink<'_, '_> {
     fn sample(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
         if std::mem::take(&mut self.skip_first) {
@@ -402,17 +419,28 @@ fn execute(
     options: &RunOptions,
     from: Option<Checkpoint>,
 ) -> Result<RunReport, RunError> {
-    let model = CableModel::new(case).map_err(|e| RunError::Input(e.to_string()))?;
+    let meshes = Meshes::new(case).map_err(|e| RunError::Input(e.to_string()))?;
+    let first = match &from {
+        None => 0,
+        Some(cp) => meshes.segment_of(cp.t, &cp.y).ok_or_else(|| {
+            RunError::Input(format!(
+                "cannot resume: the checkpoint's state at t = {} s ({} entries) is on none of \
+                 this case's meshes",
+                cp.t,
+                cp.y.len()
+            ))
+        })?,
+    };
+    let model = meshes.model(first);
     let files = match out_dir {
-        Some(dir) => RunFiles::open(dir, &model, case, from.as_ref())?,
-        None => RunFiles::in_memory(&model, case),
+        Some(dir) => RunFiles::open(dir, model, case, from.as_ref())?,
+        None => RunFiles::in_memory(model, case),
     };
     let mut files = if options.keep { files.keep() } else { files };
     let (t0, y0) = match &from {
         None => (0.0, model.initial_state()),
         Some(cp) => (cp.t, cp.y.clone()),
     };
-    let mut sys = FirstOrderSystem::new(&model);
     let mut progress = match options.progress {
         ProgressMode::Off => None,
         mode => Some(Progress::new(
@@ -424,7 +452,15 @@ fn execute(
     };
     let wall_before = from.as_ref().map_or(0.0, |cp| cp.wall_seconds);
     let case_dir = options.case_dir.as_deref().unwrap_or(Path::new(""));
-    let mut summary = initial_summary(case, &files, sys.len(), t0, wall_before, case_dir);
+    let mut summary = initial_summary(
+        case,
+        &files,
+        2 * meshes.model(0).nq(),
+        t0,
+        wall_before,
+        case_dir,
+    );
+    summary.mesh_changes = meshes.plan().changes_until(t0);
     let mut state = State {
         t: t0,
         y: y0.clone(),
@@ -438,7 +474,7 @@ fn execute(
     let start = Instant::now();
     let checkpoint_path = files.path(CHECKPOINT_JSON);
     let mut sink = Sink {
-        physics: &model,
+        physics: model,
         probes: &mut files.probes,
         shape: &mut files.shape,
         progress: progress.as_mut(),
@@ -458,11 +494,13 @@ fn execute(
         skip_first: from.is_some(),
         interrupted: false,
         last_checkpoint: None,
-        tension: TensionObserver::new(&model),
-        seabed: SeabedMonitor::new(&model),
+        tension: TensionObserver::new(model),
+        seabed: SeabedMonitor::new(model),
     };
-    let result = integrator.integrate(
-        &mut sys,
+    let result = crate::mesh::integrate(
+        &meshes,
+        first,
+        integrator,
         t0,
         &y0,
         &case.solver,
@@ -485,7 +523,8 @@ fn execute(
         None => (t0, y0),
     };
     if let Some(p) = progress.as_mut() {
-        p.finish(snapshot(&model, t_last, &y_last));
+        let last_model = meshes.model_of_state(y_last.len()).unwrap_or(model);
+        p.finish(snapshot(last_model, t_last, &y_last));
     }
 
     summary.status = Status::Ok;
@@ -493,6 +532,7 @@ fn execute(
     summary.t_reached = t_last;
     summary.samples = files.probes.rows();
     summary.wall_seconds = wall_seconds;
+    summary.mesh_changes = meshes.plan().changes_until(t_last);
     (state.t, state.y) = (t_last, y_last);
     let mut failure = match (result, flushed) {
         (Ok(solution), Ok(())) => {
@@ -600,6 +640,7 @@ fn initial_summary(
         samples: files.probes.rows(),
         elements: case.model.elements,
         unknowns,
+        mesh_changes: Vec::new(),
         stats: Default::default(),
         tension_statistics: None,
         warnings: Vec::new(),
@@ -666,6 +707,8 @@ pub(crate) mod fixtures {
                 dimension: Dimension::One,
                 strain: Strain::Linear,
                 elements: 4,
+                max_element_length: None,
+                min_element_length: None,
             },
             initial: Initial {
                 rate: RateConvention::FixedX,
@@ -707,6 +750,7 @@ mod tests {
     use crate::output::lock::DirLock;
     use crate::output::ProbeTable;
     use crate::output::STATE_JSON;
+    use crate::problem::FirstOrderSystem;
     use crate::solver::{sample_times, FailureKind, Solution, SolveError, Stats};
 
     /// Semi-implicit Euler with 20 substeps per sample: just enough of an integrator to

@@ -46,6 +46,11 @@ pub struct SeabedMonitor<'m> {
 }
 
 impl<'m> SeabedMonitor<'m> {
+    /// From now on the states are `model`'s (a mesh change, docs/long-payouts.md).
+    pub fn use_model(&mut self, model: &'m CableModel) {
+        self.model = model;
+    }
+
     /// A monitor for `model` (`None` without a seabed).
     pub fn new(model: &'m CableModel) -> Option<Self> {
         model.seabed()?;

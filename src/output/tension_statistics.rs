@@ -72,6 +72,17 @@ pub struct TensionObserver<'m> {
 }
 
 impl<'m> TensionObserver<'m> {
+    /// From now on the states are `model`'s (a mesh change, docs/long-payouts.md): an
+    /// element slack on the old mesh is counted again from the change on the new one.
+    pub fn use_model(&mut self, model: &'m CableModel) {
+        self.model = model;
+        let t = self.previous.map(|(t, _)| t);
+        self.slack_since = vec![None; model.layout().elements()];
+        if let (Some(t), true) = (t, self.previous.is_some_and(|(_, s)| s)) {
+            self.slack_since.fill(Some(t));
+        }
+    }
+
     /// For `model`'s run, counting from `output.statistics_from`.
     pub fn new(model: &'m CableModel) -> Self {
         let case = model.case();

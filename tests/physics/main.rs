@@ -9,6 +9,7 @@ mod dynamics;
 mod frequencies;
 mod jacobian;
 mod landing;
+mod mesh;
 mod seabed;
 mod slack;
 mod static_init;

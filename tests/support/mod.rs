@@ -51,6 +51,8 @@ pub fn paper_case() -> Case {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,
             elements: 16,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,
@@ -233,6 +235,8 @@ pub fn cable_case(
             dimension,
             strain,
             elements,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,
@@ -405,6 +409,8 @@ pub fn fluid_case(
             dimension,
             strain,
             elements,
+            max_element_length: None,
+            min_element_length: None,
         },
         initial: Initial {
             rate: RateConvention::FixedX,

@@ -56,6 +56,7 @@ fn case(method: Method) -> Case {
         gravity,
         motion: Motion::ConstantSpeed { v0: 1.0 },
         min_length: 0.0,
+        compensation: None,
         model: Discretisation {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,

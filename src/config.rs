@@ -69,11 +69,58 @@ pub enum Tension {
 }
 
 /// Prescribed axial motion (docs/model.md section 5). `omega` is resolved to rad/s.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Motion {
     Fixed,
-    ConstantSpeed { v0: f64 },
-    Sinusoidal { v0: f64, v1: f64, omega: f64 },
+    ConstantSpeed {
+        v0: f64,
+    },
+    Sinusoidal {
+        v0: f64,
+        v1: f64,
+        omega: f64,
+    },
+    /// The winch's speed profile with smoothed corners (docs/model.md section 5.6):
+    /// accelerate to the cruise speed `v0` within `max_accel` and `max_jerk`, run,
+    /// decelerate to stop at `target_length` (if given), then hold.
+    Profile {
+        /// Cruise speed [m/s], pay-out > 0.
+        v0: f64,
+        /// Largest `|l''|` [m/s^2] (> 0).
+        max_accel: f64,
+        /// Largest `|l'''|` [m/s^3] (> 0): it makes `l''` continuous.
+        max_jerk: f64,
+        /// The length at which the winch stops [m] (none: it runs on).
+        target_length: Option<f64>,
+    },
+    /// `motion.file`: a table of lengths [m] at times [s] (speeds already integrated),
+    /// interpolated by a natural cubic spline (continuous `l`, `l'`, `l''`).
+    Table(LengthTable),
+}
+
+/// The samples of a `motion.law = "table"` file, as lengths.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct LengthTable {
+    /// The CSV file as the case names it.
+    pub file: String,
+    /// Sample times [s], strictly increasing, covering the run.
+    pub t: Vec<f64>,
+    /// Lengths [m] at those times.
+    pub l: Vec<f64>,
+}
+
+/// `[motion.compensation]`: active heave compensation on top of the nominal law,
+/// `l = l_nominal - g efficiency (D_x(t - lag) - D_x(-lag))` (docs/model.md section 5.7).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Compensation {
+    /// The fraction of the sheave's heave the drum follows, 0 to 1.
+    pub efficiency: f64,
+    /// The delay of the winch's response [s].
+    pub lag: f64,
+    /// The winch's largest drum speed [m/s] (nominal plus compensation).
+    pub max_speed: f64,
+    /// The winch's largest drum acceleration [m/s^2] (nominal plus compensation).
+    pub max_accel: f64,
 }
 
 /// An initial displacement shape in terms of `s = x / l0` (docs/model.md section 10.1).
@@ -498,6 +545,9 @@ pub struct Case {
     pub motion: Motion,
     /// Runs whose length would fall below this [m] are refused (default 0).
     pub min_length: f64,
+    /// Heave compensation of the winch (none: the nominal law alone).
+    #[serde(default)]
+    pub compensation: Option<Compensation>,
     pub model: Discretisation,
     pub initial: Initial,
     pub fluid: Option<Fluid>,
@@ -530,13 +580,36 @@ pub struct Vessel {
     /// A recorded motion (`vessel.file`), added to the sinusoids.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<VesselRecord>,
+    /// The sheave's motion in the waves (`[sea]` through `vessel.rao`), added to both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waves: Option<WaveMotion>,
+    /// `vessel.ramp` [s]: every motion above is faded in over this time by a C2 ramp
+    /// (0: none).
+    #[serde(default)]
+    pub ramp: f64,
 }
 
 impl Vessel {
     /// Does the sheave move at all?
     pub fn moves(&self) -> bool {
-        !(self.x.is_empty() && self.y.is_empty() && self.z.is_empty()) || self.record.is_some()
+        !(self.x.is_empty() && self.y.is_empty() && self.z.is_empty())
+            || self.record.is_some()
+            || self.waves.is_some()
     }
+}
+
+/// The sheave's displacement caused by the waves: per drumline axis (x down, y, z) a sum
+/// of sinusoids, each a wave component through the vessel's RAOs and the lever arm of
+/// the sheave (docs/model.md section 5.5).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct WaveMotion {
+    /// Per axis, the sinusoids (`phase` in rad, as `vessel.x`).
+    pub components: [Vec<Sinusoid>; 3],
+    /// A random sea (many components: its statistics, not the sum of the amplitudes,
+    /// measure its size), or regular waves only.
+    pub random: bool,
+    /// One line for `drumline check`: the sea and the motion it causes.
+    pub description: String,
 }
 
 /// A recorded displacement of the sheave: samples at strictly increasing times covering

@@ -681,6 +681,7 @@ pub(crate) mod fixtures {
             tension: Tension::Constant { value: 100.0 },
             gravity: 9.81,
             motion: Motion::Fixed,
+            compensation: None,
             min_length: 0.0,
             model: Discretisation {
                 dimension: Dimension::One,

@@ -85,7 +85,6 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         cable.length,
     );
     let big_omega = limits::first_transverse_frequency(hbar, cable.mass_per_length, cable.length);
-    let motion = motion(&motion_s, big_omega)?;
     let min_length =
         number(&motion_s, "min_length", Range::non_negative(LENGTH.hi, "m"))?.unwrap_or(0.0);
     if min_length >= cable.length {
@@ -125,14 +124,17 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         solver.max_order = DAMPED_MAX_ORDER;
     }
     let output = output(&root.section("output")?, solver.t_end)?;
+    let motion = motion(&motion_s, big_omega, cable.length, solver.t_end, base)?;
+    let compensation = super::winch::compensation(&motion_s.section("compensation")?)?;
     let vessel = super::vessel::vessel(
         &root.section("vessel")?,
+        &root.section("sea")?,
         model.dimension,
         solver.t_end,
         base,
     )?;
 
-    limits::check_length(cable.length, motion, min_length, solver.t_end)?;
+    limits::check_length(cable.length, &motion, min_length, solver.t_end)?;
 
     let mut case = Case {
         title,
@@ -142,6 +144,7 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         gravity,
         motion,
         min_length,
+        compensation,
         model,
         initial,
         fluid,
@@ -149,6 +152,9 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         solver,
         output,
     };
+    if let Some(c) = &case.compensation {
+        check_compensation(&case, c)?;
+    }
     resolve_tolerances(&mut case);
     case.solver
         .check()
@@ -346,23 +352,82 @@ fn check_submerged(cable: &Cable, end: &End, fluid: Option<&Fluid>) -> Result<()
     Ok(())
 }
 
+/// Compensation needs a heaving sheave, and room in the winch's speed and acceleration
+/// beyond the nominal law's.
+fn check_compensation(case: &Case, c: &Compensation) -> Result<(), CaseError> {
+    use crate::model::motion::{compensation_gain, AxialMotion};
+    use crate::model::vessel::VesselMotion;
+    let vessel = VesselMotion::new(&case.vessel).sampled(case.solver.t_end);
+    if vessel.extremes().0[0] == 0.0 {
+        return Err(CaseError::new(
+            "motion.compensation",
+            "the sheave does not heave (no vessel motion along x): there is nothing to compensate",
+        ));
+    }
+    let nominal = AxialMotion::new(case.cable.length, case.motion.clone());
+    let g = compensation_gain(&nominal, c, &vessel, case.solver.t_end);
+    for (name, limit, used, unit) in [
+        ("max_speed", c.max_speed, g.nominal.0, "m/s"),
+        ("max_accel", c.max_accel, g.nominal.1, "m/s^2"),
+    ] {
+        if used >= limit {
+            return Err(CaseError::new(
+                &format!("motion.compensation.{name}"),
+                format!(
+                    "{} {unit} leaves no room for compensation: the nominal law alone reaches                      {} {unit}",
+                    short(limit),
+                    short(used)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 #[derive(Clone, Copy)]
 enum Law {
     Fixed,
     ConstantSpeed,
     Sinusoidal,
+    Profile,
+    Table,
 }
 
-fn motion(s: &Section, big_omega: f64) -> Result<Motion, CaseError> {
+/// `[motion]` `s` for a cable of initial length `l0` over `[0, t_end]`; a table file is
+/// relative to `base`.
+fn motion(
+    s: &Section,
+    big_omega: f64,
+    l0: f64,
+    t_end: f64,
+    base: &Path,
+) -> Result<Motion, CaseError> {
     let law = s.choice(
         "law",
         &[
             ("fixed", Law::Fixed),
             ("constant-speed", Law::ConstantSpeed),
             ("sinusoidal", Law::Sinusoidal),
+            ("profile", Law::Profile),
+            ("table", Law::Table),
         ],
         Some(Law::Fixed),
     )?;
+    let law_keys = [
+        ("max_accel", "profile"),
+        ("max_jerk", "profile"),
+        ("target_length", "profile"),
+        ("file", "table"),
+    ];
+    for (key, owner) in law_keys {
+        let mine = matches!(
+            (law, owner),
+            (Law::Profile, "profile") | (Law::Table, "table")
+        );
+        if !mine {
+            s.forbid(key, &format!("only used with motion.law = \"{owner}\""))?;
+        }
+    }
     let no_frequency = |law: &str| {
         format!("the motion law \"{law}\" has no frequency; use motion.law = \"sinusoidal\"")
     };
@@ -405,6 +470,21 @@ fn motion(s: &Section, big_omega: f64) -> Result<Motion, CaseError> {
                 )),
             };
             Ok(Motion::Sinusoidal { v0, v1, omega })
+        }
+        Law::Profile => {
+            for k in ["v1", "omega", "omega_ratio"] {
+                s.forbid(k, &no_frequency("profile"))?;
+            }
+            super::winch::profile(s, l0)
+        }
+        Law::Table => {
+            for k in ["v0", "v1", "omega", "omega_ratio"] {
+                s.forbid(
+                    k,
+                    "the motion law \"table\" takes the length from motion.file",
+                )?;
+            }
+            super::winch::table(s, base, l0, t_end)
         }
     }
 }

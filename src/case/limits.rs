@@ -71,11 +71,11 @@ pub(crate) const MAX_PERIODS: f64 = 1.0e5;
 /// Refuse a run whose length reaches `min_length` (0 by default) at or before `t_end`.
 pub(crate) fn check_length(
     l0: f64,
-    motion: Motion,
+    motion: &Motion,
     min_length: f64,
     t_end: f64,
 ) -> Result<(), CaseError> {
-    if let Motion::Sinusoidal { omega, .. } = motion {
+    if let Motion::Sinusoidal { omega, .. } = *motion {
         let periods = t_end * omega / (2.0 * std::f64::consts::PI);
         if periods > MAX_PERIODS {
             return Err(CaseError::new(
@@ -90,7 +90,7 @@ pub(crate) fn check_length(
             ));
         }
     }
-    let axial = AxialMotion::new(l0, motion);
+    let axial = AxialMotion::new(l0, motion.clone());
     match axial.first_time_at_or_below(min_length, t_end) {
         None => Ok(()),
         Some(t) => Err(CaseError::new(

@@ -14,15 +14,19 @@
 //! (where a key is written).
 
 mod build;
+mod csv;
 mod limits;
 mod location;
 mod overrides;
 mod ranges;
+mod rao;
 mod reader;
 mod record;
 mod schema;
+mod sea;
 pub mod tolerance;
 mod vessel;
+mod winch;
 
 use crate::config::Case;
 use std::path::Path;

@@ -150,6 +150,76 @@ impl<'a> Section<'a> {
     }
 }
 
+/// One table of an array of tables (`[[a.b]]` or `[{ ... }, ...]`): its key `a.b[i]`,
+/// a getter and the names it holds.
+pub(crate) struct Entry {
+    pub key: String,
+    pub table: toml_edit::InlineTable,
+}
+
+impl Entry {
+    /// Refuse the first name outside `known` (`what` lists them), else the numbers: one
+    /// per field of `fields` (`name`, `default`: `None` for required), in that order.
+    pub fn numbers(
+        &self,
+        known: &[&str],
+        what: &str,
+        fields: &[(&str, Option<f64>)],
+    ) -> Result<Vec<f64>, CaseError> {
+        if let Some((bad, _)) = self.table.iter().find(|(k, _)| !known.contains(k)) {
+            return Err(CaseError::new(
+                &format!("{}.{bad}", self.key),
+                format!("unknown key: {what}"),
+            ));
+        }
+        fields
+            .iter()
+            .map(|&(name, default)| {
+                let k = format!("{}.{name}", self.key);
+                match self.table.get(name) {
+                    Some(v) => value_number(&k, v),
+                    None => default.ok_or_else(|| CaseError::new(&k, "missing")),
+                }
+            })
+            .collect()
+    }
+}
+
+/// The tables of an array of tables at `key` (`expected` describes one for the refusal).
+pub(crate) fn entries(key: &str, item: &Item, expected: &str) -> Result<Vec<Entry>, CaseError> {
+    if let Some(tables) = item.as_array_of_tables() {
+        return Ok(tables
+            .iter()
+            .enumerate()
+            .map(|(i, t)| Entry {
+                key: format!("{key}[{i}]"),
+                table: t.clone().into_inline_table(),
+            })
+            .collect());
+    }
+    let Some(array) = item.as_array() else {
+        return Err(wrong_type(
+            key,
+            &format!("an array of {expected} tables"),
+            item,
+        ));
+    };
+    array
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let k = format!("{key}[{i}]");
+            match v.as_inline_table() {
+                Some(t) => Ok(Entry {
+                    key: k,
+                    table: t.clone(),
+                }),
+                None => Err(wrong_value_type(&k, &format!("a table {expected}"), v)),
+            }
+        })
+        .collect()
+}
+
 /// An integer or a float, as `f64`.
 pub(crate) fn item_number(key: &str, item: &Item) -> Result<f64, CaseError> {
     match item.as_value() {

@@ -63,6 +63,19 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("omega"),
             leaf("omega_ratio"),
             leaf("min_length"),
+            leaf("max_accel"),
+            leaf("max_jerk"),
+            leaf("target_length"),
+            leaf("file"),
+            table(
+                "compensation",
+                &[
+                    leaf("efficiency"),
+                    leaf("lag"),
+                    leaf("max_speed"),
+                    leaf("max_accel"),
+                ],
+            ),
         ],
     ),
     table(
@@ -91,7 +104,34 @@ pub(crate) const ROOT: &[Key] = &[
             leaf("buoyancy"),
         ],
     ),
-    table("vessel", &[leaf("x"), leaf("y"), leaf("z"), leaf("file")]),
+    table(
+        "vessel",
+        &[
+            leaf("x"),
+            leaf("y"),
+            leaf("z"),
+            leaf("file"),
+            leaf("rao"),
+            leaf("sheave"),
+            leaf("heading"),
+            leaf("ramp"),
+        ],
+    ),
+    table(
+        "sea",
+        &[
+            leaf("spectrum"),
+            leaf("gamma"),
+            leaf("hs"),
+            leaf("tp"),
+            leaf("heading"),
+            leaf("seed"),
+            leaf("components"),
+            leaf("min_period"),
+            leaf("max_period"),
+            leaf("waves"),
+        ],
+    ),
     table(
         "solver",
         &[

@@ -67,11 +67,11 @@ struct LengthRange {
     max_speed: f64,
 }
 
-fn length_range(l0: f64, motion: Motion, t_end: f64) -> LengthRange {
-    let axial = AxialMotion::new(l0, motion);
+fn length_range(l0: f64, motion: &Motion, t_end: f64) -> LengthRange {
+    let axial = AxialMotion::new(l0, motion.clone());
     let samples = match motion {
         Motion::Fixed | Motion::ConstantSpeed { .. } => 1,
-        Motion::Sinusoidal { .. } => LENGTH_SAMPLES,
+        Motion::Sinusoidal { .. } | Motion::Profile { .. } | Motion::Table(_) => LENGTH_SAMPLES,
     };
     let mut r = LengthRange {
         min: f64::INFINITY,
@@ -84,8 +84,10 @@ fn length_range(l0: f64, motion: Motion, t_end: f64) -> LengthRange {
         r.max = r.max.max(s.l);
         r.max_speed = r.max_speed.max(s.dl.abs());
     }
-    if let Motion::Sinusoidal { v0, v1, .. } = motion {
-        r.max_speed = r.max_speed.max(v0.abs() + v1.abs());
+    match *motion {
+        Motion::Sinusoidal { v0, v1, .. } => r.max_speed = r.max_speed.max(v0.abs() + v1.abs()),
+        Motion::Profile { v0, .. } => r.max_speed = r.max_speed.max(v0.abs()),
+        _ => {}
     }
     r
 }
@@ -162,7 +164,7 @@ fn axial_amplitude(shape: &Shape, l0: f64) -> f64 {
 
 /// Derive the tolerance scales of `case`.
 pub fn derive(case: &Case) -> DerivedTolerances {
-    let lengths = length_range(case.cable.length, case.motion, case.solver.t_end);
+    let lengths = length_range(case.cable.length, &case.motion, case.solver.t_end);
     let l = lengths.max;
     let rho = case.cable.mass_per_length;
     let (h_end, w) = end_tension(case);

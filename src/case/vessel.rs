@@ -1,14 +1,15 @@
 //! The `[vessel]` section: the prescribed displacement of the sheave, per component a sum
 //! of sinusoids `vessel.x = [{ amplitude = 2.0, period = 8.0, phase = 0.0 }, ...]`
-//! (docs/model.md section 5.4), and `vessel.file`, a recorded motion (src/case/record.rs)
-//! added to them.
+//! (docs/model.md section 5.4), `vessel.file`, a recorded motion (src/case/record.rs),
+//! and the motion in the waves of `[sea]` (src/case/sea.rs), all added, and faded in over
+//! `vessel.ramp` [s] (default: two peak periods of a sea, else 0).
 
 use super::ranges::{check, Range};
-use super::reader::{value_number, wrong_type, wrong_value_type, Section};
+use super::reader::{entries, Section};
 use super::CaseError;
 use crate::config::{Dimension, Sinusoid, Vessel};
 use std::path::Path;
-use toml_edit::{Item, Value};
+use toml_edit::Item;
 
 /// A heave beyond a kilometre is no ship's.
 const AMPLITUDE: Range = super::record::DISPLACEMENT;
@@ -16,10 +17,14 @@ const PERIOD: Range = Range::positive(1e9, "s");
 const PHASE: Range = Range::magnitude(1e6, "rad");
 const KEYS: [&str; 3] = ["amplitude", "period", "phase"];
 
-/// The `[vessel]` section of a run of `dimension` from 0 to `t_end`, with a record file
-/// relative to `base` (the case file's directory).
+/// The ramp's range: up to a day.
+const RAMP: Range = Range::non_negative(86_400.0, "s");
+
+/// The `[vessel]` section, with the `[sea]` section `sea`, of a run of `dimension` from 0
+/// to `t_end`, with files relative to `base` (the case file's directory).
 pub(crate) fn vessel(
     s: &Section,
+    sea: &Section,
     dimension: Dimension,
     t_end: f64,
     base: &Path,
@@ -54,74 +59,38 @@ pub(crate) fn vessel(
         )?),
         None => None,
     };
+    let waves = super::sea::waves(sea, s, dimension, base)?;
+    let default_ramp = waves.as_ref().map_or(0.0, |w| w.1);
+    let ramp = match s.number("ramp")? {
+        Some(r) => check(&s.key("ramp"), r, RAMP)?,
+        None => default_ramp,
+    };
     let [x, y, z] = out;
-    Ok(Vessel { x, y, z, record })
+    Ok(Vessel {
+        x,
+        y,
+        z,
+        record,
+        waves: waves.map(|w| w.0),
+        ramp,
+    })
 }
 
 /// An array of `{ amplitude, period, phase }` tables (inline or `[[vessel.x]]`).
 fn sinusoids(key: &str, item: &Item) -> Result<Vec<Sinusoid>, CaseError> {
-    if let Some(tables) = item.as_array_of_tables() {
-        return tables
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                sinusoid(
-                    &format!("{key}[{i}]"),
-                    &|k| t.get(k)?.as_value().cloned(),
-                    t.iter().map(|(k, _)| k.to_string()).collect(),
-                )
-            })
-            .collect();
-    }
-    let Some(array) = item.as_array() else {
-        return Err(wrong_type(
-            key,
-            "an array of { amplitude, period, phase } tables",
-            item,
-        ));
-    };
-    array
+    entries(key, item, "{ amplitude, period, phase }")?
         .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let k = format!("{key}[{i}]");
-            let Some(t) = v.as_inline_table() else {
-                return Err(wrong_value_type(
-                    &k,
-                    "a table { amplitude, period, phase }",
-                    v,
-                ));
-            };
-            sinusoid(
-                &k,
-                &|name| t.get(name).cloned(),
-                t.iter().map(|(k, _)| k.to_string()).collect(),
-            )
+        .map(|e| {
+            let v = e.numbers(
+                &KEYS,
+                "a vessel sinusoid has amplitude [m], period [s] and phase [rad]",
+                &[("amplitude", None), ("period", None), ("phase", Some(0.0))],
+            )?;
+            Ok(Sinusoid {
+                amplitude: check(&format!("{}.amplitude", e.key), v[0], AMPLITUDE)?,
+                period: check(&format!("{}.period", e.key), v[1], PERIOD)?,
+                phase: check(&format!("{}.phase", e.key), v[2], PHASE)?,
+            })
         })
         .collect()
-}
-
-fn sinusoid(
-    key: &str,
-    get: &dyn Fn(&str) -> Option<Value>,
-    names: Vec<String>,
-) -> Result<Sinusoid, CaseError> {
-    if let Some(bad) = names.iter().find(|n| !KEYS.contains(&n.as_str())) {
-        return Err(CaseError::new(
-            &format!("{key}.{bad}"),
-            "unknown key: a vessel sinusoid has amplitude [m], period [s] and phase [rad]",
-        ));
-    }
-    let field = |name: &str, range: Range, default: Option<f64>| -> Result<f64, CaseError> {
-        let k = format!("{key}.{name}");
-        match get(name) {
-            Some(v) => check(&k, value_number(&k, &v)?, range),
-            None => default.ok_or_else(|| CaseError::new(&k, "missing")),
-        }
-    };
-    Ok(Sinusoid {
-        amplitude: field("amplitude", AMPLITUDE, None)?,
-        period: field("period", PERIOD, None)?,
-        phase: field("phase", PHASE, Some(0.0))?,
-    })
 }

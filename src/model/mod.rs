@@ -16,7 +16,13 @@ pub mod initial;
 pub mod layout;
 pub mod motion;
 pub mod prestress;
+pub mod profile;
+pub mod ramp;
+pub mod rao;
+pub mod sampled;
+pub mod spectrum;
 pub mod spline;
+pub mod splitmix;
 mod tension;
 pub mod vessel;
 
@@ -80,12 +86,13 @@ impl CableModel {
                 ))
             }
         };
+        let vessel = VesselMotion::new(&case.vessel).sampled(case.solver.t_end);
         let mut model = Self {
             layout,
             prestress: Prestress::new(case, &elements),
             elements,
-            motion: AxialMotion::new(case.cable.length, case.motion),
-            vessel: VesselMotion::new(&case.vessel),
+            motion: AxialMotion::for_case(case, &vessel),
+            vessel,
             rho: case.cable.mass_per_length,
             end_mass: case.end.mass,
             axial_damping: case.cable.axial_damping,

@@ -1,20 +1,125 @@
-//! Prescribed axial motion `l(t)` (docs/model.md section 5).
+//! Prescribed axial motion `l(t)` (docs/model.md section 5): the winch's nominal law
+//! (fixed, constant speed, sinusoidal, a speed profile, a table) and, on top of it, the
+//! heave compensation `- g e (D_x(t - lag) - D_x(-lag))` (section 5.7).
 
-use crate::config::Motion;
+use super::profile::Profile;
+use super::spline::NaturalSpline;
+use super::vessel::VesselMotion;
+use crate::config::{Case, Compensation, Motion};
 
 /// `l`, `l'`, `l''` at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AxialState {
+    /// `l` [m].
     pub l: f64,
+    /// `l'` [m/s].
     pub dl: f64,
+    /// `l''` [m/s^2].
     pub ddl: f64,
 }
 
 /// The length history of one run.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct AxialMotion {
+    /// The initial length [m].
     pub l0: f64,
+    /// The nominal law.
     pub law: Motion,
+    /// The profile or the table of the law, prepared once.
+    prepared: Prepared,
+    /// The heave compensation on top of the law.
+    compensation: Option<Compensator>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Prepared {
+    None,
+    Profile(Profile),
+    Table(NaturalSpline),
+}
+
+/// The drum's response to the sheave's heave.
+#[derive(Debug, Clone, PartialEq)]
+struct Compensator {
+    /// `g e`: the efficiency times the limits' gain.
+    gain: f64,
+    lag: f64,
+    /// `D_x(-lag)`, taken off so that `l(0) = l0`.
+    offset: f64,
+    vessel: VesselMotion,
+}
+
+/// What the winch's limits leave of the compensation (docs/model.md section 5.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CompensationGain {
+    /// `g` in `[0, 1]`: the compensation is `g e D_x`.
+    pub gain: f64,
+    /// The largest `|l'|`, `|l''|` of the nominal law over the run.
+    pub nominal: (f64, f64),
+    /// The largest `e |D_x'|`, `e |D_x''|` over the run (the full compensation's demand).
+    pub demand: (f64, f64),
+}
+
+/// The relative amount by which a sinusoid's peak can exceed the largest of samples
+/// `T / 32` apart: `1 - cos(pi / 32) < (pi / 32)^2 / 2 = 0.0048`.
+const BETWEEN_SAMPLES: f64 = 1.0048;
+/// The most samples of a run's motion when its largest speed is sought.
+const MAX_SAMPLES: f64 = 2e6;
+
+/// The largest `|l'|` and `|l''|` of `f` sampled every `dt` over `[0, t_end]` (raised by
+/// [`BETWEEN_SAMPLES`] for the peaks between samples).
+fn largest_rates(f: &dyn Fn(f64) -> (f64, f64), t_end: f64, dt: f64) -> (f64, f64) {
+    let n = (t_end / dt).ceil().clamp(1.0, MAX_SAMPLES) as usize;
+    let (mut v, mut a) = (0.0_f64, 0.0_f64);
+    for k in 0..=n {
+        let (dv, da) = f(t_end * k as f64 / n as f64);
+        v = v.max(dv.abs());
+        a = a.max(da.abs());
+    }
+    (v * BETWEEN_SAMPLES, a * BETWEEN_SAMPLES)
+}
+
+/// The gain `g = min(1, (max_speed - |l'_nom|) / (e |D_x'|), (max_accel - |l''_nom|) /
+/// (e |D_x''|))`: the compensation scaled once for the whole run so that the drum never
+/// exceeds its limits (a uniform gain keeps `l` C2; a clipped demand would not).
+pub fn compensation_gain(
+    nominal: &AxialMotion,
+    c: &Compensation,
+    vessel: &VesselMotion,
+    t_end: f64,
+) -> CompensationGain {
+    let dt = vessel.shortest_period().min(t_end) / 32.0;
+    let nominal_rates = largest_rates(
+        &|t| {
+            let s = nominal.at(t);
+            (s.dl, s.ddl)
+        },
+        t_end,
+        dt,
+    );
+    let heave = largest_rates(
+        &|t| {
+            let s = vessel.at(t - c.lag);
+            (c.efficiency * s.dd.x, c.efficiency * s.ddd.x)
+        },
+        t_end,
+        dt,
+    );
+    let ratio = |room: f64, demand: f64| {
+        if demand > 0.0 {
+            (room / demand).max(0.0)
+        } else {
+            1.0
+        }
+    };
+    let gain = 1f64
+        .min(ratio(c.max_speed - nominal_rates.0, heave.0))
+        .min(ratio(c.max_accel - nominal_rates.1, heave.1));
+    CompensationGain {
+        gain,
+        nominal: nominal_rates,
+        demand: heave,
+    }
 }
 
 /// `(1 - cos x) / x = sin(x/2) sinc(x/2)`, without the cancellation of `1 - cos x` nor the
@@ -31,11 +136,72 @@ fn one_minus_cos_over(x: f64) -> f64 {
 }
 
 impl AxialMotion {
+    /// The nominal law `law` from the length `l0`.
     pub fn new(l0: f64, law: Motion) -> Self {
-        Self { l0, law }
+        let prepared = match &law {
+            Motion::Profile {
+                v0,
+                max_accel,
+                max_jerk,
+                target_length,
+            } => Prepared::Profile(Profile::new(l0, *v0, *max_accel, *max_jerk, *target_length)),
+            Motion::Table(table) => Prepared::Table(NaturalSpline::new(&table.t, &table.l)),
+            _ => Prepared::None,
+        };
+        Self {
+            l0,
+            law,
+            prepared,
+            compensation: None,
+        }
     }
 
+    /// The motion of `case`: its law and, if any, the heave compensation of the sheave's
+    /// motion `vessel`.
+    pub fn for_case(case: &Case, vessel: &VesselMotion) -> Self {
+        let nominal = Self::new(case.cable.length, case.motion.clone());
+        match &case.compensation {
+            None => nominal,
+            Some(c) => {
+                let g = compensation_gain(&nominal, c, vessel, case.solver.t_end);
+                Self {
+                    compensation: Some(Compensator {
+                        gain: g.gain * c.efficiency,
+                        lag: c.lag,
+                        offset: vessel.at(-c.lag).d.x,
+                        vessel: vessel.clone(),
+                    }),
+                    ..nominal
+                }
+            }
+        }
+    }
+
+    /// `l`, `l'`, `l''` at `t`.
     pub fn at(&self, t: f64) -> AxialState {
+        let mut s = self.nominal(t);
+        if let Some(c) = &self.compensation {
+            let d = c.vessel.at(t - c.lag);
+            s.l -= c.gain * (d.d.x - c.offset);
+            s.dl -= c.gain * d.dd.x;
+            s.ddl -= c.gain * d.ddd.x;
+        }
+        s
+    }
+
+    /// The nominal law at `t`.
+    fn nominal(&self, t: f64) -> AxialState {
+        match &self.prepared {
+            Prepared::Profile(p) => {
+                let (l, dl, ddl) = p.at(t);
+                return AxialState { l, dl, ddl };
+            }
+            Prepared::Table(spline) => {
+                let (l, dl, ddl) = spline.at(t);
+                return AxialState { l, dl, ddl };
+            }
+            Prepared::None => {}
+        }
         match self.law {
             Motion::Fixed => AxialState {
                 l: self.l0,
@@ -55,6 +221,7 @@ impl AxialMotion {
                     ddl: omega * v1 * c,
                 }
             }
+            Motion::Profile { .. } | Motion::Table(_) => unreachable!("prepared in new"),
         }
     }
 
@@ -70,6 +237,28 @@ impl AxialMotion {
         }
         match self.law {
             Motion::Fixed => None,
+            Motion::Profile { v0, .. } => {
+                // Monotone: below l_min at the end, or never.
+                if v0 >= 0.0 || self.at(t_end).l > l_min {
+                    return None;
+                }
+                Some(self.bisect(l_min, 0.0, t_end))
+            }
+            Motion::Table(ref table) => {
+                // Eight samples per interval of the table: the spline's dips between its
+                // samples are resolved, the first crossing refined by bisection.
+                let mut prev = 0.0;
+                for w in table.t.windows(2) {
+                    for j in 1..=8 {
+                        let t = (w[0] + (w[1] - w[0]) * j as f64 / 8.0).clamp(0.0, t_end);
+                        if t > prev && self.at(t).l <= l_min {
+                            return Some(self.bisect(l_min, prev, t));
+                        }
+                        prev = prev.max(t);
+                    }
+                }
+                None
+            }
             Motion::ConstantSpeed { v0 } => {
                 if v0 >= 0.0 {
                     return None;

@@ -58,6 +58,19 @@ impl NaturalSpline {
         (max_abs(&self.y), max_abs(&self.m))
     }
 
+    /// The second derivatives `m_k` at the knots.
+    pub fn curvatures(&self) -> &[f64] {
+        &self.m
+    }
+
+    /// The shortest interval between samples [s].
+    pub fn shortest_interval(&self) -> f64 {
+        self.t
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// `(S, S', S'')` at `t`.
     pub fn at(&self, t: f64) -> (f64, f64, f64) {
         if t.is_nan() {

@@ -15,6 +15,8 @@ pub const AXES: [&str; 3] = ["x", "y", "z"];
 pub const DRUM: &str = "0";
 /// The label of the lower end in body columns (`x@end`).
 pub const END: &str = "end";
+/// The label of the sheave in its displacement columns (`x@sheave`).
+pub const SHEAVE: &str = "sheave";
 
 /// A point along the cable: a probe (its label as written, its `x/l`).
 #[derive(Debug, Clone, PartialEq)]
@@ -67,6 +69,9 @@ pub enum Channel {
     EndPosition { axis: usize },
     /// `speed@end`: the speed of the lower end [m/s].
     EndSpeed,
+    /// `x@sheave`, `y@sheave`, `z@sheave`: the sheave's earth-fixed displacement from its
+    /// mean position [m] (written when the sheave moves).
+    SheavePosition { axis: usize },
     /// A column this version does not know (kept when reading).
     Other(String),
 }
@@ -83,6 +88,7 @@ impl Channel {
             Channel::Tension { at } => format!("N@{}", at.label),
             Channel::EndPosition { axis } => format!("{}@{END}", AXES[*axis]),
             Channel::EndSpeed => format!("speed@{END}"),
+            Channel::SheavePosition { axis } => format!("{}@{SHEAVE}", AXES[*axis]),
             Channel::Other(name) => name.clone(),
         }
     }
@@ -106,6 +112,11 @@ impl Channel {
                 return Channel::EndSpeed;
             }
         }
+        if label == SHEAVE {
+            if let Some(axis) = AXES.iter().position(|a| *a == quantity) {
+                return Channel::SheavePosition { axis };
+            }
+        }
         let at = Point::from_label(label);
         if let Some(component) = COMPONENTS.iter().position(|c| *c == quantity) {
             return Channel::Displacement { component, at };
@@ -120,7 +131,10 @@ impl Channel {
     pub fn unit(&self) -> &'static str {
         match self {
             Channel::Time => "s",
-            Channel::Length | Channel::Displacement { .. } | Channel::EndPosition { .. } => "m",
+            Channel::Length
+            | Channel::Displacement { .. }
+            | Channel::EndPosition { .. }
+            | Channel::SheavePosition { .. } => "m",
             Channel::Energy => "J",
             Channel::Tension { .. } => "N",
             Channel::EndSpeed => "m/s",
@@ -135,8 +149,9 @@ impl Channel {
 
 /// The columns of `probes.csv` for a case's probes, in file order: `t, l, energy`, the
 /// displacement triple of every probe (the original columns, unchanged), then the
-/// tension at the drum and at every probe, then the lower end's position and speed.
-pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
+/// tension at the drum and at every probe, then the lower end's position and speed, then,
+/// when the `sheave` moves, its displacement.
+pub fn probe_columns(probes: &[Probe], sheave: bool) -> Vec<Channel> {
     let mut cols = vec![Channel::Time, Channel::Length, Channel::Energy];
     for p in probes {
         for component in 0..3 {
@@ -154,6 +169,9 @@ pub fn probe_columns(probes: &[Probe]) -> Vec<Channel> {
         cols.push(Channel::EndPosition { axis });
     }
     cols.push(Channel::EndSpeed);
+    if sheave {
+        cols.extend((0..3).map(|axis| Channel::SheavePosition { axis }));
+    }
     cols
 }
 
@@ -200,13 +218,14 @@ mod tests {
             label: l.into(),
             xi,
         });
-        let cols = probe_columns(&probes);
+        let cols = probe_columns(&probes, true);
         let names: Vec<String> = cols.iter().map(Channel::name).collect();
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,x@sheave,y@sheave,z@sheave"
         );
+        assert_eq!(probe_columns(&probes, false).len(), cols.len() - 3);
         for c in &cols {
             assert_eq!(&Channel::parse(&c.name()), c, "{}", c.name());
         }

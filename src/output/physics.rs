@@ -23,6 +23,14 @@ pub trait Physics {
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64;
     /// Absolute velocity of the lower end (earth-fixed axes) [m/s].
     fn end_velocity(&self, t: f64, y: &[f64]) -> [f64; 3];
+    /// Does the sheave move (then `probes.csv` shows its displacement)?
+    fn sheave_moves(&self) -> bool {
+        false
+    }
+    /// The sheave's earth-fixed displacement `D(t)` from its mean position [m].
+    fn sheave(&self, _t: f64) -> [f64; 3] {
+        [0.0; 3]
+    }
 }
 
 impl Physics for CableModel {
@@ -60,6 +68,14 @@ impl Physics for CableModel {
 
     fn node_tension(&self, t: f64, y: &[f64], node: usize) -> f64 {
         CableModel::node_tension(self, t, y, node)
+    }
+
+    fn sheave_moves(&self) -> bool {
+        self.vessel().moves()
+    }
+
+    fn sheave(&self, t: f64) -> [f64; 3] {
+        self.vessel().at(t).d.into()
     }
 
     /// `V = D' + l' e_x + d_t|_xi` at the lower end, where the transport term `beta d_xi`

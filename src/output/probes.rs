@@ -11,9 +11,13 @@ use crate::solver::SampleSink;
 use std::io;
 use std::path::Path;
 
-/// The CSV header for a case's probes (see [`probe_columns`]).
-pub fn header(probes: &[Probe]) -> String {
-    let names: Vec<String> = probe_columns(probes).iter().map(Channel::name).collect();
+/// The CSV header for a case's probes, with the sheave's columns if it moves (see
+/// [`probe_columns`]).
+pub fn header(probes: &[Probe], sheave: bool) -> String {
+    let names: Vec<String> = probe_columns(probes, sheave)
+        .iter()
+        .map(Channel::name)
+        .collect();
     names.join(",")
 }
 
@@ -32,7 +36,7 @@ impl<'m> ProbeWriter<'m> {
     /// Create (truncate) `path` and write the header.
     pub fn create(path: &Path, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
         let mut file = RowFile::create(path)?;
-        file.push(&(header(probes) + "\n"))?;
+        file.push(&(header(probes, physics.sheave_moves()) + "\n"))?;
         file.flush()?;
         Ok(Self::with_file(file, physics, probes))
     }
@@ -45,7 +49,7 @@ impl<'m> ProbeWriter<'m> {
         len: u64,
         rows: u64,
     ) -> io::Result<Self> {
-        let head = header(probes);
+        let head = header(probes, physics.sheave_moves());
         let mut first = String::new();
         std::fs::File::open(path)
             .and_then(|f| io::BufRead::read_line(&mut io::BufReader::new(f), &mut first))
@@ -62,7 +66,7 @@ impl<'m> ProbeWriter<'m> {
     }
 
     fn with_file(file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> Self {
-        let columns = probe_columns(probes);
+        let columns = probe_columns(probes, physics.sheave_moves());
         Self {
             physics,
             line: String::with_capacity(24 * columns.len()),
@@ -121,6 +125,7 @@ impl<'m> ProbeWriter<'m> {
                 let v = p.end_velocity(t, y);
                 (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
             }
+            Channel::SheavePosition { axis } => p.sheave(t)[*axis],
             Channel::Other(_) => f64::NAN,
         }
     }
@@ -256,7 +261,7 @@ mod tests {
     #[test]
     fn header_keeps_the_displacement_triples_first_then_the_new_columns() {
         assert_eq!(
-            header(&probes(&["0.5", "1"])),
+            header(&probes(&["0.5", "1"]), false),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
         );
     }

@@ -102,7 +102,7 @@ fn check_with_vessel(
         dimension,
         end,
         Strain::Nonlinear,
-        motion,
+        motion.clone(),
         6,
         1.0,
         Some(water(current, coefficients)),
@@ -236,6 +236,7 @@ fn with_vessel_motion() {
         y: vec![wave(0.1, 0.5, 1.0), wave(0.02, 0.2, 0.0)],
         z: vec![wave(0.05, 0.4, -0.5)],
         record: None,
+        ..Vessel::default()
     };
     for coefficients in [Coefficients::Webster, constant(1.2, 0.02, 1.0)] {
         check_with_vessel(

@@ -70,7 +70,7 @@ fn check_block(
 fn check_variants(motions: &[Motion], damping: f64, vessel: &Vessel, mut seed: u64) -> usize {
     let mut checked = 0;
     for (dimension, strain, end) in variants() {
-        for &motion in motions {
+        for motion in motions {
             let mut c = paper_case();
             c.model = Discretisation {
                 dimension,
@@ -78,7 +78,7 @@ fn check_variants(motions: &[Motion], damping: f64, vessel: &Vessel, mut seed: u
                 elements: 5,
             };
             c.end.condition = end;
-            c.motion = motion;
+            c.motion = motion.clone();
             c.cable.axial_damping = damping;
             c.vessel = vessel.clone();
             let model = CableModel::new(&c).unwrap();
@@ -150,6 +150,7 @@ fn jacobian_blocks_with_vessel_motion_match_finite_differences() {
         y: vec![wave(0.03, 0.2, 1.0)],
         z: vec![wave(0.01, 0.05, -0.5)],
         record: None,
+        ..Vessel::default()
     };
     let motions = [
         Motion::Fixed,

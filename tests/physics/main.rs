@@ -4,9 +4,11 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod compensation;
 mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;
+mod sea;
 mod static_init;
 mod vessel;

@@ -29,7 +29,7 @@ fn static_axial_state_has_no_axial_acceleration() {
             let mut c = paper_case();
             c.cable.axial_stiffness = 1e8;
             c.end.condition = end;
-            c.motion = motion;
+            c.motion = motion.clone();
             c.initial.v = match end {
                 EndCondition::Free => Shape::Linear { amplitude: 0.005 },
                 _ => Shape::Sine { amplitude: 0.005 },

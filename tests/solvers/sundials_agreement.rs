@@ -76,7 +76,7 @@ fn check(dimension: Dimension, motion: Motion) {
         dimension,
         Strain::Nonlinear,
         EndCondition::Fixed,
-        motion,
+        motion.clone(),
         8,
         1e4,
     );

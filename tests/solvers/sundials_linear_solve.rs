@@ -224,12 +224,12 @@ fn cable_structured_equals_dense_every_configuration() {
             EndCondition::Guided,
         ] {
             for (strain, motion) in [
-                (Strain::Nonlinear, motions[0]),
-                (Strain::Nonlinear, motions[1]),
-                (Strain::Linear, motions[2]),
+                (Strain::Nonlinear, motions[0].clone()),
+                (Strain::Nonlinear, motions[1].clone()),
+                (Strain::Linear, motions[2].clone()),
             ] {
                 for ea in [1e4, 1e8] {
-                    let case = cable_case(dimension, strain, end, motion, 6, ea);
+                    let case = cable_case(dimension, strain, end, motion.clone(), 6, ea);
                     let model = CableModel::new(&case).unwrap();
                     let y0 = model.initial_state();
                     seed += 1;

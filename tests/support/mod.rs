@@ -46,6 +46,7 @@ pub fn paper_case() -> Case {
         gravity: G,
         motion: Motion::Fixed,
         min_length: 0.0,
+        compensation: None,
         model: Discretisation {
             dimension: Dimension::Two,
             strain: Strain::Nonlinear,
@@ -225,6 +226,7 @@ pub fn cable_case(
         gravity,
         motion,
         min_length: 0.0,
+        compensation: None,
         model: Discretisation {
             dimension,
             strain,
@@ -394,6 +396,7 @@ pub fn fluid_case(
         gravity: 9.81,
         motion,
         min_length: 0.0,
+        compensation: None,
         model: Discretisation {
             dimension,
             strain,

@@ -1,0 +1,231 @@
+//! The winch laws of `[motion]` beyond the closed forms: `law = "profile"` (a speed
+//! profile with acceleration and jerk limits, src/model/profile.rs), `law = "table"`
+//! (`motion.file`, lengths or speeds at times) and `[motion.compensation]` (docs/model.md
+//! sections 5.6 and 5.7).
+
+use super::ranges::{check, short, Range};
+use super::reader::Section;
+use super::CaseError;
+use crate::config::{Compensation, LengthTable, Motion};
+use crate::model::spline::NaturalSpline;
+use std::path::Path;
+
+const SPEED: Range = Range::size(1e-9, 1e2, "m/s");
+const ACCEL: Range = Range::size(1e-9, 1e3, "m/s^2");
+const JERK: Range = Range::size(1e-9, 1e4, "m/s^3");
+const LENGTH: Range = Range::size(1e-6, 1e5, "m");
+const LAG: Range = Range::non_negative(1e3, "s");
+const COLUMNS: [&str; 3] = ["t", "l", "speed"];
+
+/// A required number of `s`, checked against `range`.
+fn required(s: &Section, name: &str, range: Range) -> Result<f64, CaseError> {
+    let x = s.number(name)?;
+    let x = s.required(name, x)?;
+    check(&s.key(name), x, range)
+}
+
+/// `law = "profile"` from the length `l0`.
+pub(crate) fn profile(s: &Section, l0: f64) -> Result<Motion, CaseError> {
+    let v0 = s.number("v0")?;
+    let v0 = s.required("v0", v0)?;
+    let v0 = check(&s.key("v0"), v0, Range::magnitude(SPEED.hi, "m/s"))?;
+    if v0 == 0.0 {
+        return Err(CaseError::new(
+            &s.key("v0"),
+            "the profile's cruise speed must be non-zero (pay-out > 0, recovery < 0); \
+             use motion.law = \"fixed\" for a drum at rest",
+        ));
+    }
+    let max_accel = required(s, "max_accel", ACCEL)?;
+    let max_jerk = required(s, "max_jerk", JERK)?;
+    let target_length = match s.number("target_length")? {
+        None => None,
+        Some(l) => {
+            let key = s.key("target_length");
+            let l = check(&key, l, LENGTH)?;
+            if (l - l0) * v0 <= 0.0 {
+                return Err(CaseError::new(
+                    &key,
+                    format!(
+                        "{} m is not on the side motion.v0 = {} m/s runs to from \
+                         cable.length = {} m",
+                        short(l),
+                        short(v0),
+                        short(l0)
+                    ),
+                ));
+            }
+            Some(l)
+        }
+    };
+    Ok(Motion::Profile {
+        v0,
+        max_accel,
+        max_jerk,
+        target_length,
+    })
+}
+
+/// `law = "table"`: `motion.file` (relative to `base`) with `t, l` or `t, speed`
+/// covering `[0, t_end]`, starting at `l0`.
+pub(crate) fn table(s: &Section, base: &Path, l0: f64, t_end: f64) -> Result<Motion, CaseError> {
+    let key = s.key("file");
+    let file = s.string("file")?;
+    let file = s.required("file", file)?;
+    let csv = super::csv::read(
+        &key,
+        file,
+        base,
+        &COLUMNS,
+        "t [s] and one of l [m] or speed [m/s]",
+    )?;
+    let (Some(ct), value) = (csv.column(0), csv.column(1).or(csv.column(2))) else {
+        return Err(csv.refuse(&key, csv.header_line, "the header has no time column `t`"));
+    };
+    let (Some(cv), false) = (value, csv.columns.len() != 2) else {
+        return Err(csv.refuse(
+            &key,
+            csv.header_line,
+            "the header must name `t` and exactly one of `l` or `speed`",
+        ));
+    };
+    let speeds = csv.columns[cv] == 2;
+    let mut t: Vec<f64> = Vec::with_capacity(csv.rows.len());
+    let mut y = Vec::with_capacity(csv.rows.len());
+    let mut last_line = csv.header_line;
+    for (line, row) in &csv.rows {
+        if let Some(&previous) = t.last() {
+            if row[ct] <= previous {
+                return Err(csv.refuse(
+                    &key,
+                    *line,
+                    format!(
+                        "t = {} s does not follow t = {} s of line {last_line}: the times \
+                         must increase strictly (sort the file, drop repeated times)",
+                        short(row[ct]),
+                        short(previous)
+                    ),
+                ));
+            }
+        }
+        if !speeds {
+            check("l", row[cv], LENGTH)
+                .map_err(|e| csv.refuse(&key, *line, format!("l: {}", e.reason)))?;
+        }
+        t.push(row[ct]);
+        y.push(row[cv]);
+        last_line = *line;
+    }
+    if t.len() < 2 {
+        return Err(CaseError::new(
+            &key,
+            format!(
+                "{} has {} sample(s): at least two are needed",
+                csv.shown,
+                t.len()
+            ),
+        ));
+    }
+    let (first, last) = (t[0], t[t.len() - 1]);
+    if first > 0.0 || last < t_end {
+        return Err(CaseError::new(
+            &key,
+            format!(
+                "{} covers t = {} ... {} s, the run needs 0 ... {} s (solver.t_end)",
+                csv.shown,
+                short(first),
+                short(last),
+                short(t_end)
+            ),
+        ));
+    }
+    let l = if speeds {
+        lengths_from_speeds(&t, &y, l0)
+    } else {
+        let at_zero = NaturalSpline::new(&t, &y).at(0.0).0;
+        if (at_zero - l0).abs() > 1e-9 * l0 {
+            return Err(CaseError::new(
+                &key,
+                format!(
+                    "{}: the length at t = 0 is {} m, but cable.length = {} m",
+                    csv.shown,
+                    short(at_zero),
+                    short(l0)
+                ),
+            ));
+        }
+        y
+    };
+    if let Some(k) = l.iter().position(|&l| l <= 0.0) {
+        return Err(csv.refuse(
+            &key,
+            csv.rows[k].0,
+            format!(
+                "the length reaches {} m: it must stay positive",
+                short(l[k])
+            ),
+        ));
+    }
+    Ok(Motion::Table(LengthTable {
+        file: file.to_string(),
+        t,
+        l,
+    }))
+}
+
+/// The lengths at the sample times of the speeds `v`: the exact integral of their natural
+/// cubic spline, `Int_k^k+1 S = h (v_k + v_k+1) / 2 - h^3 (m_k + m_k+1) / 24`, from `l0` at
+/// `t = 0`.
+fn lengths_from_speeds(t: &[f64], v: &[f64], l0: f64) -> Vec<f64> {
+    let spline = NaturalSpline::new(t, v);
+    let m = spline.curvatures();
+    let mut l = Vec::with_capacity(t.len());
+    l.push(0.0);
+    for k in 0..t.len() - 1 {
+        let h = t[k + 1] - t[k];
+        let step = 0.5 * h * (v[k] + v[k + 1]) - h * h * h * (m[k] + m[k + 1]) / 24.0;
+        l.push(l[k] + step);
+    }
+    // Shift so that l(0) = l0 (t = 0 may fall inside the first interval).
+    let at_zero = NaturalSpline::new(t, &l).at(0.0).0;
+    l.iter().map(|x| x - at_zero + l0).collect()
+}
+
+/// `[motion.compensation]`, if present.
+pub(crate) fn compensation(s: &Section) -> Result<Option<Compensation>, CaseError> {
+    if !s.present() {
+        return Ok(None);
+    }
+    let efficiency = required(s, "efficiency", Range::non_negative(1.0, ""))?;
+    Ok(Some(Compensation {
+        efficiency,
+        lag: s
+            .number("lag")?
+            .map(|x| check(&s.key("lag"), x, LAG))
+            .transpose()?
+            .unwrap_or(0.0),
+        max_speed: required(s, "max_speed", SPEED)?,
+        max_accel: required(s, "max_accel", ACCEL)?,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A constant speed tabulated gives the straight line `l0 + v t`; a linear speed
+    /// `v = c t` gives `l0 + c t^2 / 2` (the spline of a line is the line: exact).
+    #[test]
+    fn speeds_integrate_exactly_for_polynomials_the_spline_holds() {
+        let t = [0.0, 1.0, 2.5, 4.0];
+        let l = lengths_from_speeds(&t, &[2.0; 4], 10.0);
+        for (ti, li) in t.iter().zip(&l) {
+            assert!((li - (10.0 + 2.0 * ti)).abs() < 1e-13);
+        }
+        let v: Vec<f64> = t.iter().map(|t| 0.5 * t).collect();
+        let l = lengths_from_speeds(&t, &v, 10.0);
+        for (ti, li) in t.iter().zip(&l) {
+            assert!((li - (10.0 + 0.25 * ti * ti)).abs() < 1e-13);
+        }
+    }
+}

@@ -34,6 +34,7 @@ use toml_edit::DocumentMut;
 
 pub use limits::MEMORY_LIMIT_BYTES;
 pub use record::describe as describe_record;
+pub use winch::describe as describe_sea_and_winch;
 
 /// Process exit status for a refused case (bad input).
 pub const EXIT_BAD_INPUT: i32 = 2;

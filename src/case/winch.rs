@@ -209,6 +209,41 @@ pub(crate) fn compensation(s: &Section) -> Result<Option<Compensation>, CaseErro
     }))
 }
 
+/// Lines for `drumline check`: the sea's motion at the sheave, the ramp, and what the
+/// winch's limits leave of the compensation.
+pub fn describe(case: &crate::config::Case) -> String {
+    use crate::model::motion::{compensation_gain, AxialMotion};
+    use crate::model::vessel::VesselMotion;
+    let mut out = String::new();
+    if let Some(w) = &case.vessel.waves {
+        out.push_str(&format!("{}\n", w.description));
+    }
+    if case.vessel.ramp > 0.0 {
+        out.push_str(&format!(
+            "vessel.ramp = {} s: the sheave's motion fades in (C2) over it\n",
+            short(case.vessel.ramp)
+        ));
+    }
+    if let Some(c) = &case.compensation {
+        let vessel = VesselMotion::new(&case.vessel).sampled(case.solver.t_end);
+        let nominal = AxialMotion::new(case.cable.length, case.motion.clone());
+        let g = compensation_gain(&nominal, c, &vessel, case.solver.t_end);
+        out.push_str(&format!(
+            "motion.compensation: gain {} of efficiency {} (demand {} m/s, {} m/s^2; nominal \
+             law {} m/s, {} m/s^2; limits {} m/s, {} m/s^2)\n",
+            short(g.gain),
+            short(c.efficiency),
+            short(g.demand.0),
+            short(g.demand.1),
+            short(g.nominal.0),
+            short(g.nominal.1),
+            short(c.max_speed),
+            short(c.max_accel)
+        ));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -172,10 +172,10 @@ impl VesselMotion {
         }
         match self.sampled.as_ref().and_then(|table| table.at(t)) {
             Some(w) => {
-                for c in 0..3 {
-                    s.d[c] += w[c][0];
-                    s.dd[c] += w[c][1];
-                    s.ddd[c] += w[c][2];
+                for (c, [d, dd, ddd]) in w.into_iter().enumerate() {
+                    s.d[c] += d;
+                    s.dd[c] += dd;
+                    s.ddd[c] += ddd;
                 }
             }
             None => {

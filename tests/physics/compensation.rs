@@ -115,7 +115,8 @@ fn compensation_removes_the_heave_as_derived() {
     assert!(speed <= 0.5, "drum speed {speed}");
     // The gain is the limit over the sampled demand (within (pi/32)^2/2 of A w).
     let g = speed / (TAU / PERIOD);
-    assert!(g <= 0.5 / (PI / 4.0) && g >= 0.5 / (PI / 4.0) * 0.99, "{g}");
+    let g_max = 0.5 / (PI / 4.0);
+    assert!((0.99 * g_max..=g_max).contains(&g), "{g}");
     let limited = body_heave(&limited_model);
     println!(
         "speed-limited (g = {g}): {} against 1 - g = {}",

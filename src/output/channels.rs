@@ -72,6 +72,8 @@ pub enum Channel {
     /// `x@sheave`, `y@sheave`, `z@sheave`: the sheave's earth-fixed displacement from its
     /// mean position [m] (written when the sheave moves).
     SheavePosition { axis: usize },
+    /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
+    Slack,
     /// A column this version does not know (kept when reading).
     Other(String),
 }
@@ -89,6 +91,7 @@ impl Channel {
             Channel::EndPosition { axis } => format!("{}@{END}", AXES[*axis]),
             Channel::EndSpeed => format!("speed@{END}"),
             Channel::SheavePosition { axis } => format!("{}@{SHEAVE}", AXES[*axis]),
+            Channel::Slack => "slack".into(),
             Channel::Other(name) => name.clone(),
         }
     }
@@ -99,6 +102,7 @@ impl Channel {
             "t" => return Channel::Time,
             "l" => return Channel::Length,
             "energy" => return Channel::Energy,
+            "slack" => return Channel::Slack,
             _ => {}
         }
         let Some((quantity, label)) = name.split_once('@') else {
@@ -138,6 +142,7 @@ impl Channel {
             Channel::Energy => "J",
             Channel::Tension { .. } => "N",
             Channel::EndSpeed => "m/s",
+            Channel::Slack => "1",
             Channel::Other(_) => "",
         }
     }
@@ -169,6 +174,7 @@ pub fn probe_columns(probes: &[Probe], sheave: bool) -> Vec<Channel> {
         cols.push(Channel::EndPosition { axis });
     }
     cols.push(Channel::EndSpeed);
+    cols.push(Channel::Slack);
     if sheave {
         cols.extend((0..3).map(|axis| Channel::SheavePosition { axis }));
     }
@@ -223,7 +229,7 @@ mod tests {
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,x@sheave,y@sheave,z@sheave"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack,x@sheave,y@sheave,z@sheave"
         );
         assert_eq!(probe_columns(&probes, false).len(), cols.len() - 3);
         for c in &cols {

@@ -31,6 +31,10 @@ pub trait Physics {
     fn sheave(&self, _t: f64) -> [f64; 3] {
         [0.0; 3]
     }
+    /// Is some part of the cable slack (the tension-only law)?
+    fn slack(&self, _t: f64, _y: &[f64]) -> bool {
+        false
+    }
 }
 
 impl Physics for CableModel {
@@ -76,6 +80,10 @@ impl Physics for CableModel {
 
     fn sheave(&self, t: f64) -> [f64; 3] {
         self.vessel().at(t).d.into()
+    }
+
+    fn slack(&self, t: f64, y: &[f64]) -> bool {
+        self.any_slack(t, y)
     }
 
     /// `V = D' + l' e_x + d_t|_xi` at the lower end, where the transport term `beta d_xi`

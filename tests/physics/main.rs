@@ -10,5 +10,6 @@ mod dynamics;
 mod frequencies;
 mod jacobian;
 mod sea;
+mod slack;
 mod static_init;
 mod vessel;

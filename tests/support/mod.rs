@@ -36,6 +36,7 @@ pub fn paper_case() -> Case {
             axial_stiffness: EA,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: EndCondition::Fixed,
@@ -73,6 +74,7 @@ pub fn paper_case() -> Case {
         output: Output {
             interval: 1e-3,
             shape_interval: 1e-3,
+            statistics_from: 0.0,
             probes: vec![Probe {
                 label: "0.5".into(),
                 xi: 0.5,
@@ -216,6 +218,7 @@ pub fn cable_case(
             axial_stiffness: ea,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -250,6 +253,7 @@ pub fn cable_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }
@@ -382,6 +386,7 @@ pub fn fluid_case(
             axial_stiffness: 1.0e4,
             diameter: Some(0.01),
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -423,6 +428,7 @@ pub fn fluid_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }

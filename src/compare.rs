@@ -437,6 +437,9 @@ mod tests {
                 unknowns: 6,
                 stats: Default::default(),
                 wall_seconds: 0.0,
+                seabed: None,
+                tension_statistics: None,
+                warnings: Vec::new(),
                 columns: Default::default(),
                 case: None,
             };

@@ -13,10 +13,11 @@ use crate::exit::ExitStatus;
 use crate::model::CableModel;
 use crate::output::checkpoint::{first_difference, Checkpoint, FORMAT};
 use crate::output::files::{OpenError, RunFiles};
+use crate::output::seabed::SeabedMonitor;
 use crate::output::tension_statistics::TensionObserver;
 use crate::output::{
-    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CASE_TOML,
-    CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
+    Physics, ProbeTable, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON,
+    PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG, SOURCE_COMMIT, SUMMARY_JSON,
 };
 use crate::problem::FirstOrderSystem;
 use crate::progress::{Progress, Snapshot};
@@ -304,6 +305,8 @@ struct Sink<'a, 'm> {
     last_checkpoint: Option<f64>,
     /// The tension statistics, fed at every accepted step.
     tension: TensionObserver<'m>,
+    /// Landing and lift-off (with a seabed).
+    seabed: Option<SeabedMonitor<'m>>,
 }
 
 impl Sink<'_, '_> {
@@ -316,15 +319,16 @@ impl Sink<'_, '_> {
         io::Error::new(io::ErrorKind::Interrupted, "interrupted")
     }
 
-    /// Flush the outputs and write `checkpoint.json` for `(t, y)`.
+    /// Flush the outputs and write `checkpoint.json` for `(t, y)` (in memory: none).
     fn checkpoint(&mut self, t: f64, y: &[f64], rk45: Option<StepState>) -> io::Result<()> {
         self.probes.flush()?;
         self.shape.flush()?;
         let c = &mut self.checkpoints;
         let checkpoint = c.make(t, y, rk45, self.probes, self.shape);
-        if let Some(path) = &c.path {
-            checkpoint.write(path)?;
-        }
+        let Some(path) = &c.path else {
+            return Ok(());
+        };
+        checkpoint.write(path)?;
         self.last_checkpoint = Some(t);
         Ok(())
     }
@@ -354,6 +358,16 @@ impl SampleSink for Sink<'_, '_> {
 
     fn accepted(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
         self.tension.observe(t, y);
+        if let Some(m) = self.seabed.as_mut() {
+            m.observe(t, y);
+        }
+        Ok(())
+    }
+
+    fn event(&mut self, t: f64, _y: &[f64], index: usize, rising: bool) -> io::Result<()> {
+        if let Some(m) = self.seabed.as_mut() {
+            m.event(t, index, rising);
+        }
         Ok(())
     }
 
@@ -394,7 +408,6 @@ fn execute(
         None => RunFiles::in_memory(&model, case),
     };
     let mut files = if options.keep { files.keep() } else { files };
-    let dir = out_dir.unwrap_or(Path::new(""));
     let (t0, y0) = match &from {
         None => (0.0, model.initial_state()),
         Some(cp) => (cp.t, cp.y.clone()),
@@ -417,23 +430,20 @@ fn execute(
         y: y0.clone(),
         case: case.clone(),
     };
-    if let Some(case_toml) = files.path(CASE_TOML) {
-        std::fs::write(&case_toml, crate::case::resolved::to_toml(case, case_dir)).map_err(
-            |source| RunError::Io {
-                what: format!("cannot write {}", case_toml.display()),
-                source,
-            },
-        )?;
-    }
-    files.write_initial(&summary, &state)?;
+    let case_toml = match out_dir {
+        Some(_) => crate::case::resolved::to_toml(case, case_dir),
+        None => String::new(),
+    };
+    files.write_initial(&summary, &state, &case_toml)?;
     let start = Instant::now();
+    let checkpoint_path = files.path(CHECKPOINT_JSON);
     let mut sink = Sink {
         physics: &model,
         probes: &mut files.probes,
         shape: &mut files.shape,
         progress: progress.as_mut(),
         checkpoints: Checkpoints {
-            path: out_dir.map(|d| d.join(CHECKPOINT_JSON)),
+            path: checkpoint_path,
             case,
             method: case.solver.method.name(),
             every: options
@@ -449,6 +459,7 @@ fn execute(
         interrupted: false,
         last_checkpoint: None,
         tension: TensionObserver::new(&model),
+        seabed: SeabedMonitor::new(&model),
     };
     let result = integrator.integrate(
         &mut sys,
@@ -463,8 +474,10 @@ fn execute(
         last_checkpoint,
         mut checkpoints,
         tension,
+        mut seabed,
         ..
     } = sink;
+    let seabed = seabed.take();
     let wall_seconds = wall_before + start.elapsed().as_secs_f64();
     // The first error is the one reported: a writer that failed repeats it here.
     let flushed = files.flush();
@@ -477,6 +490,7 @@ fn execute(
     }
 
     summary.status = Status::Ok;
+    summary.seabed = seabed.as_ref().map(|m| m.summary().clone());
     summary.t_reached = t_last;
     summary.samples = files.probes.rows();
     summary.wall_seconds = wall_seconds;
@@ -494,12 +508,12 @@ fn execute(
         (Err(e), _) if interrupted => {
             summary.stats = e.stats;
             summary.status = Status::Interrupted;
-            let resume = match last_checkpoint {
-                Some(tc) => format!(
+            let resume = match (last_checkpoint, &checkpoints.path) {
+                (Some(tc), Some(path)) => format!(
                     "; `drumline resume {}` continues from t = {tc} s",
-                    dir.join(CHECKPOINT_JSON).display()
+                    path.display()
                 ),
-                None => String::new(),
+                _ => String::new(),
             };
             summary.reason = Some(format!(
                 "interrupted at t = {t_last} s (the last sample written){resume}"
@@ -513,21 +527,22 @@ fn execute(
     };
     // A run that keeps checkpoints ends with one marked finished, so that resuming it
     // again says so instead of cutting the outputs back to an earlier checkpoint.
-    if failure.is_none() && !interrupted && (checkpoints.every.is_some() || from.is_some()) {
-        let finished = checkpoints.make(state.t, &state.y, None, &files.probes, &files.shape);
-        let written = checkpoints.path.as_ref().map(|path| {
-            Checkpoint {
+    let keeps_checkpoints = checkpoints.every.is_some() || from.is_some();
+    if let Some(path) = checkpoints.path.clone().filter(|_| keeps_checkpoints) {
+        if failure.is_none() && !interrupted {
+            let last = checkpoints.make(state.t, &state.y, None, &files.probes, &files.shape);
+            let finished = Checkpoint {
                 finished: true,
-                ..finished
+                ..last
+            };
+            if let Err(e) = finished.write(&path) {
+                failure = Some(format!("cannot write {CHECKPOINT_JSON}: {e}"));
             }
-            .write(path)
-        });
-        if let Some(Err(e)) = written {
-            failure = Some(format!("cannot write {CHECKPOINT_JSON}: {e}"));
         }
     }
     let (statistics, mut warnings) = tension.finish(state.t);
     summary.tension_statistics = Some(statistics);
+    warnings.extend(seabed.as_ref().and_then(SeabedMonitor::warning));
     if summary.stats.stiffness_detected {
         warnings.push(format!(
             "{} detected stiffness: the implicit methods (ida, the default, cvode, arkode) should be much cheaper here",
@@ -543,7 +558,7 @@ fn execute(
     let (probes, shape) = (files.probes.take_kept(), files.shape.take_kept());
     drop(files);
     let report = RunReport {
-        dir: dir.to_path_buf(),
+        dir: out_dir.map(Path::to_path_buf).unwrap_or_default(),
         summary,
         warnings,
         probes,
@@ -590,6 +605,7 @@ fn initial_summary(
         tension_statistics: None,
         warnings: Vec::new(),
         wall_seconds: wall_before,
+        seabed: None,
         columns: BTreeMap::from([
             (PROBES_CSV.to_string(), files.probes.column_units()),
             (
@@ -661,6 +677,7 @@ pub(crate) mod fixtures {
             },
             fluid: None,
             vessel: Default::default(),
+            seabed: None,
             solver: SolverOptions {
                 method: Method::Rk45,
                 rtol: 1e-8,

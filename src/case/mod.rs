@@ -26,6 +26,7 @@ mod record;
 pub mod resolved;
 mod schema;
 mod sea;
+mod seabed;
 pub mod tolerance;
 mod vessel;
 mod winch;

@@ -20,6 +20,7 @@ pub mod profile;
 pub mod ramp;
 pub mod rao;
 pub mod sampled;
+pub mod seabed;
 pub mod slack;
 pub mod spectrum;
 pub mod spline;
@@ -36,6 +37,7 @@ use layout::Layout;
 use motion::{AxialMotion, AxialState};
 use nalgebra::{Matrix3, Vector3};
 use prestress::Prestress;
+use seabed::SeabedContact;
 use vessel::{VesselMotion, VesselState};
 
 /// The cable of one case, discretised.
@@ -58,6 +60,8 @@ pub struct CableModel {
     /// The end body's added mass and drag (in water only).
     body: Option<body::EndBody>,
     fluid: Option<FluidModel>,
+    /// Contact with the seabed (`[seabed]`; docs/model.md section 15).
+    seabed: Option<SeabedContact>,
     /// `y0 = (q0, p0)`, computed once (it may need a solve).
     initial: Vec<f64>,
 }
@@ -104,9 +108,20 @@ impl CableModel {
                 && case.model.strain == Strain::Nonlinear,
             body: body::EndBody::new(case),
             fluid,
+            seabed: None,
             case: case.clone(),
             initial: Vec::new(),
         };
+        if let Some(sb) = &case.seabed {
+            let widths = model.elements.iter().map(|e| e.width()).collect();
+            let cable_mass = model.rho + model.fluid.as_ref().map_or(0.0, |f| f.added_mass);
+            model.seabed = Some(SeabedContact::new(
+                sb,
+                widths,
+                model.end_inertia(),
+                cable_mass,
+            ));
+        }
         let mut y0 = model.shaped_initial_state();
         if case.initial.u == Shape::Static {
             initial::relax_axial(&model, &mut y0)?;
@@ -129,6 +144,63 @@ impl CableModel {
     }
     pub fn vessel(&self) -> &VesselMotion {
         &self.vessel
+    }
+    /// The seabed contact (`None` without `[seabed]`).
+    pub fn seabed(&self) -> Option<&SeabedContact> {
+        self.seabed.as_ref()
+    }
+
+    /// The seabed's normal force on the end body at `(t, y)` [N] (0 without a seabed or
+    /// clear of it).
+    pub fn end_contact(&self, t: f64, y: &[f64]) -> f64 {
+        let Some(s) = &self.seabed else {
+            return 0.0;
+        };
+        let (q, p) = y.split_at(self.layout.nq());
+        s.body_normal(&self.contact_state(t, q, p))
+    }
+
+    /// The cable resting on the seabed at `(t, y)`: its length and the largest horizontal
+    /// distance of its nodes from the body [m] (zeros without a seabed).
+    pub fn laid_cable(&self, t: f64, y: &[f64]) -> (f64, f64) {
+        let Some(s) = &self.seabed else {
+            return (0.0, 0.0);
+        };
+        let (q, p) = y.split_at(self.layout.nq());
+        s.laid(&self.contact_state(t, q, p))
+    }
+
+    /// Where the seabed's switching functions start in the model's switch vector (after the
+    /// cable's tension-only switches); the body's is at this index.
+    pub fn seabed_switch_offset(&self) -> usize {
+        if self.slack {
+            self.layout.elements()
+        } else {
+            0
+        }
+    }
+
+    /// Number of the seabed's switching functions (0 without a seabed).
+    pub fn seabed_switch_count(&self) -> usize {
+        self.seabed.as_ref().map_or(0, SeabedContact::count)
+    }
+
+    /// The seabed's switching functions at `(t, q, p)` into `g` (docs/model.md section 15.3).
+    pub fn seabed_switches(&self, t: f64, q: &[f64], p: &[f64], g: &mut [f64]) {
+        if let Some(s) = &self.seabed {
+            s.fill(&self.contact_state(t, q, p), g);
+        }
+    }
+
+    /// The state the seabed's laws are evaluated at.
+    fn contact_state<'a>(&'a self, t: f64, q: &'a [f64], p: &'a [f64]) -> seabed::At<'a> {
+        seabed::At {
+            layout: &self.layout,
+            ax: self.motion.at(t),
+            vs: self.vessel.at(t),
+            q,
+            p,
+        }
     }
 
     /// Static tension `H` at `xi` when the length is `l`.
@@ -395,6 +467,9 @@ impl CableModel {
             let free = (0..3).filter(|&c| self.case.end.condition.is_free(c));
             kinetic += 0.5 * b.added_mass * free.map(|c| vr[c] * vr[c]).sum::<f64>();
         }
+        if let Some(s) = &self.seabed {
+            strain += s.energy(&self.contact_state(t, q, p));
+        }
         (kinetic, strain)
     }
 
@@ -582,6 +657,9 @@ impl SecondOrderProblem for CableModel {
                 }
             }
         }
+        if let Some(s) = &self.seabed {
+            s.add_forces(&self.contact_state(t, q, p), h);
+        }
     }
 
     /// Without added mass `M(t) = l(t) M_1 + E`: `M_1 = rho M0` on every component, `E` the
@@ -703,29 +781,34 @@ impl SecondOrderProblem for CableModel {
             let n = self.layout.elements();
             self.scatter_block(&mut jac.c, n, n, &d);
         }
+        if let Some(s) = &self.seabed {
+            let (c, k) = (&mut jac.c, &mut jac.k);
+            s.add_jacobian(&self.contact_state(t, q, p), &mut |is_k, row, col, b| {
+                self.scatter_block(if is_k { &mut *k } else { &mut *c }, row, col, b)
+            });
+        }
     }
 
     fn component(&self, i: usize) -> usize {
         self.layout.locate(i).1
     }
 
+    /// The cable's tension-only switches (one per element, with `compression = "slack"`),
+    /// then the seabed's ([`CableModel::seabed_switch_offset`]).
     fn switch_count(&self) -> usize {
-        if self.slack {
-            self.layout.elements()
-        } else {
-            0
-        }
+        self.seabed_switch_offset() + self.seabed_switch_count()
     }
 
     fn switches(&self, t: f64, q: &[f64], p: &[f64], g: &mut [f64]) {
-        if !self.slack {
-            return;
+        let (cable, seabed) = g.split_at_mut(self.seabed_switch_offset());
+        if self.slack {
+            let ax = self.motion.at(t);
+            for (e, g) in cable.iter_mut().enumerate() {
+                let (s, r) = self.element_gradients(e, &ax, q, p);
+                *g = self.element_total_tension(e, ax.l, &s, &r);
+            }
         }
-        let ax = self.motion.at(t);
-        for (e, g) in g.iter_mut().enumerate().take(self.layout.elements()) {
-            let (s, r) = self.element_gradients(e, &ax, q, p);
-            *g = self.element_total_tension(e, ax.l, &s, &r);
-        }
+        self.seabed_switches(t, q, p, seabed);
     }
 
     fn coordinate_name(&self, i: usize) -> String {

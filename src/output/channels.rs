@@ -74,6 +74,8 @@ pub enum Channel {
     SheavePosition { axis: usize },
     /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
     Slack,
+    /// `contact@end`: the seabed's normal force on the end body [N] (with `[seabed]`).
+    EndContact,
     /// A column this version does not know (kept when reading).
     Other(String),
 }
@@ -92,6 +94,7 @@ impl Channel {
             Channel::EndSpeed => format!("speed@{END}"),
             Channel::SheavePosition { axis } => format!("{}@{SHEAVE}", AXES[*axis]),
             Channel::Slack => "slack".into(),
+            Channel::EndContact => format!("contact@{END}"),
             Channel::Other(name) => name.clone(),
         }
     }
@@ -114,6 +117,9 @@ impl Channel {
             }
             if quantity == "speed" {
                 return Channel::EndSpeed;
+            }
+            if quantity == "contact" {
+                return Channel::EndContact;
             }
         }
         if label == SHEAVE {
@@ -140,7 +146,7 @@ impl Channel {
             | Channel::EndPosition { .. }
             | Channel::SheavePosition { .. } => "m",
             Channel::Energy => "J",
-            Channel::Tension { .. } => "N",
+            Channel::Tension { .. } | Channel::EndContact => "N",
             Channel::EndSpeed => "m/s",
             Channel::Slack => "1",
             Channel::Other(_) => "",
@@ -154,9 +160,10 @@ impl Channel {
 
 /// The columns of `probes.csv` for a case's probes, in file order: `t, l, energy`, the
 /// displacement triple of every probe (the original columns, unchanged), then the
-/// tension at the drum and at every probe, then the lower end's position and speed, then,
-/// when the `sheave` moves, its displacement.
-pub fn probe_columns(probes: &[Probe], sheave: bool) -> Vec<Channel> {
+/// tension at the drum and at every probe, then the lower end's position and speed, and
+/// whether some part of the cable is slack, with a seabed the normal force on the end
+/// body, and, when the `sheave` moves, its displacement.
+pub fn probe_columns(probes: &[Probe], seabed: bool, sheave: bool) -> Vec<Channel> {
     let mut cols = vec![Channel::Time, Channel::Length, Channel::Energy];
     for p in probes {
         for component in 0..3 {
@@ -175,6 +182,9 @@ pub fn probe_columns(probes: &[Probe], sheave: bool) -> Vec<Channel> {
     }
     cols.push(Channel::EndSpeed);
     cols.push(Channel::Slack);
+    if seabed {
+        cols.push(Channel::EndContact);
+    }
     if sheave {
         cols.extend((0..3).map(|axis| Channel::SheavePosition { axis }));
     }
@@ -224,14 +234,15 @@ mod tests {
             label: l.into(),
             xi,
         });
-        let cols = probe_columns(&probes, true);
+        let cols = probe_columns(&probes, true, true);
         let names: Vec<String> = cols.iter().map(Channel::name).collect();
         assert_eq!(
             names.join(","),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,u@0,v@0,w@0,\
-             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack,x@sheave,y@sheave,z@sheave"
+             N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack,contact@end,x@sheave,y@sheave,z@sheave"
         );
-        assert_eq!(probe_columns(&probes, false).len(), cols.len() - 3);
+        assert_eq!(probe_columns(&probes, false, true).len(), cols.len() - 1);
+        assert_eq!(probe_columns(&probes, true, false).len(), cols.len() - 3);
         for c in &cols {
             assert_eq!(&Channel::parse(&c.name()), c, "{}", c.name());
         }
@@ -239,5 +250,6 @@ mod tests {
         assert_eq!(Channel::parse("q@end"), Channel::Other("q@end".into()));
         assert_eq!(Channel::parse("N@0").unit(), "N");
         assert_eq!(Channel::parse("speed@end").unit(), "m/s");
+        assert_eq!(Channel::parse("contact@end").unit(), "N");
     }
 }

@@ -6,8 +6,8 @@
 
 use super::lock::{DirLock, LockError};
 use super::{
-    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CHECKPOINT_JSON, PROBES_CSV,
-    SHAPE_CSV, STATE_JSON, SUMMARY_JSON,
+    Physics, ProbeWriter, ShapeWriter, State, Status, Summary, CASE_TOML, CHECKPOINT_JSON,
+    PROBES_CSV, SHAPE_CSV, STATE_JSON, SUMMARY_JSON,
 };
 use crate::config::Case;
 use crate::output::Checkpoint;
@@ -35,10 +35,9 @@ fn io_error(what: String) -> impl FnOnce(io::Error) -> OpenError {
     move |source| OpenError::Io { what, source }
 }
 
-/// An open run directory: held (locked) until dropped, with its two CSV writers; or,
-/// for a run held in memory, the writers alone.
+/// An open run directory: held (locked) until dropped, with its two CSV writers; or, for
+/// a run held in memory, the writers alone (nothing is written).
 pub struct RunFiles<'m> {
-    /// `None`: in memory, no file is written.
     dir: Option<PathBuf>,
     /// The probe table, one row per sample.
     pub probes: ProbeWriter<'m>,
@@ -102,19 +101,17 @@ impl<'m> RunFiles<'m> {
         })
     }
 
-    /// The writers of a run held in memory: they keep every row ([`ProbeWriter::keep`])
-    /// and write no file; nor does [`RunFiles::write_initial`] or [`RunFiles::finish`].
+    /// The writers of a run held in memory: no directory, nothing written.
     pub fn in_memory(physics: &'m dyn Physics, case: &Case) -> Self {
-        let (shape_every, t_end) = (case.output.shape_interval, case.solver.t_end);
         RunFiles {
             dir: None,
             probes: ProbeWriter::in_memory(physics, &case.output.probes),
-            shape: ShapeWriter::in_memory(physics, shape_every, t_end),
+            shape: ShapeWriter::in_memory(physics, case.output.shape_interval, case.solver.t_end),
             _lock: None,
         }
     }
 
-    /// Keep the rows written from now on in memory too.
+    /// Keep the rows in memory too (`take_kept` of the writers).
     pub fn keep(self) -> Self {
         RunFiles {
             probes: self.probes.keep(),
@@ -133,13 +130,23 @@ impl<'m> RunFiles<'m> {
         self.dir.as_ref().map(|d| d.join(name))
     }
 
-    /// `state.json` and `summary.json` (status "running") at the start: a run killed
-    /// outright says so, and its state is the one it started from.
-    pub fn write_initial(&self, summary: &Summary, state: &State) -> Result<(), OpenError> {
+    /// `case.toml` (the resolved case, `case_toml`), `state.json` and `summary.json`
+    /// (status "running") at the start: a run killed outright says so, and its state is
+    /// the one it started from.
+    pub fn write_initial(
+        &self,
+        summary: &Summary,
+        state: &State,
+        case_toml: &str,
+    ) -> Result<(), OpenError> {
         let Some(dir) = &self.dir else {
             return Ok(());
         };
         for (name, written) in [
+            (
+                CASE_TOML,
+                super::write_atomically(&dir.join(CASE_TOML), case_toml.as_bytes()),
+            ),
             (STATE_JSON, state.write(&dir.join(STATE_JSON))),
             (SUMMARY_JSON, summary.write(&dir.join(SUMMARY_JSON))),
         ] {
@@ -172,15 +179,14 @@ impl<'m> RunFiles<'m> {
             None => *failure = Some(what),
             Some(_) => later.push(what),
         };
-        let dir = self.dir.as_deref();
-        if let Some(Err(e)) = dir.map(|d| state.write(&d.join(STATE_JSON))) {
+        if let Some(Err(e)) = self.path(STATE_JSON).map(|p| state.write(&p)) {
             note(&mut failure, format!("cannot write {STATE_JSON}: {e}"));
         }
         if let Some(reason) = &failure {
             summary.status = Status::Failed;
             summary.reason = Some(reason.clone());
         }
-        if let Some(Err(e)) = dir.map(|d| summary.write(&d.join(SUMMARY_JSON))) {
+        if let Some(Err(e)) = self.path(SUMMARY_JSON).map(|p| summary.write(&p)) {
             note(&mut failure, format!("cannot write {SUMMARY_JSON}: {e}"));
         }
         failure.map(|first| {

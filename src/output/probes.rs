@@ -11,10 +11,10 @@ use crate::solver::SampleSink;
 use std::io;
 use std::path::Path;
 
-/// The CSV header for a case's probes, with the sheave's columns if it moves (see
-/// [`probe_columns`]).
-pub fn header(probes: &[Probe], sheave: bool) -> String {
-    let names: Vec<String> = probe_columns(probes, sheave)
+/// The CSV header for a case's probes, with or without a seabed, with the sheave's
+/// columns if it moves (see [`probe_columns`]).
+pub fn header(probes: &[Probe], seabed: bool, sheave: bool) -> String {
+    let names: Vec<String> = probe_columns(probes, seabed, sheave)
         .iter()
         .map(Channel::name)
         .collect();
@@ -51,7 +51,7 @@ impl<'m> ProbeWriter<'m> {
 
     /// Write the header to a new file.
     fn start(mut file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
-        file.push(&(header(probes, physics.sheave_moves()) + "\n"))?;
+        file.push(&(header(probes, physics.has_seabed(), physics.sheave_moves()) + "\n"))?;
         file.flush()?;
         Ok(Self::with_file(file, physics, probes))
     }
@@ -84,7 +84,7 @@ impl<'m> ProbeWriter<'m> {
         len: u64,
         rows: u64,
     ) -> io::Result<Self> {
-        let head = header(probes, physics.sheave_moves());
+        let head = header(probes, physics.has_seabed(), physics.sheave_moves());
         let mut first = String::new();
         std::fs::File::open(path)
             .and_then(|f| io::BufRead::read_line(&mut io::BufReader::new(f), &mut first))
@@ -101,7 +101,7 @@ impl<'m> ProbeWriter<'m> {
     }
 
     fn with_file(file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> Self {
-        let columns = probe_columns(probes, physics.sheave_moves());
+        let columns = probe_columns(probes, physics.has_seabed(), physics.sheave_moves());
         Self {
             physics,
             line: String::with_capacity(24 * columns.len()),
@@ -164,6 +164,7 @@ impl<'m> ProbeWriter<'m> {
             }
             Channel::SheavePosition { axis } => p.sheave(t)[*axis],
             Channel::Slack => f64::from(u8::from(p.slack(t, y))),
+            Channel::EndContact => p.end_contact(t, y),
             Channel::Other(_) => f64::NAN,
         }
     }
@@ -309,7 +310,7 @@ mod tests {
     #[test]
     fn header_keeps_the_displacement_triples_first_then_the_new_columns() {
         assert_eq!(
-            header(&probes(&["0.5", "1"]), false),
+            header(&probes(&["0.5", "1"]), false, false),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end"
         );
     }
@@ -383,6 +384,12 @@ mod tests {
         fn end_velocity(&self, _t: f64, _y: &[f64]) -> [f64; 3] {
             [3.0, 4.0, 0.0]
         }
+        fn has_seabed(&self) -> bool {
+            true
+        }
+        fn end_contact(&self, t: f64, _y: &[f64]) -> f64 {
+            100.0 * t
+        }
     }
 
     #[test]
@@ -395,11 +402,11 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         assert_eq!(
             text,
-            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end\n\
-             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5\n"
+            "t,l,energy,u@0.5,v@0.5,w@0.5,N@0,N@0.5,x@end,y@end,z@end,speed@end,contact@end\n\
+             2,12,7,0.5,1,1.5,1002,502,12,0.5,-0.5,5,200\n"
         );
         let units: Vec<String> = w.column_units().iter().map(|c| c.unit.clone()).collect();
-        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s");
+        assert_eq!(units.join(" "), "s m J m m m N N m m m m/s N");
     }
 
     #[test]

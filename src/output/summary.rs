@@ -52,6 +52,9 @@ pub struct Summary {
     #[serde(default)]
     pub warnings: Vec<String>,
     pub wall_seconds: f64,
+    /// Landing and lift-off of the end body (with `[seabed]`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seabed: Option<super::seabed::SeabedSummary>,
     /// The columns of each CSV file written (`probes.csv`, `shape.csv`), in file order,
     /// with their SI units.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
@@ -100,6 +103,7 @@ mod tests {
             tension_statistics: None,
             warnings: Vec::new(),
             wall_seconds: 0.1,
+            seabed: None,
             columns: BTreeMap::from([(
                 "probes.csv".to_string(),
                 vec![ColumnUnit::new("t", "s"), ColumnUnit::new("N@0", "N")],

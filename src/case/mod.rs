@@ -14,18 +14,22 @@
 //! (where a key is written).
 
 mod build;
+mod csv;
 mod limits;
 mod location;
 mod names;
 mod overrides;
 mod ranges;
+mod rao;
 mod reader;
 mod record;
 pub mod resolved;
 mod schema;
+mod sea;
 mod seabed;
 pub mod tolerance;
 mod vessel;
+mod winch;
 
 use crate::config::Case;
 use std::path::Path;
@@ -33,6 +37,7 @@ use toml_edit::DocumentMut;
 
 pub use limits::MEMORY_LIMIT_BYTES;
 pub use record::describe as describe_record;
+pub use winch::describe as describe_sea_and_winch;
 
 /// Process exit status for a refused case (bad input).
 pub const EXIT_BAD_INPUT: i32 = 2;

@@ -20,13 +20,17 @@ pub(crate) enum Law {
     Fixed,
     ConstantSpeed,
     Sinusoidal,
+    Profile,
+    Table,
 }
 
 /// `motion.law`.
-pub(crate) const MOTION_LAWS: [(&str, Law); 3] = [
+pub(crate) const MOTION_LAWS: [(&str, Law); 5] = [
     ("fixed", Law::Fixed),
     ("constant-speed", Law::ConstantSpeed),
     ("sinusoidal", Law::Sinusoidal),
+    ("profile", Law::Profile),
+    ("table", Law::Table),
 ];
 
 /// `model.strain`.

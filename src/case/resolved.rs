@@ -136,10 +136,26 @@ fn tension(case: &Case) -> Table {
 }
 
 fn motion(case: &Case) -> Table {
-    let (law, params): (Law, Vec<(&str, f64)>) = match case.motion {
+    let (law, params): (Law, Vec<(&str, f64)>) = match &case.motion {
         Motion::Fixed => (Law::Fixed, vec![]),
-        Motion::ConstantSpeed { v0 } => (Law::ConstantSpeed, vec![("v0", v0)]),
-        Motion::Sinusoidal { v0, v1, omega } => (
+        &Motion::Profile {
+            v0,
+            max_accel,
+            max_jerk,
+            target_length,
+        } => {
+            let mut p = vec![("v0", v0), ("max_accel", max_accel), ("max_jerk", max_jerk)];
+            p.extend(target_length.map(|l| ("target_length", l)));
+            (Law::Profile, p)
+        }
+        Motion::Table(t) => {
+            let mut e = vec![("law", value(name_of(&MOTION_LAWS, Law::Table)))];
+            e.push(("file", value(t.file.as_str())));
+            e.push(("min_length", num(case.min_length)));
+            return table(e);
+        }
+        &Motion::ConstantSpeed { v0 } => (Law::ConstantSpeed, vec![("v0", v0)]),
+        &Motion::Sinusoidal { v0, v1, omega } => (
             Law::Sinusoidal,
             vec![("v0", v0), ("v1", v1), ("omega", omega)],
         ),

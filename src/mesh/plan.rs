@@ -69,7 +69,7 @@ impl Plan {
     pub fn of_case(case: &Case) -> Result<Self, PlanError> {
         let m = &case.model;
         Self::new(
-            &AxialMotion::new(case.cable.length, case.motion),
+            &AxialMotion::new(case.cable.length, case.motion.clone()),
             m.elements,
             Limits {
                 max: m.max_element_length,

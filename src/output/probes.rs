@@ -11,9 +11,10 @@ use crate::solver::SampleSink;
 use std::io;
 use std::path::Path;
 
-/// The CSV header for a case's probes, with or without a seabed (see [`probe_columns`]).
-pub fn header(probes: &[Probe], seabed: bool) -> String {
-    let names: Vec<String> = probe_columns(probes, seabed)
+/// The CSV header for a case's probes, with or without a seabed, with the sheave's
+/// columns if it moves (see [`probe_columns`]).
+pub fn header(probes: &[Probe], seabed: bool, sheave: bool) -> String {
+    let names: Vec<String> = probe_columns(probes, seabed, sheave)
         .iter()
         .map(Channel::name)
         .collect();
@@ -50,7 +51,7 @@ impl<'m> ProbeWriter<'m> {
 
     /// Write the header to a new file.
     fn start(mut file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> io::Result<Self> {
-        file.push(&(header(probes, physics.has_seabed()) + "\n"))?;
+        file.push(&(header(probes, physics.has_seabed(), physics.sheave_moves()) + "\n"))?;
         file.flush()?;
         Ok(Self::with_file(file, physics, probes))
     }
@@ -83,7 +84,7 @@ impl<'m> ProbeWriter<'m> {
         len: u64,
         rows: u64,
     ) -> io::Result<Self> {
-        let head = header(probes, physics.has_seabed());
+        let head = header(probes, physics.has_seabed(), physics.sheave_moves());
         let mut first = String::new();
         std::fs::File::open(path)
             .and_then(|f| io::BufRead::read_line(&mut io::BufReader::new(f), &mut first))
@@ -100,7 +101,7 @@ impl<'m> ProbeWriter<'m> {
     }
 
     fn with_file(file: RowFile, physics: &'m dyn Physics, probes: &[Probe]) -> Self {
-        let columns = probe_columns(probes, physics.has_seabed());
+        let columns = probe_columns(probes, physics.has_seabed(), physics.sheave_moves());
         Self {
             physics,
             line: String::with_capacity(24 * columns.len()),
@@ -166,6 +167,7 @@ impl<'m> ProbeWriter<'m> {
                 let v = p.end_velocity(t, y);
                 (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
             }
+            Channel::SheavePosition { axis } => p.sheave(t)[*axis],
             Channel::Slack => f64::from(u8::from(p.slack(t, y))),
             Channel::EndContact => p.end_contact(t, y),
             Channel::Other(_) => f64::NAN,
@@ -313,7 +315,7 @@ mod tests {
     #[test]
     fn header_keeps_the_displacement_triples_first_then_the_new_columns() {
         assert_eq!(
-            header(&probes(&["0.5", "1"]), false),
+            header(&probes(&["0.5", "1"]), false, false),
             "t,l,energy,u@0.5,v@0.5,w@0.5,u@1,v@1,w@1,N@0,N@0.5,N@1,x@end,y@end,z@end,speed@end,slack"
         );
     }

@@ -4,12 +4,14 @@
 #[path = "../support/mod.rs"]
 mod support;
 
+mod compensation;
 mod damping;
 mod dynamics;
 mod frequencies;
 mod jacobian;
 mod landing;
 mod mesh;
+mod sea;
 mod seabed;
 mod slack;
 mod static_init;

@@ -84,9 +84,11 @@ fn seabed_jacobian_matches_finite_differences_on_both_sides_of_the_switches() {
                         dimension,
                         strain,
                         elements: 6,
+                        max_element_length: None,
+                        min_element_length: None,
                     };
                     c.end.condition = EndCondition::Free;
-                    c.motion = motion;
+                    c.motion = motion.clone();
                     c.vessel = Vessel {
                         x: vec![wave(0.02, 0.3, 0.4)],
                         y: vec![wave(0.03, 0.5, 1.0)],

@@ -105,7 +105,8 @@ fn summary_lists_every_column_with_its_unit_in_file_order() {
             "x@end",
             "y@end",
             "z@end",
-            "speed@end"
+            "speed@end",
+            "slack"
         ]
     );
     let summary: serde_json::Value =
@@ -119,6 +120,7 @@ fn summary_lists_every_column_with_its_unit_in_file_order() {
             Channel::Energy => "J",
             Channel::Tension { .. } => "N",
             Channel::EndSpeed => "m/s",
+            Channel::Slack => "1",
             _ => "m",
         };
         assert_eq!(c["unit"], want, "{name}");

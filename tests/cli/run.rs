@@ -16,7 +16,7 @@ fn a_tiny_run_writes_csv_summary_state_and_plot() {
     assert_eq!(
         lines.next().unwrap(),
         "t,l,energy,u@0.25,v@0.25,w@0.25,u@0.5,v@0.5,w@0.5,u@1.0,v@1.0,w@1.0,\
-         N@0,N@0.25,N@0.5,N@1.0,x@end,y@end,z@end,speed@end"
+         N@0,N@0.25,N@0.5,N@1.0,x@end,y@end,z@end,speed@end,slack"
     );
     // t = 0, 1, ..., 10 ms.
     let rows: Vec<&str> = lines.collect();
@@ -24,7 +24,7 @@ fn a_tiny_run_writes_csv_summary_state_and_plot() {
     assert!(rows[0].starts_with("0,0.5,"));
     assert!(rows[10].starts_with("0.01,0.5,"));
     for r in &rows {
-        assert_eq!(r.split(',').count(), 20);
+        assert_eq!(r.split(',').count(), 21);
         assert!(r.split(',').all(|f| f.parse::<f64>().unwrap().is_finite()));
     }
     let s = json(&out.join("summary.json"));

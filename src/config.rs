@@ -664,6 +664,39 @@ pub struct WaveMotion {
     pub random: bool,
     /// One line for `drumline check`: the sea and the motion it causes.
     pub description: String,
+    /// What the case said, every default filled in: the resolved case writes it back and
+    /// loading that gives the same components (the generator is the project's own).
+    pub source: SeaSource,
+}
+
+/// `[sea]` and the vessel keys that turn it into the sheave's motion, resolved.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SeaSource {
+    /// The random sea, if any.
+    pub random: Option<RandomSea>,
+    /// `sea.heading` [deg].
+    pub heading: f64,
+    /// `sea.waves`: height [m], period [s], heading [deg], phase [deg] of each.
+    pub waves: Vec<[f64; 4]>,
+    /// `vessel.rao`: the RAO file's path, absolute.
+    pub rao: String,
+    /// `vessel.sheave` [m], vessel axes.
+    pub sheave: [f64; 3],
+    /// `vessel.heading` [deg].
+    pub vessel_heading: f64,
+}
+
+/// A random sea's keys of `[sea]`, resolved.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RandomSea {
+    /// `Some(gamma)` for JONSWAP, `None` for Pierson-Moskowitz.
+    pub jonswap_gamma: Option<f64>,
+    pub hs: f64,
+    pub tp: f64,
+    pub seed: u64,
+    pub components: usize,
+    pub min_period: f64,
+    pub max_period: f64,
 }
 
 /// A recorded displacement of the sheave: samples at strictly increasing times covering

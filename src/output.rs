@@ -89,17 +89,41 @@ pub fn write_json<T: serde::Serialize + ?Sized>(
     write_atomically(path, text.as_bytes())
 }
 
-/// Write `bytes` to `path` through a temporary file in the same directory and a rename,
-/// so that `path` holds either its old content or all of the new.
-pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+/// The temporary file beside `path` that [`write_atomically`] writes and renames.
+fn temporary_of(path: &std::path::Path) -> std::path::PathBuf {
     let mut name = path.file_name().unwrap_or_default().to_os_string();
     name.push(".tmp");
-    let tmp = path.with_file_name(name);
-    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
+    path.with_file_name(name)
+}
+
+/// Write `bytes` to `path` through a temporary file in the same directory and a rename,
+/// so that `path` holds either its old content or all of the new. A temporary file
+/// left by [`reserve_rewrite`] is written over in place: its blocks are already the
+/// file's, so that a disk filled meanwhile (by `probes.csv`) cannot refuse the write.
+pub fn write_atomically(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let tmp = temporary_of(path);
+    let over = || -> std::io::Result<()> {
+        let mut file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(&tmp)?;
+        file.write_all(bytes)?;
+        file.set_len(bytes.len() as u64)?;
+        file.sync_data()
+    };
+    let written = over().and_then(|()| std::fs::rename(&tmp, path));
     if written.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
     written
+}
+
+/// Hold `bytes` of disk for the next [`write_atomically`] of `path` (the final
+/// `summary.json` and `state.json` of a run, whose outputs may fill the disk first).
+pub fn reserve_rewrite(path: &std::path::Path, bytes: usize) -> std::io::Result<()> {
+    std::fs::write(temporary_of(path), vec![b' '; bytes])
 }
 
 /// Read a JSON file written by [`write_json`], naming the file in a parse error.

@@ -177,7 +177,7 @@ pub fn load_checkpoint(path: &Path) -> Result<Checkpoint, RunError> {
 /// Continue the run saved in `cp` (read from `path`, a `checkpoint.json`), appending to
 /// the outputs in its directory. `given`, when present, is the case the user names: it
 /// must be the checkpoint's, and its `solver.t_end` (which may be later: the run then
-/// goes on further) is the one used. Pass `given` resolved with the checkpoint's
+/// goes on further) and `solver.max_steps` are the ones used. Pass `given` resolved with the checkpoint's
 /// `solver.t_end` in `same` (so that defaults derived from `t_end`, such as
 /// `output.interval`, compare equal) and the requested end in `t_end`.
 pub fn resume(
@@ -202,6 +202,7 @@ pub fn resume(
             )));
         }
         case.solver.t_end = t_end;
+        case.solver.max_steps = same.solver.max_steps;
     }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -210,7 +211,7 @@ pub fn resume(
     // At a mesh change the run goes on from the next mesh: RK45's step state is the old
     // mesh's, and the integrator starts afresh there.
     let at_change = crate::mesh::Plan::of_case(&case)
-        .map_or(false, |plan| plan.changes().iter().any(|c| c.t == cp.t));
+        .is_ok_and(|plan| plan.changes().iter().any(|c| c.t == cp.t));
     if cp.finished && case.solver.t_end <= cp.t {
         // Nothing to do, and nothing is touched (not even the lock file).
         let summary_json = dir.join(SUMMARY_JSON);

@@ -22,11 +22,18 @@ pub fn to_toml(case: &Case, base: &Path) -> String {
     doc["cable"] = Item::Table(cable(&case.cable));
     doc["end"] = Item::Table(end(&case.end));
     doc["tension"] = Item::Table(tension(case));
-    doc["motion"] = Item::Table(motion(case));
+    let mut motion_table = motion(case);
+    if let Some(c) = &case.compensation {
+        motion_table.insert("compensation", Item::Table(compensation(c)));
+    }
+    doc["motion"] = Item::Table(motion_table);
     doc["model"] = Item::Table(model(&case.model));
     doc["initial"] = Item::Table(initial(&case.initial));
     if let Some(f) = &case.fluid {
         doc["fluid"] = Item::Table(fluid(f));
+    }
+    if let Some(w) = &case.vessel.waves {
+        doc["sea"] = Item::Table(sea(&w.source));
     }
     if case.vessel.moves() {
         doc["vessel"] = Item::Table(vessel(&case.vessel, base));
@@ -268,7 +275,62 @@ fn vessel(v: &Vessel, base: &Path) -> Table {
         let path = std::fs::canonicalize(&path).unwrap_or(path);
         entries.push(("file", value(path.display().to_string())));
     }
+    if let Some(w) = &v.waves {
+        let s = &w.source;
+        entries.push(("rao", value(s.rao.as_str())));
+        entries.push(("sheave", Item::Value(vector(&s.sheave))));
+        entries.push(("heading", num(s.vessel_heading)));
+    }
+    entries.push(("ramp", num(v.ramp)));
     table(entries)
+}
+
+/// `[sea]`, every default filled in (the RAO's keys are in `[vessel]`).
+fn sea(s: &SeaSource) -> Table {
+    let mut entries = Vec::new();
+    if let Some(r) = &s.random {
+        match r.jonswap_gamma {
+            Some(gamma) => {
+                entries.push(("spectrum", value("jonswap")));
+                entries.push(("gamma", num(gamma)));
+            }
+            None => entries.push(("spectrum", value("pierson-moskowitz"))),
+        }
+        entries.extend([
+            ("hs", num(r.hs)),
+            ("tp", num(r.tp)),
+            ("seed", value(r.seed as i64)),
+            ("components", value(r.components as i64)),
+            ("min_period", num(r.min_period)),
+            ("max_period", num(r.max_period)),
+        ]);
+    }
+    entries.push(("heading", num(s.heading)));
+    if !s.waves.is_empty() {
+        let waves: Array = s
+            .waves
+            .iter()
+            .map(|&[height, period, heading, phase]| {
+                inline(vec![
+                    ("height", number(height)),
+                    ("period", number(period)),
+                    ("heading", number(heading)),
+                    ("phase", number(phase)),
+                ])
+            })
+            .collect();
+        entries.push(("waves", Item::Value(Value::Array(waves))));
+    }
+    table(entries)
+}
+
+fn compensation(c: &Compensation) -> Table {
+    table(vec![
+        ("efficiency", num(c.efficiency)),
+        ("lag", num(c.lag)),
+        ("max_speed", num(c.max_speed)),
+        ("max_accel", num(c.max_accel)),
+    ])
 }
 
 fn solver(s: &SolverOptions) -> Table {
@@ -298,15 +360,6 @@ fn solver(s: &SolverOptions) -> Table {
         ("stab_lim_det", value(s.stab_lim_det)),
     ] {
         t.insert(k, v);
-    }
-    if !derived.is_empty() {
-        let note = format!(
-            "# Derived from the case's scales when left out (as here):\n# {}\n",
-            derived.join("\n# ")
-        );
-        if let Some(mut key) = t.key_mut("t_end") {
-            key.leaf_decor_mut().set_prefix(note);
-        }
     }
     if !derived.is_empty() {
         let note = format!(

@@ -15,7 +15,7 @@
 use super::ranges::{check, short, Range};
 use super::reader::{entries, Section};
 use super::CaseError;
-use crate::config::{Dimension, Sinusoid, WaveMotion};
+use crate::config::{Dimension, RandomSea, SeaSource, Sinusoid, WaveMotion};
 use crate::model::rao::{Complex64, RaoTable, SheaveGeometry};
 use crate::model::spectrum::{SeaSpectrum, Spectrum, WaveComponent};
 use std::f64::consts::{FRAC_PI_2, TAU};
@@ -60,8 +60,14 @@ pub(crate) fn waves(
     let mut lines = Vec::new();
     let random = sea.has("hs");
     let mut ramp: f64 = 0.0;
+    let mut source = SeaSource {
+        heading,
+        ..SeaSource::default()
+    };
     if random {
-        let (tp, list, line) = random_sea(sea)?;
+        let (resolved, list, line) = random_sea(sea)?;
+        let tp = resolved.tp;
+        source.random = Some(resolved);
         ramp = 2.0 * tp;
         lines.push(line);
         components.extend(list.into_iter().map(|component| Wave {
@@ -111,6 +117,7 @@ pub(crate) fn waves(
             let wave_heading = check(&k("heading"), v[2], HEADING)?;
             let phase = check(&k("phase"), v[3], PHASE)?;
             ramp = ramp.max(2.0 * period);
+            source.waves.push([height, period, wave_heading, phase]);
             lines.push(format!(
                 "regular wave {} m, {} s, heading {} deg",
                 short(height),
@@ -145,6 +152,11 @@ pub(crate) fn waves(
         )
     })?;
     let rao = super::rao::read(&rao_key, rao_file, base)?;
+    let rao_path = base.join(rao_file);
+    source.rao = std::fs::canonicalize(&rao_path)
+        .unwrap_or(rao_path)
+        .display()
+        .to_string();
     check_coverage(&rao, &rao_key, &components)?;
     let lever = match vessel.item("sheave") {
         None => [0.0; 3],
@@ -164,6 +176,8 @@ pub(crate) fn waves(
         lever,
         vessel_heading: number(vessel, "heading", HEADING)?.unwrap_or(0.0),
     };
+    source.sheave = lever;
+    source.vessel_heading = geometry.vessel_heading;
     let mut axes: [Vec<Sinusoid>; 3] = Default::default();
     for wave in &components {
         let c = &wave.component;
@@ -196,6 +210,7 @@ pub(crate) fn waves(
             components: axes,
             random,
             description,
+            source,
         },
         ramp,
     )))
@@ -218,9 +233,9 @@ fn number(s: &Section, name: &str, range: Range) -> Result<Option<f64>, CaseErro
         .transpose()
 }
 
-/// The components of the random sea, with its spectrum, peak period and a line for
+/// The components of the random sea, with its resolved keys and a line for
 /// `drumline check`.
-fn random_sea(sea: &Section) -> Result<(f64, Vec<WaveComponent>, String), CaseError> {
+fn random_sea(sea: &Section) -> Result<(RandomSea, Vec<WaveComponent>, String), CaseError> {
     let hs = number(sea, "hs", HS)?.expect("hs is present");
     let tp = number(sea, "tp", WAVE_PERIOD)?;
     let tp = sea.required("tp", tp)?;
@@ -282,7 +297,19 @@ fn random_sea(sea: &Section) -> Result<(f64, Vec<WaveComponent>, String), CaseEr
         short(max_period),
         short((100.0 * spectrum.fraction(lo, hi) * 1e3).round() / 1e3)
     );
-    Ok((tp, list, line))
+    let resolved = RandomSea {
+        jonswap_gamma: match shape {
+            Spectrum::Jonswap { gamma } => Some(gamma),
+            Spectrum::PiersonMoskowitz => None,
+        },
+        hs,
+        tp,
+        seed,
+        components: n as usize,
+        min_period,
+        max_period,
+    };
+    Ok((resolved, list, line))
 }
 
 /// The sea's peak period and every regular wave's period lie within the RAO's periods,

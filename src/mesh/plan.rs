@@ -191,7 +191,7 @@ fn next_change(
     let nf = n as f64;
     let too_long = |t: f64| limits.max.is_some_and(|m| motion.at(t).l > nf * m);
     // Pairs can be merged while the mesh has an even number of elements and keeps two.
-    let mergeable = n % 2 == 0 && n >= 4;
+    let mergeable = n.is_multiple_of(2) && n >= 4;
     let too_short = |t: f64| mergeable && limits.min.is_some_and(|m| motion.at(t).l < nf * m);
     let dt = t_end / SCAN_POINTS as f64;
     let first = (start / dt).floor() as u64 + 1;

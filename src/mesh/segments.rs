@@ -124,14 +124,12 @@ impl Meshes {
     pub fn carry(&self, from: usize, to: usize, t: f64, y: &[f64]) -> Result<Vec<f64>, ModelError> {
         let (a, b) = (self.model(from), self.model(to));
         let mut out = transfer(a.layout(), b.layout(), y);
-        if b.layout().elements() > a.layout().elements() {
-            if self.new_nodes == NewNodes::Settled {
-                // Settling the midpoints lengthens the cable (the chord of a coarse element
-                // becomes an arc): the axial part follows, and the midpoints again.
-                for _ in 0..SETTLE_ROUNDS {
-                    settle_midpoints(a, b, t, y, &mut out)?;
-                    initial::relax_axial(b, t, &mut out)?;
-                }
+        if b.layout().elements() > a.layout().elements() && self.new_nodes == NewNodes::Settled {
+            // Settling the midpoints lengthens the cable (the chord of a coarse element
+            // becomes an arc): the axial part follows, and the midpoints again.
+            for _ in 0..SETTLE_ROUNDS {
+                settle_midpoints(a, b, t, y, &mut out)?;
+                initial::relax_axial(b, t, &mut out)?;
             }
         }
         Ok(out)
@@ -171,7 +169,7 @@ pub fn integrate<'m>(
         let last = k + 1 == segments.len();
         let segment_opts = SolverOptions {
             t_end: if last { opts.t_end } else { seg.end },
-            ..opts.clone()
+            ..*opts
         };
         let mut samples = SegmentSamples {
             inner: &mut *sink,
@@ -219,6 +217,8 @@ fn add(total: &mut Stats, s: &Stats) {
     total.last_order = s.last_order;
     total.last_step = s.last_step;
     total.stiffness_detected |= s.stiffness_detected;
+    total.events += s.events;
+    total.restarts += s.restarts;
 }
 
 /// One segment's samples as the run's: without the repeated start, nor the end when it
@@ -243,5 +243,15 @@ impl SampleSink for SegmentSamples<'_, '_> {
         state: &dyn Fn() -> crate::solver::rk45::StepState,
     ) -> io::Result<()> {
         self.inner.step(t, state)
+    }
+
+    // Every accepted step and located switch reaches the run (tension statistics,
+    // seabed contact): they are not samples, and none is repeated at a mesh change.
+    fn accepted(&mut self, t: f64, y: &[f64]) -> io::Result<()> {
+        self.inner.accepted(t, y)
+    }
+
+    fn event(&mut self, t: f64, y: &[f64], index: usize, rising: bool) -> io::Result<()> {
+        self.inner.event(t, y, index, rising)
     }
 }

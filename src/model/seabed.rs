@@ -6,7 +6,9 @@
 //! of the node's two elements: the nodes move along the cable, the material does not), the
 //! seabed pushes up with the penalty spring-damper
 //!
-//!     N = K (d + tau V_x)          while d > 0 and d + tau V_x > 0, else 0,
+//! ```text
+//! N = K (d + tau V_x)          while d > 0 and d + tau V_x > 0, else 0,
+//! ```
 //!
 //! and resists sliding with the regularised Coulomb friction
 //! `F_t = -mu N V_t / sqrt(|V_t|^2 + v_s^2)`, `V_t = (0, V_y, V_z)`. The damper never pulls

@@ -119,13 +119,17 @@ impl Checkpoint {
 }
 
 /// The first key (dotted path) at which two cases differ, with both values, ignoring
-/// `solver.t_end` (a resumed run may be continued further than it was planned).
+/// `solver.t_end` (a resumed run may be continued further than it was planned) and
+/// `solver.max_steps` (a run stopped by its step limit may be given a larger one).
 pub fn first_difference(checkpoint: &Case, given: &Case) -> Option<(String, String, String)> {
     let mut a = serde_json::to_value(checkpoint).ok()?;
     let mut b = serde_json::to_value(given).ok()?;
     for v in [&mut a, &mut b] {
         if let Some(s) = v.get_mut("solver").and_then(|s| s.as_object_mut()) {
+            // A resumed run may end later, and may take more steps (a run that hit
+            // its step limit continues with a larger one).
             s.remove("t_end");
+            s.remove("max_steps");
         }
     }
     diff("", &a, &b)

@@ -155,6 +155,19 @@ impl<'m> RunFiles<'m> {
                 dir.join(name).display()
             )))?;
         }
+        // The final state has the same numbers as this one, each at most 24 characters
+        // (the shortest round-trip form of an f64, `-2.2250738585072014e-308`); the final
+        // summary adds the statistics, warnings and tension statistics (a few KiB).
+        for (name, fixed) in [(STATE_JSON, false), (SUMMARY_JSON, true)] {
+            let path = dir.join(name);
+            let text = std::fs::read(&path).unwrap_or_default();
+            let numbers = text.iter().filter(|&&b| b == b',').count() + 1;
+            let room = if fixed { 16 << 10 } else { 24 * numbers };
+            super::reserve_rewrite(&path, text.len() + room).map_err(io_error(format!(
+                "cannot reserve space for {}",
+                path.display()
+            )))?;
+        }
         Ok(())
     }
 

@@ -69,32 +69,42 @@ fn summary(out: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
 }
 
-/// A run stopped half-way (it ends at 0.5 s with a checkpoint at 0.3 s, and wrote rows
-/// past it), then resumed to 1 s: every output is the uninterrupted run's, byte for
-/// byte, and so are the step counts.
+/// The number of steps `summary.json` of `out` records.
+fn steps(out: &Path) -> u64 {
+    summary(out)["steps"].as_u64().unwrap()
+}
+
+/// `--set solver.max_steps=N` for a run stopped by its step limit near 45 % of the
+/// uninterrupted run `full` (past the checkpoint at 0.3 s, before the end): a run that
+/// stops half-way, deterministically, and keeps its last checkpoint.
+fn stop_half_way(full: &Path) -> String {
+    format!("solver.max_steps={}", steps(full) * 45 / 100)
+}
+
+/// A run stopped half-way (by its step limit, past its checkpoint at 0.3 s, with rows
+/// written past it), then resumed with the step limit of the case: every output is the
+/// uninterrupted run's, byte for byte, and so are the step counts.
 #[test]
 fn a_resumed_rk45_run_is_the_uninterrupted_run() {
     let dir = setup();
     let d = dir.path();
-    let full = run(d, "full", &[]);
-    let part = run(
-        d,
-        "part",
-        &["--set", "solver.t_end=0.5", "--checkpoint-every", "0.3"],
-    );
+    // Part and whole end at the same time: the step cap is not needed, and a step limit
+    // below what the cap would need is refused before the run.
+    let uncapped = ["--set", "solver.max_step=0"];
+    let full = run(d, "full", &uncapped);
+    let limit = stop_half_way(&full);
+    let mut args = vec!["run", "case.toml", "--out", "part", "-q"];
+    args.extend(uncapped);
+    args.extend(["--set", &limit, "--checkpoint-every", "0.3"]);
+    let o = drumline(&args, d);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let part = d.join("part");
     let tc = checkpoint_time(&part);
     assert!((0.3..0.31).contains(&tc), "{tc}");
-    let o = drumline(
-        &[
-            "resume",
-            "part/checkpoint.json",
-            "case.toml",
-            "-q",
-            "--set",
-            "solver.t_end=1.0",
-        ],
-        d,
-    );
+    assert!(summary(&part)["t_reached"].as_f64().unwrap() > tc + 0.05);
+    let mut args = vec!["resume", "part/checkpoint.json", "case.toml", "-q"];
+    args.extend(uncapped);
+    let o = drumline(&args, d);
     assert!(o.status.success(), "{}", stderr(&o));
     for f in ["probes.csv", "shape.csv", "state.json"] {
         let (a, b) = (
@@ -138,29 +148,40 @@ fn a_resumed_cvode_run_agrees_within_the_solver_tolerance() {
             "solver.atol=1e-11",
         ],
     );
-    let part = run(
-        d,
+    let limit = stop_half_way(&full);
+    let mut args = vec![
+        "run",
+        "case.toml",
+        "--out",
         "part",
-        &[
-            "--method",
-            "cvode",
-            "--set",
-            "solver.t_end=0.5",
-            "--checkpoint-every",
-            "0.3",
-        ],
-    );
+        "-q",
+        "--method",
+        "cvode",
+    ];
+    args.extend(["--set", &limit, "--checkpoint-every", "0.3"]);
+    let o = drumline(&args, d);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let part = d.join("part");
     assert_eq!(checkpoint_time(&part), 0.3);
-    let o = drumline(&["resume", "part/checkpoint.json"], d);
+    let o = drumline(
+        &[
+            "resume",
+            "part/checkpoint.json",
+            "case.toml",
+            "-q",
+            "--set",
+            "solver.method=cvode",
+        ],
+        d,
+    );
     assert!(o.status.success(), "{}", stderr(&o));
-    // The checkpoint's case ends at 0.5 s: resumed without a case, the run ends there.
     let resumed = ProbeTable::read(&part.join("probes.csv")).unwrap();
     let (a, b) = (
         ProbeTable::read(&full.join("probes.csv")).unwrap(),
         ProbeTable::read(&tight.join("probes.csv")).unwrap(),
     );
-    assert_eq!(resumed.rows(), 501);
-    assert_eq!(resumed.time(), &a.time()[..501]);
+    assert_eq!(resumed.rows(), a.rows());
+    assert_eq!(resumed.time(), a.time());
     for name in ["u@0.5", "v@0.5", "u@1.0", "v@1.0", "N@0", "x@end"] {
         let (r, u, t) = (
             resumed.column(name).unwrap(),
@@ -173,8 +194,8 @@ fn a_resumed_cvode_run_agrees_within_the_solver_tolerance() {
                 .map(|(p, q)| (p - q).abs())
                 .fold(0.0, f64::max)
         };
-        let self_error = diff(&u[..501], &t[..501]);
-        let restart = diff(r, &u[..501]);
+        let self_error = diff(u, t);
+        let restart = diff(r, u);
         assert!(
             restart <= 2.0 * self_error,
             "{name}: resumed differs by {restart:e}, the run's own error {self_error:e}"
@@ -219,7 +240,11 @@ fn a_checkpoint_of_another_case_or_version_is_refused() {
     let csv = d.join("out/probes.csv");
     let rows = std::fs::read_to_string(&csv).unwrap();
     std::fs::write(&csv, &rows[..200]).unwrap();
-    let o = drumline(&["resume", "out/checkpoint.json"], d);
+    // (The run is finished: continued past its end, the outputs are checked.)
+    let later = ["--set", "solver.t_end=1.5"];
+    let mut args = vec!["resume", "out/checkpoint.json", "case.toml"];
+    args.extend(later);
+    let o = drumline(&args, d);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains("probes.csv: holds 200 bytes"),

@@ -79,6 +79,39 @@ fn at_rest_the_drum_carries_the_weight_of_cable_and_body() {
     }
 }
 
+/// The run's tension statistics are observed at every accepted step, so they bracket
+/// the sampled drum tension: its largest sample is at most `drum_max_N` and its smallest
+/// at least `drum_min_N`, and a swinging hanging cable changes its drum tension.
+#[test]
+fn the_tension_statistics_bracket_every_sampled_drum_tension() {
+    let dir = tempfile::tempdir().unwrap();
+    let swinging = HANGING.replace(
+        "u = \"static\"",
+        "u = \"static\"\nv = { shape = \"linear\", amplitude = 10.0 }",
+    );
+    let (o, out) = run(&swinging, dir.path(), &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let t = ProbeTable::read(&out.join("probes.csv")).unwrap();
+    let drum = t.column("N@0").unwrap();
+    let (lo, hi) = drum
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    assert!(hi > lo, "the drum tension changes: {lo} .. {hi}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let stats = &summary["tension_statistics"];
+    let (max, min) = (
+        stats["drum_max_N"].as_f64().expect("drum_max_N"),
+        stats["drum_min_N"].as_f64().expect("drum_min_N"),
+    );
+    assert!(
+        max >= hi && min <= lo,
+        "statistics {min} .. {max}, samples {lo} .. {hi}"
+    );
+}
+
 #[test]
 fn summary_lists_every_column_with_its_unit_in_file_order() {
     let dir = tempfile::tempdir().unwrap();

@@ -5,9 +5,10 @@
 //! stopped by Ctrl-C (SIGINT; its outputs and a checkpoint are on disk). Errors are
 //! printed as `error: ...` on stderr.
 
+use crate::case::method_choice;
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
-use crate::config::Method;
+use crate::config::{Method, MethodSetting};
 use crate::output::{
     ProbeTable, Summary, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
     SUMMARY_JSON,
@@ -15,7 +16,7 @@ use crate::output::{
 use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport, EXIT_INTERRUPTED};
 use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -62,9 +63,9 @@ pub enum Command {
     Run {
         #[command(flatten)]
         case: CaseArgs,
-        /// Integration method; overrides solver.method.
+        /// Integration method, or auto; overrides solver.method.
         #[arg(long, value_parser = MethodParser)]
-        method: Option<Method>,
+        method: Option<MethodSetting>,
         /// Output directory [default: out/<case file stem>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -95,7 +96,7 @@ pub enum Command {
         case: CaseArgs,
         /// Comma-separated methods, e.g. cvode,rk45.
         #[arg(long, value_delimiter = ',', required = true, value_parser = MethodParser)]
-        methods: Vec<Method>,
+        methods: Vec<MethodSetting>,
         /// Output directory [default: out/<case file stem>-compare].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -113,9 +114,9 @@ pub enum Command {
         /// Output directory [default: out/figures].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Integration method for every run (default: each case's own).
-        #[arg(long)]
-        method: Option<String>,
+        /// Integration method for every run, or auto (default: each case's own).
+        #[arg(long, value_parser = MethodParser)]
+        method: Option<MethodSetting>,
         /// Shorten every run to a quarter of its duration (CI).
         #[arg(long)]
         quick: bool,
@@ -138,9 +139,9 @@ pub enum Command {
         /// Comma-separated numbers of elements.
         #[arg(long, value_delimiter = ',', default_value = "4,8,16,32,64")]
         elements: Vec<usize>,
-        /// Integration method (rk45, cvode, ida); overrides solver.method.
-        #[arg(long)]
-        method: Option<String>,
+        /// Integration method, or auto; overrides solver.method.
+        #[arg(long, value_parser = MethodParser)]
+        method: Option<MethodSetting>,
         /// Output directory [default: out/<case file stem>-converge].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -180,11 +181,6 @@ impl From<CaseError> for Failure {
     fn from(e: CaseError) -> Self {
         RunError::Case(e).into()
     }
-}
-
-/// A `--method` value (the subcommands whose method is optional take it as text).
-fn parse_method(name: &str) -> Result<Method, Failure> {
-    name.parse().map_err(bad_input)
 }
 
 fn bad_input(message: impl Into<String>) -> Failure {
@@ -230,10 +226,13 @@ pub fn execute(command: Command) -> Result<(), Failure> {
         } => {
             let mut resolved = case::load(&case.case, &case.overrides)?;
             if let Some(m) = method {
-                resolved.solver.method = m;
+                method_choice::apply(&mut resolved, m.method());
             }
             let out = out.unwrap_or_else(|| default_out(&case.case, ""));
             let options = run_options(&display, "")?;
+            if !display.quiet {
+                println!("{}", method_line(&resolved));
+            }
             let report = run_case(&resolved, &out, &options);
             finish_run(report, &display)
         }
@@ -265,6 +264,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             let json = serde_json::to_string_pretty(&resolved)
                 .map_err(|e| bad_input(format!("cannot print the case: {e}")))?;
             println!("{json}");
+            eprintln!("{}", method_line(&resolved));
             eprint!("{}", case::tolerance::describe(&resolved));
             if let Some(record) = &resolved.vessel.record {
                 eprint!("{}", case::describe_record(record));
@@ -300,7 +300,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             method,
             out,
             display,
-        } => converge(&case, &elements, method.as_deref(), out, &display),
+        } => converge(&case, &elements, method, out, &display),
         Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
     }
 }
@@ -401,20 +401,21 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
     }
 }
 
-/// Parses a method name with [`Method`]'s `FromStr` (so the message is the one every
-/// other place gives) and lists [`Method::ALL`] as the possible values in `--help`.
+/// The one parser of every `--method` and `--methods`: `auto` or a method's name, with
+/// [`MethodSetting`]'s `FromStr` (so the message is the one every other place gives), the
+/// possible values listed in `--help`.
 #[derive(Debug, Clone, Copy)]
 struct MethodParser;
 
 impl TypedValueParser for MethodParser {
-    type Value = Method;
+    type Value = MethodSetting;
 
     fn parse_ref(
         &self,
         cmd: &clap::Command,
         _arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
-    ) -> Result<Method, clap::Error> {
+    ) -> Result<MethodSetting, clap::Error> {
         value
             .to_string_lossy()
             .parse()
@@ -423,10 +424,19 @@ impl TypedValueParser for MethodParser {
 
     fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
         Some(Box::new(
-            Method::value_variants()
-                .iter()
-                .filter_map(ValueEnum::to_possible_value),
+            MethodSetting::all().map(|m| PossibleValue::new(m.name())),
         ))
+    }
+}
+
+/// The line saying which method runs the case and why (`run`'s first line, `check`).
+fn method_line(case: &crate::config::Case) -> String {
+    match method_choice::reason(case) {
+        Some(reason) => format!("method: {reason}"),
+        None => format!(
+            "method: {} (named by the case or --method)",
+            case.solver.method
+        ),
     }
 }
 
@@ -439,12 +449,18 @@ fn default_out(case: &Path, suffix: &str) -> PathBuf {
 
 fn compare(
     args: &CaseArgs,
-    names: &[Method],
+    names: &[MethodSetting],
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
     let mut methods: Vec<Method> = Vec::new();
-    for &m in names {
+    for &setting in names {
+        let Some(m) = setting.method() else {
+            return Err(bad_input(format!(
+                "--methods: `auto` is not one method to compare; name them ({})",
+                Method::names()
+            )));
+        };
         if methods.contains(&m) {
             return Err(bad_input(format!("method `{}` given twice", m.name())));
         }
@@ -525,8 +541,18 @@ fn write_comparison(
             })
             .collect();
         let svg = out.join("comparison.svg");
-        crate::plot::plot_comparison(&worst.channel, &series, &svg, &comparison.title)
-            .map_err(io_failure(&svg))?;
+        let figure = crate::plot::comparison_figure(&worst.channel, &series, &comparison.title);
+        // Results that agree draw on top of each other: each method its own dash pattern,
+        // in the overlay and in the differences panel (one fewer: the first is the base).
+        use crate::figures::spec::Style;
+        const STYLES: [Style; 4] = [Style::Solid, Style::Dashed, Style::DashDot, Style::Dotted];
+        let pattern = |i: usize| STYLES[i % STYLES.len()].dasharray();
+        let dashes: Vec<Option<&str>> = (0..series.len())
+            .map(pattern)
+            .chain((1..series.len()).map(pattern))
+            .collect();
+        let text = crate::figures::style::apply_dashes(&crate::plot::render(&figure), &dashes);
+        std::fs::write(&svg, text).map_err(io_failure(&svg))?;
     }
     Ok(())
 }
@@ -610,7 +636,7 @@ impl From<crate::figures::batch::ToolError> for Failure {
 
 fn figures(
     out: Option<PathBuf>,
-    method: Option<String>,
+    method: Option<MethodSetting>,
     quick: bool,
     cases: PathBuf,
     (png_width, png_palette): (u32, bool),
@@ -622,7 +648,7 @@ fn figures(
     let opts = crate::figures::Options {
         out: out.unwrap_or_else(|| PathBuf::from("out/figures")),
         cases,
-        method: method.as_deref().map(parse_method).transpose()?,
+        method,
         quick,
         png_width,
         png_palette,
@@ -651,11 +677,10 @@ fn figures(
 fn converge(
     args: &CaseArgs,
     elements: &[usize],
-    method: Option<&str>,
+    method: Option<MethodSetting>,
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
-    let method = method.map(parse_method).transpose()?;
     let overrides = args.overrides.clone();
     // Validate the case once before running anything.
     case::load(&args.case, &overrides)?;
@@ -666,7 +691,7 @@ fn converge(
         let mut c = case::load(&args.case, &o)
             .map_err(|e| crate::figures::batch::ToolError::bad_input(e.to_string()))?;
         if let Some(m) = method {
-            c.solver.method = m;
+            method_choice::apply(&mut c, m.method());
         }
         Ok(c)
     };

@@ -1,10 +1,12 @@
 //! Comparing the same case computed by several methods: per channel, the largest
 //! difference between each pair, that difference relative to the channel's amplitude,
-//! and each result's dominant frequency; per method, the cost.
+//! and each result's dominant frequency (where it oscillates); per method, the cost.
+//! Channels that are zero in every result are left out.
 
 use crate::config::{Case, Method};
 use crate::output::{Channel, ProbeTable, Status, Summary, PROBES_CSV};
 use crate::run::{run_case, RunError, RunOptions, RunReport};
+use crate::signal::{amplitude, dominant_frequency, max_abs_diff, oscillates, uniform_len};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 use std::path::Path;
@@ -18,7 +20,7 @@ pub fn run_method(
     options: &RunOptions,
 ) -> Result<(RunReport, Option<String>, ProbeTable), RunError> {
     let mut c = case.clone();
-    c.solver.method = method;
+    crate::case::method_choice::apply(&mut c, Some(method));
     let (report, failure) = match run_case(&c, dir, options) {
         Ok(r) => (r, None),
         Err(RunError::Failed { report, reason }) => (*report, Some(reason)),
@@ -30,88 +32,6 @@ pub fn run_method(
         source,
     })?;
     Ok((report, failure, table))
-}
-
-/// `max_k |a_k - b_k|` over the common length; NaN if any difference is NaN.
-pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0, |m: f64, (x, y)| {
-        let d = (x - y).abs();
-        if d.is_nan() || m.is_nan() {
-            f64::NAN
-        } else {
-            m.max(d)
-        }
-    })
-}
-
-/// `max_k |a_k|`.
-pub fn amplitude(a: &[f64]) -> f64 {
-    a.iter().fold(0.0, |m: f64, x| m.max(x.abs()))
-}
-
-/// How many leading samples of `t` are uniformly spaced (the last sample of a run is
-/// clipped to `t_end` and may be closer to its predecessor).
-pub fn uniform_len(t: &[f64]) -> usize {
-    if t.len() < 3 {
-        return t.len();
-    }
-    let dt = t[1] - t[0];
-    let mut n = 2;
-    while n < t.len() && ((t[n] - t[n - 1]) - dt).abs() <= 1e-6 * dt {
-        n += 1;
-    }
-    n
-}
-
-/// The dominant frequency [Hz] of `x` sampled every `dt` seconds: the peak of the
-/// magnitude of the DFT of the mean-removed signal (zero-padded to a power of two, which
-/// only samples the same spectrum more finely), refined by a parabola through the peak bin
-/// and its neighbours. `None` for a constant or too short signal.
-///
-/// Accuracy: the peak bin alone is within half a padded bin `1/(2 M dt) <= 1/(2 N dt)` of
-/// the spectral maximum; the parabola reduces that further for a clean tone.
-pub fn dominant_frequency(x: &[f64], dt: f64) -> Option<f64> {
-    let n = x.len();
-    if n < 4 || dt.is_nan() || dt <= 0.0 {
-        return None;
-    }
-    let mean = x.iter().sum::<f64>() / n as f64;
-    if x.iter().all(|&v| v == x[0]) || !mean.is_finite() {
-        return None;
-    }
-    let m = n.next_power_of_two();
-    let mag = padded_spectrum_magnitude(x, mean, m);
-    // Skip the mean bin (zero up to round-off after removing the mean).
-    let (k, &peak) = mag
-        .iter()
-        .enumerate()
-        .skip(1)
-        .max_by(|a, b| a.1.total_cmp(b.1))?;
-    if peak.is_nan() || peak <= 0.0 {
-        return None;
-    }
-    let delta = if k + 1 < mag.len() {
-        let (a, b, c) = (mag[k - 1], peak, mag[k + 1]);
-        let den = a - 2.0 * b + c;
-        if den < 0.0 {
-            (0.5 * (a - c) / den).clamp(-0.5, 0.5)
-        } else {
-            0.0
-        }
-    } else {
-        0.0
-    };
-    Some((k as f64 + delta) / (m as f64 * dt))
-}
-
-/// `|X_k|`, `k = 0..=m/2`, of `x - mean` zero-padded to `m` (a power of two) samples,
-/// `X_k = sum x_j e^{-2 pi i jk/m}` (the signal is real: the other half is the conjugate).
-fn padded_spectrum_magnitude(x: &[f64], mean: f64, m: usize) -> Vec<f64> {
-    use rustfft::{num_complex::Complex, Fft};
-    let mut signal: Vec<Complex<f64>> = x.iter().map(|v| Complex::new(v - mean, 0.0)).collect();
-    signal.resize(m, Complex::new(0.0, 0.0));
-    rustfft::algorithm::Radix4::new(m, rustfft::FftDirection::Forward).process(&mut signal);
-    signal[..=m / 2].iter().map(|c| c.re.hypot(c.im)).collect()
 }
 
 /// One method's result and cost.
@@ -144,7 +64,8 @@ pub struct ChannelComparison {
     /// `max |x|` of the first method's result.
     pub amplitude: f64,
     pub pairs: Vec<PairDiff>,
-    /// Dominant frequency [Hz] per method, in method order (`None`: constant signal).
+    /// Dominant frequency [Hz] per method, in method order (`None`: a signal that does not
+    /// oscillate about its trend, [`oscillates`]).
     pub frequency_hz: Vec<Option<f64>>,
 }
 
@@ -198,7 +119,7 @@ impl Comparison {
                     .iter()
                     .filter_map(|(_, t)| t.column(name).map(|c| &c[..samples]))
                     .collect();
-                if cols.len() != runs.len() {
+                if cols.len() != runs.len() || cols.iter().all(|c| c.iter().all(|&v| v == 0.0)) {
                     continue;
                 }
                 let amp = amplitude(cols[0]);
@@ -220,7 +141,10 @@ impl Comparison {
                     pairs,
                     frequency_hz: cols
                         .iter()
-                        .map(|c| dominant_frequency(&c[..uniform], dt))
+                        .map(|c| {
+                            let c = &c[..uniform];
+                            oscillates(c).then(|| dominant_frequency(c, dt)).flatten()
+                        })
                         .collect(),
                 });
             }
@@ -312,10 +236,11 @@ impl Comparison {
                 let rel = p
                     .relative
                     .map_or_else(|| "-".to_string(), |r| format!("{r:.3e}"));
+                let label = format!("{} [{}]", c.channel, Channel::parse(&c.channel).unit());
                 let _ = writeln!(
                     s,
                     "{:<14} {:<14} {:>12.4e} {:>12.4e} {:>12}{}",
-                    if k == 0 { c.channel.as_str() } else { "" },
+                    if k == 0 { label.as_str() } else { "" },
                     format!("{}-{}", p.a, p.b),
                     c.amplitude,
                     p.max_abs_diff,
@@ -334,87 +259,6 @@ mod tests {
     use std::f64::consts::PI;
 
     #[test]
-    fn dominant_frequency_of_a_sine_within_resolution() {
-        // N = 1000 samples at dt = 1 ms: DFT resolution 1/(N dt) = 1 Hz. The estimate must
-        // be within half a bin, 0.5 Hz, whatever the frequency's position between bins;
-        // an offset and a phase must not matter.
-        let (n, dt) = (1000, 1e-3);
-        for f in [7.3, 10.0, 49.77, 123.5] {
-            let x: Vec<f64> = (0..n)
-                .map(|k| 3.0 + 0.2 * (2.0 * PI * f * k as f64 * dt + 0.7).sin())
-                .collect();
-            let est = dominant_frequency(&x, dt).unwrap();
-            assert!((est - f).abs() <= 0.5 / (n as f64 * dt), "f = {f}: {est}");
-        }
-        // Exactly periodic in a power-of-two record: the tone is on a bin, no leakage,
-        // the parabola stays on it.
-        let x: Vec<f64> = (0..1024)
-            .map(|k| (2.0 * PI * 16.0 * k as f64 / 1024.0).cos())
-            .collect();
-        let est = dominant_frequency(&x, 1.0 / 1024.0).unwrap();
-        assert!((est - 16.0).abs() < 1e-9, "{est}");
-    }
-
-    #[test]
-    fn the_stronger_of_two_tones_wins() {
-        let dt = 1e-3;
-        let x: Vec<f64> = (0..2000)
-            .map(|k| {
-                let t = k as f64 * dt;
-                0.3 * (2.0 * PI * 5.0 * t).sin() + 1.0 * (2.0 * PI * 70.0 * t).sin()
-            })
-            .collect();
-        let est = dominant_frequency(&x, dt).unwrap();
-        assert!((est - 70.0).abs() <= 0.5 / (2000.0 * dt), "{est}");
-    }
-
-    #[test]
-    fn constant_signals_have_no_frequency() {
-        assert_eq!(dominant_frequency(&[2.0; 64], 0.1), None);
-        assert_eq!(dominant_frequency(&[0.0, 1.0], 0.1), None);
-    }
-
-    #[test]
-    fn spectrum_matches_a_direct_dft() {
-        // 13 samples padded to 16: the zero padding is part of the transform.
-        let x: Vec<f64> = (0..13).map(|k| ((k * k) % 7) as f64 - 2.5).collect();
-        let mean = x.iter().sum::<f64>() / 13.0;
-        let mag = padded_spectrum_magnitude(&x, mean, 16);
-        assert_eq!(mag.len(), 9);
-        for (k, got) in mag.iter().enumerate() {
-            let (mut a, mut b) = (0.0, 0.0);
-            for (j, v) in x.iter().enumerate() {
-                let ang = -2.0 * PI * (j * k) as f64 / 16.0;
-                a += (v - mean) * ang.cos();
-                b += (v - mean) * ang.sin();
-            }
-            // 13 terms of size <= 4.5: round-off well below 1e-12.
-            assert!((got - a.hypot(b)).abs() < 1e-12, "bin {k}");
-        }
-    }
-
-    #[test]
-    fn a_sampled_cosine_has_its_amplitude_on_its_bin() {
-        // A cos(2 pi 5 j/64) over 64 samples: |X_5| = A m/2, every other bin ~ 0.
-        let x: Vec<f64> = (0..64)
-            .map(|j| 1.5 * (2.0 * PI * 5.0 * j as f64 / 64.0).cos())
-            .collect();
-        let mag = padded_spectrum_magnitude(&x, 0.0, 64);
-        for (k, v) in mag.iter().enumerate() {
-            let want = if k == 5 { 1.5 * 32.0 } else { 0.0 };
-            assert!((v - want).abs() < 1e-12, "bin {k}: {v}");
-        }
-    }
-
-    #[test]
-    fn max_diff_and_amplitude() {
-        assert_eq!(max_abs_diff(&[1.0, 2.0, 3.0], &[1.0, 2.5, 2.0, 9.0]), 1.0);
-        assert!(max_abs_diff(&[1.0, f64::NAN], &[1.0, 1.0]).is_nan());
-        assert_eq!(amplitude(&[0.5, -2.0, 1.0]), 2.0);
-        assert_eq!(uniform_len(&[0.0, 0.1, 0.2, 0.3, 0.35]), 4);
-    }
-
-    #[test]
     fn comparison_of_two_tables() {
         let mk = |method: &str, eps: f64| {
             let mut text = String::from("t,l,energy,u@m,v@m,w@m\n");
@@ -427,6 +271,7 @@ mod tests {
                 title: "t".into(),
                 drumline_version: "0".into(),
                 method: method.into(),
+                method_reason: None,
                 status: Status::Ok,
                 reason: None,
                 t_end: 1.99,
@@ -454,8 +299,13 @@ mod tests {
         for f in &v.frequency_hz {
             assert!((f.unwrap() - 2.0).abs() <= 0.25);
         }
-        let u = c.channels.iter().find(|c| c.channel == "u@m").unwrap();
-        assert_eq!(u.pairs[0].relative, None);
+        // u@m and w@m are zero in both: left out. The energy is constant: no frequency.
+        assert!(c
+            .channels
+            .iter()
+            .all(|c| c.channel != "u@m" && c.channel != "w@m"));
+        let energy = c.channels.iter().find(|c| c.channel == "energy").unwrap();
+        assert_eq!(energy.frequency_hz, vec![None, None]);
         assert_eq!(c.worst_channel().unwrap().channel, "v@m");
         // Identical results: no displacement differs, the energy is the fallback.
         let same = Comparison::new("t", &[mk("cvode", 0.0), mk("ida", 0.0)]);
@@ -463,5 +313,9 @@ mod tests {
         assert_eq!(same.channels[0].pairs[0].max_abs_diff, 0.0);
         let table = c.table();
         assert!(table.contains("cvode-rk45"), "{table}");
+        assert!(
+            table.contains("v@m [m]") && table.contains("energy [J]"),
+            "{table}"
+        );
     }
 }

@@ -257,14 +257,64 @@ impl std::str::FromStr for Method {
     }
 }
 
-impl clap::ValueEnum for Method {
-    fn value_variants<'a>() -> &'a [Self] {
-        &Self::ALL
+/// What `solver.method` or `--method` says: a method, or `"auto"` (the case's estimate
+/// chooses, `crate::case::method_choice`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodSetting {
+    Auto,
+    Named(Method),
+}
+
+impl MethodSetting {
+    /// The spelling of "let the case choose".
+    pub const AUTO: &'static str = "auto";
+
+    /// As written in a case file.
+    pub fn name(self) -> &'static str {
+        match self {
+            MethodSetting::Auto => Self::AUTO,
+            MethodSetting::Named(m) => m.name(),
+        }
     }
 
-    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
-        Some(clap::builder::PossibleValue::new(self.name()))
+    /// The method named, `None` for `"auto"`.
+    pub fn method(self) -> Option<Method> {
+        match self {
+            MethodSetting::Auto => None,
+            MethodSetting::Named(m) => Some(m),
+        }
     }
+
+    /// Every setting, as listed to the user: `auto` first.
+    pub fn all() -> impl Iterator<Item = MethodSetting> {
+        std::iter::once(MethodSetting::Auto).chain(Method::ALL.map(MethodSetting::Named))
+    }
+}
+
+impl std::str::FromStr for MethodSetting {
+    type Err = String;
+
+    /// `auto` or a method by name (case and surrounding blanks ignored).
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s.trim().eq_ignore_ascii_case(Self::AUTO) {
+            return Ok(MethodSetting::Auto);
+        }
+        s.parse()
+            .map(MethodSetting::Named)
+            .map_err(|_| format!("unknown method `{s}` ({}, {})", Self::AUTO, Method::names()))
+    }
+}
+
+/// How [`SolverOptions::method`] was decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MethodOrigin {
+    /// Named by the case (`solver.method`), `--method` or the caller.
+    #[default]
+    Given,
+    /// Chosen for the case by `solver.method = "auto"` (the case file's default), from an
+    /// estimate of what each method costs on it (`crate::case::method_choice`).
+    Auto,
 }
 
 /// An absolute tolerance: one value for every component, or scales per displacement
@@ -309,7 +359,11 @@ impl From<f64> for AbsTolerance {
 /// Integrator settings shared by every method (each ignores what it has no use for).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SolverOptions {
+    /// The method that integrates (with `"auto"` already resolved to one).
     pub method: Method,
+    /// Whether `method` was named or chosen automatically.
+    #[serde(default)]
+    pub method_origin: MethodOrigin,
     pub rtol: f64,
     /// Absolute tolerance on displacements `q` [m].
     pub atol_q: AbsTolerance,
@@ -330,11 +384,14 @@ pub struct SolverOptions {
 }
 
 impl Default for SolverOptions {
-    /// The shipped defaults: what a case file gets for every `[solver]` key it leaves out.
-    /// `t_end` has none (the case must give it); 1 s here.
+    /// The shipped defaults: what a case file gets for every `[solver]` key it leaves out,
+    /// but the method: a case file's default is `"auto"` (chosen per case by
+    /// `crate::case::method_choice`); without a case it is IDA. `t_end` has none (the case
+    /// must give it); 1 s here.
     fn default() -> Self {
         Self {
             method: Method::Ida,
+            method_origin: MethodOrigin::Given,
             rtol: 1e-6,
             // Without a case; a case replaces both by scales derived from it
             // (`crate::case::tolerance`) unless it sets them.
@@ -566,6 +623,12 @@ mod tests {
         assert_eq!(" CVODE ".parse::<Method>(), Ok(Method::Cvode));
         let e = "euler".parse::<Method>().unwrap_err();
         assert_eq!(e, "unknown method `euler` (rk45, cvode, ida, arkode)");
+        for s in MethodSetting::all() {
+            assert_eq!(s.name().parse::<MethodSetting>(), Ok(s));
+        }
+        assert_eq!(" Auto".parse::<MethodSetting>(), Ok(MethodSetting::Auto));
+        let e = "euler".parse::<MethodSetting>().unwrap_err();
+        assert_eq!(e, "unknown method `euler` (auto, rk45, cvode, ida, arkode)");
     }
 
     #[test]

@@ -1,8 +1,9 @@
 //! `drumline converge`: a mesh-convergence study of any case (the paper's Fig. 3).
 //!
 //! The case is run with each number of elements (in parallel, [`crate::figures::batch`]),
-//! all on the same sample times. Per displacement channel:
-//! - the dominant frequency of each mesh ([`crate::compare::dominant_frequency`]);
+//! all on the same sample times. Per channel (every probe column but the all-zero ones):
+//! - the dominant frequency of each mesh where the channel oscillates
+//!   ([`crate::signal::dominant_frequency`], [`crate::signal::oscillates`]);
 //! - the largest difference from the finest mesh, also relative to its amplitude;
 //! - the observed order from successive differences `d_i = max |x_i - x_{i+1}|`:
 //!   `p_i = ln(d_i / d_{i+1}) / ln(n_{i+1} / n_i)`. For an error `C n^-p` the successive
@@ -12,11 +13,11 @@
 //! The overlay plot has one panel per channel that is not identically zero, the meshes
 //! drawn finest first.
 
-use crate::compare::{amplitude, dominant_frequency, max_abs_diff, uniform_len};
 use crate::config::Case;
 use crate::figures::batch::{self, Done, Job, ToolError};
 use crate::figures::spec::Style;
 use crate::plot::{Figure, Panel, Series};
+use crate::signal::{amplitude, dominant_frequency, max_abs_diff, oscillates, uniform_len};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 use std::path::Path;
@@ -26,7 +27,7 @@ pub struct ChannelConvergence {
     pub channel: String,
     /// `max |x|` on the finest mesh.
     pub amplitude: f64,
-    /// Dominant frequency [Hz] per mesh (`None`: constant signal).
+    /// Dominant frequency [Hz] per mesh (`None`: no oscillation about the trend).
     pub frequency_hz: Vec<Option<f64>>,
     /// `max |x_n - x_finest|` per mesh (0 for the finest).
     pub diff_from_finest: Vec<f64>,
@@ -130,7 +131,10 @@ pub fn analyse(title: &str, elements: &[usize], runs: &[Done]) -> Convergence {
             amplitude: amp,
             frequency_hz: cols
                 .iter()
-                .map(|c| dominant_frequency(&c[..uniform], dt))
+                .map(|c| {
+                    let c = &c[..uniform];
+                    oscillates(c).then(|| dominant_frequency(c, dt)).flatten()
+                })
                 .collect(),
             relative: diff_from_finest
                 .iter()
@@ -241,7 +245,7 @@ impl Convergence {
                     .collect();
                 Panel {
                     quantity: c.channel.clone(),
-                    unit: "m",
+                    unit: crate::output::Channel::parse(&c.channel).unit(),
                     series,
                     note: None,
                 }

@@ -27,6 +27,7 @@ pub mod plot;
 pub mod problem;
 pub mod progress;
 pub mod run;
+pub mod signal;
 pub mod solver;
 pub mod sundials;
 

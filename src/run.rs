@@ -348,6 +348,7 @@ fn execute(
         title: case.title.clone(),
         drumline_version: env!("CARGO_PKG_VERSION").to_string(),
         method: case.solver.method.to_string(),
+        method_reason: crate::case::method_choice::reason(case),
         status: Status::Running,
         reason: None,
         t_end: case.solver.t_end,

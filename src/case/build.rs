@@ -43,6 +43,7 @@ const COEFFICIENT: Range = Range::non_negative(1e3, "");
 const MAX_SAMPLES: f64 = 1e8;
 
 pub(crate) const DEFAULT_GRAVITY: f64 = 9.81;
+
 /// Default `solver.max_order` when the cable has axial damping.
 const DAMPED_MAX_ORDER: u32 = 5;
 const DEFAULT_ELEMENTS: i64 = 16;
@@ -150,6 +151,9 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         output,
     };
     resolve_tolerances(&mut case);
+    if case.solver.method_origin == MethodOrigin::Auto {
+        super::method_choice::apply(&mut case, None);
+    }
     case.solver
         .check()
         .map_err(|e| CaseError::new(e.key, e.reason))?;
@@ -726,8 +730,12 @@ fn profile(s: &Section) -> Result<Current, CaseError> {
 
 fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
     let d = SolverOptions::default();
-    let methods = Method::ALL.map(|m| (m.name(), m));
-    let method = s.choice("method", &methods, Some(d.method))?;
+    // "auto" is resolved once the whole case is known (`method_choice::apply`).
+    let settings: Vec<_> = MethodSetting::all().map(|m| (m.name(), m)).collect();
+    let (method, method_origin) = match s.choice("method", &settings, Some(MethodSetting::Auto))? {
+        MethodSetting::Named(m) => (m, MethodOrigin::Given),
+        MethodSetting::Auto => (d.method, MethodOrigin::Auto),
+    };
     let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(d.rtol);
     // Explicit absolute tolerances; the others are derived from the case's scales once
     // the whole case is known (`resolve_tolerances`), NaN scales until then.
@@ -754,6 +762,7 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
     let stab_lim_det = s.boolean("stab_lim_det")?.unwrap_or(d.stab_lim_det);
     let opts = SolverOptions {
         method,
+        method_origin,
         rtol,
         atol_q,
         atol_p,

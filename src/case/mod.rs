@@ -10,12 +10,14 @@
 //!
 //! Modules: [`schema`] (valid names, suggestions), [`overrides`] (`--set`),
 //! [`reader`] (typed access), [`ranges`] (numeric ranges), [`limits`] (memory, the
-//! first natural frequency, the length history), [`build`] (assembly), [`location`]
+//! first natural frequency, the length history), [`method_choice`] (`solver.method =
+//! "auto"`), [`build`] (assembly), [`location`]
 //! (where a key is written).
 
 mod build;
 mod limits;
 mod location;
+pub mod method_choice;
 mod overrides;
 mod ranges;
 mod reader;

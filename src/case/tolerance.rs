@@ -61,13 +61,13 @@ pub struct DerivedTolerances {
 }
 
 /// The length range and the largest pay-out speed over `[0, t_end]`.
-struct LengthRange {
-    min: f64,
-    max: f64,
-    max_speed: f64,
+pub(super) struct LengthRange {
+    pub(super) min: f64,
+    pub(super) max: f64,
+    pub(super) max_speed: f64,
 }
 
-fn length_range(l0: f64, motion: Motion, t_end: f64) -> LengthRange {
+pub(super) fn length_range(l0: f64, motion: Motion, t_end: f64) -> LengthRange {
     let axial = AxialMotion::new(l0, motion);
     let samples = match motion {
         Motion::Fixed | Motion::ConstantSpeed { .. } => 1,
@@ -92,7 +92,7 @@ fn length_range(l0: f64, motion: Motion, t_end: f64) -> LengthRange {
 
 /// Static tension at the lower end and its gradient `dH/ds` in the distance `s` above it
 /// (the submerged weights in water with `fluid.buoyancy`).
-fn end_tension(case: &Case) -> (f64, f64) {
+pub(super) fn end_tension(case: &Case) -> (f64, f64) {
     match case.tension {
         Tension::Gravity => {
             // In water with buoyancy, the submerged weights (as the model's prestress).
@@ -128,7 +128,7 @@ fn free_end_offset(f: f64, length: f64, h: f64, w: f64) -> f64 {
 
 /// The largest magnitude of each current component over the profile, and of the
 /// horizontal (normal to the hanging cable) speed.
-fn current_extremes(current: &Current) -> ([f64; 3], f64) {
+pub(super) fn current_extremes(current: &Current) -> ([f64; 3], f64) {
     let velocities = match current {
         Current::Uniform(u) => std::slice::from_ref(u),
         Current::Profile { velocities, .. } => velocities.as_slice(),
@@ -145,7 +145,7 @@ fn current_extremes(current: &Current) -> ([f64; 3], f64) {
 }
 
 /// Amplitude of an initial transverse shape.
-fn amplitude(shape: &Shape) -> f64 {
+pub(super) fn amplitude(shape: &Shape) -> f64 {
     match *shape {
         Shape::Sine { amplitude } | Shape::Linear { amplitude } => amplitude.abs(),
         Shape::TensionConsistent { .. } | Shape::Zero | Shape::Static => 0.0,

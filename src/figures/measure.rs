@@ -5,7 +5,7 @@
 //! window's mean for an axial one), interpolated linearly between samples: `(number of
 //! crossings - 1) / (2 (last crossing - first crossing))`, which follows a frequency that
 //! drifts (a cable being paid out) where a spectrum would smear. The dominant frequency of
-//! a whole record is [`crate::compare::dominant_frequency`].
+//! a whole record is [`crate::signal::dominant_frequency`].
 
 /// Indices of the samples with `t0 <= t <= t1`.
 pub fn window(t: &[f64], t0: f64, t1: f64) -> std::ops::Range<usize> {
@@ -79,7 +79,7 @@ pub fn spectral_frequency(t: &[f64], x: &[f64], t0: f64, t1: f64) -> Option<f64>
         return None;
     }
     let dt = t[r.start + 1] - t[r.start];
-    crate::compare::dominant_frequency(&x[r], dt)
+    crate::signal::dominant_frequency(&x[r], dt)
 }
 
 /// The frequency [Hz] in `[f_lo, f_hi]` where the mean-removed window's DFT magnitude

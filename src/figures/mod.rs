@@ -14,7 +14,7 @@ pub mod raster;
 pub mod spec;
 pub mod style;
 
-use crate::config::{Case, Method};
+use crate::config::{Case, MethodSetting};
 use crate::plot::{Figure, Panel, Series};
 use batch::{Done, Job, ToolError};
 use spec::{FigureSpec, FIGURES, RUNS};
@@ -30,8 +30,8 @@ pub struct Options {
     pub out: PathBuf,
     /// The directory of the paper's case files.
     pub cases: PathBuf,
-    /// Integration method for every run (default: each case's own).
-    pub method: Option<Method>,
+    /// Integration method for every run, or `auto` (default: each case's own).
+    pub method: Option<MethodSetting>,
     pub quick: bool,
     /// Width of the PNGs [px].
     pub png_width: u32,
@@ -63,7 +63,7 @@ pub fn shorten(case: &mut Case) {
 pub fn load_run(
     cases: &Path,
     run: &spec::RunSpec,
-    method: Option<Method>,
+    method: Option<MethodSetting>,
 ) -> Result<Case, ToolError> {
     let path = cases.join(format!("{}.toml", run.case));
     let mut set: Vec<String> = run.set.iter().map(|s| s.to_string()).collect();

@@ -23,7 +23,12 @@ pub enum Status {
 pub struct Summary {
     pub title: String,
     pub drumline_version: String,
+    /// The method used.
     pub method: String,
+    /// Why: what `solver.method = "auto"` estimated and chose (absent when the case or
+    /// `--method` named the method).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method_reason: Option<String>,
     pub status: Status,
     /// Why the run failed (what, when, what to try); absent on success.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -66,6 +71,7 @@ mod tests {
             title: "x".into(),
             drumline_version: env!("CARGO_PKG_VERSION").into(),
             method: "rk45".into(),
+            method_reason: None,
             status: Status::Failed,
             reason: Some("boom".into()),
             t_end: 1.0,

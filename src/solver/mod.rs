@@ -2,11 +2,10 @@
 //! requested times through a [`SampleSink`] as soon as they are computed, and fills the
 //! same [`Stats`].
 
-pub mod arkode;
-pub mod cvode;
-pub mod ida;
 pub mod rk45;
 mod sundials_run;
+
+pub use sundials_run::{Arkode, Cvode, Ida};
 
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};
@@ -256,9 +255,9 @@ pub trait Integrator {
 pub fn integrator_for(method: Method) -> Box<dyn Integrator> {
     match method {
         Method::Rk45 => Box::new(rk45::Rk45::new()),
-        Method::Cvode => Box::new(cvode::Cvode::new()),
-        Method::Ida => Box::new(ida::Ida::new()),
-        Method::Arkode => Box::new(arkode::Arkode::new()),
+        Method::Cvode => Box::new(Cvode::new()),
+        Method::Ida => Box::new(Ida::new()),
+        Method::Arkode => Box::new(Arkode::new()),
     }
 }
 

@@ -1,7 +1,19 @@
-//! The crate's side of the SUNDIALS layer: the first-order system as the layer's
-//! [`OdeSystem`] (CVODE, ARKODE: `I - gamma J` through `M + gamma C + gamma^2 K`) and
-//! [`DaeSystem`] (IDA: `K + cj C + cj^2 M`), and one run of a layer integrator turned into
-//! this module's [`Solution`] / [`SolveError`].
+//! The crate's side of the SUNDIALS layer: the three SUNDIALS methods as [`Integrator`]s,
+//! the first-order system as the layer's [`OdeSystem`] (CVODE, ARKODE: `I - gamma J`
+//! through `M + gamma C + gamma^2 K`) and [`DaeSystem`] (IDA: `K + cj C + cj^2 M`), and
+//! one run of a layer integrator turned into this module's [`Solution`] / [`SolveError`].
+//!
+//! - [`Cvode`] (`method = "cvode"`): variable-order BDF with Newton iteration on
+//!   `y' = f(t, y)`, the Newton systems `(I - gamma J) x = b` solved through the banded
+//!   `M + gamma C + gamma^2 K` of [`FirstOrderSystem::solve_cvode`] (`O(n)` per solve,
+//!   `M^{-1}` never formed).
+//! - [`Ida`] (`method = "ida"`): variable-order BDF on the implicit residual
+//!   `R(t, y, y') = 0` itself, the Newton systems `(dR/dy + cj dR/dy') x = b` solved
+//!   through the banded `K + cj C + cj^2 M` of [`FirstOrderSystem::solve_ida`]. The
+//!   initial `y'` is the consistent one, `(p, -M^{-1} h)`.
+//! - [`Arkode`] (`method = "arkode"`): ARKStep, fully implicit, with an L-stable ESDIRK
+//!   table of order `solver.order` (3, 4 or 5; see `crate::sundials::Arkode`). The Newton
+//!   systems of every stage, `(I - gamma J) x = b`, are CVODE's.
 
 use super::{
     abs_tolerances, check_inputs, sample_times, FailureKind, Integrator, SampleSink, Solution,
@@ -25,7 +37,7 @@ macro_rules! newton_view {
     ($(#[$doc:meta])* $name:ident: $setup:ident($($yp:ident)?), $refactor:ident, $factored:ident,
      $solve:ident) => {
         $(#[$doc])*
-        pub(super) struct $name<'s, 'a>(pub &'s mut FirstOrderSystem<'a>);
+        struct $name<'s, 'a>(&'s mut FirstOrderSystem<'a>);
 
         impl NewtonSystem for $name<'_, '_> {
             type Error = EvalError;
@@ -73,17 +85,17 @@ impl DaeSystem for Dae<'_, '_> {
 }
 
 /// Gives the layer's systems back their first-order system.
-pub(super) trait Wraps {
+trait Wraps {
     fn system(&self) -> &FirstOrderSystem<'_>;
 }
 
 /// The arguments of [`Integrator::integrate`] but the system.
-pub(super) struct Call<'c> {
-    pub t0: f64,
-    pub y0: &'c [f64],
-    pub opts: &'c SolverOptions,
-    pub interval: f64,
-    pub sink: &'c mut dyn SampleSink,
+struct Call<'c> {
+    t0: f64,
+    y0: &'c [f64],
+    opts: &'c SolverOptions,
+    interval: f64,
+    sink: &'c mut dyn SampleSink,
 }
 
 /// The public integrator types, each handing its call to its module's `integrate`.
@@ -117,17 +129,50 @@ macro_rules! integrators {
 }
 
 integrators! {
-    /// SUNDIALS CVODE (see [`super::cvode`]).
-    Cvode => super::cvode::integrate;
-    /// SUNDIALS IDA (see [`super::ida`]).
-    Ida => super::ida::integrate;
-    /// SUNDIALS ARKODE (see [`super::arkode`]).
-    Arkode => super::arkode::integrate;
+    /// SUNDIALS CVODE (see the module's head).
+    Cvode => cvode;
+    /// SUNDIALS IDA (see the module's head).
+    Ida => ida;
+    /// SUNDIALS ARKODE (see the module's head).
+    Arkode => arkode;
+}
+
+fn cvode(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
+    let bdf = sundials::Cvode {
+        max_order: call.opts.max_order,
+        stab_lim_det: call.opts.stab_lim_det,
+    };
+    run(Method::Cvode, &bdf, &mut Ode(sys), |_| Ok(Vec::new()), call)
+}
+
+fn ida(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
+    let residual = sundials::Ida {
+        max_order: call.opts.max_order,
+    };
+    let (t0, y0) = (call.t0, call.y0);
+    let consistent = |dae: &mut Dae| {
+        let mut yp = vec![0.0; y0.len()];
+        dae.0.consistent_rates(t0, y0, &mut yp).map(|()| yp)
+    };
+    run(Method::Ida, &residual, &mut Dae(sys), consistent, call)
+}
+
+fn arkode(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
+    let esdirk = sundials::Arkode {
+        order: call.opts.order,
+    };
+    run(
+        Method::Arkode,
+        &esdirk,
+        &mut Ode(sys),
+        |_| Ok(Vec::new()),
+        call,
+    )
 }
 
 /// Check the inputs, then integrate `sys` with the layer's `integrator`. `rates` gives
 /// the initial `y'` for an integrator that carries it (IDA), and is not called otherwise.
-pub(super) fn run<S, I>(
+fn run<S, I>(
     method: Method,
     integrator: &I,
     sys: &mut S,

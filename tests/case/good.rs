@@ -80,7 +80,10 @@ fn defaults_fill_every_optional_key() {
     assert_eq!(
         c.solver,
         SolverOptions {
+            // "auto": nothing moves, so one cycle over the run is all the answer needs,
+            // against the axial element frequency of the mesh: the implicit method.
             method: Method::Ida,
+            method_origin: MethodOrigin::Auto,
             rtol: 1e-6,
             atol_q: c.solver.atol_q,
             atol_p: c.solver.atol_p,

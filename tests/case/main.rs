@@ -5,3 +5,4 @@ mod bad;
 mod files;
 mod fuzz;
 mod good;
+mod method_choice;

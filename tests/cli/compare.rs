@@ -55,24 +55,33 @@ fn compare_writes_each_method_a_json_and_a_table() {
         let rel = p["relative"].as_f64().unwrap();
         assert!(rel < 1e-5, "{p}");
     }
-    // 11 uniform samples over 0.01 s: the frequencies exist and agree to well within
-    // the DFT resolution 1/(16 * 1 ms) of the padded record.
-    let f: Vec<f64> = v["frequency_hz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f.as_f64().unwrap())
-        .collect();
+    // 0.01 s is a tenth of the string's 0.1 s period: v does not oscillate in the
+    // record, so no method's result gets a frequency (a DFT of a tenth of a cycle would
+    // report the record's length, not the string).
+    let f = v["frequency_hz"].as_array().unwrap();
     assert_eq!(f.len(), 3);
-    assert!(f.iter().all(|x| (x - f[0]).abs() < 1.0 / 16e-3), "{f:?}");
+    assert!(f.iter().all(|x| x.is_null()), "{f:?}");
     assert_eq!(c["methods"][0]["method"], "cvode");
     assert!(c["methods"][1]["residual_evals"].as_u64().unwrap() > 0);
     assert!(c["methods"][2]["rhs_evals"].as_u64().unwrap() > 0);
     let table = stdout(&o);
-    assert!(table.contains("v@0.5"), "{table}");
+    assert!(table.contains("v@0.5 [m]"), "{table}");
+    // 1-D: u and w are zero in every result and left out; the tensions are in N.
+    assert!(
+        !table.contains("u@0.5") && !table.contains("w@0.5"),
+        "{table}"
+    );
+    assert!(table.contains("N@0 [N]"), "{table}");
     let svg = std::fs::read_to_string(out.join("comparison.svg")).unwrap();
-    // Three methods overlaid, two differences.
+    // Three methods overlaid, two differences; the second and third method dashed in
+    // both panels, so that results that agree stay distinguishable.
     assert_eq!(svg.matches("<polyline").count(), 5);
+    assert_eq!(svg.matches("<polyline clip-path=").count(), 5);
+    assert_eq!(
+        svg.matches("stroke-dasharray").count(),
+        2 * (2 + 2),
+        "{svg}"
+    );
     let o = drumline(&["plot", "cmp"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }

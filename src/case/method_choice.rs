@@ -1,0 +1,385 @@
+//! `solver.method = "auto"` (the default): which integrator a case needs, decided before
+//! the run from a cheap estimate (no eigenvalue solve: the modes solver costs more than a
+//! long pay-out's whole run).
+//!
+//! - **The fastest frequency of the discrete system**, bounded element by element: a
+//!   linear element of length `h` with consistent mass has the largest frequency
+//!   `2 sqrt(3) c / h` for a wave speed `c` (axial `sqrt(EA / rho)`, transverse
+//!   `sqrt(H / (rho + added mass))`), and no frequency of the assembled mesh exceeds the
+//!   largest element frequency (Irons & Treharne's element eigenvalue bound; end masses
+//!   only lower it). `h` is the shortest element over the run (`l_min / n`), `H` the
+//!   largest tension: the static tension at the longest length, plus, with the lower end
+//!   held and the non-linear strain, the tension `EA eps` of the stretch the initial
+//!   transverse shape imposes (`eps` = the mean of `(v_x^2 + w_x^2) / 2`: the stiff
+//!   Fig. 6 cable's 100 N become ~2.5e4 N at EA = 1e8), plus the heave's dynamic load.
+//! - **The fastest time scale the answer needs**, `omega_need`: the forcing (the vessel's
+//!   components `sqrt(max|D''| / max|D|)`, a sinusoidal pay-out's `omega`), the first
+//!   transverse mode over the run (taut string or pendulum; twice its frequency with the
+//!   lower end held and the non-linear strain, where the tension, and with it the axial
+//!   response, oscillates at `2 omega`), and the first axial mode where something excites
+//!   it (heave, a sinusoidal pay-out, a start out of axial equilibrium, or a held cable
+//!   stretched by its initial shape beyond its static tension, whose axial and transverse
+//!   motions are one); at least one cycle over the run.
+//! - **The cost** of each method in RK45 steps. RK45 (Dormand-Prince) at its stability
+//!   limit takes `omega_max h ~ RK45_OMEGA_H` (or its accuracy-limited steps on
+//!   `omega_need`, if more). A BDF2 step (IDA) resolves `omega_need` with the local error
+//!   `(2/9) (omega h)^3` of the method (its error constant) equal to `rtol`, and costs
+//!   `IDA_STEP_COST` of an RK45 step; ARKODE's ESDIRK5 the same way with its fifth-order
+//!   error, at `ARKODE_STEP_COST`. The cheapest wins; ties go to the implicit method,
+//!   whose cost does not depend on the mesh.
+//!
+//! The constants are measurements (BENCHMARKS.md, "Method choice"), the structure is the
+//! theory; `tests/case/method_choice.rs` checks the estimate against the measured step
+//! counts and the choice on the benchmark set.
+
+use super::ranges::short;
+use super::tolerance::{amplitude, current_extremes, end_tension, length_range};
+use crate::config::{
+    Case, Coefficients, Dimension, EndCondition, Method, MethodOrigin, Motion, Shape, Strain,
+};
+use crate::model::vessel::VesselMotion;
+use std::f64::consts::PI;
+
+/// The element eigenvalue bound of a linear element with consistent mass: `omega h / c`.
+pub const ELEMENT_OMEGA_H: f64 = 3.464_101_615_137_754_6; // 2 sqrt(3)
+
+/// `omega_max h` at which RK45 runs on a mesh whose fastest modes are excited, measured:
+/// 1.06 on `heave-600s` (472,310 steps, bound 835 rad/s), 1.00-1.07 on the stiff Fig. 6
+/// cables, 1.8 on the paper's Fig. 6 (the step controller keeps the excited fast modes
+/// accurate below the method's stability limit on the imaginary axis, ~3.3). The lower
+/// value: the estimate errs towards the implicit method.
+pub const RK45_OMEGA_H: f64 = 1.1;
+
+/// The local error constant of Dormand-Prince's embedded estimate, for its
+/// accuracy-limited steps `omega h = (rtol / C)^(1/5)` (~0.25 rad per step at 1e-6).
+const RK45_ERROR_CONSTANT: f64 = 1e-3;
+
+/// BDF2's error constant: the local truncation error is `(2/9) h^3 y'''`.
+const BDF2_ERROR_CONSTANT: f64 = 2.0 / 9.0;
+
+/// ARKODE's ESDIRK5 (ARK548L2SA), as a fifth-order error constant: fitted to its 7,752
+/// steps on `heave-600s` against IDA's 98,209 at rtol 1e-6 (12.7x fewer).
+const ESDIRK5_ERROR_CONSTANT: f64 = 2.4e-3;
+
+/// The cost of an IDA (BDF2) step in RK45 steps (one residual, one banded solve, a share
+/// of the Jacobians and factorisations, against RK45's six right-hand sides), measured as
+/// CPU time per step: 0.31 on `heave-600s`, 0.3 on Fig. 10, 0.4 on Fig. 13, 0.6 on Fig. 6.
+pub const IDA_STEP_COST: f64 = 0.4;
+
+/// An ARKODE ESDIRK5 step in RK45 steps: 22 IDA steps on `heave-600s` (8 stages of about
+/// three Newton iterations each, 24 right-hand sides and 15 linear solves per step).
+pub const ARKODE_STEP_COST: f64 = 22.0 * IDA_STEP_COST;
+
+/// What the estimate found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    /// Bound on the largest frequency of the discrete system over the run [rad/s].
+    pub omega_max: f64,
+    /// Which wave sets it, with its speed [m/s] and the shortest element [m].
+    pub fastest: (&'static str, f64, f64),
+    /// The fastest time scale the answer needs [rad/s] and what it is.
+    pub omega_need: f64,
+    pub need: String,
+    /// Estimated steps of RK45, IDA (BDF2) and ARKODE (ESDIRK5) over the run.
+    pub rk45_steps: f64,
+    pub ida_steps: f64,
+    pub arkode_steps: f64,
+}
+
+impl Estimate {
+    /// The cost of each method in RK45 steps, in the order rk45, ida, arkode.
+    pub fn costs(&self) -> [(Method, f64); 3] {
+        [
+            (Method::Rk45, self.rk45_steps),
+            (Method::Ida, self.ida_steps * IDA_STEP_COST),
+            (Method::Arkode, self.arkode_steps * ARKODE_STEP_COST),
+        ]
+    }
+
+    /// The cheapest method (the implicit one on a tie).
+    pub fn cheapest(&self) -> Method {
+        let c = self.costs();
+        let implicit = if c[2].1 < c[1].1 { c[2] } else { c[1] };
+        if c[0].1 < implicit.1 {
+            Method::Rk45
+        } else {
+            implicit.0
+        }
+    }
+}
+
+/// The case's method choice: the method and one line saying why, with the numbers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MethodChoice {
+    pub method: Method,
+    pub reason: String,
+    pub estimate: Estimate,
+}
+
+/// A taut string's or a pendulum's first frequency, and an axial one, at length `l`.
+struct Modes {
+    transverse: f64,
+    axial: f64,
+}
+
+fn modes(case: &Case, l: f64, tension: f64, rho_t: f64) -> Modes {
+    let rho = case.cable.mass_per_length;
+    let ea = case.cable.axial_stiffness;
+    let end_mass = case.end.mass + case.end.body.added_mass;
+    if case.end.condition == EndCondition::Fixed {
+        Modes {
+            transverse: PI / l * (tension / rho_t).sqrt(),
+            axial: PI / l * (ea / rho).sqrt(),
+        }
+    } else {
+        Modes {
+            transverse: (tension / (l * (end_mass + rho_t * l / 3.0))).sqrt(),
+            // The end mass on the cable's axial spring, a third of the cable's mass with it
+            // (Rayleigh); a guided end moves axially as a free one.
+            axial: (ea / (l * (end_mass + rho * l / 3.0))).sqrt(),
+        }
+    }
+}
+
+/// The mean of `(d/dx shape)^2 / 2` over the cable for an initial transverse shape.
+fn mean_stretch(shape: &Shape, l: f64) -> f64 {
+    match *shape {
+        // b sin(pi s): (pi b / l)^2 cos^2 averages to half.
+        Shape::Sine { amplitude } => (PI * amplitude / l).powi(2) / 4.0,
+        Shape::Linear { amplitude } => (amplitude / l).powi(2) / 2.0,
+        _ => 0.0,
+    }
+}
+
+/// Estimate what `case` needs of an integrator (see the module's head).
+pub fn estimate(case: &Case) -> Estimate {
+    let t_end = case.solver.t_end;
+    let rtol = case.solver.rtol;
+    let lengths = length_range(case.cable.length, case.motion, t_end);
+    let (rho, ea) = (case.cable.mass_per_length, case.cable.axial_stiffness);
+    let held = case.end.condition == EndCondition::Fixed;
+    let added = match (&case.fluid, case.cable.diameter) {
+        (Some(f), Some(d)) => {
+            let ca = match f.coefficients {
+                Coefficients::Constant { added_mass, .. } => added_mass,
+                Coefficients::Webster => 1.0,
+            };
+            f.density * PI * d * d / 4.0 * ca
+        }
+        _ => 0.0,
+    };
+    let rho_t = rho + added;
+    let (h_end, w) = end_tension(case);
+    let (excursion, acceleration) = VesselMotion::new(&case.vessel).extremes();
+    let nonlinear = case.model.strain == Strain::Nonlinear;
+    let stretch = if held && nonlinear {
+        ea * (mean_stretch(&case.initial.v, case.cable.length)
+            + mean_stretch(&case.initial.w, case.cable.length))
+    } else {
+        0.0
+    };
+    let heave = if held {
+        ea * excursion[0] / lengths.min
+    } else {
+        (case.end.mass + rho * lengths.max) * acceleration[0]
+    };
+    let h_static_max = (h_end + w * lengths.max).max(h_end);
+    let h_max = h_static_max + stretch + heave;
+    let h_mean = (h_end + 0.5 * w * lengths.max).max(f64::MIN_POSITIVE) + stretch;
+
+    let has_axial = case.model.dimension != Dimension::One;
+    let h_el = lengths.min / case.model.elements as f64;
+    let c_t = (h_max / rho_t).sqrt();
+    let c_a = if has_axial { (ea / rho).sqrt() } else { 0.0 };
+    let fastest = if c_a >= c_t {
+        ("axial", c_a, h_el)
+    } else {
+        ("transverse", c_t, h_el)
+    };
+    let omega_max = ELEMENT_OMEGA_H * fastest.1 / h_el;
+
+    // The time scales of the answer.
+    let mut needs: Vec<(f64, String)> = vec![(2.0 * PI / t_end, "one cycle over the run".into())];
+    let fastest_modes = modes(case, lengths.min, h_mean, rho_t);
+    let normal = case
+        .fluid
+        .as_ref()
+        .map_or(0.0, |f| current_extremes(&f.current).1);
+    let transverse_start = amplitude(&case.initial.v) > 0.0 || amplitude(&case.initial.w) > 0.0;
+    let transverse_load = normal > 0.0 || excursion[1] > 0.0 || excursion[2] > 0.0;
+    if transverse_start || transverse_load {
+        let (factor, what) = if held && nonlinear {
+            (
+                2.0,
+                "twice the first transverse mode (the tension's oscillation)",
+            )
+        } else {
+            (1.0, "the first transverse mode")
+        };
+        needs.push((factor * fastest_modes.transverse, what.into()));
+    }
+    let out_of_equilibrium = match case.initial.u {
+        Shape::Static => false,
+        Shape::Zero => nonlinear && transverse_start,
+        _ => true,
+    };
+    let sinusoidal = matches!(case.motion, Motion::Sinusoidal { .. });
+    // A held cable whose initial shape stretches it beyond its static tension: the axial
+    // and transverse motions are one (a stretched string's), and BDF2 follows the axial
+    // ripples (measured: 332k IDA steps over 0.4 s on the stiff Fig. 6 at EA = 1e8, where
+    // twice the transverse frequency would need ~50k).
+    let stretched = stretch >= h_mean - stretch;
+    if has_axial && (excursion[0] > 0.0 || sinusoidal || out_of_equilibrium || stretched) {
+        let why = if stretched && excursion[0] == 0.0 && !sinusoidal {
+            "the first axial mode of the cable stretched by its initial shape"
+        } else if excursion[0] > 0.0 {
+            "the first axial mode, driven by the heave"
+        } else if sinusoidal {
+            "the first axial mode, driven by the varying pay-out"
+        } else {
+            "the first axial mode, rung by the start out of axial equilibrium"
+        };
+        needs.push((fastest_modes.axial, why.into()));
+    }
+    for c in 0..3 {
+        if excursion[c] > 0.0 {
+            let omega = (acceleration[c] / excursion[c]).sqrt();
+            needs.push((omega, format!("the vessel's {} motion", ["x", "y", "z"][c])));
+        }
+    }
+    if let Motion::Sinusoidal { omega, .. } = case.motion {
+        needs.push((omega, "the pay-out's oscillation".into()));
+    }
+    let (omega_need, need) = needs
+        .into_iter()
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("at least the run's own cycle");
+
+    let per_radian = |constant: f64, order: i32| (constant / rtol).powf(1.0 / f64::from(order));
+    let rk45_steps =
+        t_end * (omega_max / RK45_OMEGA_H).max(omega_need * per_radian(RK45_ERROR_CONSTANT, 5));
+    let ida_steps = t_end * omega_need * per_radian(BDF2_ERROR_CONSTANT, 3);
+    let arkode_steps = t_end * omega_need * per_radian(ESDIRK5_ERROR_CONSTANT, 5);
+    Estimate {
+        omega_max,
+        fastest,
+        omega_need,
+        need,
+        rk45_steps,
+        ida_steps,
+        arkode_steps,
+    }
+}
+
+/// The method `"auto"` takes for `case`, and why.
+pub fn choose(case: &Case) -> MethodChoice {
+    let e = estimate(case);
+    let method = e.cheapest();
+    let [(_, rk), (_, ida), (_, ark)] = e.costs();
+    let chosen_cost = match method {
+        Method::Rk45 => rk,
+        Method::Arkode => ark,
+        _ => ida,
+    };
+    let others: Vec<String> = e
+        .costs()
+        .iter()
+        .filter(|(m, _)| *m != method)
+        .map(|(m, c)| format!("{m} {}x", short(round2(c / chosen_cost))))
+        .collect();
+    let reason = format!(
+        "auto chose {method}: fastest frequency of the mesh <= {} rad/s ({} waves {} m/s over \
+         {} m elements), the answer needs {} rad/s ({}); stiffness ratio {}; estimated steps \
+         rk45 {} (stability limit), ida {} (BDF2 at rtol {}), arkode {}; cost against {method}: {}",
+        short(round3(e.omega_max)),
+        e.fastest.0,
+        short(round3(e.fastest.1)),
+        short(round3(e.fastest.2)),
+        short(round3(e.omega_need)),
+        e.need,
+        short(round3(e.omega_max / e.omega_need)),
+        short(round2(e.rk45_steps)),
+        short(round2(e.ida_steps)),
+        short(case.solver.rtol),
+        short(round2(e.arkode_steps)),
+        others.join(", ")
+    );
+    MethodChoice {
+        method,
+        reason,
+        estimate: e,
+    }
+}
+
+/// Why the case's method is the one it is: the choice's reason for `"auto"`, `None` for a
+/// method the case (or `--method`) names.
+pub fn reason(case: &Case) -> Option<String> {
+    (case.solver.method_origin == MethodOrigin::Auto).then(|| choose(case).reason)
+}
+
+/// Set the method of a validated case: `Some(m)` names it, `None` lets the estimate choose
+/// (`"auto"`), as `solver.method` in the case file would.
+pub fn apply(case: &mut Case, method: Option<Method>) {
+    match method {
+        Some(m) => {
+            case.solver.method = m;
+            case.solver.method_origin = MethodOrigin::Given;
+        }
+        None => {
+            case.solver.method = choose(case).method;
+            case.solver.method_origin = MethodOrigin::Auto;
+        }
+    }
+}
+
+/// `x` to `digits` significant digits (for messages).
+fn significant(x: f64, digits: i32) -> f64 {
+    if x == 0.0 || !x.is_finite() {
+        return x;
+    }
+    let scale = 10f64.powi(digits - 1 - x.abs().log10().floor() as i32);
+    (x * scale).round() / scale
+}
+
+fn round2(x: f64) -> f64 {
+    significant(x, 2)
+}
+
+fn round3(x: f64) -> f64 {
+    significant(x, 3)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_element_bound_is_the_frequency_of_one_element() {
+        // Free-free linear element, consistent mass: K = (EA/h)[1 -1; -1 1],
+        // M = (rho h / 6)[2 1; 1 2]; the antisymmetric mode has omega^2 = 12 EA/(rho h^2).
+        let (ea, rho, h) = (3.0e5, 2.0, 0.25);
+        let kk = [[ea / h, -ea / h], [-ea / h, ea / h]];
+        let mm = [
+            [rho * h / 3.0, rho * h / 6.0],
+            [rho * h / 6.0, rho * h / 3.0],
+        ];
+        let x = [1.0, -1.0];
+        let quad = |a: [[f64; 2]; 2]| {
+            (0..2)
+                .map(|i| (0..2).map(|j| x[i] * a[i][j] * x[j]).sum::<f64>())
+                .sum::<f64>()
+        };
+        // (1, -1) is an eigenvector of both: the Rayleigh quotient is the eigenvalue, the
+        // larger of the element's two (the other is the rigid mode, 0).
+        let omega = (quad(kk) / quad(mm)).sqrt();
+        let want = ELEMENT_OMEGA_H * (ea / rho).sqrt() / h;
+        assert!((omega - want).abs() < 1e-12 * want, "{omega} {want}");
+    }
+
+    #[test]
+    fn significant_digits() {
+        assert_eq!(significant(834.67, 3), 835.0);
+        assert_eq!(significant(0.016_54, 2), 0.017);
+        assert_eq!(significant(0.0, 2), 0.0);
+    }
+}

@@ -1,0 +1,218 @@
+//! `solver.method = "auto"`: the estimate behind the choice against the integrators' own
+//! step counts, and the choice on representative cases, derived from the estimate.
+
+use drumline::case::{load, method_choice, parse_in};
+use drumline::config::{Case, Method, MethodOrigin};
+use drumline::model::CableModel;
+use drumline::problem::FirstOrderSystem;
+use drumline::solver::{integrator_for, Recorder};
+use std::path::Path;
+
+/// A shipped case at its default solver settings: the method left to `"auto"` and every
+/// `[solver]` key but `t_end` at its default, as a new user's case file would have them.
+fn at_defaults(file: &str, extra: &[&str]) -> Case {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let mut doc: toml_edit::DocumentMut = text.parse().unwrap();
+    let solver = doc["solver"].as_table_like_mut().unwrap();
+    let keys: Vec<String> = solver.iter().map(|(k, _)| k.to_string()).collect();
+    for k in keys.iter().filter(|k| *k != "t_end") {
+        solver.remove(k);
+    }
+    let mut sets: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
+    sets.push("solver.max_steps=100000000".into());
+    parse_in(&doc.to_string(), &sets, path.parent().unwrap())
+        .unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+/// Steps of `method` on `case` (which must run to its end).
+fn steps(case: &Case, method: Method) -> u64 {
+    let model = CableModel::new(case).unwrap();
+    let y0 = model.initial_state();
+    let mut sys = FirstOrderSystem::new(&model);
+    let mut opts = case.solver;
+    opts.method = method;
+    let done = integrator_for(method)
+        .integrate(
+            &mut sys,
+            0.0,
+            &y0,
+            &opts,
+            case.output.interval,
+            &mut Recorder::default(),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    done.stats.steps
+}
+
+/// `method`'s steps on `file` over `t_end` against the estimate's.
+fn measured_over_estimated(file: &str, t_end: &str, method: Method) -> f64 {
+    let case = at_defaults(file, &[&format!("solver.t_end={t_end}")]);
+    let e = method_choice::estimate(&case);
+    let estimated = match method {
+        Method::Rk45 => e.rk45_steps,
+        _ => e.ida_steps,
+    };
+    steps(&case, method) as f64 / estimated
+}
+
+#[test]
+fn auto_is_the_default_and_says_why() {
+    let case = at_defaults("cases/ocean/heave-600s.toml", &[]);
+    assert_eq!(case.solver.method_origin, MethodOrigin::Auto);
+    let reason = method_choice::reason(&case).unwrap();
+    assert!(reason.starts_with("auto chose ida:"), "{reason}");
+    // The numbers behind it: the mesh's bound, the needed scale, the step estimates.
+    for part in [
+        "rad/s",
+        "axial waves",
+        "the first axial mode",
+        "rk45",
+        "rtol 1e-6",
+    ] {
+        assert!(reason.contains(part), "{part}: {reason}");
+    }
+    // A named method is kept, and has no reason.
+    let named = at_defaults("cases/ocean/heave-600s.toml", &["solver.method=\"cvode\""]);
+    assert_eq!(named.solver.method, Method::Cvode);
+    assert_eq!(named.solver.method_origin, MethodOrigin::Given);
+    assert_eq!(method_choice::reason(&named), None);
+    // `auto` written out is the default.
+    let written = at_defaults("cases/ocean/heave-600s.toml", &["solver.method=\"auto\""]);
+    assert_eq!(written.solver, case.solver);
+}
+
+#[test]
+fn the_mesh_bound_of_the_heave_case_is_its_axial_element_frequency() {
+    // 500 m in 20 elements of 25 m, steel EA = 4e7 N on 1.1 kg/m: c = 6030 m/s,
+    // omega_max = 2 sqrt(3) c / h = 835.6 rad/s. The first axial mode (500 kg on
+    // k = EA / l = 8e4 N/m with a third of the 550 kg rope): sqrt(8e4 / 683.3) = 10.82 rad/s
+    // (0.58 s, the period the case file states).
+    let e = method_choice::estimate(&at_defaults("cases/ocean/heave-600s.toml", &[]));
+    let c = (4.0e7f64 / 1.1).sqrt();
+    let want = 2.0 * 3f64.sqrt() * c / 25.0;
+    assert!((e.omega_max - want).abs() < 1e-9 * want, "{}", e.omega_max);
+    assert_eq!(e.fastest.0, "axial");
+    let axial = (4.0e7f64 / 500.0 / (500.0 + 1.1 * 500.0 / 3.0)).sqrt();
+    assert!(
+        (e.omega_need - axial).abs() < 1e-9 * axial,
+        "{}",
+        e.omega_need
+    );
+}
+
+/// The estimate's RK45 steps against RK45's own: the stability-limited count assumes
+/// `omega_max h = RK45_OMEGA_H` (1.1); RK45 was measured at 1.0-1.8 on the benchmark set,
+/// so its steps lie between 1.1 / 1.8 = 0.61 and 1.1 of the estimate. The window allows
+/// 20 % beyond both ends (the step controller's start and the last step).
+#[test]
+fn rk45_takes_the_steps_of_its_stability_limit() {
+    for (file, t_end) in [
+        ("cases/stiff/fig06_payout_ea1e8.toml", "0.005"),
+        ("cases/paper/fig06_payout_nonlinear_gravity.toml", "0.1"),
+    ] {
+        let case = at_defaults(file, &[&format!("solver.t_end={t_end}")]);
+        let e = method_choice::estimate(&case);
+        let ratio = steps(&case, Method::Rk45) as f64 / e.rk45_steps;
+        assert!(
+            (0.5..=1.3).contains(&ratio),
+            "{file}: measured / estimated {ratio}"
+        );
+    }
+}
+
+/// The estimate's BDF2 steps against IDA's: `omega_need (2/9 / rtol)^(1/3)` per second
+/// assumes the needed mode is excited at the full scale of the error test; where it is
+/// weaker IDA needs fewer steps (measured 0.25-0.6 of the estimate: `heave-600s` 98,209
+/// against 393k, the paper's Fig. 6 9,044 against 15.2k). An upper bound, within 5x.
+#[test]
+fn ida_takes_at_most_the_steps_of_the_accuracy_estimate() {
+    for (file, t_end) in [
+        ("cases/paper/fig06_payout_nonlinear_gravity.toml", "0.1"),
+        ("cases/ocean/heave-600s.toml", "30"),
+    ] {
+        let case = at_defaults(file, &[&format!("solver.t_end={t_end}")]);
+        let e = method_choice::estimate(&case);
+        let ratio = steps(&case, Method::Ida) as f64 / e.ida_steps;
+        assert!(
+            (0.2..=1.0).contains(&ratio),
+            "{file}: measured / estimated {ratio}"
+        );
+    }
+}
+
+/// The choice on the benchmark set's kinds of case. Each row states the physics that
+/// decides it; the test checks the method and that the estimate decides it by a margin
+/// (the runner-up at least 1.2x dearer), so a small change of a constant cannot flip it
+/// unnoticed. (Measured, BENCHMARKS.md "Method choice": the chosen method is within 1.3x
+/// of the faster of RK45 and IDA on each.)
+#[test]
+fn the_choice_follows_the_stiffness_ratio() {
+    let rows: [(&str, &[&str], Method); 7] = [
+        // EA = 1e4 laboratory string: the axial waves it resolves are part of the answer.
+        (
+            "cases/paper/fig06_payout_nonlinear_gravity.toml",
+            &[],
+            Method::Rk45,
+        ),
+        ("cases/paper/fig10_current_z.toml", &[], Method::Rk45),
+        // Stiff, stretched: 16 elements are cheap for RK45, 48 are not.
+        ("cases/stiff/fig06_payout_ea1e8.toml", &[], Method::Rk45),
+        (
+            "cases/stiff/fig06_payout_ea1e8.toml",
+            &["model.elements=48", "solver.t_end=0.25"],
+            Method::Ida,
+        ),
+        // Ocean: 25 m elements of steel against waves of seconds, 0.1 m ones at the start
+        // of a deployment against a pendulum of minutes.
+        ("cases/ocean/heave-600s.toml", &[], Method::Ida),
+        ("cases/ocean/heave-record.toml", &[], Method::Ida),
+        ("cases/ocean/deploy-1000m.toml", &[], Method::Ida),
+    ];
+    for (file, extra, want) in rows {
+        let case = at_defaults(file, extra);
+        assert_eq!(case.solver.method, want, "{file} {extra:?}");
+        let e = method_choice::estimate(&case);
+        let costs = e.costs();
+        let chosen = costs.iter().find(|(m, _)| *m == want).unwrap().1;
+        let runner_up = costs
+            .iter()
+            .filter(|(m, _)| *m != want)
+            .map(|(_, c)| *c)
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            runner_up >= 1.2 * chosen,
+            "{file} {extra:?}: {want} {chosen:e} against {runner_up:e}"
+        );
+    }
+}
+
+#[test]
+fn every_shipped_case_names_its_method_or_gets_one() {
+    // A shipped case that names no method gets auto's choice and a reason; one that names
+    // it keeps it.
+    for dir in ["cases/paper", "cases/stiff", "cases/ocean"] {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join(dir);
+        for entry in std::fs::read_dir(root).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "toml") {
+                continue;
+            }
+            let case = load(&path, &[]).unwrap();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let names = text.lines().any(|l| l.trim_start().starts_with("method"));
+            assert_eq!(
+                case.solver.method_origin == MethodOrigin::Given,
+                names,
+                "{}",
+                path.display()
+            );
+            assert_eq!(
+                method_choice::reason(&case).is_some(),
+                !names,
+                "{}",
+                path.display()
+            );
+        }
+    }
+}

@@ -270,6 +270,7 @@ mod tests {
             let summary = Summary {
                 title: "t".into(),
                 drumline_version: "0".into(),
+                source_commit: String::new(),
                 method: method.into(),
                 method_reason: None,
                 status: Status::Ok,
@@ -282,6 +283,7 @@ mod tests {
                 stats: Default::default(),
                 wall_seconds: 0.0,
                 columns: Default::default(),
+                case: None,
             };
             (summary, ProbeTable::parse(&text).unwrap())
         };

@@ -556,7 +556,7 @@ probes = [0.25, 0.5]
         assert_eq!(names, ["rk45", "cvode"]);
         // The largest difference of v@0.5, recomputed from the two runs' columns.
         let v = |r: &RunResult| r.probes.column("v@0.5").unwrap().to_vec();
-        let d = crate::compare::max_abs_diff(&v(&c.runs[0]), &v(&c.runs[1]));
+        let d = crate::signal::max_abs_diff(&v(&c.runs[0]), &v(&c.runs[1]));
         let ch = c
             .comparison
             .channels

@@ -111,9 +111,7 @@ fn rk45_takes_the_steps_of_its_stability_limit() {
         ("cases/stiff/fig06_payout_ea1e8.toml", "0.005"),
         ("cases/paper/fig06_payout_nonlinear_gravity.toml", "0.1"),
     ] {
-        let case = at_defaults(file, &[&format!("solver.t_end={t_end}")]);
-        let e = method_choice::estimate(&case);
-        let ratio = steps(&case, Method::Rk45) as f64 / e.rk45_steps;
+        let ratio = measured_over_estimated(file, t_end, Method::Rk45);
         assert!(
             (0.5..=1.3).contains(&ratio),
             "{file}: measured / estimated {ratio}"
@@ -131,9 +129,7 @@ fn ida_takes_at_most_the_steps_of_the_accuracy_estimate() {
         ("cases/paper/fig06_payout_nonlinear_gravity.toml", "0.1"),
         ("cases/ocean/heave-600s.toml", "30"),
     ] {
-        let case = at_defaults(file, &[&format!("solver.t_end={t_end}")]);
-        let e = method_choice::estimate(&case);
-        let ratio = steps(&case, Method::Ida) as f64 / e.ida_steps;
+        let ratio = measured_over_estimated(file, t_end, Method::Ida);
         assert!(
             (0.2..=1.0).contains(&ratio),
             "{file}: measured / estimated {ratio}"

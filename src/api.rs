@@ -262,7 +262,7 @@ fn run_resolved(
 ) -> Result<RunResult, RunError> {
     let mut case = case.clone();
     if let Some(m) = settings.method {
-        case.solver.method = m;
+        crate::case::method_choice::apply(&mut case, Some(m));
     }
     let options = RunOptions {
         progress: settings.progress,
@@ -567,7 +567,7 @@ probes = [0.25, 0.5]
         assert_eq!(names, ["rk45", "cvode"]);
         // The largest difference of v@0.5, recomputed from the two runs' columns.
         let v = |r: &RunResult| r.probes.column("v@0.5").unwrap().to_vec();
-        let d = crate::compare::max_abs_diff(&v(&c.runs[0]), &v(&c.runs[1]));
+        let d = crate::signal::max_abs_diff(&v(&c.runs[0]), &v(&c.runs[1]));
         let ch = c
             .comparison
             .channels

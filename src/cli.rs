@@ -6,9 +6,10 @@
 //! stopped by Ctrl-C (SIGINT; its outputs and a checkpoint are on disk). Errors are
 //! printed as `error: ...` on stderr.
 
+use crate::case::method_choice;
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
-use crate::config::Method;
+use crate::config::{Method, MethodSetting};
 use crate::exit::ExitStatus;
 pub use crate::exit::Failure;
 use crate::output::{
@@ -19,7 +20,7 @@ use crate::output::{
 use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport};
 use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -66,9 +67,9 @@ pub enum Command {
     Run {
         #[command(flatten)]
         case: CaseArgs,
-        /// Integration method; overrides solver.method.
+        /// Integration method, or auto; overrides solver.method.
         #[arg(long, value_parser = MethodParser)]
-        method: Option<Method>,
+        method: Option<MethodSetting>,
         /// Output directory [default: out/<case file stem>].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -107,7 +108,7 @@ pub enum Command {
         case: CaseArgs,
         /// Comma-separated methods, e.g. cvode,rk45.
         #[arg(long, value_delimiter = ',', required = true, value_parser = MethodParser)]
-        methods: Vec<Method>,
+        methods: Vec<MethodSetting>,
         /// Output directory [default: out/<case file stem>-compare].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -125,9 +126,9 @@ pub enum Command {
         /// Output directory [default: out/figures].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Integration method for every run (default: each case's own).
-        #[arg(long)]
-        method: Option<String>,
+        /// Integration method for every run, or auto (default: each case's own).
+        #[arg(long, value_parser = MethodParser)]
+        method: Option<MethodSetting>,
         /// Shorten every run to a quarter of its duration (CI).
         #[arg(long)]
         quick: bool,
@@ -150,9 +151,9 @@ pub enum Command {
         /// Comma-separated numbers of elements.
         #[arg(long, value_delimiter = ',', default_value = "4,8,16,32,64")]
         elements: Vec<usize>,
-        /// Integration method (rk45, cvode, ida); overrides solver.method.
-        #[arg(long)]
-        method: Option<String>,
+        /// Integration method, or auto; overrides solver.method.
+        #[arg(long, value_parser = MethodParser)]
+        method: Option<MethodSetting>,
         /// Output directory [default: out/<case file stem>-converge].
         #[arg(long)]
         out: Option<PathBuf>,
@@ -231,11 +232,6 @@ impl From<CaseError> for Failure {
     }
 }
 
-/// A `--method` value (the subcommands whose method is optional take it as text).
-fn parse_method(name: &str) -> Result<Method, Failure> {
-    name.parse().map_err(bad_input)
-}
-
 fn bad_input(message: impl Into<String>) -> Failure {
     Failure::bad_input(message)
 }
@@ -277,13 +273,16 @@ pub fn execute(command: Command) -> Result<(), Failure> {
         } => {
             let mut resolved = case::load(&case.case, &case.overrides)?;
             if let Some(m) = method {
-                resolved.solver.method = m;
+                method_choice::apply(&mut resolved, m.method());
             }
             let out = out.unwrap_or_else(|| default_out(&case.case, ""));
             let options = RunOptions {
                 case_dir: case.case.parent().map(Path::to_path_buf),
                 ..run_options(&display, "")?
             };
+            if !display.quiet {
+                println!("{}", method_line(&resolved));
+            }
             let report = run_case(&resolved, &out, &options);
             finish_run(report, &display)
         }
@@ -328,6 +327,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                     .map_err(io_failure(file))?;
                 eprintln!("wrote {}", file.display());
             }
+            eprintln!("{}", method_line(&resolved));
             eprint!("{}", case::tolerance::describe(&resolved));
             if let Some(record) = &resolved.vessel.record {
                 eprint!("{}", case::describe_record(record));
@@ -364,7 +364,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             method,
             out,
             display,
-        } => converge(&case, &elements, method.as_deref(), out, &display),
+        } => converge(&case, &elements, method, out, &display),
         Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
         Command::Sweep {
             case,
@@ -491,20 +491,21 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
     }
 }
 
-/// Parses a method name with [`Method`]'s `FromStr` (so the message is the one every
-/// other place gives) and lists [`Method::ALL`] as the possible values in `--help`.
+/// The one parser of every `--method` and `--methods`: `auto` or a method's name, with
+/// [`MethodSetting`]'s `FromStr` (so the message is the one every other place gives), the
+/// possible values listed in `--help`.
 #[derive(Debug, Clone, Copy)]
 struct MethodParser;
 
 impl TypedValueParser for MethodParser {
-    type Value = Method;
+    type Value = MethodSetting;
 
     fn parse_ref(
         &self,
         cmd: &clap::Command,
         _arg: Option<&clap::Arg>,
         value: &std::ffi::OsStr,
-    ) -> Result<Method, clap::Error> {
+    ) -> Result<MethodSetting, clap::Error> {
         value
             .to_string_lossy()
             .parse()
@@ -513,10 +514,19 @@ impl TypedValueParser for MethodParser {
 
     fn possible_values(&self) -> Option<Box<dyn Iterator<Item = PossibleValue> + '_>> {
         Some(Box::new(
-            Method::value_variants()
-                .iter()
-                .filter_map(ValueEnum::to_possible_value),
+            MethodSetting::all().map(|m| PossibleValue::new(m.name())),
         ))
+    }
+}
+
+/// The line saying which method runs the case and why (`run`'s first line, `check`).
+fn method_line(case: &crate::config::Case) -> String {
+    match method_choice::reason(case) {
+        Some(reason) => format!("method: {reason}"),
+        None => format!(
+            "method: {} (named by the case or --method)",
+            case.solver.method
+        ),
     }
 }
 
@@ -529,12 +539,21 @@ fn default_out(case: &Path, suffix: &str) -> PathBuf {
 
 fn compare(
     args: &CaseArgs,
-    names: &[Method],
+    names: &[MethodSetting],
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
-    crate::api::check_methods(names)?;
-    let methods = names.to_vec();
+    let mut methods: Vec<Method> = Vec::new();
+    for &setting in names {
+        let Some(m) = setting.method() else {
+            return Err(bad_input(format!(
+                "--methods: `auto` is not one method to compare; name them ({})",
+                Method::names()
+            )));
+        };
+        methods.push(m);
+    }
+    crate::api::check_methods(&methods)?;
     // The case is read once, before any run, so bad input costs nothing.
     let resolved = case::load(&args.case, &args.overrides)?;
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
@@ -597,8 +616,18 @@ fn write_comparison(
             })
             .collect();
         let svg = out.join(COMPARISON_SVG);
-        crate::plot::plot_comparison(&worst.channel, &series, &svg, &comparison.title)
-            .map_err(io_failure(&svg))?;
+        let figure = crate::plot::comparison_figure(&worst.channel, &series, &comparison.title);
+        // Results that agree draw on top of each other: each method its own dash pattern,
+        // in the overlay and in the differences panel (one fewer: the first is the base).
+        use crate::figures::spec::Style;
+        const STYLES: [Style; 4] = [Style::Solid, Style::Dashed, Style::DashDot, Style::Dotted];
+        let pattern = |i: usize| STYLES[i % STYLES.len()].dasharray();
+        let dashes: Vec<Option<&str>> = (0..series.len())
+            .map(pattern)
+            .chain((1..series.len()).map(pattern))
+            .collect();
+        let text = crate::figures::style::apply_dashes(&crate::plot::render(&figure), &dashes);
+        std::fs::write(&svg, text).map_err(io_failure(&svg))?;
     }
     Ok(())
 }
@@ -664,7 +693,7 @@ fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failur
 
 fn figures(
     out: Option<PathBuf>,
-    method: Option<String>,
+    method: Option<MethodSetting>,
     quick: bool,
     cases: PathBuf,
     (png_width, png_palette): (u32, bool),
@@ -676,7 +705,7 @@ fn figures(
     let opts = crate::figures::Options {
         out: out.unwrap_or_else(|| PathBuf::from("out/figures")),
         cases,
-        method: method.as_deref().map(parse_method).transpose()?,
+        method,
         quick,
         png_width,
         png_palette,
@@ -702,11 +731,10 @@ fn figures(
 fn converge(
     args: &CaseArgs,
     elements: &[usize],
-    method: Option<&str>,
+    method: Option<MethodSetting>,
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
-    let method = method.map(parse_method).transpose()?;
     let overrides = args.overrides.clone();
     // Validate the case once before running anything.
     case::load(&args.case, &overrides)?;
@@ -716,7 +744,7 @@ fn converge(
         o.push(format!("model.elements={n}"));
         let mut c = case::load(&args.case, &o).map_err(|e| Failure::bad_input(e.to_string()))?;
         if let Some(m) = method {
-            c.solver.method = m;
+            method_choice::apply(&mut c, m.method());
         }
         Ok(c)
     };

@@ -36,6 +36,7 @@ pub mod plot;
 pub mod problem;
 pub mod progress;
 pub mod run;
+pub mod signal;
 pub mod solver;
 pub mod stats;
 pub mod sundials;

@@ -634,6 +634,7 @@ fn initial_summary(
         drumline_version: env!("CARGO_PKG_VERSION").to_string(),
         source_commit: SOURCE_COMMIT.to_string(),
         method: case.solver.method.to_string(),
+        method_reason: crate::case::method_choice::reason(case),
         status: Status::Running,
         reason: None,
         t_end: case.solver.t_end,

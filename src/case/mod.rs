@@ -10,13 +10,15 @@
 //!
 //! Modules: [`schema`] (valid names, suggestions), [`overrides`] (`--set`),
 //! [`reader`] (typed access), [`ranges`] (numeric ranges), [`limits`] (memory, the
-//! first natural frequency, the length history), [`build`] (assembly), [`location`]
+//! first natural frequency, the length history), [`method_choice`] (`solver.method =
+//! "auto"`), [`build`] (assembly), [`location`]
 //! (where a key is written).
 
 mod build;
 mod csv;
 mod limits;
 mod location;
+pub mod method_choice;
 mod names;
 mod overrides;
 mod ranges;

@@ -338,6 +338,15 @@ fn solver(s: &SolverOptions) -> Table {
         ("method", value(s.method.name())),
         ("rtol", num(s.rtol)),
     ]);
+    // The method `auto` chose is written as the method: the resolved case runs the same
+    // way whatever a later version's choice would be.
+    if s.method_origin == MethodOrigin::Auto {
+        if let Some(mut key) = t.key_mut("method") {
+            key.leaf_decor_mut().set_prefix(
+                "# Chosen by solver.method = \"auto\" (summary.json method_reason says why):\n",
+            );
+        }
+    }
     let mut derived = Vec::new();
     for (key, atol) in [("atol_q", s.atol_q), ("atol_p", s.atol_p)] {
         match atol {
@@ -426,13 +435,24 @@ mod tests {
                 let text = to_toml(&case, &dir);
                 let mut again = super::super::parse(&text, &[])
                     .unwrap_or_else(|e| panic!("{}: {e}\n{text}", path.display()));
+                // The method `auto` chose comes back as a method named by the case.
+                let mut case = case;
+                case.solver.method_origin = MethodOrigin::Given;
                 if let (Some(a), Some(b)) = (&case.vessel.record, &mut again.vessel.record) {
                     assert!(Path::new(&b.file).is_absolute(), "{}", b.file);
                     b.file = a.file.clone();
                 }
                 assert_eq!(again, case, "{}\n{text}", path.display());
-                // Written again, the text is the same: nothing is lost or re-derived.
-                assert_eq!(to_toml(&again, &dir), text, "{}", path.display());
+                // Written again, the text is the same: nothing is lost or re-derived (but
+                // the comment on a method `auto` chose).
+                let note =
+                    "# Chosen by solver.method = \"auto\" (summary.json method_reason says why):\n";
+                assert_eq!(
+                    to_toml(&again, &dir),
+                    text.replace(note, ""),
+                    "{}",
+                    path.display()
+                );
                 count += 1;
             }
         }

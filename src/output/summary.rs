@@ -28,7 +28,12 @@ pub struct Summary {
     /// The git commit drumline was built from (`unknown` outside a git checkout).
     #[serde(default)]
     pub source_commit: String,
+    /// The method used.
     pub method: String,
+    /// Why: what `solver.method = "auto"` estimated and chose (absent when the case or
+    /// `--method` named the method).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method_reason: Option<String>,
     pub status: Status,
     /// Why the run failed (what, when, what to try); absent on success.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -94,6 +99,7 @@ mod tests {
             drumline_version: env!("CARGO_PKG_VERSION").into(),
             source_commit: SOURCE_COMMIT.into(),
             method: "rk45".into(),
+            method_reason: None,
             status: Status::Failed,
             reason: Some("boom".into()),
             t_end: 1.0,

@@ -50,7 +50,7 @@
 
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
-use crate::config::{Case, Method};
+use crate::config::{Case, Method, MethodSetting};
 use crate::output::{ProbeTable, Summary, SHAPE_CSV};
 use crate::run::{run_in_memory, run_with, ProgressMode, RunError, RunOptions, RunReport};
 use crate::solver::integrator_for;
@@ -157,8 +157,9 @@ impl LoadedCase {
 /// How to run a case.
 #[derive(Debug, Clone, Default)]
 pub struct RunSettings {
-    /// The integration method, instead of the case's `solver.method`.
-    pub method: Option<Method>,
+    /// The integration method (or `auto`: the case's estimate chooses), instead of the
+    /// case's `solver.method`.
+    pub method: Option<MethodSetting>,
     /// Write the outputs into this directory as `drumline run --out` does (the samples
     /// are returned all the same); `None`: no file is written.
     pub out: Option<PathBuf>,
@@ -261,8 +262,8 @@ fn run_resolved(
     case_dir: Option<PathBuf>,
 ) -> Result<RunResult, RunError> {
     let mut case = case.clone();
-    if let Some(m) = settings.method {
-        crate::case::method_choice::apply(&mut case, Some(m));
+    if let Some(setting) = settings.method {
+        crate::case::method_choice::apply(&mut case, setting.method());
     }
     let options = RunOptions {
         progress: settings.progress,
@@ -306,7 +307,7 @@ pub fn compare(
     let mut failed = Vec::new();
     for &m in methods {
         let each = RunSettings {
-            method: Some(m),
+            method: Some(m.into()),
             out: settings.out.as_ref().map(|d| d.join(m.name())),
             ..settings.clone()
         };
@@ -404,7 +405,7 @@ probes = [0.25, 0.5]
             let mem = run(
                 &case,
                 &RunSettings {
-                    method: Some(method),
+                    method: Some(method.into()),
                     ..Default::default()
                 },
             )
@@ -414,7 +415,7 @@ probes = [0.25, 0.5]
             let disk = run(
                 &case,
                 &RunSettings {
-                    method: Some(method),
+                    method: Some(method.into()),
                     out: Some(out.clone()),
                     ..Default::default()
                 },
@@ -444,7 +445,7 @@ probes = [0.25, 0.5]
     fn runs_on_several_threads_give_the_sequential_results() {
         let case = load_str(STRING).unwrap();
         let settings = |m: Method| RunSettings {
-            method: Some(m),
+            method: Some(m.into()),
             ..Default::default()
         };
         // Every method twice: 8 runs, each integrator type on two threads at once.
@@ -517,7 +518,7 @@ probes = [0.25, 0.5]
             .with("solver.max_steps", "30")
             .unwrap();
         let settings = RunSettings {
-            method: Some(Method::Rk45),
+            method: Some(Method::Rk45.into()),
             ..Default::default()
         };
         let Err(RunError::Failed { report, reason }) = run(&case, &settings) else {

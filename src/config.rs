@@ -362,6 +362,12 @@ impl MethodSetting {
     }
 }
 
+impl From<Method> for MethodSetting {
+    fn from(m: Method) -> Self {
+        MethodSetting::Named(m)
+    }
+}
+
 impl std::str::FromStr for MethodSetting {
     type Err = String;
 

@@ -183,7 +183,8 @@ def _finish(kind, message, raw, pending):
 def run(case_or_path, set=None, method=None, out=None):
     """Run a case (a :class:`Case`, a file path or TOML text) in memory, or also into
     the directory ``out`` as ``drumline run --out`` does; ``method`` (``"rk45"``,
-    ``"cvode"``, ``"ida"``, ``"arkode"``) instead of the case's ``solver.method``.
+    ``"cvode"``, ``"ida"``, ``"arkode"``, or ``"auto"``: the case's estimate chooses)
+    instead of the case's ``solver.method``.
 
     Returns a :class:`Result`. A run that fails raises :class:`SolverError` (with
     ``t_reached`` and the partial ``result``); Ctrl-C raises ``KeyboardInterrupt`` with

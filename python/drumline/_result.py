@@ -25,8 +25,10 @@ class Result:
     def __init__(self, raw):
         import json
 
-        summary_json, probes, shape, warnings, out = raw
+        summary_json, probes, shape, warnings, out, cells = raw
         self.summary = json.loads(summary_json)
+        # The run's row as `drumline sweep` tabulates it (computed by the library).
+        self._cells = dict(cells)
         self.warnings = list(warnings)
         self.dir = out
         names, cols = _columns(probes)

@@ -18,6 +18,14 @@ def _points(grid):
     return keys, [dict(zip(keys, combo)) for combo in itertools.product(*values)]
 
 
+def _number(cell):
+    """A cell of the library's table as a number (an empty cell: NaN)."""
+    try:
+        return int(cell)
+    except ValueError:
+        return float(cell) if cell else math.nan
+
+
 def _row(case, point, index, method):
     """Run one grid point and make its row of the table (nothing raised: a failed run
     gets its status and message)."""
@@ -37,25 +45,14 @@ def _row(case, point, index, method):
     row["wall_seconds"] = time.perf_counter() - start
     if result is None:
         return row
-    s = result.summary
-    row["steps"] = s.get("steps")
-    row["t_reached"] = s.get("t_reached")
-    # The run's own statistics, copied from its summary (whatever numbers it has there).
-    for name, value in (s.get("tension_statistics") or {}).items():
-        if isinstance(value, (int, float)):
-            row[f"tension_statistics.{name}"] = value
-    probes = result.probes
-    for column in probes.columns:
-        if column.startswith("N@"):
-            x = probes[column].to_numpy()
-            row[f"{column}.max"] = float(np.max(x)) if len(x) else math.nan
-            row[f"{column}.min"] = float(np.min(x)) if len(x) else math.nan
-            row[f"{column}.mean"] = float(np.mean(x)) if len(x) else math.nan
-            row[f"{column}.std"] = float(np.std(x)) if len(x) else math.nan
-    if {"y@end", "z@end"} <= set(probes.columns) and len(probes):
-        y = probes["y@end"].to_numpy() - probes["y@end"].iloc[0]
-        z = probes["z@end"].to_numpy() - probes["z@end"].iloc[0]
-        row["offset@end.max"] = float(np.max(np.hypot(y, z)))
+    row["t_reached"] = result.summary.get("t_reached")
+    # The run's statistics as `drumline sweep` tabulates them (one definition, in the
+    # library: the tension statistics of its summary, the tension channels' max, min,
+    # mean and std and the body's largest horizontal offset, from output.statistics_from).
+    for name, cell in result._cells.items():
+        if name in ("status", "message", "wall_seconds"):
+            continue
+        row[name] = _number(cell)
     return row
 
 
@@ -64,9 +61,11 @@ def sweep(case, grid, client=None, method=None, threads=None):
     ``grid`` (``{"key.path": [values...]}``: the Cartesian product) and return one row
     per run as a pandas DataFrame: ``run``, one column per key, ``status``
     (``ok``/``failed``/``refused``), ``message``, ``wall_seconds``, ``steps``,
-    ``t_reached``, the run's ``tension_statistics`` from its summary, and per tension
-    channel ``N@P.max``, ``.min``, ``.mean``, ``.std`` over the samples, and the lower
-    end's largest horizontal offset from its start ``offset@end.max``.
+    ``t_reached``, ``duration_s``, the run's ``tension_statistics.*`` from its summary,
+    and per tension channel ``N@P.max``, ``.min``, ``.mean``, ``.std`` and the body's
+    largest horizontal offset ``offset.max``, over the samples from the case's
+    ``output.statistics_from`` on: the columns of ``drumline sweep``'s ``sweep.csv``,
+    computed by the same code.
 
     With ``client`` (a ``dask.distributed.Client``) each run is a task on the cluster;
     otherwise runs go on ``threads`` Python threads (default: the CPU count; a run

@@ -5,7 +5,7 @@
 
 use drumline::api::{self, LoadedCase, RunResult, RunSettings};
 use drumline::case::CaseError;
-use drumline::config::Method;
+use drumline::config::{Method, MethodSetting};
 use drumline::output::ProbeTable;
 use drumline::run::RunError;
 use pyo3::exceptions::PyValueError;
@@ -117,24 +117,31 @@ fn table<'py>(py: Python<'py>, t: &ProbeTable) -> (Vec<String>, Vec<Bound<'py, P
     (t.names.clone(), columns)
 }
 
-/// The raw result handed to Python: `(summary JSON, probes, shape, warnings, dir)`.
+/// The raw result handed to Python: `(summary JSON, probes, shape, warnings, dir, sweep
+/// cells)`, the cells as `drumline sweep` tabulates the run (one definition,
+/// `drumline::sweep::table::result_cells`).
 type Raw<'py> = (
     String,
     (Vec<String>, Vec<Bound<'py, PyBytes>>),
     (Vec<String>, Vec<Bound<'py, PyBytes>>),
     Vec<String>,
     Option<String>,
+    Vec<(String, String)>,
 );
 
 fn raw<'py>(py: Python<'py>, r: &RunResult) -> PyResult<Raw<'py>> {
-    let summary =
-        serde_json::to_string(&r.summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let value =
+        serde_json::to_value(&r.summary).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let cells = drumline::sweep::table::result_cells(&value, &r.probes)
+        .into_iter()
+        .collect();
     Ok((
-        summary,
+        value.to_string(),
         table(py, &r.probes),
         table(py, &r.shape),
         r.warnings.clone(),
         r.dir.as_ref().map(|d| d.display().to_string()),
+        cells,
     ))
 }
 
@@ -168,8 +175,8 @@ fn outcome<'py>(
     })
 }
 
-fn method(name: Option<&str>) -> PyResult<Option<Method>> {
-    name.map(|n| n.parse::<Method>().map_err(PyValueError::new_err))
+fn method(name: Option<&str>) -> PyResult<Option<MethodSetting>> {
+    name.map(|n| n.parse::<MethodSetting>().map_err(PyValueError::new_err))
         .transpose()
 }
 
@@ -255,7 +262,7 @@ fn compare<'py>(
 )> {
     let methods = methods
         .iter()
-        .map(|m| method(Some(m)).map(Option::unwrap))
+        .map(|m| m.parse::<Method>().map_err(PyValueError::new_err))
         .collect::<PyResult<Vec<Method>>>()?;
     let stop = Arc::new(AtomicBool::new(false));
     let settings = RunSettings {

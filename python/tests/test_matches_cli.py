@@ -72,3 +72,13 @@ def test_out_writes_the_files_and_returns_the_same(tmp_path, string_case):
     assert (out / "probes.csv").exists() and on_disk.dir == str(out)
     assert in_memory.dir is None
     assert np.array_equal(bits(on_disk.probes), bits(in_memory.probes))
+
+
+def test_auto_lets_the_case_choose_and_says_why(string_case):
+    """``method="auto"`` overrides a case that names its method: the estimate chooses,
+    and the summary records the choice and the reason."""
+    r = drumline.run(string_case, method="auto")
+    assert r.summary["method"] in {"rk45", "cvode", "ida", "arkode"}
+    assert r.summary["method_reason"]
+    named = drumline.run(string_case, method="rk45")
+    assert named.summary.get("method_reason") is None

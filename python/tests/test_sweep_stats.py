@@ -20,8 +20,35 @@ def test_a_sweep_is_the_runs_it_lists(string_case):
     n0 = r.probes["N@0"].to_numpy()
     row = table.iloc[3]
     assert row["N@0.max"] == n0.max() and row["N@0.min"] == n0.min()
-    assert row["N@0.mean"] == n0.mean() and row["N@0.std"] == n0.std()
+    # The library sums in order, numpy pairwise: equal to the round-off of n terms.
+    n = len(n0)
+    assert row["N@0.mean"] == pytest.approx(n0.mean(), rel=4 * n * 2.0**-52)
+    assert row["N@0.std"] == pytest.approx(n0.std(), rel=4 * n * 2.0**-52, abs=1e-12 * abs(n0.mean()))
     assert row["steps"] == r.summary["steps"]
+
+
+def test_a_python_sweep_tabulates_as_the_command_line_sweep(tmp_path, string_case, drumline_bin):
+    """One definition of a run's statistics: the Python rows hold the numbers of the
+    command line's sweep.csv for the same grid, bit for bit (but the wall times)."""
+    import subprocess
+
+    import pandas as pd
+
+    subprocess.run(
+        [drumline_bin, "sweep", string_case, "--grid", "model.elements=4,6", "--set", "solver.method=\"rk45\"",
+         "--out", tmp_path / "s", "--quiet", "--jobs", "1"],
+        check=True,
+    )
+    cli = pd.read_csv(tmp_path / "s" / "sweep.csv", dtype=str, keep_default_na=False)
+    table = drumline.sweep(string_case, grid={"model.elements": [4, 6]}, method="rk45")
+    stats = [c for c in cli.columns if c.startswith(("N@", "tension_statistics.", "offset"))]
+    assert stats, cli.columns
+    for c in stats + ["steps", "duration_s"]:
+        for k in range(2):
+            cell = cli[c][k]
+            expected = float(cell) if cell else math.nan
+            got = float(table[c][k])
+            assert got == expected or (math.isnan(got) and math.isnan(expected)), (c, k)
 
 
 def test_a_failed_point_is_recorded_and_the_sweep_goes_on(string_case):

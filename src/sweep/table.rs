@@ -6,10 +6,10 @@
 //! Columns of `sweep.csv`, in this order: `run`; one per swept key (named as the key);
 //! `seed` (with `--seeds`); `status` (`ok`, `failed`, `interrupted`, `running`, `error`:
 //! could not run, `pending`: not run yet); `steps`; `wall_seconds`; `duration_s` (the span
-//! of `probes.csv` that the statistics cover); every numeric field of the run's
+//! of `probes.csv` that the statistics cover: from the run's `output.statistics_from`); every numeric field of the run's
 //! `tension_statistics` in `summary.json` as `tension_statistics.<field>`; for every
 //! tension channel `N@P` of `probes.csv`: `N@P.max`, `.min`, `.mean`, `.std` (over the
-//! samples, population standard deviation); `offset.max`, the body's largest horizontal
+//! samples from `output.statistics_from` on, population standard deviation); `offset.max`, the body's largest horizontal
 //! distance from its position at t = 0 (the static position of a case that starts at
 //! rest in its steady state); `message` (why a run failed).
 
@@ -217,14 +217,22 @@ pub fn number(x: f64) -> String {
 }
 
 /// The cells a run directory gives: its status, solver counts and statistics from
-/// `summary.json`, its channel statistics from `probes.csv`. `None` when the run has not
-/// started (no `summary.json`).
+/// `summary.json`, its channel statistics from `probes.csv` ([`result_cells`]). `None`
+/// when the run has not started (no `summary.json`).
 pub fn run_cells(dir: &Path) -> io::Result<Option<Row>> {
     let summary: serde_json::Value = match read_json(&dir.join(SUMMARY_JSON)) {
         Ok(v) => v,
         Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(e),
     };
+    let table = ProbeTable::read(&dir.join(PROBES_CSV))?;
+    Ok(Some(result_cells(&summary, &table)))
+}
+
+/// The cells of one run from its summary (the `summary.json` content) and its probe
+/// table: one definition for `sweep.csv` and for the rows of the Python package's
+/// `drumline.sweep`, which holds its results in memory.
+pub fn result_cells(summary: &serde_json::Value, table: &ProbeTable) -> Row {
     let mut row = Row::new();
     let text = |v: &serde_json::Value| match v {
         serde_json::Value::String(s) => s.clone(),
@@ -244,10 +252,14 @@ pub fn run_cells(dir: &Path) -> io::Result<Option<Row>> {
     if let Some(stats) = summary.get(RUN_STATISTICS) {
         flatten_numbers(RUN_STATISTICS, stats, &mut row);
     }
-    let csv = dir.join(PROBES_CSV);
-    let table = ProbeTable::read(&csv)?;
-    channel_cells(&table, &mut row);
-    Ok(Some(row))
+    // The run's statistics window (`output.statistics_from` of its resolved case): one
+    // definition for the run's own statistics and the sweep's channel statistics.
+    let from = summary
+        .pointer("/case/output/statistics_from")
+        .and_then(serde_json::Value::as_f64)
+        .unwrap_or(0.0);
+    channel_cells(table, from, &mut row);
+    row
 }
 
 /// Every number below `value`, named by its dotted path under `prefix`.
@@ -267,10 +279,14 @@ fn flatten_numbers(prefix: &str, value: &serde_json::Value, row: &mut Row) {
     }
 }
 
-/// `duration_s`, the tension channels' statistics and the body's largest offset.
-fn channel_cells(table: &ProbeTable, row: &mut Row) {
+/// `duration_s`, the tension channels' statistics and the body's largest offset, over the
+/// samples at `from` [s] onward (the offset measured from the body's position at the
+/// first sample, t = 0: the static position of a case that starts in its steady state).
+fn channel_cells(table: &ProbeTable, from: f64, row: &mut Row) {
     let t = table.time();
-    if let (Some(first), Some(last)) = (t.first(), t.last()) {
+    let start = t.partition_point(|&ti| ti < from);
+    let window = &t[start..];
+    if let (Some(first), Some(last)) = (window.first(), window.last()) {
         row.insert("duration_s".into(), number(last - first));
     }
     let tensions = table.channels().into_iter().filter_map(|c| match c {
@@ -281,6 +297,7 @@ fn channel_cells(table: &ProbeTable, row: &mut Row) {
         let Some(x) = table.column(&format!("N@{name}")) else {
             continue;
         };
+        let x = &x[start.min(x.len())..];
         if x.is_empty() {
             continue;
         }
@@ -298,8 +315,8 @@ fn channel_cells(table: &ProbeTable, row: &mut Row) {
         .filter_map(|c| table.column(c))
         .filter(|c| !c.is_empty())
         .collect();
-    if !horizontal.is_empty() {
-        let offset = (0..t.len())
+    if !horizontal.is_empty() && start < t.len() {
+        let offset = (start..t.len())
             .map(|i| {
                 horizontal
                     .iter()

@@ -277,3 +277,111 @@ fn a_busy_directory_is_refused_naming_its_holder_and_a_file_is_no_directory() {
         "keep me"
     );
 }
+
+/// 100 m of wire rope with a 500 kg body under the shipped vessel's RAOs in a short
+/// JONSWAP sea; the first 10 s (the ramp-in) are left out of the statistics.
+const SEA: &str = r#"
+title = "sea seeds"
+[cable]
+length = 100.0
+mass_per_length = 4.1
+axial_stiffness = 7.0e7
+diameter = 0.032
+[end]
+condition = "free"
+mass = 500.0
+[tension]
+model = "gravity"
+[motion]
+law = "fixed"
+[model]
+dimension = 3
+strain = "nonlinear"
+elements = 8
+[initial]
+u = "static"
+[fluid]
+density = 1025.0
+viscosity = 1.08e-3
+coefficients = { normal = 1.2, tangential = 0.008, added_mass = 1.0 }
+[sea]
+hs = 1.0
+tp = 8.0
+components = 40
+[vessel]
+rao = "RAO"
+ramp = 8.0
+[solver]
+t_end = 40.0
+[output]
+interval = 0.25
+statistics_from = 10.0
+"#;
+
+/// `--seeds K` repeats each grid point with the sea seeds 1..K: different seas give
+/// different maxima, `summary.csv` fits their most probable maximum per point, the
+/// statistics cover `output.statistics_from` onward, and a doubled wave height gives a
+/// larger drum tension at every seed (the sheave's motion is linear in Hs, seed for seed).
+#[test]
+fn seeds_repeat_each_point_with_different_seas_and_summary_fits_their_maxima() {
+    let dir = tempfile::tempdir().unwrap();
+    let rao = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ocean/vessel-90m-rao.csv");
+    let case = SEA.replace("\"RAO\"", &format!("{:?}", rao.display().to_string()));
+    write_case(dir.path(), "sea.toml", &case);
+    let o = drumline(
+        &[
+            "sweep",
+            "sea.toml",
+            "--quiet",
+            "--grid",
+            "sea.hs=1.0,2.0",
+            "--seeds",
+            "3",
+            "--jobs",
+            "2",
+            "--out",
+            "s",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.path().join("s");
+    let t = Table::read(&out.join("sweep.csv")).unwrap();
+    assert_eq!(t.rows.len(), 6);
+    assert_eq!(t.column("seed").unwrap(), ["1", "2", "3", "1", "2", "3"]);
+    assert!(t.column("status").unwrap().iter().all(|s| *s == "ok"));
+    // 40 s sampled every 0.25 s from 10 s on: 30 s.
+    assert!(t.column("duration_s").unwrap().iter().all(|d| *d == "30"));
+    let max: Vec<f64> = t
+        .column("N@0.max")
+        .unwrap()
+        .iter()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    assert!(
+        max[0] != max[1] && max[1] != max[2],
+        "seeds give different seas: {max:?}"
+    );
+    for k in 0..3 {
+        assert!(
+            max[3 + k] > max[k],
+            "Hs 2 m above Hs 1 m at seed {}: {max:?}",
+            k + 1
+        );
+    }
+    let s = Table::read(&out.join("summary.csv")).unwrap();
+    assert_eq!(s.column("sea.hs").unwrap(), ["1.0", "2.0"]);
+    assert_eq!(s.column("runs").unwrap(), ["3", "3"]);
+    let mpm: Vec<f64> = s
+        .column("N@0.mpm")
+        .unwrap()
+        .iter()
+        .map(|x| x.parse().unwrap())
+        .collect();
+    // The fit is the library's (tested against the Gumbel moments in stats.rs); here the
+    // table must hold it for each point's own three maxima.
+    for (p, m) in mpm.iter().enumerate() {
+        let expected = drumline::stats::mpm(&max[3 * p..3 * p + 3]).unwrap();
+        assert_eq!(*m, expected, "point {p}");
+    }
+}

@@ -124,13 +124,21 @@ impl Meshes {
     pub fn carry(&self, from: usize, to: usize, t: f64, y: &[f64]) -> Result<Vec<f64>, ModelError> {
         let (a, b) = (self.model(from), self.model(to));
         let mut out = transfer(a.layout(), b.layout(), y);
-        if b.layout().elements() > a.layout().elements() && self.new_nodes == NewNodes::Settled {
+        if self.new_nodes != NewNodes::Settled {
+            return Ok(out);
+        }
+        if b.layout().elements() > a.layout().elements() {
             // Settling the midpoints lengthens the cable (the chord of a coarse element
             // becomes an arc): the axial part follows, and the midpoints again.
             for _ in 0..SETTLE_ROUNDS {
                 settle_midpoints(a, b, t, y, &mut out)?;
                 initial::relax_axial(b, t, &mut out)?;
             }
+        } else {
+            // A merge replaces each pair's arc by its chord, which shortens the cable and
+            // drops the tension (rings the axial mode): the axial part is put back in its
+            // quasi-static state on the coarse mesh (docs/long-payouts.md, "Merging").
+            initial::relax_axial(b, t, &mut out)?;
         }
         Ok(out)
     }

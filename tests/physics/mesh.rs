@@ -215,3 +215,55 @@ fn a_checkpoint_at_a_mesh_change_resumes_and_shape_csv_stays_one_table() {
     // Every 31 s (t_end / 10 of the checkpoint's 310 s case) from 0 to 682 s, and 700 s.
     assert_eq!(snapshots, 24);
 }
+
+/// Recovery (the pay-out reversed: 1010 m reeled in at 1 m/s) on 32 elements merged at
+/// 8 m (`l / n = 8 m` at l = 256 m, t = 754 s: 32 -> 16). After the merge the run is on
+/// the 16-element mesh, from a state of the 32-element run: over the next 30 s it follows
+/// a 16-element run from the start more closely than the two meshes agree with each
+/// other (measured: 1.8 N against 7.8 N). A merge that rang the cable would not: the arcs
+/// of the fine mesh become chords, the cable shortens and, without the axial
+/// re-projection, the drum tension rang by 72 N. At `rtol` 1e-8, so that the tolerance
+/// (derived from the case's scales, 9 N at the default here) does not mask the meshes.
+#[test]
+fn a_merge_on_recovery_follows_the_coarser_mesh_without_ringing() {
+    let recovery = [
+        "cable.length=1010.0",
+        "motion.v0=-1.0",
+        "solver.t_end=790.0",
+        "solver.rtol=1e-8",
+        "output.interval=0.5",
+    ];
+    let with = |extra: &[&str]| {
+        let mut sets = recovery.to_vec();
+        sets.extend_from_slice(extra);
+        payout(&sets)
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (_, fine) = run(d, "fine", &with(&["model.elements=32"]));
+    let (_, coarse) = run(d, "coarse", &with(&["model.elements=16"]));
+    let merged_case = with(&[
+        "model.elements=32",
+        "model.min_element_length=8.0",
+        "model.max_element_length=40.0",
+    ]);
+    let (out, merged) = run(d, "merged", &merged_case);
+    let summary = Summary::read(&out.join(SUMMARY_JSON)).unwrap();
+    let change = &summary.mesh_changes[0];
+    assert_eq!((change.elements_before, change.elements_after), (32, 16));
+    assert!((change.t - 754.0).abs() < 1e-9, "{}", change.t);
+    let t = fine.time();
+    let (i0, i1) = (
+        t.iter().position(|&x| x == change.t).unwrap(),
+        t.iter().position(|&x| x == change.t + 30.0).unwrap(),
+    );
+    let drum = |p: &ProbeTable| p.column("N@0").unwrap()[i0..=i1].to_vec();
+    let (f, c, m) = (drum(&fine), drum(&coarse), drum(&merged));
+    let meshes_differ = max_diff(&c, &f);
+    let merged_from_coarse = max_diff(&m, &c);
+    assert!(
+        merged_from_coarse <= meshes_differ,
+        "after the merge the drum tension differs from the 16-element run by \
+         {merged_from_coarse} N, the 16- from the 32-element run by {meshes_differ} N"
+    );
+}

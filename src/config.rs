@@ -29,6 +29,7 @@ impl Dimension {
     }
 }
 
+/// The strain measure of the strain energy (docs/model.md sections 3.3, 3.4).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Strain {
     /// `U = Int [H S/2 + k eps^2/2]`, `eps = u_x + S/2`.
@@ -65,19 +66,29 @@ pub enum Tension {
     /// `H = m g + rho g (l(t) - x)`.
     Gravity,
     /// `H = H0`.
-    Constant { value: f64 },
+    Constant {
+        /// `H0` [N].
+        value: f64,
+    },
 }
 
 /// Prescribed axial motion (docs/model.md section 5). `omega` is resolved to rad/s.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Motion {
+    /// `l' = 0`: the length stays `l0`.
     Fixed,
+    /// `l' = v0` (docs/model.md section 5.1).
     ConstantSpeed {
+        /// `v0` [m/s], pay-out > 0.
         v0: f64,
     },
+    /// `l' = v0 + v1 sin(omega t)` (docs/model.md section 5.1).
     Sinusoidal {
+        /// `v0` [m/s], the mean speed.
         v0: f64,
+        /// `v1` [m/s], the amplitude of the speed's oscillation.
         v1: f64,
+        /// `omega` [rad/s].
         omega: f64,
     },
     /// The winch's speed profile with smoothed corners (docs/model.md section 5.6):
@@ -126,17 +137,21 @@ pub struct Compensation {
 /// An initial displacement shape in terms of `s = x / l0` (docs/model.md section 10.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Shape {
+    /// No displacement.
     Zero,
     /// `b sin(pi s)`.
     Sine {
+        /// `b` [m].
         amplitude: f64,
     },
     /// `b s`.
     Linear {
+        /// `b` [m] (at `s = 1`).
         amplitude: f64,
     },
     /// `-(pi b^2 / (8 l0)) sin(2 pi s)`, `b` the transverse amplitude; for `u`.
     TensionConsistent {
+        /// `b` [m], the transverse amplitude.
         b: f64,
     },
     /// For `u`: the axial displacements and rates in equilibrium with the transverse
@@ -154,6 +169,7 @@ pub enum RateConvention {
     FixedNode,
 }
 
+/// The cable's properties in the prestressed configuration P (`[cable]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Cable {
     /// `l0` [m].
@@ -185,8 +201,10 @@ pub enum Compression {
     Elastic,
 }
 
+/// The lower end: its condition and what hangs there (`[end]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct End {
+    /// Which components are held at `x = l` (docs/model.md section 4.2).
     pub condition: EndCondition,
     /// `m` [kg] (a `weight` in the case file is converted with `gravity`).
     pub mass: f64,
@@ -208,6 +226,7 @@ pub struct Body {
     pub drag: Option<BodyDrag>,
 }
 
+/// `[end.body] drag`: the body's quadratic drag.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BodyDrag {
     /// `A` [m^2], the reference area.
@@ -219,32 +238,43 @@ pub struct BodyDrag {
 /// Current as a function of depth `x` [m] below the drum.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Current {
+    /// The same current `[U_x, U_y, U_z]` [m/s] at every depth.
     Uniform([f64; 3]),
     /// Depths strictly increasing; linear in between, constant beyond the ends.
     Profile {
+        /// Depths [m] below the drum, strictly increasing.
         depths: Vec<f64>,
+        /// Current `[U_x, U_y, U_z]` [m/s] at each depth.
         velocities: Vec<[f64; 3]>,
     },
 }
 
+/// Hydrodynamic coefficients of the cable (docs/model.md section 9.3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Coefficients {
     /// Webster's Reynolds-number laws (docs/model.md section 9.3), `C_M = 1`.
     Webster,
+    /// Fixed coefficients.
     Constant {
+        /// Normal drag coefficient `C_N`.
         normal: f64,
+        /// Tangential drag coefficient `C_T`.
         tangential: f64,
+        /// Added-mass coefficient `C_M` (the added mass is `C_M rho_f pi d^2/4` per metre).
         added_mass: f64,
     },
 }
 
+/// The surrounding water (`[fluid]`; docs/model.md section 9).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fluid {
     /// `rho_f` [kg/m^3].
     pub density: f64,
     /// `mu` [Pa s].
     pub viscosity: f64,
+    /// The current field (docs/model.md section 9.8).
     pub current: Current,
+    /// The drag and added-mass coefficients.
     pub coefficients: Coefficients,
     /// Static tension from the submerged weights `(rho - rho_f pi d^2/4) g` and
     /// `(m - rho_f V) g` (false: the in-air weights, the paper's).
@@ -256,9 +286,12 @@ fn default_buoyancy() -> bool {
     true
 }
 
+/// The finite-element model (`[model]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Discretisation {
+    /// Which displacement components are kept.
     pub dimension: Dimension,
+    /// The strain measure.
     pub strain: Strain,
     /// Number of elements `n >= 2` at the start (the mesh may change, see below).
     pub elements: usize,
@@ -272,11 +305,16 @@ pub struct Discretisation {
     pub min_element_length: Option<f64>,
 }
 
+/// The initial state (`[initial]`; docs/model.md section 10).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Initial {
+    /// Where the initial rate is zero (docs/model.md section 10.2).
     pub rate: RateConvention,
+    /// Initial axial displacement `u(x, 0)`.
     pub u: Shape,
+    /// Initial transverse displacement `v(x, 0)`.
     pub v: Shape,
+    /// Initial transverse displacement `w(x, 0)`.
     pub w: Shape,
 }
 
@@ -284,9 +322,13 @@ pub struct Initial {
 /// `summary.json`, messages all go through [`Method::name`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Method {
+    /// The in-house embedded Runge-Kutta 4(5) (explicit, `crate::solver::rk45`).
     Rk45,
+    /// SUNDIALS CVODE: BDF on the first-order ODE form.
     Cvode,
+    /// SUNDIALS IDA: BDF on the implicit (DAE) residual form.
     Ida,
+    /// SUNDIALS ARKODE: ESDIRK on the first-order ODE form.
     Arkode,
 }
 
@@ -294,6 +336,7 @@ impl Method {
     /// Every method, in the order they are listed to the user.
     pub const ALL: [Method; 4] = [Method::Rk45, Method::Cvode, Method::Ida, Method::Arkode];
 
+    /// The method's name as written in case files and messages.
     pub fn name(self) -> &'static str {
         match self {
             Method::Rk45 => "rk45",
@@ -332,7 +375,9 @@ impl std::str::FromStr for Method {
 /// chooses, `crate::case::method_choice`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MethodSetting {
+    /// `"auto"`: the case chooses.
     Auto,
+    /// This method.
     Named(Method),
 }
 
@@ -401,7 +446,9 @@ pub enum MethodOrigin {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum AbsTolerance {
+    /// One absolute tolerance for every component.
     Value(f64),
+    /// Per-component scales `(u, v, w)` [m or m/s]: `atol = rtol * scale`.
     Scaled([f64; 3]),
 }
 
@@ -441,12 +488,15 @@ pub struct SolverOptions {
     /// Whether `method` was named or chosen automatically.
     #[serde(default)]
     pub method_origin: MethodOrigin,
+    /// Relative tolerance.
     pub rtol: f64,
     /// Absolute tolerance on displacements `q` [m].
     pub atol_q: AbsTolerance,
     /// Absolute tolerance on velocities `p` [m/s].
     pub atol_p: AbsTolerance,
+    /// End of the run [s] (it starts at `t = 0`).
     pub t_end: f64,
+    /// The most steps the integrator may take (over the whole run).
     pub max_steps: u64,
     /// BDF maximum order (CVODE, IDA).
     pub max_order: u32,
@@ -489,7 +539,9 @@ impl Default for SolverOptions {
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
 #[error("{key}: {reason}")]
 pub struct OptionError {
+    /// The case key, e.g. `solver.rtol`.
     pub key: &'static str,
+    /// Why the value is refused.
     pub reason: String,
 }
 
@@ -603,6 +655,7 @@ fn shown(x: f64) -> String {
     }
 }
 
+/// A point of the cable sampled into `probes.csv` (`[[output.probe]]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Probe {
     /// The label as written in the case file (used in CSV headers).
@@ -611,10 +664,12 @@ pub struct Probe {
     pub xi: f64,
 }
 
+/// What is written and how often (`[output]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Output {
     /// Sampling interval [s].
     pub interval: f64,
+    /// The points sampled at every interval.
     pub probes: Vec<Probe>,
     /// Interval between the snapshots of the whole cable in `shape.csv` [s].
     pub shape_interval: f64,
@@ -627,20 +682,28 @@ pub struct Output {
 /// A complete, validated case.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Case {
+    /// The case's title (`title`).
     pub title: String,
+    /// The cable (`[cable]`).
     pub cable: Cable,
+    /// The lower end (`[end]`).
     pub end: End,
+    /// The static prestress `H` (`[tension]`).
     pub tension: Tension,
     /// Gravitational acceleration `g` [m/s^2] (used by `Tension::Gravity` and `weight`).
     pub gravity: f64,
+    /// The nominal axial motion `l(t)` (`[motion]`).
     pub motion: Motion,
     /// Runs whose length would fall below this [m] are refused (default 0).
     pub min_length: f64,
     /// Heave compensation of the winch (none: the nominal law alone).
     #[serde(default)]
     pub compensation: Option<Compensation>,
+    /// The finite-element model (`[model]`).
     pub model: Discretisation,
+    /// The initial state (`[initial]`).
     pub initial: Initial,
+    /// The surrounding water (`None`: in vacuum, the paper's).
     pub fluid: Option<Fluid>,
     /// Prescribed motion of the sheave (empty: a fixed sheave).
     #[serde(default)]
@@ -648,7 +711,9 @@ pub struct Case {
     /// A flat seabed the end body and the cable can land on (`None`: no seabed).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seabed: Option<Seabed>,
+    /// Integrator settings (`[solver]`).
     pub solver: SolverOptions,
+    /// What is written (`[output]`).
     pub output: Output,
 }
 
@@ -691,8 +756,11 @@ pub struct Sinusoid {
 /// (docs/model.md section 5.4).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Vessel {
+    /// Sinusoids of the displacement along x (down) [m].
     pub x: Vec<Sinusoid>,
+    /// Sinusoids of the displacement along y [m].
     pub y: Vec<Sinusoid>,
+    /// Sinusoids of the displacement along z [m].
     pub z: Vec<Sinusoid>,
     /// A recorded motion (`vessel.file`), added to the sinusoids.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -754,11 +822,17 @@ pub struct SeaSource {
 pub struct RandomSea {
     /// `Some(gamma)` for JONSWAP, `None` for Pierson-Moskowitz.
     pub jonswap_gamma: Option<f64>,
+    /// `sea.hs`: significant wave height [m].
     pub hs: f64,
+    /// `sea.tp`: peak period [s].
     pub tp: f64,
+    /// `sea.seed`: seed of the random phases.
     pub seed: u64,
+    /// `sea.components`: number of wave components.
     pub components: usize,
+    /// `sea.min_period`: shortest period of the components [s].
     pub min_period: f64,
+    /// `sea.max_period`: longest period of the components [s].
     pub max_period: f64,
 }
 

@@ -18,12 +18,16 @@ use crate::banded::{Banded, BandedLdl, BandedLu, Singular};
 /// `K = dR_p/dq` (including `d(M p')/dq` when the mass depends on `q`).
 #[derive(Debug, Clone)]
 pub struct JacobianBlocks {
+    /// `M = dR_p/dp'`, the mass matrix.
     pub m: Banded,
+    /// `C = dR_p/dp`, the damping (velocity) block.
     pub c: Banded,
+    /// `K = dR_p/dq`, the stiffness block.
     pub k: Banded,
 }
 
 impl JacobianBlocks {
+    /// Zero blocks of `n` unknowns and the given half-bandwidth.
     pub fn zeros(n: usize, half_bandwidth: usize) -> Self {
         let z = Banded::zeros(n, half_bandwidth, half_bandwidth);
         Self {
@@ -32,6 +36,7 @@ impl JacobianBlocks {
             k: z,
         }
     }
+    /// Zero every entry of the three blocks (keeping their shapes).
     pub fn set_zero(&mut self) {
         self.m.set_zero();
         self.c.set_zero();
@@ -107,17 +112,26 @@ pub trait SecondOrderProblem {
 /// Why an evaluation of the first-order system could not be completed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EvalError {
+    /// A value that should be finite is not.
     #[error("non-finite {what} at t = {t:.6e} s in {name}")]
     NonFinite {
+        /// What held it: `"state"`, `"force"` or `"residual"`.
         what: &'static str,
+        /// The time of the evaluation [s].
         t: f64,
+        /// The index in `y = (q, p)` of the first non-finite entry.
         index: usize,
+        /// The unknown's name ([`SecondOrderProblem::coordinate_name`]).
         name: String,
     },
+    /// A matrix could not be factored.
     #[error("singular {what} at t = {t:.6e} s ({source})")]
     Singular {
+        /// Which matrix: `"mass matrix"` or `"Newton matrix"`.
         what: &'static str,
+        /// The time of the evaluation [s].
         t: f64,
+        /// The factorisation's failure (the column).
         source: Singular,
     },
 }
@@ -133,10 +147,15 @@ impl EvalError {
 /// Counters that the adapter fills in on behalf of every method.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct EvalCounts {
+    /// Right-hand-side evaluations `f(t, y)`.
     pub rhs_evals: u64,
+    /// Residual evaluations `R(t, y, y')`.
     pub residual_evals: u64,
+    /// Evaluations of the Jacobian blocks.
     pub jacobian_evals: u64,
+    /// Factorisations of the Newton matrix.
     pub linear_setups: u64,
+    /// Solves with the factored Newton matrix.
     pub linear_solves: u64,
 }
 
@@ -275,10 +294,12 @@ pub struct FirstOrderSystem<'a> {
     h: Vec<f64>,
     pdot: Vec<f64>,
     tmp: Vec<f64>,
+    /// The evaluation counters so far.
     pub counts: EvalCounts,
 }
 
 impl<'a> FirstOrderSystem<'a> {
+    /// The first-order forms of `problem`, with all scratch space allocated here.
     pub fn new(problem: &'a dyn SecondOrderProblem) -> Self {
         let nq = problem.nq();
         let b = problem.half_bandwidth();
@@ -299,6 +320,7 @@ impl<'a> FirstOrderSystem<'a> {
         }
     }
 
+    /// The second-order problem it adapts.
     pub fn problem(&self) -> &'a dyn SecondOrderProblem {
         self.problem
     }
@@ -313,6 +335,7 @@ impl<'a> FirstOrderSystem<'a> {
         2 * self.nq
     }
 
+    /// Whether the system has no unknowns.
     pub fn is_empty(&self) -> bool {
         self.nq == 0
     }

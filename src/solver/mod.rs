@@ -16,20 +16,29 @@ use serde::{Deserialize, Serialize};
 /// Statistics every method fills in the same way (zero where a counter does not apply).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Stats {
+    /// Accepted steps.
     pub steps: u64,
+    /// Rejected step attempts (error test or convergence failures).
     pub rejected_steps: u64,
     /// Right-hand-side evaluations `f(t, y)` (RK45, CVODE).
     pub rhs_evals: u64,
     /// Residual evaluations `R(t, y, y')` (IDA).
     pub residual_evals: u64,
+    /// Jacobian evaluations.
     pub jacobian_evals: u64,
+    /// Setups (factorisations) of the Newton matrix.
     pub linear_setups: u64,
+    /// Solves with the factored Newton matrix.
     pub linear_solves: u64,
+    /// Newton (nonlinear) iterations (CVODE, IDA, ARKODE).
     pub nonlinear_iterations: u64,
+    /// Nonlinear convergence failures.
     pub nonlinear_convergence_failures: u64,
+    /// Local error test failures.
     pub error_test_failures: u64,
     /// Order of the last step (5 for RK45).
     pub last_order: u32,
+    /// Size of the last step [s].
     pub last_step: f64,
     /// Set when the method's stiffness detection fired.
     pub stiffness_detected: bool,
@@ -86,7 +95,9 @@ pub trait SampleSink {
 /// Collects samples in memory (tests, comparisons).
 #[derive(Debug, Default, Clone)]
 pub struct Recorder {
+    /// The sample times [s].
     pub t: Vec<f64>,
+    /// The state `y = (q, p)` at each sample time.
     pub y: Vec<Vec<f64>>,
 }
 
@@ -134,28 +145,48 @@ pub enum FailureKind {
     /// The initial state cannot be evaluated.
     #[error("{0}")]
     Initial(EvalError),
+    /// A callback panicked; the panic was caught before it crossed the FFI (its message).
     #[error("a callback panicked: {0}")]
     Panic(String),
+    /// `solver.max_steps` (the value) was reached before `t_end`.
     #[error("maximum number of steps ({0}) reached")]
     TooManySteps(u64),
+    /// The step size [s] fell below what round-off resolves.
     #[error("step size {0:.3e} s fell below the round-off limit")]
     StepTooSmall(f64),
+    /// `rtol`/`atol` ask for more than machine precision.
     #[error("the requested accuracy is beyond machine precision")]
     TooMuchAccuracy,
+    /// Repeated local error test failures.
     #[error("error test failed repeatedly")]
-    ErrorTest { last_recoverable: Option<EvalError> },
+    ErrorTest {
+        /// The last recoverable model error seen while the error test failed, if any.
+        last_recoverable: Option<EvalError>,
+    },
+    /// Repeated Newton convergence failures.
     #[error("Newton iteration failed to converge repeatedly")]
-    Convergence { last_recoverable: Option<EvalError> },
+    Convergence {
+        /// The last recoverable model error seen while the Newton iteration failed, if any.
+        last_recoverable: Option<EvalError>,
+    },
+    /// The linear solver failed.
     #[error("the linear solver failed")]
-    LinearSolver { last_recoverable: Option<EvalError> },
+    LinearSolver {
+        /// The last recoverable model error seen while the linear solver failed, if any.
+        last_recoverable: Option<EvalError>,
+    },
     /// The model failed repeatedly, each time recoverably (the last error, if any).
     #[error("{}", repeated_eval(.last_recoverable, *.flag))]
     RepeatedEval {
+        /// The last recoverable model error, if any.
         last_recoverable: Option<EvalError>,
+        /// The solver library's flag.
         flag: i32,
     },
+    /// Writing a sample failed (the I/O error's message).
     #[error("writing a sample failed: {0}")]
     Output(String),
+    /// The integrator's inputs were invalid (the reason).
     #[error("invalid solver input: {0}")]
     Input(String),
     /// The linked solver library is not the intended one.
@@ -164,6 +195,7 @@ pub enum FailureKind {
     /// Creating the solver's objects failed.
     #[error("{0}")]
     Setup(String),
+    /// A SUNDIALS flag this code does not name.
     #[error("SUNDIALS flag {0}")]
     Unknown(i32),
 }
@@ -180,15 +212,20 @@ fn repeated_eval(last: &Option<EvalError>, flag: i32) -> String {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{method} failed at t = {t:.6e} s: {kind}")]
 pub struct SolveError {
+    /// The method that failed.
     pub method: Method,
+    /// The time reached [s].
     pub t: f64,
+    /// What went wrong.
     pub kind: FailureKind,
+    /// The statistics up to the failure.
     pub stats: Stats,
     /// What the solver library itself last said, if anything.
     pub detail: Option<String>,
 }
 
 impl SolveError {
+    /// A failure of `method` at `t` with no library detail.
     pub fn new(method: Method, t: f64, kind: FailureKind, stats: Stats) -> Self {
         Self {
             method,
@@ -208,8 +245,11 @@ impl SolveError {
 /// A successful run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
+    /// The time the run ended [s] (`opts.t_end`).
     pub t_end: f64,
+    /// The state `y = (q, p)` at `t_end`.
     pub y_end: Vec<f64>,
+    /// The statistics of the whole run.
     pub stats: Stats,
 }
 

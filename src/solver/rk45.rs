@@ -96,6 +96,7 @@ pub struct Rk45 {
 }
 
 impl Rk45 {
+    /// A fresh integrator (starting from the given initial state).
     pub fn new() -> Self {
         Self::default()
     }
@@ -115,19 +116,25 @@ impl Rk45 {
 /// the step-size controller's memory, the stiffness monitor and the counters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StepState {
+    /// The time of the state [s].
     pub t: f64,
+    /// The state `y = (q, p)` at `t`.
     pub y: Vec<f64>,
     /// `f(t, y)` (the last stage of the step that ended here).
     pub k1: Vec<f64>,
-    /// The next step size, and its cap over the run.
+    /// The next step size [s].
     pub h: f64,
+    /// The largest step allowed over the run [s].
     pub h_max: f64,
     /// The PI controller's previous error.
     pub err_old: f64,
     /// Steps attempted so far (accepted or rejected), bounded by `max_steps`.
     pub attempts: u64,
+    /// Consecutive steps the stiffness monitor judged stiff.
     pub stiff_run: u32,
+    /// Consecutive steps it judged non-stiff.
     pub nonstiff_run: u32,
+    /// Whether the stiffness warning has been given (it is given once).
     pub stiff_fired: bool,
     /// The statistics so far, evaluation counters included.
     pub stats: Stats,

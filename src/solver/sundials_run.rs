@@ -131,6 +131,7 @@ macro_rules! integrators {
         pub struct $name;
 
         impl $name {
+            /// The integrator (it holds no state between runs).
             pub fn new() -> Self {
                 Self
             }

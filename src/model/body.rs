@@ -18,6 +18,7 @@
 use crate::config::Case;
 use nalgebra::{Matrix3, Vector3};
 
+/// The end body's added mass and drag in water (see the module head).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EndBody {
     /// `m_a` [kg].

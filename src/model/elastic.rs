@@ -8,8 +8,11 @@ use nalgebra::{Matrix3, Vector3};
 /// Energy density `phi(s)`, internal force `dphi/ds` and tangent `d2phi/ds2`.
 #[derive(Debug, Clone, Copy)]
 pub struct ElasticPoint {
+    /// `phi(s)`: energy per unit length of P [J/m].
     pub energy: f64,
+    /// `dphi/ds` [N].
     pub force: Vector3<f64>,
+    /// `d2phi/ds2` [N].
     pub tangent: Matrix3<f64>,
 }
 

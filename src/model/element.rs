@@ -22,17 +22,24 @@ pub const GAUSS3: [(f64, f64); 3] = [
 /// Constant integrals of one element between `xi_a` and `xi_b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElementConstants {
+    /// Left end of the element in `xi` (dimensionless, `0 <= xi_a < xi_b`).
     pub xi_a: f64,
+    /// Right end of the element in `xi` (`<= 1`).
     pub xi_b: f64,
+    /// `M0 = Int N N^T`, the mass integral.
     pub m0: [[f64; 2]; 2],
     /// `M0 + G1 - G1^T` (the gyroscopic-plus-transport factor of `rho l'`).
     pub gyro: [[f64; 2]; 2],
+    /// `G1 = Int (1 - xi) N N_xi^T`, the transport integral.
     pub g1: [[f64; 2]; 2],
+    /// `K2 = Int (1 - xi)^2 N_xi N_xi^T`, the transport stiffness integral.
     pub k2: [[f64; 2]; 2],
+    /// `f0 = Int N`, the load integral.
     pub f0: [f64; 2],
 }
 
 impl ElementConstants {
+    /// The integrals of the element `[xi_a, xi_b]`, computed exactly.
     pub fn new(xi_a: f64, xi_b: f64) -> Self {
         let h = xi_b - xi_a;
         let ca = 1.0 - xi_a;
@@ -56,6 +63,7 @@ impl ElementConstants {
         }
     }
 
+    /// `xi_b - xi_a`.
     pub fn width(&self) -> f64 {
         self.xi_b - self.xi_a
     }
@@ -65,12 +73,19 @@ impl ElementConstants {
 /// and the nodal displacements and rates (3-vectors, zero where constrained).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElementKinematics {
+    /// Left end of the element in `xi`.
     pub xi_a: f64,
+    /// Right end of the element in `xi`.
     pub xi_b: f64,
+    /// `l(t)` [m].
     pub l: f64,
+    /// `l'(t)` [m/s].
     pub dl: f64,
+    /// `l''(t)` [m/s^2].
     pub ddl: f64,
+    /// Nodal displacements `(u, v, w)` [m] of the left and right node.
     pub q: [Vector3<f64>; 2],
+    /// Nodal rates `d_t (u, v, w)|_xi` [m/s] of the left and right node.
     pub p: [Vector3<f64>; 2],
     /// The sheave's velocity `D'` (the frame's, docs/model.md section 5.4; zero if fixed).
     pub frame_velocity: Vector3<f64>,
@@ -79,6 +94,7 @@ pub struct ElementKinematics {
 }
 
 impl ElementKinematics {
+    /// `xi_b - xi_a`.
     pub fn width(&self) -> f64 {
         self.xi_b - self.xi_a
     }

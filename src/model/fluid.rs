@@ -58,7 +58,9 @@ use webster::Coefficient;
 /// Element-level fluid force law.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FluidModel {
+    /// The water (`[fluid]`).
     pub fluid: Fluid,
+    /// The cable's diameter `d` [m].
     pub diameter: f64,
     /// `m_a = C_M rho_f pi d^2 / 4` [kg/m].
     pub added_mass: f64,
@@ -66,6 +68,7 @@ pub struct FluidModel {
     pub drag_factor: f64,
     /// `rho_f d / mu` [s/m]: `Re = reynolds_per_speed * |v|`.
     pub reynolds_per_speed: f64,
+    /// The current field `U_c(x)`.
     pub current: CurrentField,
 }
 
@@ -118,6 +121,7 @@ struct Point {
 }
 
 impl FluidModel {
+    /// The force law of a cable of diameter `d` [m] in `fluid`.
     pub fn new(fluid: &Fluid, diameter: f64) -> Self {
         let c_m = match fluid.coefficients {
             Coefficients::Webster => webster::ADDED_MASS,

@@ -18,6 +18,7 @@ pub struct Layout {
 }
 
 impl Layout {
+    /// The numbering for `elements` elements of the given dimension and lower end.
     pub fn new(elements: usize, dimension: Dimension, end: EndCondition) -> Self {
         let comps = dimension.components();
         let mut index = vec![[None; 3]; elements + 1];
@@ -54,12 +55,15 @@ impl Layout {
         }
     }
 
+    /// Number of elements.
     pub fn elements(&self) -> usize {
         self.elements
     }
+    /// Number of unknowns in `q`.
     pub fn nq(&self) -> usize {
         self.owner.len()
     }
+    /// Half-bandwidth of the global matrices.
     pub fn half_bandwidth(&self) -> usize {
         self.half_bandwidth
     }

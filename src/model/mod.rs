@@ -69,11 +69,13 @@ pub struct CableModel {
 /// Why a case cannot be turned into a model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModelError {
+    /// The case describes no model (the reason).
     #[error("{0}")]
     Invalid(String),
 }
 
 impl CableModel {
+    /// The model of `case` and its initial state (the `static` axial state solved here).
     pub fn new(case: &Case) -> Result<Self, ModelError> {
         let mut model = Self::discretised(case)?;
         let mut y0 = model.shaped_initial_state();
@@ -145,18 +147,23 @@ impl CableModel {
         Ok(model)
     }
 
+    /// The case it was built from.
     pub fn case(&self) -> &Case {
         &self.case
     }
+    /// The numbering of the unknowns.
     pub fn layout(&self) -> &Layout {
         &self.layout
     }
+    /// The axial motion `l(t)`.
     pub fn motion(&self) -> &AxialMotion {
         &self.motion
     }
+    /// The fluid force law (`None` in vacuum).
     pub fn fluid(&self) -> Option<&FluidModel> {
         self.fluid.as_ref()
     }
+    /// The sheave's prescribed motion `D(t)`.
     pub fn vessel(&self) -> &VesselMotion {
         &self.vessel
     }

@@ -12,6 +12,8 @@
 use super::element::{ElementConstants, GAUSS2};
 use crate::config::{Motion, Tension};
 
+/// The static tension `H` and the axial modulus `k` of a case, per element (docs/model.md
+/// sections 3.1-3.2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prestress {
     tension: Tension,
@@ -28,6 +30,7 @@ pub struct Prestress {
 }
 
 impl Prestress {
+    /// The prestress of `case` on the mesh `elements`.
     pub fn new(case: &crate::config::Case, elements: &[ElementConstants]) -> Self {
         let (end_mass, rho) = submerged_masses(case);
         let mut p = Self {

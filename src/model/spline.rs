@@ -14,6 +14,7 @@
 //! ends assume; else `O(h^2)` near them): `O(h^4)` in `S`, `O(h^3)` in `S'`, `O(h^2)` in
 //! `S''` (de Boor, *A Practical Guide to Splines*, ch. IV).
 
+/// A natural cubic spline through samples `(t_k, y_k)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NaturalSpline {
     t: Vec<f64>,

@@ -11,16 +11,20 @@ use nalgebra::Vector3;
 /// A current field, ready to be evaluated without allocation.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CurrentField {
+    /// The same current [m/s] at every depth.
     Uniform(Vector3<f64>),
     /// `depths` strictly increasing (validated by the case layer), same length as
     /// `velocities`, at least one entry.
     Profile {
+        /// Depths [m] below the drum.
         depths: Vec<f64>,
+        /// The current [m/s] at each depth.
         velocities: Vec<Vector3<f64>>,
     },
 }
 
 impl CurrentField {
+    /// The field of a case's `current`.
     pub fn new(current: &Current) -> Self {
         match current {
             Current::Uniform(u) => Self::Uniform(Vector3::from(*u)),

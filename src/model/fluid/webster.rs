@@ -27,7 +27,9 @@ pub const RE_TANGENTIAL_PLATEAU: f64 = 100.55;
 /// A coefficient and its slope `dC/dRe` at one Reynolds number.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coefficient {
+    /// `C` (dimensionless).
     pub value: f64,
+    /// `dC/dRe`.
     pub slope: f64,
 }
 

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 
 /// Displacement components `(u, v, w)` and body axes `(x, y, z)`, in that order.
 pub const COMPONENTS: [&str; 3] = ["u", "v", "w"];
+/// Axis names `(x, y, z)`: x down, y and z horizontal.
 pub const AXES: [&str; 3] = ["x", "y", "z"];
 
 /// The label of the drum point in tension columns (`N@0`).
@@ -21,7 +22,9 @@ pub const SHEAVE: &str = "sheave";
 /// A point along the cable: a probe (its label as written, its `x/l`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Point {
+    /// The label as written in the case (the drum: `0`).
     pub label: String,
+    /// Position as a fraction `x / l(t)` in `[0, 1]`.
     pub xi: f64,
 }
 
@@ -61,17 +64,31 @@ pub enum Channel {
     /// `energy`, kinetic plus strain [J].
     Energy,
     /// `u@P`, `v@P`, `w@P`: dynamic displacement component (0 = u, axial) at probe `P` [m].
-    Displacement { component: usize, at: Point },
+    Displacement {
+        /// 0 = u, 1 = v, 2 = w.
+        component: usize,
+        /// The probe.
+        at: Point,
+    },
     /// `N@P`: total tension `H + k eps` at probe `P` (`N@0`: at the drum) [N].
-    Tension { at: Point },
+    Tension {
+        /// The probe (or the drum).
+        at: Point,
+    },
     /// `x@end` (depth below the drum), `y@end`, `z@end` (horizontal offsets): the
     /// position of the lower end [m].
-    EndPosition { axis: usize },
+    EndPosition {
+        /// 0 = x, 1 = y, 2 = z.
+        axis: usize,
+    },
     /// `speed@end`: the speed of the lower end [m/s].
     EndSpeed,
     /// `x@sheave`, `y@sheave`, `z@sheave`: the sheave's earth-fixed displacement from its
     /// mean position [m] (written when the sheave moves).
-    SheavePosition { axis: usize },
+    SheavePosition {
+        /// 0 = x, 1 = y, 2 = z.
+        axis: usize,
+    },
     /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
     Slack,
     /// `contact@end`: the seabed's normal force on the end body [N] (with `[seabed]`).
@@ -81,6 +98,7 @@ pub enum Channel {
 }
 
 impl Channel {
+    /// The column's name in the header (`u@0.5`, `N@0`, ...).
     pub fn name(&self) -> String {
         match self {
             Channel::Time => "t".into(),
@@ -153,6 +171,7 @@ impl Channel {
         }
     }
 
+    /// Is this a displacement column (`u@P`, `v@P`, `w@P`)?
     pub fn is_displacement(&self) -> bool {
         matches!(self, Channel::Displacement { .. })
     }
@@ -194,11 +213,14 @@ pub fn probe_columns(probes: &[Probe], seabed: bool, sheave: bool) -> Vec<Channe
 /// A column name with its unit, as listed in `summary.json`.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ColumnUnit {
+    /// The column's name.
     pub name: String,
+    /// Its unit (`m`, `N`, ...; `1`: dimensionless).
     pub unit: String,
 }
 
 impl ColumnUnit {
+    /// The pair `name`, `unit`.
     pub fn new(name: &str, unit: &str) -> Self {
         ColumnUnit {
             name: name.into(),

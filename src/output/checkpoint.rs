@@ -22,20 +22,27 @@ use std::path::Path;
 /// Bumped whenever the fields below change meaning.
 pub const FORMAT: u32 = 1;
 
+/// Everything needed to continue a run where it stopped (`checkpoint.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Checkpoint {
+    /// The layout version, [`FORMAT`].
     pub format: u32,
+    /// The version of drumline that wrote it.
     pub drumline_version: String,
     /// The integrator's name (as in `summary.json`).
     pub method: String,
+    /// The time of the state [s].
     pub t: f64,
+    /// The state `y = (q, p)` at `t`.
     pub y: Vec<f64>,
+    /// The case of the run.
     pub case: Case,
     /// RK45's state after the step that ended at `t` (absent for CVODE and IDA).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rk45: Option<StepState>,
     /// `probes.csv`: bytes (header included) and sample rows.
     pub probes_bytes: u64,
+    /// The sample rows of `probes.csv` (see `probes_bytes`).
     pub probes_rows: u64,
     /// `shape.csv`: bytes, and the index of the next due snapshot.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -43,6 +50,7 @@ pub struct Checkpoint {
     /// Simulated seconds between checkpoints, and the index of the next one due.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub checkpoint_every: Option<f64>,
+    /// The index of the next checkpoint due (see `checkpoint_every`).
     pub next_checkpoint: u64,
     /// Wall time spent on the run so far [s].
     pub wall_seconds: f64,
@@ -56,11 +64,21 @@ pub struct Checkpoint {
 #[derive(Debug, thiserror::Error)]
 pub enum CheckpointError {
     #[error("{path}: {source}")]
-    Io { path: String, source: io::Error },
-    #[error("{path}: `{key}`: {reason}")]
-    Refused {
+    /// The file cannot be read or written.
+    Io {
+        /// The checkpoint file.
         path: String,
+        /// The I/O error.
+        source: io::Error,
+    },
+    #[error("{path}: `{key}`: {reason}")]
+    /// The file is readable but does not fit this run.
+    Refused {
+        /// The checkpoint file.
+        path: String,
+        /// The key it refuses on.
         key: String,
+        /// Why.
         reason: String,
     },
 }

@@ -119,6 +119,7 @@ impl<'m> ProbeWriter<'m> {
         self.physics = physics;
     }
 
+    /// The file written (`probes.csv`).
     pub fn path(&self) -> &Path {
         self.file.path()
     }
@@ -212,7 +213,9 @@ impl SampleSink for ProbeWriter<'_> {
 /// A `probes.csv` read back: column names and column-major values.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProbeTable {
+    /// The column names of the header, in file order.
     pub names: Vec<String>,
+    /// The values, one vector per column.
     pub columns: Vec<Vec<f64>>,
 }
 
@@ -229,6 +232,7 @@ impl ProbeTable {
         })
     }
 
+    /// Parse the text of a `probes.csv` (as [`Self::read`]).
     pub fn parse(text: &str) -> Result<Self, String> {
         let mut lines = text.split_inclusive('\n');
         let header = lines.next().ok_or("empty file")?;
@@ -254,15 +258,18 @@ impl ProbeTable {
         Ok(Self { names, columns })
     }
 
+    /// Number of rows (samples).
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)
     }
 
+    /// The column called `name`, if the file has it.
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         let i = self.names.iter().position(|n| n == name)?;
         Some(&self.columns[i])
     }
 
+    /// The time column `t` [s] (the first).
     pub fn time(&self) -> &[f64] {
         &self.columns[0]
     }

@@ -36,6 +36,7 @@ impl Target for File {
     }
 }
 
+/// A CSV file written in whole rows (see the module head).
 pub struct RowFile {
     path: PathBuf,
     target: Box<dyn Target>,
@@ -84,6 +85,7 @@ impl RowFile {
         Self::new(Path::new("(memory)"), Box::new(io::sink()), 0)
     }
 
+    /// A file writing to `target`, `committed` bytes of it already whole (reported as `path`).
     pub fn new(path: &Path, target: Box<dyn Target>, committed: u64) -> Self {
         Self {
             path: path.to_path_buf(),
@@ -97,6 +99,7 @@ impl RowFile {
         }
     }
 
+    /// The file's path (as given; `(memory)` for a discarding one).
     pub fn path(&self) -> &Path {
         &self.path
     }

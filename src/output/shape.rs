@@ -14,11 +14,13 @@ use crate::solver::SampleSink;
 use std::io;
 use std::path::Path;
 
+/// The header line of `shape.csv` (without its newline).
 pub fn header() -> String {
     let names: Vec<&str> = SHAPE_COLUMNS.iter().map(|(n, _)| *n).collect();
     names.join(",")
 }
 
+/// Writes the snapshots of the whole cable into `shape.csv` every `output.shape_interval`.
 pub struct ShapeWriter<'m> {
     physics: &'m dyn Physics,
     file: RowFile,
@@ -124,6 +126,7 @@ impl<'m> ShapeWriter<'m> {
         (self.file.committed().0, self.next)
     }
 
+    /// Write the buffered rows to the file.
     pub fn flush(&mut self) -> io::Result<()> {
         self.file.flush()
     }

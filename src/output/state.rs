@@ -6,10 +6,14 @@ use serde::{Deserialize, Serialize};
 use std::io;
 use std::path::Path;
 
+/// A state of a run and its case (`state.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct State {
+    /// The time of the state [s].
     pub t: f64,
+    /// The state `y = (q, p)` at `t`.
     pub y: Vec<f64>,
+    /// The case that produced it.
     pub case: Case,
 }
 
@@ -19,6 +23,7 @@ impl State {
         super::write_json(self, path, false)
     }
 
+    /// Read a file written by [`Self::write`].
     pub fn read(path: &Path) -> io::Result<Self> {
         super::read_json(path)
     }

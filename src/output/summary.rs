@@ -10,10 +10,13 @@ use std::collections::BTreeMap;
 use std::io;
 use std::path::Path;
 
+/// How a run ended (`summary.json` `status`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
+    /// Reached `solver.t_end`.
     Ok,
+    /// The integrator failed (see `reason`).
     Failed,
     /// Stopped by the user (SIGINT); the outputs hold what was computed.
     Interrupted,
@@ -21,9 +24,12 @@ pub enum Status {
     Running,
 }
 
+/// What a run did (`summary.json`), written at the start, updated and rewritten at the end.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
+    /// The case's title.
     pub title: String,
+    /// The version of drumline that ran.
     pub drumline_version: String,
     /// The git commit drumline was built from (`unknown` outside a git checkout).
     #[serde(default)]
@@ -34,6 +40,7 @@ pub struct Summary {
     /// `--method` named the method).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method_reason: Option<String>,
+    /// How the run ended.
     pub status: Status,
     /// Why the run failed (what, when, what to try); absent on success.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -52,6 +59,7 @@ pub struct Summary {
     /// `model.min_element_length`), in time order; empty for a fixed mesh.
     #[serde(default)]
     pub mesh_changes: Vec<crate::mesh::MeshChange>,
+    /// The integrator's statistics (flattened into the top level).
     #[serde(flatten)]
     pub stats: Stats,
     /// The tension's extremes, slack and snap loads over the run (at every accepted
@@ -61,6 +69,7 @@ pub struct Summary {
     /// What the run warned about (also printed on stderr): slack, long slack, stiffness.
     #[serde(default)]
     pub warnings: Vec<String>,
+    /// Wall time of the run [s].
     pub wall_seconds: f64,
     /// Landing and lift-off of the end body (with `[seabed]`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -79,10 +88,12 @@ pub struct Summary {
 pub const SOURCE_COMMIT: &str = env!("DRUMLINE_SOURCE_COMMIT");
 
 impl Summary {
+    /// Write `path` (pretty JSON).
     pub fn write(&self, path: &Path) -> io::Result<()> {
         super::write_json(self, path, true)
     }
 
+    /// Read a `summary.json`.
     pub fn read(path: &Path) -> io::Result<Self> {
         super::read_json(path)
     }

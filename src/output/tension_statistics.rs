@@ -24,12 +24,15 @@ use serde::{Deserialize, Serialize};
 pub struct TensionStatistics {
     /// The largest tension anywhere on the cable, when and where (`x / l`).
     pub max_N: Option<f64>,
+    /// When the largest tension occurred [s].
     pub max_t: Option<f64>,
+    /// Where (`x / l`).
     pub max_xi: Option<f64>,
     /// The smallest tension anywhere on the cable.
     pub min_N: Option<f64>,
-    /// The extremes of the tension at the drum.
+    /// The largest tension at the drum [N].
     pub drum_max_N: Option<f64>,
+    /// The smallest tension at the drum [N].
     pub drum_min_N: Option<f64>,
     /// How many times some part of the cable went slack (intervals closer than one first
     /// axial period merged).

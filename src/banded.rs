@@ -33,12 +33,15 @@ impl Banded {
         }
     }
 
+    /// Number of rows (and columns).
     pub fn n(&self) -> usize {
         self.n
     }
+    /// Number of sub-diagonals.
     pub fn kl(&self) -> usize {
         self.kl
     }
+    /// Number of super-diagonals.
     pub fn ku(&self) -> usize {
         self.ku
     }
@@ -59,10 +62,12 @@ impl Banded {
         i < self.n && j < self.n && i + self.ku >= j && j + self.kl >= i
     }
 
+    /// Zero every entry in the band.
     pub fn set_zero(&mut self) {
         self.data.fill(0.0);
     }
 
+    /// Entry `(i, j)` (zero outside the band).
     #[inline]
     pub fn get(&self, i: usize, j: usize) -> f64 {
         if self.in_band(i, j) {
@@ -72,12 +77,14 @@ impl Banded {
         }
     }
 
+    /// Set entry `(i, j)`, which must lie inside the band.
     #[inline]
     pub fn set(&mut self, i: usize, j: usize, v: f64) {
         let k = self.index(i, j);
         self.data[k] = v;
     }
 
+    /// Add `v` to entry `(i, j)`, which must lie inside the band.
     #[inline]
     pub fn add(&mut self, i: usize, j: usize, v: f64) {
         let k = self.index(i, j);
@@ -138,6 +145,7 @@ impl Banded {
         }
     }
 
+    /// Same size and bandwidths?
     pub fn same_shape(&self, other: &Banded) -> bool {
         self.n == other.n && self.kl == other.kl && self.ku == other.ku
     }
@@ -158,6 +166,7 @@ impl Banded {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("banded matrix is singular (zero pivot in column {column})")]
 pub struct Singular {
+    /// The column (0-based) whose pivot failed.
     pub column: usize,
 }
 

@@ -36,14 +36,18 @@ use std::fmt::Write;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModeKind {
+    /// In `v` or `w`.
     Transverse,
+    /// In `u`.
     Axial,
 }
 
 /// One natural mode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mode {
+    /// Natural frequency [Hz].
     pub frequency_hz: f64,
+    /// Axial or transverse.
     pub kind: ModeKind,
     /// `k`: this is the `k`-th mode of its component (`u`, `v` or `w`).
     pub order: usize,
@@ -56,11 +60,15 @@ pub struct Mode {
 /// The modes of one case, lowest first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Modes {
+    /// The case's title.
     pub title: String,
+    /// Number of elements of the model.
     pub elements: usize,
+    /// The cable length `l0` [m] at which the modes are taken.
     pub length: f64,
     /// `coordinates[i]`: what entry `i` of a shape is (e.g. `v at node 3 (x/l = 0.1875)`).
     pub coordinates: Vec<String>,
+    /// The modes, lowest frequency first.
     pub modes: Vec<Mode>,
     /// What was left out or approximated (frozen motion, symmetrised stiffness, ...).
     pub notes: Vec<String>,
@@ -69,25 +77,38 @@ pub struct Modes {
 /// The `modes.json` layout: parallel arrays, one entry per mode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModesJson {
+    /// [`Modes::title`].
     pub title: String,
+    /// [`Modes::elements`].
     pub elements: usize,
+    /// [`Modes::length`] [m].
     pub length_m: f64,
+    /// [`Mode::frequency_hz`] of each mode [Hz].
     pub frequencies_hz: Vec<f64>,
+    /// [`Mode::kind`] of each mode.
     pub kind: Vec<ModeKind>,
+    /// [`Mode::order`] of each mode.
     pub order: Vec<usize>,
+    /// [`Mode::continuum_hz`] of each mode [Hz] (null: no closed form).
     pub continuum_hz: Vec<Option<f64>>,
+    /// [`Modes::coordinates`].
     pub coordinates: Vec<String>,
+    /// [`Mode::shape`] of each mode.
     pub shapes: Vec<Vec<f64>>,
+    /// [`Modes::notes`].
     pub notes: Vec<String>,
 }
 
 /// Why the modes could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ModesError {
+    /// The case describes no model (the reason).
     #[error("{0}")]
     Model(String),
+    /// The mass matrix could not be `L D L^T`-factored.
     #[error("the mass matrix is not positive definite: {0}")]
     Mass(String),
+    /// The symmetric eigen-solver did not converge.
     #[error("the eigen-solver failed: {0}")]
     Eigen(String),
 }
@@ -309,6 +330,7 @@ fn root_beta_tan_beta(mu: f64, k: usize) -> Option<f64> {
 }
 
 impl Modes {
+    /// The `modes.json` layout of these modes.
     pub fn to_json(&self) -> ModesJson {
         ModesJson {
             title: self.title.clone(),

@@ -35,6 +35,7 @@ use std::time::Instant;
 /// Where progress goes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ProgressMode {
+    /// None.
     #[default]
     Off,
     /// Redrawn in place (stderr is a terminal).
@@ -43,8 +44,10 @@ pub enum ProgressMode {
     Lines,
 }
 
+/// How a run is carried out, apart from the case (progress, plots, checkpoints, stop).
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
+    /// Where the progress line goes.
     pub progress: ProgressMode,
     /// Prefix of the progress line (e.g. the method in `compare`).
     pub label: String,
@@ -70,6 +73,7 @@ pub struct RunOptions {
 pub struct RunReport {
     /// The output directory (empty for a run held in memory).
     pub dir: PathBuf,
+    /// What `summary.json` says (also for a run held in memory).
     pub summary: Summary,
     /// Things worth telling the user that did not stop the run.
     pub warnings: Vec<String>,
@@ -79,6 +83,7 @@ pub struct RunReport {
     pub shape: Option<ProbeTable>,
 }
 
+/// Why a run did not finish: refused before any work, or stopped (with what it did).
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     /// The case file was refused.
@@ -89,17 +94,26 @@ pub enum RunError {
     Input(String),
     /// The outputs could not be created.
     #[error("{what}: {source}")]
-    Io { what: String, source: io::Error },
+    Io {
+        /// Which output (the path, or what was being done).
+        what: String,
+        /// The I/O error.
+        source: io::Error,
+    },
     /// The integration stopped early; outputs up to the failure are on disk.
     #[error("{reason}")]
     Failed {
+        /// What was done up to the failure.
         report: Box<RunReport>,
+        /// Why it failed (what, when, what to try).
         reason: String,
     },
     /// Stopped on request (SIGINT); outputs and a checkpoint up to the stop are on disk.
     #[error("{reason}")]
     Interrupted {
+        /// What was done up to the stop.
         report: Box<RunReport>,
+        /// The message that says where it stopped.
         reason: String,
     },
 }

@@ -79,10 +79,13 @@ pub struct Estimate {
     pub fastest: (&'static str, f64, f64),
     /// The fastest time scale the answer needs [rad/s] and what it is.
     pub omega_need: f64,
+    /// What that time scale is.
     pub need: String,
-    /// Estimated steps of RK45, IDA (BDF2) and ARKODE (ESDIRK5) over the run.
+    /// Estimated steps of RK45 over the run.
     pub rk45_steps: f64,
+    /// Estimated steps of IDA (BDF2) over the run.
     pub ida_steps: f64,
+    /// Estimated steps of ARKODE (ESDIRK5) over the run.
     pub arkode_steps: f64,
 }
 
@@ -111,8 +114,11 @@ impl Estimate {
 /// The case's method choice: the method and one line saying why, with the numbers.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MethodChoice {
+    /// The method chosen.
     pub method: Method,
+    /// One line saying why, with the numbers (`summary.json` `method_reason`).
     pub reason: String,
+    /// The estimate it rests on.
     pub estimate: Estimate,
 }
 

@@ -49,6 +49,7 @@ pub const EXIT_BAD_INPUT: i32 = 2;
 pub struct CaseError {
     /// Dotted key path, e.g. `cable.length` (empty for whole-file problems).
     pub key: String,
+    /// Why the value is refused.
     pub reason: String,
     /// Where the key (or the deepest written section of its path, or a syntax error) is
     /// in the case text; `None` for a value given by an override or not written at all.
@@ -60,7 +61,9 @@ pub struct CaseError {
 pub struct Location {
     /// The file, when the text was read from one ([`load`]).
     pub file: Option<String>,
+    /// Line, from 1.
     pub line: usize,
+    /// Column in characters, from 1.
     pub column: usize,
 }
 
@@ -74,6 +77,7 @@ impl std::fmt::Display for Location {
 }
 
 impl CaseError {
+    /// A refusal of `key` for `reason`, at no location yet.
     pub fn new(key: &str, reason: impl Into<String>) -> Self {
         Self {
             key: key.to_string(),

@@ -333,6 +333,7 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 eprint!("{}", case::describe_record(record));
             }
             eprint!("{}", case::describe_sea_and_winch(&resolved));
+            eprint!("{}", case::slack_estimate::describe(&resolved));
             Ok(())
         }
         Command::Compare {

@@ -29,6 +29,7 @@ pub mod resolved;
 mod schema;
 mod sea;
 mod seabed;
+pub mod slack_estimate;
 pub mod tolerance;
 mod vessel;
 mod winch;

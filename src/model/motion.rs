@@ -68,7 +68,7 @@ const MAX_SAMPLES: f64 = 2e6;
 
 /// The largest `|l'|` and `|l''|` of `f` sampled every `dt` over `[0, t_end]` (raised by
 /// [`BETWEEN_SAMPLES`] for the peaks between samples).
-fn largest_rates(f: &dyn Fn(f64) -> (f64, f64), t_end: f64, dt: f64) -> (f64, f64) {
+pub(crate) fn largest_rates(f: &dyn Fn(f64) -> (f64, f64), t_end: f64, dt: f64) -> (f64, f64) {
     let n = (t_end / dt).ceil().clamp(1.0, MAX_SAMPLES) as usize;
     let (mut v, mut a) = (0.0_f64, 0.0_f64);
     for k in 0..=n {

@@ -89,7 +89,7 @@ impl<'m> TensionObserver<'m> {
         Self {
             model,
             from: case.output.statistics_from,
-            period: first_axial_period(model),
+            period: first_axial_period(case),
             stats: TensionStatistics {
                 static_drum_N: model.prestress(0.0, case.cable.length),
                 ..Default::default()
@@ -236,8 +236,7 @@ fn round(x: f64) -> f64 {
 /// The first axial period of the cable [s]: with an end mass `m` free to move axially,
 /// `2 pi sqrt((m + rho l / 3) / (EA / l))` (Rayleigh); with a fixed lower end, `2 l / c`,
 /// `c = sqrt(EA / rho)` (the fixed-fixed bar).
-pub fn first_axial_period(model: &CableModel) -> f64 {
-    let case = model.case();
+pub fn first_axial_period(case: &crate::config::Case) -> f64 {
     let (l, rho, ea) = (
         case.cable.length,
         case.cable.mass_per_length,

@@ -555,3 +555,91 @@ fn every_shipped_case_reports_whether_it_goes_slack() {
         "{compressed:?}"
     );
 }
+
+/// The shipped ocean case `name` with `overrides` (`--set` syntax).
+fn ocean(name: &str, overrides: &[&str]) -> Case {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("cases/ocean")
+        .join(format!("{name}.toml"));
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    drumline::case::load(&path, &overrides).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `drumline check`'s slack estimate (src/case/slack_estimate.rs) on the three cases of
+/// issue 15: the snap case goes slack at the body (its drag and inertia exceed the
+/// package's 387 N submerged weight), `heave-600s` stays far from it, and the issue's
+/// -1197 N example (500 m of that rope, 50 kg, 4 m / 4 s: a heave acceleration of g) goes
+/// slack at the drum, where the 550 kg of rope, not the body, is the moving mass.
+#[test]
+fn the_slack_estimate_predicts_the_issues_three_cases() {
+    use drumline::case::slack_estimate::{estimate, SlackVerdict};
+    let snap = estimate(&ocean("snap-heave", &[])).unwrap();
+    assert_eq!(snap.verdict, SlackVerdict::Slack, "{snap:?}");
+    assert_eq!(snap.ratio.1, 0, "slack at the body first: {snap:?}");
+    // The case file's own numbers: inertia (60 + 20) kg x 2.87 m/s^2 and drag 480 N at
+    // 2.5 m/s against 387 N (sampled peaks are at most 0.5 % high, 1.02 covers both).
+    let by_hand = 80.0 * 2.2 * (std::f64::consts::TAU / 5.5).powi(2)
+        + 0.5 * 1025.0 * 0.15 * (2.2 * std::f64::consts::TAU / 5.5).powi(2);
+    assert!(
+        snap.dynamic_n[0] >= by_hand && snap.dynamic_n[0] <= 1.02 * by_hand,
+        "{} N against {by_hand} N",
+        snap.dynamic_n[0]
+    );
+
+    let quiet = estimate(&ocean("heave-600s", &[])).unwrap();
+    assert_eq!(quiet.verdict, SlackVerdict::NoSlack, "{quiet:?}");
+
+    let example = ocean(
+        "heave-600s",
+        &[
+            "end.mass=50.0",
+            "vessel.x=[{amplitude=4.0,period=4.0,phase=0.0}]",
+        ],
+    );
+    let e = estimate(&example).unwrap();
+    assert_eq!(e.verdict, SlackVerdict::Slack, "{e:?}");
+    assert_eq!(e.ratio.1, 1, "slack decided at the drum: {e:?}");
+}
+
+/// The estimate's dynamic amplitude at the drum against the run's drum tension range, on
+/// `heave-600s` under its 2 m / 8 s swell alone (no slack, 5 periods).
+///
+/// The drum tension is the first element's (constant strain on a linear element), i.e. the
+/// dynamic tension about the middle of that element, which carries half an element less
+/// rope; below resonance every point moves in phase with the sheave and at least as far
+/// (amplification >= 1), and the drag (zero at the peak of the acceleration) only adds to
+/// the peak. The swing is odd in half a period, so half the range is its peak, and
+///
+/// `(m + m_a + rho (l - h)) a <= (max - min) / 2 <= dT_drum`
+///
+/// (a whole element `h` of margin below: the start's transient and the sampling of the
+/// estimate's peaks are far smaller).
+#[test]
+fn the_slack_estimate_bounds_the_drum_tension_swing_of_a_run() {
+    use drumline::case::slack_estimate::estimate;
+    let case = ocean(
+        "heave-600s",
+        &[
+            "vessel.x=[{amplitude=2.0,period=8.0,phase=0.0}]",
+            "solver.t_end=40.0",
+        ],
+    );
+    let e = estimate(&case).unwrap();
+    let model = CableModel::new(&case).unwrap();
+    let (_, _, stats) = run(&model, case.output.interval);
+    assert_eq!(stats.slack_events, 0);
+    let half = 0.5 * (stats.drum_max_N.unwrap() - stats.drum_min_N.unwrap());
+    let (l, rho) = (case.cable.length, case.cable.mass_per_length);
+    let h = l / case.model.elements as f64;
+    let a = 2.0 * (std::f64::consts::TAU / 8.0).powi(2);
+    let low = (e.body_mass + rho * (l - h)) * a;
+    println!(
+        "half range {half} N, estimate {} N, lower bound {low} N",
+        e.dynamic_n[1]
+    );
+    assert!(
+        low <= half && half <= e.dynamic_n[1],
+        "half range {half} N outside [{low}, {}] N",
+        e.dynamic_n[1]
+    );
+}

@@ -142,3 +142,93 @@ fn a_package_lands_rests_on_the_seabed_and_lifts_off_on_recovery() {
         "drum {drum} N, static {full} N"
     );
 }
+
+/// The landing case in a current `u_c` [m/s] (along y) below 10.85-10.9 m, which the body
+/// (at the frame depth `x = l`) meets only after it landed (l = 10.9 m at t = 16.2 s); the
+/// rope has no drag (coefficients 0), so the only horizontal loads on the body are its drag
+/// and the seabed's friction while the rope above it is slack.
+fn in_current(u_c: f64) -> String {
+    CASE.replace(
+        "coefficients = { normal = 1.2, tangential = 0.01, added_mass = 1.0 }",
+        &format!(
+            "coefficients = {{ normal = 0.0, tangential = 0.0, added_mass = 1.0 }}\n\
+             current = {{ depths = [10.85, 10.9], velocities = [[0.0, 0.0, 0.0], \
+             [0.0, {u_c}, 0.0]] }}"
+        ),
+    )
+    .replace("t_end = 60.0", "t_end = 30.0")
+    .replace("interval = 0.5", "interval = 0.1")
+}
+
+/// Regularised Coulomb friction on the landed body (docs/model.md section 15): the seabed
+/// resists sliding with `F_t = mu N V / sqrt(V^2 + v_s^2)`.
+///
+/// - Held: in a current whose drag `F` on the body is half of `mu N`, the body creeps at
+///   the speed where friction balances drag, `V = v_s F / sqrt((mu N)^2 - F^2)` (a few
+///   mm/s: "held" to the regularisation), not at the current's.
+/// - Sliding: with `F = 1.5 mu N` it slides at the speed where the drag of the relative
+///   flow `(U - V)` balances `mu N V / sqrt(V^2 + v_s^2)` (solved below by fixed point).
+///
+/// `N` is the state's: both contact laws at the end node (the body's `k_b` and the rope's
+/// `k_c l h / 2`) at its penetration `d` (the damper's term vanishes at rest vertically).
+/// Each prediction is an exact balance of the steady state: the creep is steady from
+/// landing on, and the slide's transient decays with `(m + m_a) / (rho_f C_d A (U - V))
+/// = 0.25 s` from the current's arrival at t = 16.2 s, below 1e-3 by t = 18.5 s (the rope
+/// above is still slack then: it becomes taut, pulled along the seabed, after ~18.7 s).
+/// Both within 2e-3 (the transient and the drift of `N` as the rope pays out).
+#[test]
+fn a_landed_body_is_held_by_friction_below_mu_n_and_slides_above() {
+    let (rho_f, cd, area, mu, v_s) = (1025.0, 1.0, 0.2, 0.5, 0.01);
+    let q = 0.5 * rho_f * cd * area;
+    let w_body = (50.0 - 1025.0 * 0.01) * G;
+    // The contact normal is W_b plus about half an element of rope: 395 N (statics of the
+    // first test); the currents are sized against it.
+    let mu_n0 = mu * (w_body + 0.5 * 1.16 * (1.0 - 1025.0 * 0.25e-4 * std::f64::consts::PI) * G);
+    for (ratio, t) in [(0.5, 28.0), (1.5, 18.5)] {
+        let u_c = (ratio * mu_n0 / q).sqrt();
+        let case = load_str(&in_current(u_c)).unwrap();
+        let r = run(&case, &RunSettings::default()).unwrap();
+        let c = case.case();
+        let sb = c.seabed.unwrap();
+        let col = |name: &str| r.probes.column(name).unwrap();
+        let i = r
+            .probes
+            .time()
+            .iter()
+            .position(|&s| (s - t).abs() < 1e-9)
+            .unwrap();
+        assert_eq!(
+            col("slack")[i],
+            1.0,
+            "the rope above the body is slack at {t} s"
+        );
+        let l = col("l")[i];
+        let d = col("x@end")[i] - sb.depth;
+        let normal = (sb.body_stiffness + sb.cable_stiffness * l / (2.0 * 10.0)) * d;
+        let v = col("speed@end")[i];
+        let expected = if ratio < 1.0 {
+            let f = q * (u_c - v).powi(2);
+            v_s * f / ((mu * normal).powi(2) - f * f).sqrt()
+        } else {
+            let mut s = u_c - (mu * normal / q).sqrt();
+            for _ in 0..50 {
+                let phi = s / (s * s + v_s * v_s).sqrt();
+                s = u_c - (mu * normal * phi / q).sqrt();
+            }
+            s
+        };
+        println!(
+            "F/(mu N) = {ratio}: current {u_c} m/s, N = {normal} N, speed {v} m/s, expected {expected} m/s"
+        );
+        assert!(
+            (v - expected).abs() <= 2e-3 * expected,
+            "F = {ratio} mu N: the body moves at {v} m/s, the friction law says {expected} m/s"
+        );
+        if ratio < 1.0 {
+            assert!(
+                v < v_s,
+                "held: creeping below v_s = {v_s} m/s, not at {v} m/s"
+            );
+        }
+    }
+}

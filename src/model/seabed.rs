@@ -275,10 +275,20 @@ impl SeabedContact {
             .sum()
     }
 
-    /// The normal force on the body [N] (0 when clear of the seabed).
+    /// The seabed's normal force on the end node [N] (0 when clear of the seabed): the
+    /// body's and that of the half element of cable lumped there, which rests on the
+    /// seabed with it at the same penetration. Reporting the body's law alone would split
+    /// the node's load between the two springs in the ratio of their stiffnesses (a 10 m
+    /// element's `k_c l h / 2` is a quarter of a soft seabed's `k_b`): at rest the sum is
+    /// the body's submerged weight plus that half element's.
     pub fn body_normal(&self, at: &At) -> f64 {
-        let k = self.kinematics(at, self.widths.len());
-        self.reaction(&self.body, &k).map_or(0.0, |r| r.normal)
+        let n = self.widths.len();
+        self.below(at)
+            .filter(|(node, _, _)| *node == n)
+            .flat_map(|(_, _, reactions)| reactions)
+            .flatten()
+            .map(|r| r.normal)
+            .sum()
     }
 
     /// The cable resting on the seabed: its length (nodes in contact, each with its share

@@ -74,7 +74,8 @@ pub enum Channel {
     SheavePosition { axis: usize },
     /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
     Slack,
-    /// `contact@end`: the seabed's normal force on the end body [N] (with `[seabed]`).
+    /// `contact@end`: the seabed's normal force on the end node (the body and the cable lumped
+    /// there) [N] (with `[seabed]`).
     EndContact,
     /// A column this version does not know (kept when reading).
     Other(String),

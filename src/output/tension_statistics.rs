@@ -137,10 +137,18 @@ impl<'m> TensionObserver<'m> {
             }
         }
         let mut slack_count = 0;
+        let mut loop_count = 0;
         let mut first = None;
+        let landed_from = landed_slack_from(model, t, y);
         for (e, since) in self.slack_since.iter_mut().enumerate() {
             let slack = model.element_slack(t, y, e);
-            match (slack, *since) {
+            if slack {
+                slack_count += 1;
+                first.get_or_insert(e);
+            }
+            // The rope above a landed body is slack by design: not a loop.
+            let looping = slack && e < landed_from;
+            match (looping, *since) {
                 (true, None) => *since = Some(t),
                 (false, Some(s)) => {
                     if t - s > self.longest.0 {
@@ -150,13 +158,12 @@ impl<'m> TensionObserver<'m> {
                 }
                 _ => {}
             }
-            if slack {
-                slack_count += 1;
-                first.get_or_insert(e);
+            if looping {
+                loop_count += 1;
             }
         }
         let slack = slack_count > 0;
-        let fraction = slack_count as f64 / n as f64;
+        let fraction = loop_count as f64 / n as f64;
         if fraction > self.max_fraction.0 {
             self.max_fraction = (fraction, t);
         }
@@ -225,6 +232,34 @@ impl<'m> TensionObserver<'m> {
             ));
         }
         (st, warnings)
+    }
+}
+
+/// The first element of the slack run above a body resting on the seabed that is the
+/// landed rope, not a loop (the number of elements when there is none): while the seabed
+/// carries the body, the rope in excess of the straight distance from the sheave to the
+/// body, `e = l - |(l + u_n, v_n, w_n)|`, has nowhere to go but slack (a real rope lays it
+/// down beside the package). The contiguous slack elements at the lower end are that rope
+/// when their length is at most `e` plus one element (the model makes the element with the
+/// touch-down point slack as a whole); a longer run, or one free-hanging, is a loop.
+/// Rope piled up on the seabed is warned about separately (`output::seabed`).
+fn landed_slack_from(model: &CableModel, t: f64, y: &[f64]) -> usize {
+    let n = model.layout().elements();
+    if model.end_contact(t, y) <= 0.0 {
+        return n;
+    }
+    let run = (0..n)
+        .rev()
+        .take_while(|&e| model.element_slack(t, y, e))
+        .count();
+    let l = model.motion().at(t).l;
+    let [u, v, w] = model.layout().nodal(&y[..model.layout().nq()], n);
+    let excess = l - ((l + u).powi(2) + v * v + w * w).sqrt();
+    let h = l / n as f64;
+    if run as f64 * h <= excess + h {
+        n - run
+    } else {
+        n
     }
 }
 

@@ -82,9 +82,10 @@ fn a_package_lands_rests_on_the_seabed_and_lifts_off_on_recovery() {
         w_body / sb.body_stiffness
     );
     let contact = col("contact@end")[top];
+    let springs = sb.body_stiffness + sb.cable_stiffness * half;
     assert!(
-        (contact - sb.body_stiffness * d).abs() <= 1e-6 * contact,
-        "contact@end {contact} N is k_b d at rest"
+        (contact - springs * d).abs() <= 1e-6 * contact,
+        "contact@end {contact} N is (k_b + k_c l h / 2) d at rest"
     );
 
     // Drum tension: the submerged weight of the hanging rope, from the sheave to the seabed
@@ -127,6 +128,14 @@ fn a_package_lands_rests_on_the_seabed_and_lifts_off_on_recovery() {
     );
     assert!(
         !r.warnings.iter().any(|w| w.contains("piled")),
+        "{:?}",
+        r.warnings
+    );
+    // The slack rope above the landed body (30 s, ~250 first axial periods) is the landed
+    // length, not a loop: no long-slack warning (its free-hanging counterpart warns:
+    // tests/physics/slack.rs).
+    assert!(
+        !r.warnings.iter().any(|w| w.contains("long slack")),
         "{:?}",
         r.warnings
     );
@@ -231,4 +240,59 @@ fn a_landed_body_is_held_by_friction_below_mu_n_and_slides_above() {
             );
         }
     }
+}
+
+/// The shipped landing, `cases/ocean/land-package.toml`, run as shipped: a 2 t frame
+/// lowered onto the seabed at 1000 m under a 1 m / 8 s heave lands once (it may bounce),
+/// stays down, and over the last two heave periods (16 samples each: the mean of the
+/// sinusoidal swing vanishes) rests at the statics of its node and leaves the drum the
+/// hanging rope's submerged weight, to one element's weight as in the first test. The
+/// slack rope above the landed frame is no long-slack warning, and 10 m of over-pay (one
+/// element) piles nothing.
+#[test]
+fn the_shipped_landing_rests_at_statics_under_heave() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ocean/land-package.toml");
+    let case = drumline::api::load(&path).unwrap();
+    let r = run(&case, &RunSettings::default()).unwrap();
+    let c = case.case();
+    let sb = c.seabed.unwrap();
+    let s = r.summary.seabed.as_ref().expect("a seabed summary");
+    assert!(s.landed_t.is_some() && s.lift_off_t.is_none(), "{s:?}");
+    assert!(s.piled_t.is_none(), "{s:?}");
+    assert!(
+        !r.warnings
+            .iter()
+            .any(|w| w.contains("long slack") || w.contains("piled")),
+        "{:?}",
+        r.warnings
+    );
+    let t = r.probes.time();
+    let window: Vec<usize> = (0..t.len())
+        .filter(|&i| t[i] >= c.solver.t_end - 16.0 && t[i] < c.solver.t_end)
+        .collect();
+    assert_eq!(window.len(), 32);
+    let mean = |name: &str| {
+        let col = r.probes.column(name).unwrap();
+        window.iter().map(|&i| col[i]).sum::<f64>() / window.len() as f64
+    };
+    let l = mean("l");
+    let h = l / c.model.elements as f64;
+    let w = (c.cable.mass_per_length
+        - 1025.0 * std::f64::consts::PI * c.cable.diameter.unwrap().powi(2) / 4.0)
+        * G;
+    let w_body = (c.end.mass - 1025.0 * c.end.body.volume) * G;
+    let d_ref = (w_body + w * h / 2.0) / (sb.body_stiffness + sb.cable_stiffness * h / 2.0);
+    let d = mean("x@end") - sb.depth;
+    assert!(
+        (d - d_ref).abs() <= 0.01 * d_ref,
+        "penetration {d} m, statics {d_ref} m"
+    );
+    let hanging = w * (sb.depth - w / sb.cable_stiffness);
+    let drum = mean("N@0");
+    assert!(
+        (drum - hanging).abs() <= w * h,
+        "mean drum {drum} N, hanging rope {hanging} N, one element {} N",
+        w * h
+    );
 }

@@ -643,3 +643,25 @@ fn the_slack_estimate_bounds_the_drum_tension_swing_of_a_run() {
         e.dynamic_n[1]
     );
 }
+
+/// A free-hanging long slack is warned about: the snap case under an 8 % larger heave
+/// (2.4 m) slackens about two thirds of the rope at once on its first downward stroke,
+/// beyond the warning's quarter of the cable (no seabed: no landed rope to excuse it).
+#[test]
+fn a_free_hanging_long_slack_is_warned_about() {
+    use drumline::api::{load, run, RunSettings};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ocean/snap-heave.toml");
+    let case = load(&path)
+        .unwrap()
+        .with_overrides(&[
+            "vessel.x=[{amplitude=2.4,period=5.5,phase=1.5707963267948966}]".to_string(),
+            "solver.t_end=8.0".to_string(),
+        ])
+        .unwrap();
+    let r = run(&case, &RunSettings::default()).unwrap();
+    assert!(
+        r.warnings.iter().any(|w| w.contains("long slack")),
+        "{:?}",
+        r.warnings
+    );
+}

@@ -26,6 +26,9 @@
 //! heavy rope's own inertia decides: the -1197 N example of issue 15). The design rule keeps
 //! the dynamic load below 0.9 of the static one; at or above it the cable is likely to go
 //! slack, above 1 the estimate says it will.
+//!
+//! Not in it: the lengths of a pay-out after `cable.length` and the winch's `l''`, and any
+//! heave compensation (the sheave's motion is taken as prescribed: conservative there).
 
 use crate::config::{Case, Coefficients, EndCondition, Tension};
 use crate::model::fluid::webster;

@@ -9,8 +9,8 @@ use crate::case::{self, CaseError};
 use crate::compare::Comparison;
 use crate::config::Method;
 use crate::output::{
-    ProbeTable, Summary, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
-    SUMMARY_JSON,
+    ProbeTable, Summary, CASE_TOML, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
+    STATE_JSON, SUMMARY_JSON,
 };
 use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport, EXIT_INTERRUPTED};
 use clap::builder::{PossibleValue, TypedValueParser};
@@ -410,9 +410,9 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
             s.wall_seconds
         );
         println!(
-            "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/state.json, {dir}/{PROBES_SVG}"
+            "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/{CASE_TOML}, {dir}/{STATE_JSON}"
         );
-        println!("wrote {dir}/{SHAPE_CSV}, {dir}/{SHAPE_SVG}");
+        println!("wrote {dir}/{SHAPE_CSV}, {dir}/{PROBES_SVG}, {dir}/{SHAPE_SVG} (and .png)");
         if report.dir.join(CHECKPOINT_JSON).exists() {
             println!("checkpoint: {dir}/{CHECKPOINT_JSON}");
         }
@@ -494,7 +494,7 @@ fn compare(
         }
         let csv = dir.join(PROBES_CSV);
         let svg = dir.join(PROBES_SVG);
-        let figure = crate::plot::probes_figure(&table, &resolved.title);
+        let figure = crate::plot::probes_figure(&table, &resolved.title, Some(&resolved));
         if let Err(e) = std::fs::write(&svg, crate::plot::render(&figure)) {
             // As `run` reports it.
             report
@@ -562,14 +562,26 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         let title = Summary::read(&dir.join(SUMMARY_JSON))
             .map(|s| s.title)
             .unwrap_or_default();
+        // The case (for the static tension and the vessel), when the run left its state.
+        let case = crate::output::State::read(&dir.join(STATE_JSON))
+            .ok()
+            .map(|s| s.case);
         let svg = dir.join(PROBES_SVG);
-        crate::plot::plot_probes(&csv, &svg, &title).map_err(io_failure(&csv))?;
-        println!("wrote {}", svg.display());
+        crate::plot::plot_probes(&csv, &svg, &title, case.as_ref()).map_err(io_failure(&csv))?;
+        println!(
+            "wrote {}, {}",
+            svg.display(),
+            svg.with_extension("png").display()
+        );
         let shape = dir.join(SHAPE_CSV);
         if shape.exists() {
             let svg = dir.join(SHAPE_SVG);
             crate::plot::plot_shape(&shape, &svg, &title).map_err(io_failure(&shape))?;
-            println!("wrote {}", svg.display());
+            println!(
+                "wrote {}, {}",
+                svg.display(),
+                svg.with_extension("png").display()
+            );
         }
         return Ok(());
     }
@@ -624,8 +636,8 @@ fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failur
     Ok(())
 }
 
-impl From<crate::figures::batch::ToolError> for Failure {
-    fn from(e: crate::figures::batch::ToolError) -> Self {
+impl From<crate::batch::ToolError> for Failure {
+    fn from(e: crate::batch::ToolError) -> Self {
         Failure {
             code: e.code,
             message: e.message,
@@ -689,7 +701,7 @@ fn converge(
         let mut o = overrides.clone();
         o.push(format!("model.elements={n}"));
         let mut c = case::load(&args.case, &o)
-            .map_err(|e| crate::figures::batch::ToolError::bad_input(e.to_string()))?;
+            .map_err(|e| crate::batch::ToolError::bad_input(e.to_string()))?;
         if let Some(m) = method {
             c.solver.method = m;
         }
@@ -707,7 +719,7 @@ fn converge(
     let svg_path = out.join("convergence.svg");
     std::fs::write(&svg_path, &svg).map_err(io_failure(&svg_path))?;
     let png_path = out.join("convergence.png");
-    let png = crate::figures::raster::Rasteriser::new()
+    let png = crate::plot::raster::Rasteriser::new()
         .png(&svg, 1000)
         .map_err(|e| Failure {
             code: 1,

@@ -1,6 +1,6 @@
 //! `drumline converge`: a mesh-convergence study of any case (the paper's Fig. 3).
 //!
-//! The case is run with each number of elements (in parallel, [`crate::figures::batch`]),
+//! The case is run with each number of elements (in parallel, [`crate::batch`]),
 //! all on the same sample times. Per displacement channel:
 //! - the dominant frequency of each mesh ([`crate::compare::dominant_frequency`]);
 //! - the largest difference from the finest mesh, also relative to its amplitude;
@@ -12,10 +12,10 @@
 //! The overlay plot has one panel per channel that is not identically zero, the meshes
 //! drawn finest first.
 
+use crate::batch::{self, Done, Job, ToolError};
 use crate::compare::{amplitude, dominant_frequency, max_abs_diff, uniform_len};
 use crate::config::Case;
-use crate::figures::batch::{self, Done, Job, ToolError};
-use crate::figures::spec::Style;
+use crate::plot::Dash;
 use crate::plot::{Figure, Panel, Series};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
@@ -212,8 +212,7 @@ impl Convergence {
     /// The overlay plot: one panel per channel, finest mesh solid, coarser ones dashed,
     /// dash-dotted, dotted in turn.
     pub fn plot(&self, runs: &[Done]) -> String {
-        const STYLES: [Style; 3] = [Style::Dashed, Style::DashDot, Style::Dotted];
-        let mut dashes = Vec::new();
+        const STYLES: [Dash; 3] = [Dash::Dashed, Dash::DashDot, Dash::Dotted];
         let panels = self
             .channels
             .iter()
@@ -226,25 +225,16 @@ impl Convergence {
                         let y = d.table.column(&c.channel)?;
                         let k = runs.len() - 1 - i;
                         let style = if k == 0 {
-                            Style::Solid
+                            Dash::Solid
                         } else {
                             STYLES[(k - 1) % STYLES.len()]
                         };
-                        dashes.push(style.dasharray());
-                        Some(Series {
-                            label: format!("n = {}", self.elements[i]),
-                            t: &d.table.time()[..self.samples],
-                            y: y[..self.samples].to_vec(),
-                            color: k,
-                        })
+                        let label = format!("n = {}", self.elements[i]);
+                        let t = &d.table.time()[..self.samples];
+                        Some(Series::new(label, t, y[..self.samples].to_vec(), k).dashed(style))
                     })
                     .collect();
-                Panel {
-                    quantity: c.channel.clone(),
-                    unit: "m",
-                    series,
-                    note: None,
-                }
+                Panel::new(c.channel.clone(), "m", series)
             })
             .collect();
         let fig = Figure {
@@ -252,6 +242,6 @@ impl Convergence {
             subtitle: format!("element convergence ({})", self.method),
             panels,
         };
-        crate::figures::style::apply_dashes(&crate::plot::render(&fig), &dashes)
+        crate::plot::render(&fig)
     }
 }

@@ -14,6 +14,7 @@
 #![deny(clippy::undocumented_unsafe_blocks)]
 
 pub mod banded;
+pub mod batch;
 pub mod case;
 pub mod cli;
 pub mod compare;

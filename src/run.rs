@@ -514,7 +514,7 @@ fn execute(
         ));
     }
     if options.plot {
-        plot_outputs(out_dir, &case.title, &mut warnings);
+        plot_outputs(out_dir, case, &mut warnings);
     }
     let report = RunReport {
         dir: out_dir.to_path_buf(),
@@ -557,11 +557,13 @@ fn cannot_resume(e: io::Error) -> RunError {
     }
 }
 
-/// `probes.svg` and `shape.svg`; a plot that fails is a warning, not a failed run.
-fn plot_outputs(dir: &Path, title: &str, warnings: &mut Vec<String>) {
+/// `probes.svg` and `shape.svg` with a PNG of each; a plot that fails is a warning, not a
+/// failed run.
+fn plot_outputs(dir: &Path, case: &Case, warnings: &mut Vec<String>) {
+    let title = &case.title;
     let csv = dir.join(PROBES_CSV);
     let svg = dir.join(PROBES_SVG);
-    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title) {
+    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title, Some(case)) {
         // No half-written picture (a full disk).
         let _ = std::fs::remove_file(&svg);
         warnings.push(format!("cannot plot {}: {e}", csv.display()));

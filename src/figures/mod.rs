@@ -1,22 +1,20 @@
 //! `drumline figures`: the paper's Figures 3-13 drawn from the cases of `cases/paper/`.
 //!
 //! Every run of [`spec::RUNS`] is an ordinary run into `DIR/runs/NAME/` (in parallel,
-//! [`batch`]); each figure of [`spec::FIGURES`] is then drawn with the project's SVG
-//! plotter ([`crate::plot::render`]), the paper's line styles added as dash patterns
-//! ([`style`]), and rasterised to PNG in-process ([`raster`]). [`measure`] holds the
+//! [`crate::batch`]); each figure of [`spec::FIGURES`] is then drawn with the project's
+//! SVG plotter ([`crate::plot::render`]), the paper's line styles as the series' dash
+//! patterns, and rasterised to PNG in-process ([`crate::plot::raster`]). [`measure`] holds the
 //! signal measurements and [`claims`] the paper's claims checked on the runs
 //! (`DIR/claims.txt`, and REPRODUCTION.md).
 
-pub mod batch;
 pub mod claims;
 pub mod measure;
-pub mod raster;
 pub mod spec;
-pub mod style;
 
+use crate::batch::{self, Done, Job, ToolError};
 use crate::config::{Case, Method};
+use crate::plot::raster;
 use crate::plot::{Figure, Panel, Series};
-use batch::{Done, Job, ToolError};
 use spec::{FigureSpec, FIGURES, RUNS};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
@@ -155,7 +153,6 @@ pub fn make_all(opts: &Options) -> Result<Outcome, ToolError> {
 /// The SVG of one figure, `None` if one of its runs is missing.
 pub fn draw(fig: &FigureSpec, runs: &HashMap<String, Done>, opts: &Options) -> Option<String> {
     let mut panels = Vec::new();
-    let mut dashes = Vec::new();
     let mut method = None;
     for p in fig.panels {
         let mut series = Vec::new();
@@ -163,20 +160,12 @@ pub fn draw(fig: &FigureSpec, runs: &HashMap<String, Done>, opts: &Options) -> O
             let done = runs.get(l.run)?;
             method.get_or_insert(done.summary.method.clone());
             let y = done.table.column(l.channel)?;
-            series.push(Series {
-                label: l.label.to_string(),
-                t: done.table.time(),
-                y: y.to_vec(),
-                color: l.style.color(),
-            });
-            dashes.push(l.style.dasharray());
+            series.push(
+                Series::new(l.label, done.table.time(), y.to_vec(), l.style as usize)
+                    .dashed(l.style),
+            );
         }
-        panels.push(Panel {
-            quantity: p.quantity.to_string(),
-            unit: "m",
-            series,
-            note: None,
-        });
+        panels.push(Panel::new(p.quantity, "m", series));
     }
     let figure = Figure {
         title: fig.title.to_string(),
@@ -192,5 +181,5 @@ pub fn draw(fig: &FigureSpec, runs: &HashMap<String, Done>, opts: &Options) -> O
         ),
         panels,
     };
-    Some(style::apply_dashes(&crate::plot::render(&figure), &dashes))
+    Some(crate::plot::render(&figure))
 }

@@ -2,41 +2,9 @@
 //! `cases/paper/` and `--set` overrides), and per panel which channel of which run is drawn
 //! in which of the paper's line styles.
 
-/// The paper's line styles (drawn as SVG dash patterns).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Style {
-    Solid,
-    Dashed,
-    Dotted,
-    DashDot,
-}
-
-impl Style {
-    /// The SVG `stroke-dasharray`, `None` for a solid line.
-    pub fn dasharray(self) -> Option<&'static str> {
-        match self {
-            Style::Solid => None,
-            Style::Dashed => Some("7 4"),
-            Style::Dotted => Some("1.5 3"),
-            Style::DashDot => Some("8 3 2 3"),
-        }
-    }
-
-    /// The name of the style in the paper's captions.
-    pub fn paper_name(self) -> &'static str {
-        match self {
-            Style::Solid => "solid",
-            Style::Dashed => "dashed",
-            Style::Dotted => "dotted",
-            Style::DashDot => "dash-dot",
-        }
-    }
-
-    /// Palette index: one colour per style, so that colour and dash agree in a figure.
-    pub fn color(self) -> usize {
-        self as usize
-    }
-}
+/// The paper's line styles: each a dash pattern and (its discriminant) a palette index,
+/// so that colour and dash agree in a figure.
+pub use crate::plot::Dash as Style;
 
 /// One run: a case file of the paper's directory with overrides.
 #[derive(Debug, Clone, Copy)]

@@ -9,8 +9,9 @@
 //! `drumline modes` are marked `modes/CASE/KIND/K` and checked against the modes of that
 //! case file.
 
+use drumline::batch;
 use drumline::converge::Convergence;
-use drumline::figures::{self, batch, claims, spec};
+use drumline::figures::{self, claims, spec};
 use drumline::modes::{self, ModeKind};
 use std::collections::HashMap;
 use std::path::PathBuf;

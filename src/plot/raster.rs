@@ -37,6 +37,12 @@ impl Rasteriser {
         }
     }
 
+    /// One rasteriser for the whole process (loading the system fonts takes a while).
+    pub fn shared() -> &'static Rasteriser {
+        static SHARED: std::sync::OnceLock<Rasteriser> = std::sync::OnceLock::new();
+        SHARED.get_or_init(Rasteriser::new)
+    }
+
     /// Are there fonts to draw the text with?
     pub fn has_fonts(&self) -> bool {
         !self.fonts.is_empty()

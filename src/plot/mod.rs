@@ -10,7 +10,13 @@
 //! first, smallest, largest and last values, which keeps the envelope exact and the file
 //! small. The output depends only on the data, so identical runs give identical files.
 
+pub mod envelope;
+pub mod raster;
+
+use crate::config::{Case, Tension};
+use crate::output::channels::Point;
 use crate::output::{Channel, ProbeTable};
+use std::borrow::Cow;
 use std::fmt::Write;
 use std::io;
 use std::path::Path;
@@ -19,6 +25,8 @@ const WIDTH: f64 = 1000.0;
 const LEFT: f64 = 90.0;
 const PLOT_W: f64 = 700.0;
 const PANEL_H: f64 = 190.0;
+/// The panel of a hanging cable's profile.
+const TALL_PANEL_H: f64 = 560.0;
 const PANEL_GAP: f64 = 62.0;
 const TOP: f64 = 56.0;
 const PALETTE: [&str; 10] = [
@@ -26,13 +34,96 @@ const PALETTE: [&str; 10] = [
     "#bcbd22", "#17becf",
 ];
 
+/// A line's dash pattern (the paper's line styles among them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Dash {
+    #[default]
+    Solid,
+    Dashed,
+    Dotted,
+    DashDot,
+}
+
+impl Dash {
+    /// The SVG `stroke-dasharray`, `None` for a solid line.
+    pub fn dasharray(self) -> Option<&'static str> {
+        match self {
+            Dash::Solid => None,
+            Dash::Dashed => Some("7 4"),
+            Dash::Dotted => Some("1.5 3"),
+            Dash::DashDot => Some("8 3 2 3"),
+        }
+    }
+
+    /// The pattern's name, as the paper's captions give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dash::Solid => "solid",
+            Dash::Dashed => "dashed",
+            Dash::Dotted => "dotted",
+            Dash::DashDot => "dash-dot",
+        }
+    }
+
+    /// ` stroke-dasharray="..."` for an SVG element, empty when solid.
+    fn attribute(self) -> String {
+        self.dasharray()
+            .map_or_else(String::new, |d| format!(r#" stroke-dasharray="{d}""#))
+    }
+}
+
 /// One line of a panel.
 pub struct Series<'a> {
     pub label: String,
-    pub t: &'a [f64],
+    /// Borrowed from a table, or owned when computed for the plot (an envelope's windows).
+    pub t: Cow<'a, [f64]>,
     pub y: Vec<f64>,
     /// Index into the palette.
     pub color: usize,
+    pub dash: Dash,
+}
+
+impl<'a> Series<'a> {
+    /// A solid line.
+    pub fn new(
+        label: impl Into<String>,
+        t: impl Into<Cow<'a, [f64]>>,
+        y: Vec<f64>,
+        color: usize,
+    ) -> Self {
+        Self {
+            label: label.into(),
+            t: t.into(),
+            y,
+            color,
+            dash: Dash::Solid,
+        }
+    }
+
+    /// The same line with the dash pattern `dash`.
+    pub fn dashed(self, dash: Dash) -> Self {
+        Self { dash, ..self }
+    }
+}
+
+/// A filled band between two curves: the range (min to max) of a signal per window of a
+/// long run ([`envelope`]).
+pub struct Band {
+    pub label: String,
+    pub t: Vec<f64>,
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// A horizontal line at a value (a limit such as slack, `N = 0`).
+pub struct Level {
+    pub label: String,
+    pub value: f64,
+    /// Index into the palette.
+    pub color: usize,
+    pub dash: Dash,
 }
 
 /// One set of axes.
@@ -42,8 +133,26 @@ pub struct Panel<'a> {
     /// SI unit of the values, e.g. `m`, `J`.
     pub unit: &'static str,
     pub series: Vec<Series<'a>>,
+    /// Filled bands, drawn under the lines.
+    pub bands: Vec<Band>,
+    /// Horizontal lines, drawn over the data; their values are in the axis range.
+    pub levels: Vec<Level>,
     /// A line of text under the legend.
     pub note: Option<String>,
+}
+
+impl<'a> Panel<'a> {
+    /// A panel of lines only.
+    pub fn new(quantity: impl Into<String>, unit: &'static str, series: Vec<Series<'a>>) -> Self {
+        Self {
+            quantity: quantity.into(),
+            unit,
+            series,
+            bands: Vec::new(),
+            levels: Vec::new(),
+            note: None,
+        }
+    }
 }
 
 pub struct Figure<'a> {
@@ -52,18 +161,28 @@ pub struct Figure<'a> {
     pub panels: Vec<Panel<'a>>,
 }
 
-/// Plot a `probes.csv` into an SVG file.
-pub fn plot_probes(csv: &Path, svg: &Path, title: &str) -> io::Result<()> {
+/// Plot a `probes.csv` into an SVG file and a PNG beside it; `case` (when known) adds what the table cannot
+/// tell: the static drum tension, whether the sheave moves.
+pub fn plot_probes(csv: &Path, svg: &Path, title: &str, case: Option<&Case>) -> io::Result<()> {
     let table = ProbeTable::read(csv)?;
-    std::fs::write(svg, render(&probes_figure(&table, title)))
+    write_svg_and_png(svg, &render(&probes_figure(&table, title, case)))
+}
+
+/// Write `text` to `svg` and its rasterisation beside it (`.png`, as wide as the SVG).
+pub fn write_svg_and_png(svg: &Path, text: &str) -> io::Result<()> {
+    std::fs::write(svg, text)?;
+    let png = raster::Rasteriser::shared()
+        .png(text, WIDTH as u32)
+        .map_err(|e| io::Error::other(format!("{}: {e}", svg.display())))?;
+    std::fs::write(svg.with_extension("png"), png)
 }
 
 /// The figure for a probe table (see the module documentation).
-pub fn probes_figure<'a>(table: &'a ProbeTable, title: &str) -> Figure<'a> {
+pub fn probes_figure<'a>(table: &'a ProbeTable, title: &str, case: Option<&Case>) -> Figure<'a> {
     let t = table.time();
     let channels = table.channels();
     let probes = table.probes();
-    let mut panels = Vec::new();
+    let mut displacements = Vec::new();
     for (c, name) in crate::output::channels::COMPONENTS.iter().enumerate() {
         let series: Vec<Series> = channels
             .iter()
@@ -71,65 +190,208 @@ pub fn probes_figure<'a>(table: &'a ProbeTable, title: &str) -> Figure<'a> {
             .filter_map(|(ch, y)| match ch {
                 Channel::Displacement { component, at } if *component == c => {
                     let color = probes.iter().position(|p| p.label == at.label)?;
-                    Some(Series {
-                        label: format!("x/l = {}", at.label),
+                    Some(Series::new(
+                        format!("x/l = {}", at.label),
                         t,
-                        y: y.clone(),
+                        y.clone(),
                         color,
-                    })
+                    ))
                 }
                 _ => None,
             })
             .collect();
         if series.iter().any(|s| s.y.iter().any(|&v| v != 0.0)) {
-            panels.push(Panel {
-                quantity: name.to_string(),
-                unit: "m",
-                series,
-                note: None,
-            });
+            displacements.push(Panel::new(*name, "m", series));
         }
     }
-    let tensions: Vec<Series> = channels
+    let mut panels = Vec::new();
+    let tensions: Vec<(&Point, &Vec<f64>)> = channels
         .iter()
         .zip(&table.columns)
         .filter_map(|(ch, y)| match ch {
             Channel::Tension { at } => Some((at, y)),
             _ => None,
         })
+        .collect();
+    let drum = tensions.iter().find(|(at, _)| at.xi == 0.0);
+    let along: Vec<Series> = tensions
+        .iter()
         .enumerate()
-        .map(|(color, (at, y))| Series {
-            label: if at.xi == 0.0 {
+        .filter(|(_, (at, _))| at.xi != 0.0 || long_oscillation(t, drum.map(|d| d.1)).is_none())
+        .map(|(color, (at, y))| {
+            let label = if at.xi == 0.0 {
                 "drum (x/l = 0)".to_string()
             } else {
                 format!("x/l = {}", at.label)
-            },
-            t,
-            y: y.clone(),
-            color,
+            };
+            Series::new(label, t, (*y).clone(), color)
         })
         .collect();
-    if !tensions.is_empty() {
-        panels.push(Panel {
-            quantity: "tension N".to_string(),
-            unit: "N",
-            series: tensions,
-            note: None,
-        });
+    if let Some((_, y)) = drum {
+        if let Some(oscillations) = long_oscillation(t, Some(y)) {
+            let windows = ((oscillations as f64 / PERIODS_PER_WINDOW) as usize).min(MAX_WINDOWS);
+            panels.push(drum_tension_panel(t, y, windows, table.column("l"), case));
+        }
+    }
+    if !along.is_empty() {
+        panels.push(Panel::new("tension N", "N", along));
     }
     if let Some(l) = table.column("l") {
         if l.iter().any(|&v| v != l[0]) {
             panels.push(single("l", "m", t, l.to_vec()));
         }
     }
+    panels.extend(end_panels(table));
+    panels.extend(sheave_panel(table, case));
+    panels.extend(displacements);
     if let Some(e) = table.column("energy") {
-        panels.push(energy_panel(t, e));
+        panels.extend(energy_panel(t, e, table.column("l"), case));
     }
     Figure {
         title: title.to_string(),
         subtitle: format!("{} samples, t in [{}, {}] s", t.len(), first(t), last(t)),
         panels,
     }
+}
+
+/// The sheave's displacement `D(t)` (x down, y, z): the `x@sheave` ... columns when the
+/// run wrote them, else computed from the case's vessel motion; nothing when it is still.
+fn sheave_panel<'a>(table: &'a ProbeTable, case: Option<&Case>) -> Option<Panel<'a>> {
+    let t = table.time();
+    let axes = ["x", "y", "z"];
+    let mut columns: Vec<Option<Vec<f64>>> = axes
+        .iter()
+        .map(|a| table.column(&format!("{a}@sheave")).map(<[f64]>::to_vec))
+        .collect();
+    if columns.iter().all(Option::is_none) {
+        let case = case.filter(|c| c.vessel.moves())?;
+        let motion = crate::model::vessel::VesselMotion::new(&case.vessel);
+        let d: Vec<_> = t.iter().map(|&t| motion.at(t).d).collect();
+        columns = (0..3)
+            .map(|c| Some(d.iter().map(|d| d[c]).collect()))
+            .collect();
+    }
+    let series: Vec<Series> = columns
+        .into_iter()
+        .enumerate()
+        .filter_map(|(c, y)| {
+            let y = y.filter(|y| y.iter().any(|&v| v != 0.0))?;
+            let label = if c == 0 { "x (heave, down)" } else { axes[c] };
+            Some(Series::new(label, t, y, c))
+        })
+        .collect();
+    (!series.is_empty()).then(|| Panel::new("sheave displacement D", "m", series))
+}
+
+/// A long signal is drawn as an envelope when it makes more than this many oscillations
+/// (two crossings of its mean each): a line would fill the plot with ink.
+const ENVELOPE_OSCILLATIONS: usize = 40;
+/// An envelope's windows hold at least this many oscillations, so that each window's
+/// range is the signal's range there and its mean a mean over whole periods (nearly).
+const PERIODS_PER_WINDOW: f64 = 3.0;
+/// ... and there are at most this many windows (3.5 pixels each).
+const MAX_WINDOWS: usize = 200;
+
+/// The number of oscillations of `y` (half its crossings of its mean), when it is a long
+/// oscillation ([`ENVELOPE_OSCILLATIONS`]).
+fn long_oscillation(t: &[f64], y: Option<&Vec<f64>>) -> Option<usize> {
+    let y = y?;
+    if t.len() != y.len() {
+        return None;
+    }
+    let mean = y.iter().sum::<f64>() / y.len() as f64;
+    // Changes of side, a sample on the mean belonging to neither.
+    let mut side = 0.0;
+    let mut crossings = 0;
+    for &v in y {
+        let s = if v > mean {
+            1.0
+        } else if v < mean {
+            -1.0
+        } else {
+            side
+        };
+        if s != side && side != 0.0 {
+            crossings += 1;
+        }
+        side = s;
+    }
+    (crossings / 2 > ENVELOPE_OSCILLATIONS).then_some(crossings / 2)
+}
+
+/// The drum tension of a long run: its range per window, its mean per window, the
+/// static drum tension (when the case is known) and the slack line `N = 0`.
+fn drum_tension_panel<'a>(
+    t: &'a [f64],
+    y: &[f64],
+    windows: usize,
+    length: Option<&[f64]>,
+    case: Option<&Case>,
+) -> Panel<'a> {
+    let env = envelope::Envelope::of(t, y, windows);
+    let mut panel = Panel::new("drum tension N@0", "N", Vec::new());
+    // Each window's range drawn flat over the whole window (steps).
+    let half = env.window / 2.0;
+    let steps = |v: &[f64]| v.iter().flat_map(|&x| [x, x]).collect::<Vec<f64>>();
+    panel.bands.push(Band {
+        label: format!("range per {} s", short_time(env.window)),
+        t: env.t.iter().flat_map(|&m| [m - half, m + half]).collect(),
+        lo: steps(&env.lo),
+        hi: steps(&env.hi),
+        color: 0,
+    });
+    panel
+        .series
+        .push(Series::new("mean per window", env.t, env.mean, 0));
+    if let (Some(case), Some(l)) = (case, length) {
+        let (m, rho) = crate::model::prestress::submerged_masses(case);
+        let static_n: Vec<f64> = match case.tension {
+            Tension::Gravity => l.iter().map(|l| case.gravity * (m + rho * l)).collect(),
+            Tension::Constant { value } => vec![value; l.len()],
+        };
+        panel
+            .series
+            .push(Series::new("static", t, static_n, 2).dashed(Dash::Dashed));
+    }
+    panel.levels.push(Level {
+        label: "slack (N = 0)".to_string(),
+        value: 0.0,
+        color: 1,
+        dash: Dash::DashDot,
+    });
+    panel
+}
+
+/// A window length for a legend: `2.5 s`, `30 s`.
+fn short_time(dt: f64) -> String {
+    let digits = if dt >= 10.0 {
+        0
+    } else if dt >= 1.0 {
+        1
+    } else {
+        3
+    };
+    format!("{dt:.digits$}")
+}
+
+/// The lower end's depth and layback (horizontal distance from the sheave), each when it
+/// changes.
+fn end_panels(table: &ProbeTable) -> Vec<Panel<'_>> {
+    let t = table.time();
+    let mut out = Vec::new();
+    let end = |axis: &str| table.column(&format!("{axis}@{}", crate::output::channels::END));
+    if let Some(x) = end("x") {
+        if x.iter().any(|&v| v != x[0]) {
+            out.push(single("lower end depth x@end", "m", t, x.to_vec()));
+        }
+    }
+    if let (Some(y), Some(z)) = (end("y"), end("z")) {
+        let layback: Vec<f64> = y.iter().zip(z).map(|(a, b)| a.hypot(*b)).collect();
+        if layback.iter().any(|&v| v != 0.0) {
+            out.push(single("layback sqrt(y^2 + z^2)@end", "m", t, layback));
+        }
+    }
+    out
 }
 
 fn first(t: &[f64]) -> f64 {
@@ -140,25 +402,25 @@ fn last(t: &[f64]) -> f64 {
 }
 
 fn single<'a>(quantity: &str, unit: &'static str, t: &'a [f64], y: Vec<f64>) -> Panel<'a> {
-    Panel {
-        quantity: quantity.to_string(),
-        unit,
-        series: vec![Series {
-            label: quantity.to_string(),
-            t,
-            y,
-            color: 0,
-        }],
-        note: None,
-    }
+    Panel::new(quantity, unit, vec![Series::new(quantity, t, y, 0)])
 }
 
 /// The energy, or its change from `E(0)` when the change is too small to see against
-/// the total (a conserving run), with `E(0)` stated.
-fn energy_panel<'a>(t: &'a [f64], e: &[f64]) -> Panel<'a> {
+/// the total (a conserving run), with `E(0)` stated. Left out when the sheave moves (the
+/// vessel's work on the cable is not in it); labelled when the length changes (the winch
+/// pays out or hauls in cable with its energy).
+fn energy_panel<'a>(
+    t: &'a [f64],
+    e: &[f64],
+    length: Option<&[f64]>,
+    case: Option<&Case>,
+) -> Option<Panel<'a>> {
+    if case.is_some_and(|c| c.vessel.moves()) {
+        return None;
+    }
     let (lo, hi) = finite_range(e.iter().copied()).unwrap_or((0.0, 0.0));
     let e0 = e.first().copied().unwrap_or(0.0);
-    if hi - lo <= 1e-3 * lo.abs().max(hi.abs()) && e0 != 0.0 {
+    let mut p = if hi - lo <= 1e-3 * lo.abs().max(hi.abs()) && e0 != 0.0 {
         let mut p = single("energy - E(0)", "J", t, e.iter().map(|v| v - e0).collect());
         let mut note = String::from("E(0) = ");
         crate::output::format::push_f64(&mut note, e0);
@@ -167,7 +429,11 @@ fn energy_panel<'a>(t: &'a [f64], e: &[f64]) -> Panel<'a> {
         p
     } else {
         single("energy", "J", t, e.to_vec())
+    };
+    if length.is_some_and(|l| l.iter().any(|&v| v != l[0])) {
+        p.note = Some("not conserved: the winch moves cable in or out".to_string());
     }
+    Some(p)
 }
 
 /// Overlay one channel computed by several methods (`(method, t, values)`), with the
@@ -187,21 +453,14 @@ pub fn comparison_figure<'a>(
     title: &str,
 ) -> Figure<'a> {
     let unit = unit_of(channel);
-    let overlay = Panel {
-        quantity: channel.to_string(),
+    let overlay = Panel::new(
+        channel,
         unit,
-        series: runs
-            .iter()
+        runs.iter()
             .enumerate()
-            .map(|(i, (m, t, y))| Series {
-                label: m.clone(),
-                t,
-                y: y.to_vec(),
-                color: i,
-            })
+            .map(|(i, (m, t, y))| Series::new(m.clone(), *t, y.to_vec(), i))
             .collect(),
-        note: None,
-    };
+    );
     let mut panels = vec![overlay];
     if let Some((base, _, y0)) = runs.first() {
         let diffs: Vec<Series> = runs
@@ -210,21 +469,12 @@ pub fn comparison_figure<'a>(
             .skip(1)
             .map(|(i, (m, t, y))| {
                 let n = y.len().min(y0.len());
-                Series {
-                    label: format!("{m} - {base}"),
-                    t: &t[..n],
-                    y: (0..n).map(|k| y[k] - y0[k]).collect(),
-                    color: i,
-                }
+                let diff = (0..n).map(|k| y[k] - y0[k]).collect();
+                Series::new(format!("{m} - {base}"), &t[..n], diff, i)
             })
             .collect();
         if !diffs.is_empty() {
-            panels.push(Panel {
-                quantity: format!("difference in {channel}"),
-                unit,
-                series: diffs,
-                note: None,
-            });
+            panels.push(Panel::new(format!("difference in {channel}"), unit, diffs));
         }
     }
     Figure {
@@ -308,24 +558,46 @@ impl Profiles {
                 let mut label = String::from("t = ");
                 crate::output::format::push_f64(&mut label, t);
                 label.push_str(" s");
-                Series {
-                    label,
-                    t: &self.offset[start..start + n],
-                    y: self.depth[start..start + n].to_vec(),
-                    color,
-                }
+                let offset = &self.offset[start..start + n];
+                Series::new(label, offset, self.depth[start..start + n].to_vec(), color)
             })
             .collect();
+        let mut panel = Panel::new("depth x", "m", series);
+        let exaggeration = self.exaggeration();
+        if exaggeration > 1.5 {
+            panel.note = Some(format!("horizontal scale {exaggeration:.0}x the vertical"));
+        }
         Figure {
             title: title.to_string(),
             subtitle: format!("the cable's profile at {} of {m} snapshots", chosen.len()),
-            panels: vec![Panel {
-                quantity: "depth x".to_string(),
-                unit: "m",
-                series,
-                note: None,
-            }],
+            panels: vec![panel],
         }
+    }
+
+    /// Spans of the offsets and depths drawn [m].
+    fn spans(&self) -> (f64, f64) {
+        let span = |v: &[f64]| finite_range(v.iter().copied()).map_or(0.0, |(lo, hi)| hi - lo);
+        (span(&self.offset), span(&self.depth))
+    }
+
+    /// A cable that hangs (deeper than it is wide) gets a tall panel, so that a 1500 m
+    /// profile is not squeezed into a strip.
+    fn panel_height(&self) -> f64 {
+        let (wide, deep) = self.spans();
+        if deep > wide {
+            TALL_PANEL_H
+        } else {
+            PANEL_H
+        }
+    }
+
+    /// How many times the horizontal scale [px/m] exceeds the vertical one.
+    fn exaggeration(&self) -> f64 {
+        let (wide, deep) = self.spans();
+        if wide <= 0.0 || deep <= 0.0 {
+            return 1.0;
+        }
+        (PLOT_W / wide) / (self.panel_height() / deep)
     }
 
     pub fn axes(&self) -> Axes<'static> {
@@ -334,14 +606,15 @@ impl Profiles {
             x_unit: "m",
             y_down: true,
             time_series: false,
+            panel_height: self.panel_height(),
         }
     }
 }
 
-/// Plot a `shape.csv` (the profile at a few times) into an SVG file.
+/// Plot a `shape.csv` (the profile at a few times) into an SVG file and a PNG beside it.
 pub fn plot_shape(csv: &Path, svg: &Path, title: &str) -> io::Result<()> {
     let profiles = Profiles::read(csv)?;
-    std::fs::write(svg, render_on(&profiles.figure(title), &profiles.axes()))
+    write_svg_and_png(svg, &render_on(&profiles.figure(title), &profiles.axes()))
 }
 
 /// The SI unit of a `probes.csv` column.
@@ -359,6 +632,8 @@ pub struct Axes<'s> {
     pub y_down: bool,
     /// The series are time series: reduce long ones per pixel column.
     pub time_series: bool,
+    /// Height of each panel's plotting area [px] (the width is fixed).
+    pub panel_height: f64,
 }
 
 /// Time on the horizontal axis, values upwards: the time-series plots.
@@ -367,6 +642,7 @@ pub const TIME_AXES: Axes<'static> = Axes {
     x_unit: "s",
     y_down: false,
     time_series: true,
+    panel_height: PANEL_H,
 };
 
 /// The SVG text of a figure of time series.
@@ -376,7 +652,8 @@ pub fn render(fig: &Figure) -> String {
 
 /// The SVG text of a figure whose series' `t` are drawn on the axis `axes` describes.
 pub fn render_on(fig: &Figure, axes: &Axes) -> String {
-    let height = TOP + fig.panels.len() as f64 * (PANEL_H + PANEL_GAP) + 10.0;
+    let panel_h = axes.panel_height;
+    let height = TOP + fig.panels.len() as f64 * (panel_h + PANEL_GAP) + 10.0;
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -398,7 +675,7 @@ pub fn render_on(fig: &Figure, axes: &Axes) -> String {
     );
     let (t_lo, t_hi) = widen(t_range.unwrap_or((0.0, 1.0)), false);
     for (k, panel) in fig.panels.iter().enumerate() {
-        let top = TOP + k as f64 * (PANEL_H + PANEL_GAP);
+        let top = TOP + k as f64 * (panel_h + PANEL_GAP);
         draw_panel(&mut s, panel, k, top, (t_lo, t_hi), axes);
     }
     s.push_str("</svg>\n");
@@ -413,12 +690,25 @@ fn draw_panel(
     (t_lo, t_hi): (f64, f64),
     axes: &Axes,
 ) {
-    let y_range = finite_range(panel.series.iter().flat_map(|s| s.y.iter().copied()));
+    let panel_h = axes.panel_height;
+    let y_range = finite_range(
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.y.iter().copied())
+            .chain(
+                panel
+                    .bands
+                    .iter()
+                    .flat_map(|b| b.lo.iter().chain(&b.hi).copied()),
+            )
+            .chain(panel.levels.iter().map(|l| l.value)),
+    );
     let (y_lo, y_hi) = widen(y_range.unwrap_or((-1.0, 1.0)), true);
-    let bottom = top + PANEL_H;
+    let bottom = top + panel_h;
     let px = |t: f64| LEFT + (t - t_lo) / (t_hi - t_lo) * PLOT_W;
     let py = |y: f64| {
-        let up = (y - y_lo) / (y_hi - y_lo) * PANEL_H;
+        let up = (y - y_lo) / (y_hi - y_lo) * panel_h;
         if axes.y_down {
             top + up
         } else {
@@ -428,7 +718,7 @@ fn draw_panel(
 
     let _ = writeln!(
         s,
-        r#"<clipPath id="clip{index}"><rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{PANEL_H}"/></clipPath>"#
+        r#"<clipPath id="clip{index}"><rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{panel_h}"/></clipPath>"#
     );
     // Grid, ticks and tick labels.
     let (x_scale, x_prefix) = si_prefix(t_lo.abs().max(t_hi.abs()));
@@ -467,24 +757,39 @@ fn draw_panel(
     }
     let _ = writeln!(
         s,
-        r#"<rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{PANEL_H}" fill="none" stroke="black"/>
+        r#"<rect x="{LEFT}" y="{top}" width="{PLOT_W}" height="{panel_h}" fill="none" stroke="black"/>
 <text x="{:.1}" y="{:.1}" text-anchor="middle">{} [{x_prefix}{}]</text>
 <text x="22" y="{:.1}" text-anchor="middle" transform="rotate(-90 22 {:.1})">{} [{y_prefix}{}]</text>"#,
         LEFT + PLOT_W / 2.0,
         bottom + 34.0,
         esc(axes.x_quantity),
         axes.x_unit,
-        top + PANEL_H / 2.0,
-        top + PANEL_H / 2.0,
+        top + panel_h / 2.0,
+        top + panel_h / 2.0,
         esc(&panel.quantity),
         panel.unit
     );
-    // The data.
-    for series in &panel.series {
-        let color = PALETTE[series.color % PALETTE.len()];
+    // The data: bands under lines, levels over them.
+    for band in &panel.bands {
+        let color = PALETTE[band.color % PALETTE.len()];
         let _ = write!(
             s,
-            r#"<polyline clip-path="url(#clip{index})" fill="none" stroke="{color}" stroke-width="1.3" stroke-linejoin="round" points=""#
+            r#"<polygon clip-path="url(#clip{index})" fill="{color}" fill-opacity="0.3" stroke="none" points=""#
+        );
+        let n = band.t.len().min(band.lo.len()).min(band.hi.len());
+        let forward = (0..n).map(|i| (band.t[i], band.hi[i]));
+        let back = (0..n).rev().map(|i| (band.t[i], band.lo[i]));
+        for (t, y) in forward.chain(back) {
+            let _ = write!(s, "{:.2},{:.2} ", px(t), py(y));
+        }
+        s.push_str("\"/>\n");
+    }
+    for series in &panel.series {
+        let color = PALETTE[series.color % PALETTE.len()];
+        let dash = series.dash.attribute();
+        let _ = write!(
+            s,
+            r#"<polyline clip-path="url(#clip{index})" fill="none"{dash} stroke="{color}" stroke-width="1.3" stroke-linejoin="round" points=""#
         );
         let n = series.y.len().min(series.t.len());
         let points = if axes.time_series {
@@ -499,23 +804,54 @@ fn draw_panel(
         }
         s.push_str("\"/>\n");
     }
-    // Legend.
-    let lx = LEFT + PLOT_W + 18.0;
-    for (j, series) in panel.series.iter().enumerate() {
-        let ly = top + 14.0 + 18.0 * j as f64;
-        let color = PALETTE[series.color % PALETTE.len()];
+    for level in &panel.levels {
+        let color = PALETTE[level.color % PALETTE.len()];
+        let y = py(level.value);
         let _ = writeln!(
             s,
-            r#"<line x1="{lx}" y1="{ly}" x2="{:.1}" y2="{ly}" stroke="{color}" stroke-width="2.5"/>
+            r#"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}"{} stroke="{color}" stroke-width="1.3"/>"#,
+            LEFT + PLOT_W,
+            level.dash.attribute()
+        );
+    }
+    // Legend: bands, lines, levels.
+    let lx = LEFT + PLOT_W + 18.0;
+    let entries = panel.bands.len() + panel.series.len() + panel.levels.len();
+    let row = |j: usize| top + 14.0 + 18.0 * j as f64;
+    for (j, band) in panel.bands.iter().enumerate() {
+        let ly = row(j);
+        let color = PALETTE[band.color % PALETTE.len()];
+        let _ = writeln!(
+            s,
+            r#"<rect x="{lx}" y="{:.1}" width="22" height="10" fill="{color}" fill-opacity="0.3"/>
 <text x="{:.1}" y="{:.1}">{}</text>"#,
-            lx + 22.0,
+            ly - 5.0,
             lx + 28.0,
             ly + 4.0,
-            esc(&series.label)
+            esc(&band.label)
+        );
+    }
+    let lines = panel
+        .series
+        .iter()
+        .map(|l| (&l.label, l.color, l.dash))
+        .chain(panel.levels.iter().map(|l| (&l.label, l.color, l.dash)));
+    for (j, (label, color, dash)) in lines.enumerate() {
+        let ly = row(panel.bands.len() + j);
+        let color = PALETTE[color % PALETTE.len()];
+        let _ = writeln!(
+            s,
+            r#"<line x1="{lx}" y1="{ly}" x2="{:.1}" y2="{ly}"{} stroke="{color}" stroke-width="2.5"/>
+<text x="{:.1}" y="{:.1}">{}</text>"#,
+            lx + 22.0,
+            dash.attribute(),
+            lx + 28.0,
+            ly + 4.0,
+            esc(label)
         );
     }
     if let Some(note) = &panel.note {
-        let ly = top + 14.0 + 18.0 * panel.series.len() as f64 + 4.0;
+        let ly = row(entries) + 4.0;
         let _ = writeln!(
             s,
             r##"<text x="{lx}" y="{ly:.1}" fill="#555">{}</text>"##,
@@ -713,7 +1049,7 @@ pub(crate) mod tests {
     #[test]
     fn probe_plot_is_well_formed_with_one_line_per_probe_and_nonzero_component() {
         let t = table();
-        let svg = render(&probes_figure(&t, "A & B <test>"));
+        let svg = render(&probes_figure(&t, "A & B <test>", None));
         let names = elements(&svg).unwrap();
         // Panels: v and energy (u, w identically zero; l constant): 2 + 1 lines.
         assert_eq!(names.iter().filter(|n| *n == "polyline").count(), 3);
@@ -736,6 +1072,42 @@ pub(crate) mod tests {
         assert!(longest > 2 * PLOT_W as usize / 2, "{longest}");
     }
 
+    /// 600 s of a drum tension swinging +-1500 N about 9000 N at 8 s (75 oscillations, more
+    /// than a line can show): an envelope over windows of at least three periods, its
+    /// mean, the static tension of the case and the slack line; 10 s of it stay a line.
+    #[test]
+    fn a_long_oscillating_drum_tension_is_drawn_as_an_envelope_with_static_and_slack() {
+        let table = |t_end: f64| {
+            let mut text = String::from("t,l,energy,N@0,N@1,x@end,y@end,z@end,speed@end\n");
+            for k in 0..=(t_end * 10.0) as usize {
+                let t = k as f64 * 0.1;
+                let n = 9000.0 + 1500.0 * (std::f64::consts::TAU * t / 8.0).sin();
+                let _ = writeln!(text, "{t},500,1,{n},4900,500,0,0,0");
+            }
+            ProbeTable::parse(&text).unwrap()
+        };
+        let mut case = crate::run::fixtures::string_case();
+        case.tension = Tension::Constant { value: 9000.0 };
+        let long = table(600.0);
+        let svg = render(&probes_figure(&long, "heave", Some(&case)));
+        elements(&svg).unwrap();
+        assert!(svg.contains("drum tension N@0 [kN]"), "{svg}");
+        assert_eq!(svg.matches("<polygon").count(), 1);
+        // 149 crossings of the mean (the first half period crosses none) are 74 whole
+        // oscillations, 3 per window: 24 windows of 25 s.
+        assert!(svg.contains("range per 25 s"), "{svg}");
+        assert!(
+            svg.contains("slack (N = 0)") && svg.contains(">static<"),
+            "{svg}"
+        );
+        let short = table(10.0);
+        let svg = render(&probes_figure(&short, "heave", Some(&case)));
+        assert!(
+            !svg.contains("<polygon") && svg.contains("drum (x/l = 0)"),
+            "{svg}"
+        );
+    }
+
     #[test]
     fn tension_panel_and_profiles() {
         let mut text = String::from("t,l,energy,u@1,v@1,w@1,N@0,N@1,x@end,y@end,z@end,speed@end\n");
@@ -744,7 +1116,7 @@ pub(crate) mod tests {
             let _ = writeln!(text, "{t},10,1,0,0.1,0,{},900,10,0.1,0,0", 1000.0 + t);
         }
         let t = ProbeTable::parse(&text).unwrap();
-        let svg = render(&probes_figure(&t, "tension"));
+        let svg = render(&probes_figure(&t, "tension", None));
         elements(&svg).unwrap();
         assert!(svg.contains("tension N [N]"), "{svg}");
         assert!(svg.contains("drum (x/l = 0)"));

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# Set up, build, and run one of the paper's cases end to end.
+# Set up, build, and run the 1000 m ocean deployment end to end, with its plots.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/setup.sh
 cargo build --release
-case_file=cases/paper/fig06_payout_nonlinear_gravity.toml
+case_file=cases/ocean/deploy-1000m-body.toml
 out=out/quickstart/$(basename "$case_file" .toml)
 ./target/release/drumline run "$case_file" --out "$out"
 echo
 echo "Outputs of $case_file:"
-for f in probes.csv summary.json state.json probes.svg; do
+for f in probes.png shape.png probes.csv shape.csv summary.json case.toml; do
     echo "  $out/$f"
 done

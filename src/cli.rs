@@ -155,13 +155,22 @@ pub enum Command {
         #[command(flatten)]
         display: DisplayArgs,
     },
-    /// Natural frequencies and mode shapes of the model linearised at t = 0.
+    /// Natural frequencies and mode shapes of the model linearised about its static state
+    /// at l(0), at another length (--length), or against the length over l(t)
+    /// (--sweep-length: DIR/modes-sweep.svg, .png, .json).
     Modes {
         #[command(flatten)]
         case: CaseArgs,
         /// How many of the lowest modes to report.
         #[arg(long, default_value_t = 10)]
         count: usize,
+        /// The deployed length [m] to take the modes at [default: cable.length].
+        #[arg(long, value_name = "L", conflicts_with = "sweep_length")]
+        length: Option<f64>,
+        /// The natural periods against the deployed length over the run's l(t), with the
+        /// vessel motion's periods shaded [default DIR: out/<case file stem>-modes].
+        #[arg(long)]
+        sweep_length: bool,
         /// Also write DIR/modes.json.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -325,7 +334,19 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             out,
             display,
         } => converge(&case, &elements, method.as_deref(), out, &display),
-        Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
+        Command::Modes {
+            case,
+            count,
+            length,
+            sweep_length,
+            out,
+        } => {
+            if sweep_length {
+                modes_sweep(&case, count, out)
+            } else {
+                modes(&case, count, length, out.as_deref())
+            }
+        }
     }
 }
 
@@ -612,12 +633,25 @@ fn plot(dir: &Path) -> Result<(), Failure> {
     )))
 }
 
-fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failure> {
+fn modes(
+    args: &CaseArgs,
+    count: usize,
+    length: Option<f64>,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
     if count == 0 {
         return Err(bad_input("--count must be at least 1"));
     }
     let resolved = case::load(&args.case, &args.overrides)?;
-    let modes = crate::modes::compute(&resolved, count).map_err(|e| Failure {
+    if let Some(l) = length {
+        if !(l.is_finite() && l > 0.0 && l <= 1e5) {
+            return Err(bad_input(format!(
+                "--length {l}: a deployed length in metres, above 0 and at most 1e5"
+            )));
+        }
+    }
+    let length = length.unwrap_or(resolved.cable.length);
+    let modes = crate::modes::compute_at(&resolved, count, length).map_err(|e| Failure {
         code: 2,
         message: e.to_string(),
     })?;
@@ -633,6 +667,32 @@ fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failur
         std::fs::write(&path, json).map_err(io_failure(&path))?;
         println!("wrote {}", path.display());
     }
+    Ok(())
+}
+
+fn modes_sweep(args: &CaseArgs, count: usize, out: Option<PathBuf>) -> Result<(), Failure> {
+    if count == 0 {
+        return Err(bad_input("--count must be at least 1"));
+    }
+    let resolved = case::load(&args.case, &args.overrides)?;
+    let sweep = crate::modes::sweep::sweep(&resolved, count).map_err(|e| Failure {
+        code: 2,
+        message: e.to_string(),
+    })?;
+    let dir = out.unwrap_or_else(|| default_out(&args.case, "-modes"));
+    std::fs::create_dir_all(&dir).map_err(io_failure(&dir))?;
+    let json = dir.join("modes-sweep.json");
+    crate::output::write_json(&sweep, &json, true).map_err(io_failure(&json))?;
+    let svg = dir.join("modes-sweep.svg");
+    let text = crate::plot::render_on(&sweep.figure(), &crate::modes::sweep::LengthSweep::axes());
+    crate::plot::write_svg_and_png(&svg, &text).map_err(io_failure(&svg))?;
+    print!("{}", sweep.table());
+    println!(
+        "wrote {}, {}, {}",
+        json.display(),
+        svg.display(),
+        svg.with_extension("png").display()
+    );
     Ok(())
 }
 

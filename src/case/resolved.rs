@@ -127,19 +127,36 @@ fn tension(case: &Case) -> Table {
     table(entries)
 }
 
-fn motion(case: &Case) -> Table {
-    let (law, params): (Law, Vec<(&str, f64)>) = match case.motion {
+/// The law of `m` and its parameters with their keys.
+fn motion_law(m: &Motion) -> (Law, Vec<(&'static str, f64)>) {
+    match *m {
         Motion::Fixed => (Law::Fixed, vec![]),
         Motion::ConstantSpeed { v0 } => (Law::ConstantSpeed, vec![("v0", v0)]),
         Motion::Sinusoidal { v0, v1, omega } => (
             Law::Sinusoidal,
             vec![("v0", v0), ("v1", v1), ("omega", omega)],
         ),
-    };
+    }
+}
+
+fn motion(case: &Case) -> Table {
+    let (law, params) = motion_law(&case.motion);
     let mut entries = vec![("law", value(name_of(&MOTION_LAWS, law)))];
     entries.extend(params.into_iter().map(|(k, x)| (k, num(x))));
     entries.push(("min_length", num(case.min_length)));
     table(entries)
+}
+
+/// The axial motion as a case file gives it, for messages:
+/// `motion.law = "constant-speed", v0 = 1 m/s`.
+pub fn motion_text(m: &Motion) -> String {
+    let (law, params) = motion_law(m);
+    let mut text = format!("motion.law = \"{}\"", name_of(&MOTION_LAWS, law));
+    for (k, x) in params {
+        let unit = if k == "omega" { "rad/s" } else { "m/s" };
+        text.push_str(&format!(", {k} = {} {unit}", number(x).to_string().trim()));
+    }
+    text
 }
 
 fn model(m: &Discretisation) -> Table {

@@ -25,6 +25,8 @@
 //!   Its first root gives the pendulum, `omega^2 ~ Hbar / (l (m + rho l / 3))`, close to
 //!   `g / l`, and the spring-mass `omega^2 ~ (Hbar + kbar) / (l (m + rho l / 3))`.
 
+pub mod sweep;
+
 use crate::config::{Case, Coefficients, Dimension, Motion, Tension};
 use crate::model::CableModel;
 use crate::problem::{JacobianBlocks, SecondOrderProblem};
@@ -94,15 +96,23 @@ pub enum ModesError {
 
 /// The lowest `count` modes of `case` (all of them if `count` exceeds the unknowns).
 pub fn compute(case: &Case, count: usize) -> Result<Modes, ModesError> {
+    compute_at(case, count, case.cable.length)
+}
+
+/// The lowest `count` modes of `case` with `length` [m] deployed (the static state of
+/// that length; `case.cable.length` is `l(0)`).
+pub fn compute_at(case: &Case, count: usize, length: f64) -> Result<Modes, ModesError> {
     let mut notes = Vec::new();
     let mut frozen = case.clone();
+    frozen.cable.length = length;
     if frozen.motion != Motion::Fixed {
         notes.push(format!(
-            "the axial motion ({:?}) is frozen at l(0) = {} m: transport terms left out",
-            case.motion, case.cable.length
+            "the axial motion ({}) is frozen at l = {length} m: transport terms left out",
+            crate::case::resolved::motion_text(&case.motion)
         ));
         frozen.motion = Motion::Fixed;
     }
+    let case = &frozen;
     let model = CableModel::new(&frozen).map_err(|e| ModesError::Model(e.to_string()))?;
     let n = model.nq();
     let z = vec![0.0; n];
@@ -334,7 +344,7 @@ impl Modes {
         let mut s = String::new();
         let _ = writeln!(
             s,
-            "{}: {} elements, l = {} m, linearised about the static state at t = 0",
+            "{}: {} elements, l = {} m, linearised about the static state of that length",
             self.title, self.elements, self.length
         );
         let _ = writeln!(

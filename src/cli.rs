@@ -1,4 +1,5 @@
-//! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`.
+//! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`, `figures`,
+//! `converge`, `modes`, `sweep`.
 //!
 //! Exit status: 0 success; 1 a run failed (its outputs up to the failure are on disk);
 //! 2 bad input refused before any work (case file, options, checkpoint); 130 a run
@@ -8,11 +9,14 @@
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
 use crate::config::Method;
+use crate::exit::ExitStatus;
+pub use crate::exit::Failure;
 use crate::output::{
-    ProbeTable, Summary, CASE_TOML, CHECKPOINT_JSON, PROBES_CSV, PROBES_SVG, SHAPE_CSV, SHAPE_SVG,
-    STATE_JSON, SUMMARY_JSON,
+    write_json, ProbeTable, Summary, CASE_TOML, CHECKPOINT_JSON, COMPARISON_JSON, COMPARISON_SVG,
+    CONVERGENCE_JSON, CONVERGENCE_PNG, CONVERGENCE_SVG, MODES_JSON, PROBES_CSV, PROBES_SVG,
+    SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
 };
-use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport, EXIT_INTERRUPTED};
+use crate::run::{run_case, ProgressMode, RunError, RunOptions, RunReport};
 use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -155,6 +159,53 @@ pub enum Command {
         #[command(flatten)]
         display: DisplayArgs,
     },
+    /// Run a case over a grid of key values (or the rows of a samples file) on threads:
+    /// DIR/runs/<id>/ (each run's outputs), DIR/sweep.csv (one row per run),
+    /// DIR/summary.csv (with --seeds: the most probable maxima). Rerun the same command
+    /// to resume it.
+    Sweep {
+        /// The case file (TOML); not needed for --merge, or to --plot an existing sweep.
+        case: Option<PathBuf>,
+        /// Override a case key for every run, e.g. `--set solver.t_end=600`.
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE", requires = "case")]
+        overrides: Vec<String>,
+        /// A swept key and its values (TOML, split at top-level commas), e.g.
+        /// `--grid cable.length=500,1000,1500`; several --grid: their Cartesian product.
+        #[arg(long, value_name = "KEY=V1,V2,...", requires = "case")]
+        grid: Vec<String>,
+        /// One run per row: a header of case keys, then their values.
+        #[arg(
+            long,
+            value_name = "FILE.csv",
+            requires = "case",
+            conflicts_with = "grid"
+        )]
+        samples: Option<PathBuf>,
+        /// Repeat every point with the sea-state seeds 1..=K (`sea.seed`; the case needs a
+        /// [sea]) and write DIR/summary.csv with each tension channel's most probable
+        /// maximum (Gumbel fit).
+        #[arg(long, value_name = "K", requires = "case")]
+        seeds: Option<u64>,
+        /// Runs at once [default: the machine's cores].
+        #[arg(long, value_name = "J")]
+        jobs: Option<usize>,
+        /// Run only the I-th of N slices (runs I, I+N, ...), e.g. a Slurm array task.
+        #[arg(long, value_name = "I/N", requires = "case")]
+        shard: Option<String>,
+        /// Join the tables of the shards DIR1 DIR2 ... into --out.
+        #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with = "case")]
+        merge: Vec<PathBuf>,
+        /// Draw DIR/operability-KEY1-KEY2-STAT.svg and .png: STAT (a column of
+        /// summary.csv or sweep.csv) over two swept keys.
+        #[arg(long, num_args = 3, value_names = ["KEY1", "KEY2", "STAT"])]
+        plot: Vec<String>,
+        /// The sweep's directory [default: out/<case file stem>-sweep].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Natural frequencies and mode shapes of the model linearised about its static state
     /// at l(0), at another length (--length), or against the length over l(t)
     /// (--sweep-length: DIR/modes-sweep.svg, .png, .json).
@@ -177,19 +228,9 @@ pub enum Command {
     },
 }
 
-/// A command-line failure with its exit status.
-#[derive(Debug)]
-pub struct Failure {
-    pub code: i32,
-    pub message: String,
-}
-
 impl From<RunError> for Failure {
     fn from(e: RunError) -> Self {
-        Failure {
-            code: e.exit_code(),
-            message: e.to_string(),
-        }
+        Failure::new(e.status(), e.to_string())
     }
 }
 
@@ -205,17 +246,11 @@ fn parse_method(name: &str) -> Result<Method, Failure> {
 }
 
 fn bad_input(message: impl Into<String>) -> Failure {
-    Failure {
-        code: 2,
-        message: message.into(),
-    }
+    Failure::bad_input(message)
 }
 
 fn io_failure(what: &Path) -> impl FnOnce(std::io::Error) -> Failure + '_ {
-    move |e| Failure {
-        code: 1,
-        message: format!("{}: {e}", what.display()),
-    }
+    move |e| Failure::failed(format!("{}: {e}", what.display()))
 }
 
 /// Parse the process arguments, run, and return the exit status.
@@ -225,14 +260,18 @@ pub fn main() -> i32 {
         Err(e) => {
             // Help and version go to stdout with status 0; usage errors are bad input.
             let _ = e.print();
-            return if e.use_stderr() { 2 } else { 0 };
+            return if e.use_stderr() {
+                ExitStatus::BadInput.code()
+            } else {
+                0
+            };
         }
     };
     match execute(cli.command) {
         Ok(()) => 0,
         Err(f) => {
             eprintln!("error: {}", f.message);
-            f.code
+            f.code()
         }
     }
 }
@@ -347,6 +386,33 @@ pub fn execute(command: Command) -> Result<(), Failure> {
                 modes(&case, count, length, out.as_deref())
             }
         }
+        Command::Sweep {
+            case,
+            overrides,
+            grid,
+            samples,
+            seeds,
+            jobs,
+            shard,
+            merge,
+            plot,
+            out,
+            quiet,
+        } => sweep(
+            SweepArgs {
+                case,
+                overrides,
+                grid,
+                samples,
+                seeds,
+                jobs,
+                shard,
+                merge,
+                plot,
+                out,
+            },
+            quiet,
+        ),
     }
 }
 
@@ -359,7 +425,7 @@ fn stop_flag() -> Arc<AtomicBool> {
         let handler_flag = flag.clone();
         let installed = ctrlc::set_handler(move || {
             if handler_flag.swap(true, Ordering::SeqCst) {
-                std::process::exit(EXIT_INTERRUPTED);
+                std::process::exit(ExitStatus::Interrupted.code());
             }
             eprintln!("\nstopping after the current step (Ctrl-C again to quit at once)");
         });
@@ -395,6 +461,7 @@ fn run_options(display: &DisplayArgs, label: &str) -> Result<RunOptions, Failure
         checkpoint_every: display.checkpoint_every,
         case_dir: None,
         stop: Some(stop_flag()),
+        keep: false,
     })
 }
 
@@ -402,9 +469,9 @@ fn run_options(display: &DisplayArgs, label: &str) -> Result<RunOptions, Failure
 fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Result<(), Failure> {
     let (report, error) = match report {
         Ok(r) => (r, None),
-        Err(RunError::Failed { report, reason }) => (*report, Some((1, reason))),
+        Err(RunError::Failed { report, reason }) => (*report, Some((ExitStatus::Failed, reason))),
         Err(RunError::Interrupted { report, reason }) => {
-            (*report, Some((EXIT_INTERRUPTED, reason)))
+            (*report, Some((ExitStatus::Interrupted, reason)))
         }
         Err(e) => return Err(e.into()),
     };
@@ -419,7 +486,7 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
             s.method,
             match error {
                 None => "ok",
-                Some((EXIT_INTERRUPTED, _)) => "INTERRUPTED",
+                Some((ExitStatus::Interrupted, _)) => "INTERRUPTED",
                 Some(_) => "FAILED",
             },
             s.t_reached,
@@ -440,10 +507,7 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
     }
     match error {
         None => Ok(()),
-        Some((code, reason)) => Err(Failure {
-            code,
-            message: reason,
-        }),
+        Some((status, reason)) => Err(Failure::new(status, reason)),
     }
 }
 
@@ -489,18 +553,8 @@ fn compare(
     out: Option<PathBuf>,
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
-    let mut methods: Vec<Method> = Vec::new();
-    for &m in names {
-        if methods.contains(&m) {
-            return Err(bad_input(format!("method `{}` given twice", m.name())));
-        }
-        methods.push(m);
-    }
-    if methods.len() < 2 {
-        return Err(bad_input(
-            "--methods needs at least two methods, e.g. cvode,rk45",
-        ));
-    }
+    crate::api::check_methods(names)?;
+    let methods = names.to_vec();
     // The case is read once, before any run, so bad input costs nothing.
     let resolved = case::load(&args.case, &args.overrides)?;
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
@@ -542,10 +596,7 @@ fn compare(
     if failed.is_empty() {
         Ok(())
     } else {
-        Err(Failure {
-            code: 1,
-            message: failed.join("; "),
-        })
+        Err(Failure::failed(failed.join("; ")))
     }
 }
 
@@ -554,13 +605,8 @@ fn write_comparison(
     comparison: &Comparison,
     runs: &[(Summary, ProbeTable)],
 ) -> Result<(), Failure> {
-    let json_path = out.join("comparison.json");
-    let mut json = serde_json::to_string_pretty(comparison).map_err(|e| Failure {
-        code: 1,
-        message: format!("cannot encode the comparison: {e}"),
-    })?;
-    json.push('\n');
-    std::fs::write(&json_path, json).map_err(io_failure(&json_path))?;
+    let json_path = out.join(COMPARISON_JSON);
+    write_json(comparison, &json_path, true).map_err(io_failure(&json_path))?;
     if let Some(worst) = comparison.worst_channel() {
         let n = comparison.samples;
         let series: Vec<(String, &[f64], &[f64])> = runs
@@ -570,7 +616,7 @@ fn write_comparison(
                 Some((s.method.clone(), &t.time()[..n], &col[..n]))
             })
             .collect();
-        let svg = out.join("comparison.svg");
+        let svg = out.join(COMPARISON_SVG);
         crate::plot::plot_comparison(&worst.channel, &series, &svg, &comparison.title)
             .map_err(io_failure(&svg))?;
     }
@@ -606,13 +652,11 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let json_path = dir.join("comparison.json");
+    let json_path = dir.join(COMPARISON_JSON);
     if json_path.exists() {
         let text = std::fs::read_to_string(&json_path).map_err(io_failure(&json_path))?;
-        let comparison: Comparison = serde_json::from_str(&text).map_err(|e| Failure {
-            code: 1,
-            message: format!("{}: {e}", json_path.display()),
-        })?;
+        let comparison: Comparison = serde_json::from_str(&text)
+            .map_err(|e| Failure::failed(format!("{}: {e}", json_path.display())))?;
         let mut runs = Vec::new();
         for m in &comparison.methods {
             let sub = dir.join(&m.method);
@@ -624,7 +668,7 @@ fn plot(dir: &Path) -> Result<(), Failure> {
             runs.push((summary, table));
         }
         write_comparison(dir, &comparison, &runs)?;
-        println!("wrote {}", dir.join("comparison.svg").display());
+        println!("wrote {}", dir.join(COMPARISON_SVG).display());
         return Ok(());
     }
     Err(bad_input(format!(
@@ -651,20 +695,13 @@ fn modes(
         }
     }
     let length = length.unwrap_or(resolved.cable.length);
-    let modes = crate::modes::compute_at(&resolved, count, length).map_err(|e| Failure {
-        code: 2,
-        message: e.to_string(),
-    })?;
+    let modes = crate::modes::compute_at(&resolved, count, length)
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
     print!("{}", modes.table());
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(io_failure(dir))?;
-        let path = dir.join("modes.json");
-        let mut json = serde_json::to_string_pretty(&modes.to_json()).map_err(|e| Failure {
-            code: 1,
-            message: format!("cannot encode the modes: {e}"),
-        })?;
-        json.push('\n');
-        std::fs::write(&path, json).map_err(io_failure(&path))?;
+        let path = dir.join(MODES_JSON);
+        write_json(&modes.to_json(), &path, true).map_err(io_failure(&path))?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -675,14 +712,12 @@ fn modes_sweep(args: &CaseArgs, count: usize, out: Option<PathBuf>) -> Result<()
         return Err(bad_input("--count must be at least 1"));
     }
     let resolved = case::load(&args.case, &args.overrides)?;
-    let sweep = crate::modes::sweep::sweep(&resolved, count).map_err(|e| Failure {
-        code: 2,
-        message: e.to_string(),
-    })?;
+    let sweep = crate::modes::sweep::sweep(&resolved, count)
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
     let dir = out.unwrap_or_else(|| default_out(&args.case, "-modes"));
     std::fs::create_dir_all(&dir).map_err(io_failure(&dir))?;
     let json = dir.join("modes-sweep.json");
-    crate::output::write_json(&sweep, &json, true).map_err(io_failure(&json))?;
+    write_json(&sweep, &json, true).map_err(io_failure(&json))?;
     let svg = dir.join("modes-sweep.svg");
     let text = crate::plot::render_on(&sweep.figure(), &crate::modes::sweep::LengthSweep::axes());
     crate::plot::write_svg_and_png(&svg, &text).map_err(io_failure(&svg))?;
@@ -694,15 +729,6 @@ fn modes_sweep(args: &CaseArgs, count: usize, out: Option<PathBuf>) -> Result<()
         svg.with_extension("png").display()
     );
     Ok(())
-}
-
-impl From<crate::batch::ToolError> for Failure {
-    fn from(e: crate::batch::ToolError) -> Self {
-        Failure {
-            code: e.code,
-            message: e.message,
-        }
-    }
 }
 
 fn figures(
@@ -738,10 +764,7 @@ fn figures(
     if outcome.problems.is_empty() {
         Ok(())
     } else {
-        Err(Failure {
-            code: 1,
-            message: outcome.problems.join("; "),
-        })
+        Err(Failure::failed(outcome.problems.join("; ")))
     }
 }
 
@@ -760,31 +783,22 @@ fn converge(
     let load = |n: usize| {
         let mut o = overrides.clone();
         o.push(format!("model.elements={n}"));
-        let mut c = case::load(&args.case, &o)
-            .map_err(|e| crate::batch::ToolError::bad_input(e.to_string()))?;
+        let mut c = case::load(&args.case, &o).map_err(|e| Failure::bad_input(e.to_string()))?;
         if let Some(m) = method {
             c.solver.method = m;
         }
         Ok(c)
     };
     let (study, runs) = crate::converge::study(elements, load, &out, !display.quiet)?;
-    let json_path = out.join("convergence.json");
-    let mut json = serde_json::to_string_pretty(&study).map_err(|e| Failure {
-        code: 1,
-        message: format!("cannot encode the study: {e}"),
-    })?;
-    json.push('\n');
-    std::fs::write(&json_path, json).map_err(io_failure(&json_path))?;
+    let json_path = out.join(CONVERGENCE_JSON);
+    write_json(&study, &json_path, true).map_err(io_failure(&json_path))?;
     let svg = study.plot(&runs);
-    let svg_path = out.join("convergence.svg");
+    let svg_path = out.join(CONVERGENCE_SVG);
     std::fs::write(&svg_path, &svg).map_err(io_failure(&svg_path))?;
-    let png_path = out.join("convergence.png");
+    let png_path = out.join(CONVERGENCE_PNG);
     let png = crate::plot::raster::Rasteriser::new()
         .png(&svg, 1000)
-        .map_err(|e| Failure {
-            code: 1,
-            message: format!("{}: {e}", png_path.display()),
-        })?;
+        .map_err(|e| Failure::failed(format!("{}: {e}", png_path.display())))?;
     std::fs::write(&png_path, png).map_err(io_failure(&png_path))?;
     if !display.quiet {
         print!("{}", study.table());
@@ -796,9 +810,82 @@ fn converge(
     if study.failed.is_empty() {
         Ok(())
     } else {
-        Err(Failure {
-            code: 1,
-            message: study.failed.join("; "),
-        })
+        Err(Failure::failed(study.failed.join("; ")))
     }
+}
+
+/// The options of `drumline sweep`, as parsed.
+struct SweepArgs {
+    case: Option<PathBuf>,
+    overrides: Vec<String>,
+    grid: Vec<String>,
+    samples: Option<PathBuf>,
+    seeds: Option<u64>,
+    jobs: Option<usize>,
+    shard: Option<String>,
+    merge: Vec<PathBuf>,
+    plot: Vec<String>,
+    out: Option<PathBuf>,
+}
+
+fn sweep(args: SweepArgs, quiet: bool) -> Result<(), Failure> {
+    use crate::sweep::{self, Plan, SweepOptions};
+    if args.jobs == Some(0) {
+        return Err(bad_input("--jobs 0: at least one run at a time"));
+    }
+    let out_needed = |what: &str| bad_input(format!("{what} needs --out DIR"));
+    let (outcome, out) = if !args.merge.is_empty() {
+        let out = args.out.ok_or_else(|| out_needed("--merge"))?;
+        (Some(sweep::merge(&args.merge, &out)?), out)
+    } else if let Some(path) = &args.case {
+        let mut plan = Plan::from_file(path, &args.overrides)?.grid(&args.grid)?;
+        if let Some(samples) = &args.samples {
+            let text = std::fs::read_to_string(samples)
+                .map_err(|e| bad_input(format!("cannot read {}: {e}", samples.display())))?;
+            plan = plan.samples(&text, &samples.display().to_string())?;
+        }
+        if let Some(k) = args.seeds {
+            plan = plan.with_seeds(k)?;
+        }
+        let options = SweepOptions {
+            out: args.out.unwrap_or_else(|| default_out(path, "-sweep")),
+            jobs: args.jobs.unwrap_or(0),
+            shard: args.shard.as_deref().map(sweep::parse_shard).transpose()?,
+            progress: !quiet,
+            stop: Some(stop_flag()),
+        };
+        (Some(sweep::run(&plan, &options)?), options.out)
+    } else if !args.plot.is_empty() {
+        (
+            None,
+            args.out.ok_or_else(|| out_needed("--plot without CASE"))?,
+        )
+    } else {
+        return Err(bad_input(
+            "sweep: give a CASE (with --grid or --samples), --merge DIR1 DIR2 ..., or --plot \
+             KEY1 KEY2 STAT --out DIR",
+        ));
+    };
+    if let Some(o) = &outcome {
+        if !quiet {
+            println!(
+                "{} runs: {} run now, {} already finished, {} did not finish",
+                o.table.rows.len(),
+                o.ran,
+                o.skipped,
+                o.failed.len()
+            );
+            println!("wrote {}", out.join(sweep::SWEEP_CSV).display());
+            if o.summary.is_some() {
+                println!("wrote {}", out.join(sweep::SUMMARY_CSV).display());
+            }
+        }
+    }
+    if let [k1, k2, stat] = args.plot.as_slice() {
+        let (svg, png) = sweep::heatmap::draw(&out, k1, k2, stat)?;
+        if !quiet {
+            println!("wrote {}, {}", svg.display(), png.display());
+        }
+    }
+    outcome.map_or(Ok(()), |o| o.result())
 }

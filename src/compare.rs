@@ -439,6 +439,8 @@ mod tests {
                 wall_seconds: 0.0,
                 columns: Default::default(),
                 case: None,
+                tension_statistics: None,
+                warnings: Vec::new(),
             };
             (summary, ProbeTable::parse(&text).unwrap())
         };

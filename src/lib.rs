@@ -1,5 +1,10 @@
 //! drumline: dynamics of an underwater cable whose length changes in time.
 //!
+//! **Start at [`api`]**: load a case (a file or TOML text) with overrides, run it in
+//! memory (or into a directory) with a chosen method, and read the samples, the summary
+//! and the statistics; natural modes; comparisons of methods. The same API backs the
+//! Python package (`python/`, `docs/python.md`).
+//!
 //! The model (equations, as implemented, and the corrections to the paper of Wang, Fung
 //! & Lee, J. Sound Vib. 1998) is `docs/model.md`. Layers, from the bottom:
 //!
@@ -13,6 +18,7 @@
 // Every `unsafe` block states why it is sound (the FFI layer in `sundials` has most of them).
 #![deny(clippy::undocumented_unsafe_blocks)]
 
+pub mod api;
 pub mod banded;
 pub mod batch;
 pub mod case;
@@ -20,16 +26,20 @@ pub mod cli;
 pub mod compare;
 pub mod config;
 pub mod converge;
+pub mod exit;
 pub mod figures;
 pub mod model;
 pub mod modes;
 pub mod output;
+pub mod parallel;
 pub mod plot;
 pub mod problem;
 pub mod progress;
 pub mod run;
 pub mod solver;
+pub mod stats;
 pub mod sundials;
+pub mod sweep;
 
 #[cfg(test)]
 mod doc_references;

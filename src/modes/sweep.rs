@@ -79,7 +79,7 @@ fn forcing_periods(case: &Case) -> Option<(f64, f64)> {
 /// length does not change (then `--length` asks for one length).
 pub fn sweep(case: &Case, count: usize) -> Result<LengthSweep, ModesError> {
     let (lo, hi) = length_range(case);
-    if !(hi > lo) {
+    if hi <= lo {
         return Err(ModesError::Model(format!(
             "--sweep-length: the length stays {lo} m over the run ({}); give the lengths \
              one at a time with --length L",

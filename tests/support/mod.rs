@@ -36,6 +36,7 @@ pub fn paper_case() -> Case {
             axial_stiffness: EA,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: EndCondition::Fixed,
@@ -72,6 +73,7 @@ pub fn paper_case() -> Case {
         output: Output {
             interval: 1e-3,
             shape_interval: 1e-3,
+            statistics_from: 0.0,
             probes: vec![Probe {
                 label: "0.5".into(),
                 xi: 0.5,
@@ -215,6 +217,7 @@ pub fn cable_case(
             axial_stiffness: ea,
             diameter: None,
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -248,6 +251,7 @@ pub fn cable_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }
@@ -380,6 +384,7 @@ pub fn fluid_case(
             axial_stiffness: 1.0e4,
             diameter: Some(0.01),
             axial_damping: 0.0,
+            compression: Compression::Elastic,
         },
         end: End {
             condition: end,
@@ -420,6 +425,7 @@ pub fn fluid_case(
         output: Output {
             interval: 0.01,
             shape_interval: 0.01,
+            statistics_from: 0.0,
             probes: vec![],
         },
     }

@@ -189,14 +189,7 @@ fn compression(s: &Section, strain: Strain) -> Result<Compression, CaseError> {
         Strain::Nonlinear => Compression::Slack,
         Strain::Linear => Compression::Elastic,
     };
-    let law = s.choice(
-        "compression",
-        &[
-            ("slack", Compression::Slack),
-            ("elastic", Compression::Elastic),
-        ],
-        Some(default),
-    )?;
+    let law = s.choice("compression", &COMPRESSIONS, Some(default))?;
     if law == Compression::Slack && strain == Strain::Linear {
         return Err(CaseError::new(
             &s.key("compression"),

@@ -2,10 +2,16 @@
 //! these tables and [`super::resolved`] writes one with them, so a name cannot drift
 //! between the two.
 
-use crate::config::{EndCondition, RateConvention, Strain};
+use crate::config::{Compression, EndCondition, RateConvention, Strain};
 
 /// `tension.model`: is the prestress constant (`true`) or from gravity (`false`)?
 pub(crate) const TENSION_MODELS: [(&str, bool); 2] = [("gravity", false), ("constant", true)];
+
+/// `cable.compression`.
+pub(crate) const COMPRESSIONS: [(&str, Compression); 2] = [
+    ("slack", Compression::Slack),
+    ("elastic", Compression::Elastic),
+];
 
 /// `end.condition`.
 pub(crate) const END_CONDITIONS: [(&str, EndCondition); 3] = [

@@ -95,6 +95,7 @@ fn cable(c: &Cable) -> Table {
         entries.push(("diameter", num(d)));
     }
     entries.push(("axial_damping", num(c.axial_damping)));
+    entries.push(("compression", value(name_of(&COMPRESSIONS, c.compression))));
     table(entries)
 }
 
@@ -318,6 +319,7 @@ fn output(o: &Output) -> Table {
         ("interval", num(o.interval)),
         ("probes", Item::Value(Value::Array(probes))),
         ("shape_interval", num(o.shape_interval)),
+        ("statistics_from", num(o.statistics_from)),
     ])
 }
 

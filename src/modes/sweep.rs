@@ -151,12 +151,15 @@ impl LengthSweep {
         if let Some((lo, hi)) = self.forcing_periods_s {
             let _ = writeln!(s, "vessel motion periods: {lo} to {hi} s");
             for c in &self.curves {
-                let inside: Vec<f64> = self
-                    .lengths_m
-                    .iter()
-                    .zip(&c.periods_s)
-                    .filter(|(_, p)| (lo..=hi).contains(*p))
-                    .map(|(l, _)| *l)
+                // The segments between neighbouring lengths whose periods overlap the
+                // band (a curve may cross a narrow band between two samples).
+                let l = &self.lengths_m;
+                let inside: Vec<f64> = c
+                    .periods_s
+                    .windows(2)
+                    .enumerate()
+                    .filter(|(_, p)| p[0].min(p[1]) <= hi && p[0].max(p[1]) >= lo)
+                    .flat_map(|(i, _)| [l[i], l[i + 1]])
                     .collect();
                 if let (Some(a), Some(b)) = (inside.first(), inside.last()) {
                     let _ = writeln!(

@@ -13,7 +13,7 @@ use crate::config::{Method, MethodSetting};
 use crate::exit::ExitStatus;
 pub use crate::exit::Failure;
 use crate::output::{
-    write_json, ProbeTable, Summary, CHECKPOINT_JSON, COMPARISON_JSON, COMPARISON_SVG,
+    write_json, ProbeTable, Summary, CASE_TOML, CHECKPOINT_JSON, COMPARISON_JSON, COMPARISON_SVG,
     CONVERGENCE_JSON, CONVERGENCE_PNG, CONVERGENCE_SVG, MODES_JSON, PROBES_CSV, PROBES_SVG,
     SHAPE_CSV, SHAPE_SVG, STATE_JSON, SUMMARY_JSON,
 };
@@ -207,13 +207,22 @@ pub enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
-    /// Natural frequencies and mode shapes of the model linearised at t = 0.
+    /// Natural frequencies and mode shapes of the model linearised about its static state
+    /// at l(0), at another length (--length), or against the length over l(t)
+    /// (--sweep-length: DIR/modes-sweep.svg, .png, .json).
     Modes {
         #[command(flatten)]
         case: CaseArgs,
         /// How many of the lowest modes to report.
         #[arg(long, default_value_t = 10)]
         count: usize,
+        /// The deployed length [m] to take the modes at [default: cable.length].
+        #[arg(long, value_name = "L", conflicts_with = "sweep_length")]
+        length: Option<f64>,
+        /// The natural periods against the deployed length over the run's l(t), with the
+        /// vessel motion's periods shaded [default DIR: out/<case file stem>-modes].
+        #[arg(long)]
+        sweep_length: bool,
         /// Also write DIR/modes.json.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -365,7 +374,19 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             out,
             display,
         } => converge(&case, &elements, method, out, &display),
-        Command::Modes { case, count, out } => modes(&case, count, out.as_deref()),
+        Command::Modes {
+            case,
+            count,
+            length,
+            sweep_length,
+            out,
+        } => {
+            if sweep_length {
+                modes_sweep(&case, count, out)
+            } else {
+                modes(&case, count, length, out.as_deref())
+            }
+        }
         Command::Sweep {
             case,
             overrides,
@@ -478,9 +499,9 @@ fn finish_run(report: Result<RunReport, RunError>, display: &DisplayArgs) -> Res
             s.wall_seconds
         );
         println!(
-            "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/{STATE_JSON}, {dir}/{PROBES_SVG}"
+            "wrote {dir}/{PROBES_CSV}, {dir}/{SUMMARY_JSON}, {dir}/{CASE_TOML}, {dir}/{STATE_JSON}"
         );
-        println!("wrote {dir}/{SHAPE_CSV}, {dir}/{SHAPE_SVG}");
+        println!("wrote {dir}/{SHAPE_CSV}, {dir}/{PROBES_SVG}, {dir}/{SHAPE_SVG} (and .png)");
         if report.dir.join(CHECKPOINT_JSON).exists() {
             println!("checkpoint: {dir}/{CHECKPOINT_JSON}");
         }
@@ -568,7 +589,7 @@ fn compare(
         }
         let csv = dir.join(PROBES_CSV);
         let svg = dir.join(PROBES_SVG);
-        let figure = crate::plot::probes_figure(&table, &resolved.title);
+        let figure = crate::plot::probes_figure(&table, &resolved.title, Some(&resolved));
         if let Err(e) = std::fs::write(&svg, crate::plot::render(&figure)) {
             // As `run` reports it.
             report
@@ -617,16 +638,7 @@ fn write_comparison(
             .collect();
         let svg = out.join(COMPARISON_SVG);
         let figure = crate::plot::comparison_figure(&worst.channel, &series, &comparison.title);
-        // Results that agree draw on top of each other: each method its own dash pattern,
-        // in the overlay and in the differences panel (one fewer: the first is the base).
-        use crate::figures::spec::Style;
-        const STYLES: [Style; 4] = [Style::Solid, Style::Dashed, Style::DashDot, Style::Dotted];
-        let pattern = |i: usize| STYLES[i % STYLES.len()].dasharray();
-        let dashes: Vec<Option<&str>> = (0..series.len())
-            .map(pattern)
-            .chain((1..series.len()).map(pattern))
-            .collect();
-        let text = crate::figures::style::apply_dashes(&crate::plot::render(&figure), &dashes);
+        let text = crate::plot::render(&figure);
         std::fs::write(&svg, text).map_err(io_failure(&svg))?;
     }
     Ok(())
@@ -638,14 +650,26 @@ fn plot(dir: &Path) -> Result<(), Failure> {
         let title = Summary::read(&dir.join(SUMMARY_JSON))
             .map(|s| s.title)
             .unwrap_or_default();
+        // The case (for the static tension and the vessel), when the run left its state.
+        let case = crate::output::State::read(&dir.join(STATE_JSON))
+            .ok()
+            .map(|s| s.case);
         let svg = dir.join(PROBES_SVG);
-        crate::plot::plot_probes(&csv, &svg, &title).map_err(io_failure(&csv))?;
-        println!("wrote {}", svg.display());
+        crate::plot::plot_probes(&csv, &svg, &title, case.as_ref()).map_err(io_failure(&csv))?;
+        println!(
+            "wrote {}, {}",
+            svg.display(),
+            svg.with_extension("png").display()
+        );
         let shape = dir.join(SHAPE_CSV);
         if shape.exists() {
             let svg = dir.join(SHAPE_SVG);
             crate::plot::plot_shape(&shape, &svg, &title).map_err(io_failure(&shape))?;
-            println!("wrote {}", svg.display());
+            println!(
+                "wrote {}, {}",
+                svg.display(),
+                svg.with_extension("png").display()
+            );
         }
         return Ok(());
     }
@@ -674,13 +698,26 @@ fn plot(dir: &Path) -> Result<(), Failure> {
     )))
 }
 
-fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failure> {
+fn modes(
+    args: &CaseArgs,
+    count: usize,
+    length: Option<f64>,
+    out: Option<&Path>,
+) -> Result<(), Failure> {
     if count == 0 {
         return Err(bad_input("--count must be at least 1"));
     }
     let resolved = case::load(&args.case, &args.overrides)?;
-    let modes =
-        crate::modes::compute(&resolved, count).map_err(|e| Failure::bad_input(e.to_string()))?;
+    if let Some(l) = length {
+        if !(l.is_finite() && l > 0.0 && l <= 1e5) {
+            return Err(bad_input(format!(
+                "--length {l}: a deployed length in metres, above 0 and at most 1e5"
+            )));
+        }
+    }
+    let length = length.unwrap_or(resolved.cable.length);
+    let modes = crate::modes::compute_at(&resolved, count, length)
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
     print!("{}", modes.table());
     if let Some(dir) = out {
         std::fs::create_dir_all(dir).map_err(io_failure(dir))?;
@@ -688,6 +725,30 @@ fn modes(args: &CaseArgs, count: usize, out: Option<&Path>) -> Result<(), Failur
         write_json(&modes.to_json(), &path, true).map_err(io_failure(&path))?;
         println!("wrote {}", path.display());
     }
+    Ok(())
+}
+
+fn modes_sweep(args: &CaseArgs, count: usize, out: Option<PathBuf>) -> Result<(), Failure> {
+    if count == 0 {
+        return Err(bad_input("--count must be at least 1"));
+    }
+    let resolved = case::load(&args.case, &args.overrides)?;
+    let sweep = crate::modes::sweep::sweep(&resolved, count)
+        .map_err(|e| Failure::bad_input(e.to_string()))?;
+    let dir = out.unwrap_or_else(|| default_out(&args.case, "-modes"));
+    std::fs::create_dir_all(&dir).map_err(io_failure(&dir))?;
+    let json = dir.join("modes-sweep.json");
+    write_json(&sweep, &json, true).map_err(io_failure(&json))?;
+    let svg = dir.join("modes-sweep.svg");
+    let text = crate::plot::render_on(&sweep.figure(), &crate::modes::sweep::LengthSweep::axes());
+    crate::plot::write_svg_and_png(&svg, &text).map_err(io_failure(&svg))?;
+    print!("{}", sweep.table());
+    println!(
+        "wrote {}, {}, {}",
+        json.display(),
+        svg.display(),
+        svg.with_extension("png").display()
+    );
     Ok(())
 }
 
@@ -755,7 +816,7 @@ fn converge(
     let svg_path = out.join(CONVERGENCE_SVG);
     std::fs::write(&svg_path, &svg).map_err(io_failure(&svg_path))?;
     let png_path = out.join(CONVERGENCE_PNG);
-    let png = crate::figures::raster::Rasteriser::new()
+    let png = crate::plot::raster::Rasteriser::new()
         .png(&svg, 1000)
         .map_err(|e| Failure::failed(format!("{}: {e}", png_path.display())))?;
     std::fs::write(&png_path, png).map_err(io_failure(&png_path))?;

@@ -1,6 +1,6 @@
 //! `drumline converge`: a mesh-convergence study of any case (the paper's Fig. 3).
 //!
-//! The case is run with each number of elements (in parallel, [`crate::figures::batch`]),
+//! The case is run with each number of elements (in parallel, [`crate::batch`]),
 //! all on the same sample times. Per channel (every probe column but the all-zero ones):
 //! - the dominant frequency of each mesh where the channel oscillates
 //!   ([`crate::signal::dominant_frequency`], [`crate::signal::oscillates`]);
@@ -13,10 +13,10 @@
 //! The overlay plot has one panel per channel that is not identically zero, the meshes
 //! drawn finest first.
 
+use crate::batch::{self, Done, Job};
 use crate::config::Case;
 use crate::exit::Failure;
-use crate::figures::batch::{self, Done, Job};
-use crate::figures::spec::Style;
+use crate::plot::Dash;
 use crate::plot::{Figure, Panel, Series};
 use crate::signal::{amplitude, dominant_frequency, max_abs_diff, oscillates, uniform_len};
 use serde::{Deserialize, Serialize};
@@ -217,8 +217,7 @@ impl Convergence {
     /// The overlay plot: one panel per channel, finest mesh solid, coarser ones dashed,
     /// dash-dotted, dotted in turn.
     pub fn plot(&self, runs: &[Done]) -> String {
-        const STYLES: [Style; 3] = [Style::Dashed, Style::DashDot, Style::Dotted];
-        let mut dashes = Vec::new();
+        const STYLES: [Dash; 3] = [Dash::Dashed, Dash::DashDot, Dash::Dotted];
         let panels = self
             .channels
             .iter()
@@ -231,25 +230,17 @@ impl Convergence {
                         let y = d.table.column(&c.channel)?;
                         let k = runs.len() - 1 - i;
                         let style = if k == 0 {
-                            Style::Solid
+                            Dash::Solid
                         } else {
                             STYLES[(k - 1) % STYLES.len()]
                         };
-                        dashes.push(style.dasharray());
-                        Some(Series {
-                            label: format!("n = {}", self.elements[i]),
-                            t: &d.table.time()[..self.samples],
-                            y: y[..self.samples].to_vec(),
-                            color: k,
-                        })
+                        let label = format!("n = {}", self.elements[i]);
+                        let t = &d.table.time()[..self.samples];
+                        Some(Series::new(label, t, y[..self.samples].to_vec(), k).dashed(style))
                     })
                     .collect();
-                Panel {
-                    quantity: c.channel.clone(),
-                    unit: crate::output::Channel::parse(&c.channel).unit(),
-                    series,
-                    note: None,
-                }
+                let unit = crate::output::Channel::parse(&c.channel).unit();
+                Panel::new(c.channel.clone(), unit, series)
             })
             .collect();
         let fig = Figure {
@@ -257,6 +248,6 @@ impl Convergence {
             subtitle: format!("element convergence ({})", self.method),
             panels,
         };
-        crate::figures::style::apply_dashes(&crate::plot::render(&fig), &dashes)
+        crate::plot::render(&fig)
     }
 }

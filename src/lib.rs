@@ -20,6 +20,7 @@
 
 pub mod api;
 pub mod banded;
+pub mod batch;
 pub mod case;
 pub mod cli;
 pub mod compare;

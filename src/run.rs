@@ -593,7 +593,7 @@ fn execute(
     let failure = files.finish(&state, &mut summary, failure);
 
     if let Some(out_dir) = out_dir.filter(|_| options.plot) {
-        plot_outputs(out_dir, &case.title, &mut warnings);
+        plot_outputs(out_dir, case, &mut warnings);
     }
     let (probes, shape) = (files.probes.take_kept(), files.shape.take_kept());
     drop(files);
@@ -662,11 +662,13 @@ fn initial_summary(
     }
 }
 
-/// `probes.svg` and `shape.svg`; a plot that fails is a warning, not a failed run.
-fn plot_outputs(dir: &Path, title: &str, warnings: &mut Vec<String>) {
+/// `probes.svg` and `shape.svg` with a PNG of each; a plot that fails is a warning, not a
+/// failed run.
+fn plot_outputs(dir: &Path, case: &Case, warnings: &mut Vec<String>) {
+    let title = &case.title;
     let csv = dir.join(PROBES_CSV);
     let svg = dir.join(PROBES_SVG);
-    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title) {
+    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title, Some(case)) {
         // No half-written picture (a full disk).
         let _ = std::fs::remove_file(&svg);
         warnings.push(format!("cannot plot {}: {e}", csv.display()));

@@ -105,11 +105,7 @@ fn cable(c: &Cable) -> Table {
         entries.push(("diameter", num(d)));
     }
     entries.push(("axial_damping", num(c.axial_damping)));
-    let compression = match c.compression {
-        Compression::Slack => "slack",
-        Compression::Elastic => "elastic",
-    };
-    entries.push(("compression", value(compression)));
+    entries.push(("compression", value(name_of(&COMPRESSIONS, c.compression))));
     table(entries)
 }
 
@@ -142,8 +138,10 @@ fn tension(case: &Case) -> Table {
     table(entries)
 }
 
-fn motion(case: &Case) -> Table {
-    let (law, params): (Law, Vec<(&str, f64)>) = match &case.motion {
+/// The law of `m` and its numeric parameters with their keys (a table's file is not one:
+/// [`motion`] and [`motion_text`] add it).
+fn motion_law(m: &Motion) -> (Law, Vec<(&'static str, f64)>) {
+    match m {
         Motion::Fixed => (Law::Fixed, vec![]),
         &Motion::Profile {
             v0,
@@ -155,22 +153,45 @@ fn motion(case: &Case) -> Table {
             p.extend(target_length.map(|l| ("target_length", l)));
             (Law::Profile, p)
         }
-        Motion::Table(t) => {
-            let mut e = vec![("law", value(name_of(&MOTION_LAWS, Law::Table)))];
-            e.push(("file", value(t.file.as_str())));
-            e.push(("min_length", num(case.min_length)));
-            return table(e);
-        }
+        Motion::Table(_) => (Law::Table, vec![]),
         &Motion::ConstantSpeed { v0 } => (Law::ConstantSpeed, vec![("v0", v0)]),
         &Motion::Sinusoidal { v0, v1, omega } => (
             Law::Sinusoidal,
             vec![("v0", v0), ("v1", v1), ("omega", omega)],
         ),
-    };
+    }
+}
+
+fn motion(case: &Case) -> Table {
+    let (law, params) = motion_law(&case.motion);
     let mut entries = vec![("law", value(name_of(&MOTION_LAWS, law)))];
+    if let Motion::Table(t) = &case.motion {
+        entries.push(("file", value(t.file.as_str())));
+    }
     entries.extend(params.into_iter().map(|(k, x)| (k, num(x))));
     entries.push(("min_length", num(case.min_length)));
     table(entries)
+}
+
+/// The axial motion as a case file gives it, for messages:
+/// `motion.law = "constant-speed", v0 = 1 m/s`.
+pub fn motion_text(m: &Motion) -> String {
+    let (law, params) = motion_law(m);
+    let mut text = format!("motion.law = \"{}\"", name_of(&MOTION_LAWS, law));
+    if let Motion::Table(t) = m {
+        text.push_str(&format!(", file = \"{}\"", t.file));
+    }
+    for (k, x) in params {
+        let unit = match k {
+            "omega" => "rad/s",
+            "max_accel" => "m/s^2",
+            "max_jerk" => "m/s^3",
+            "target_length" => "m",
+            _ => "m/s",
+        };
+        text.push_str(&format!(", {k} = {} {unit}", number(x).to_string().trim()));
+    }
+    text
 }
 
 fn model(m: &Discretisation) -> Table {

@@ -46,7 +46,7 @@ pub fn draw(dir: &Path, k1: &str, k2: &str, stat: &str) -> Result<(PathBuf, Path
         move |e: std::io::Error| Failure::failed(format!("{shown}: {e}"))
     };
     std::fs::write(&svg_path, &svg).map_err(io(&svg_path))?;
-    let png = crate::figures::raster::Rasteriser::new()
+    let png = crate::plot::raster::Rasteriser::shared()
         .png(&svg, 1000)
         .map_err(|e| Failure::failed(format!("{}: {e}", png_path.display())))?;
     std::fs::write(&png_path, png).map_err(io(&png_path))?;

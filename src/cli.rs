@@ -1,13 +1,15 @@
 //! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`, `figures`,
-//! `converge`, `modes`, `sweep`.
+//! `converge`, `sweep`, `modes` (each with `--help`). Every `--method` takes `auto` (the
+//! default: the case's `solver.method`, chosen before the run) or one of `rk45` (in-house
+//! Dormand-Prince), `cvode`, `ida`, `arkode` (SUNDIALS); `compare --methods` takes names only.
 //!
 //! Exit status: 0 success; 1 a run failed (its outputs up to the failure are on disk);
 //! 2 bad input refused before any work (case file, options, checkpoint); 130 a run
 //! stopped by Ctrl-C (SIGINT; its outputs and a checkpoint are on disk). Errors are
 //! printed as `error: ...` on stderr.
 
+use crate::case;
 use crate::case::method_choice;
-use crate::case::{self, CaseError};
 use crate::compare::Comparison;
 use crate::config::{Method, MethodSetting};
 use crate::exit::ExitStatus;
@@ -227,18 +229,6 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
-}
-
-impl From<RunError> for Failure {
-    fn from(e: RunError) -> Self {
-        Failure::new(e.status(), e.to_string())
-    }
-}
-
-impl From<CaseError> for Failure {
-    fn from(e: CaseError) -> Self {
-        RunError::Case(e).into()
-    }
 }
 
 fn bad_input(message: impl Into<String>) -> Failure {

@@ -6,14 +6,33 @@
 //! Python package (`python/`, `docs/python.md`).
 //!
 //! The model (equations, as implemented, and the corrections to the paper of Wang, Fung
-//! & Lee, J. Sound Vib. 1998) is `docs/model.md`. Layers, from the bottom:
+//! & Lee, J. Sound Vib. 1998) is `docs/model.md`. The modules, from the bottom floor up
+//! (no module imports one above it):
 //!
-//! - [`banded`]: banded matrices and LU (all global linear algebra is banded);
-//! - [`config`]: the validated description of a run (what `case` produces);
-//! - [`model`]: the variable-domain finite-element cable, free of any solver type;
+//! - ground floor: [`banded`] (banded matrices and LU: all global linear algebra is
+//!   banded), [`config`] (the validated description of a run, what [`case`] produces),
+//!   [`exit`] (the exit statuses shared by the binary, the batch tools and the examples),
+//!   [`signal`] (signal measures), [`parallel`] (work shared among threads), [`stats`]
+//!   (most probable maxima across runs), [`progress`] (the progress line of long runs) and
+//!   [`sundials`] (the SUNDIALS layer: owners of every SUNDIALS object, the driver; it
+//!   imports nothing else of the crate);
 //! - [`problem`]: the first-order forms of a second-order model that integrators consume;
-//! - [`solver`]: RK45 (in-house) and SUNDIALS CVODE / IDA behind one interface;
-//! - [`case`], [`output`], [`cli`]: case files, streamed outputs, the command line.
+//! - [`model`]: the variable-domain finite-element cable (body, fluid, vessel and sea,
+//!   slack, seabed), free of any solver type; [`solver`]: the in-house RK45 and SUNDIALS
+//!   CVODE, IDA and ARKODE behind one [`solver::Integrator`] interface;
+//! - [`mesh`]: a mesh that follows the length on long pay-outs;
+//! - [`case`]: case files (TOML) read, checked and resolved, the method `auto` chooses;
+//!   [`output`]: the streamed outputs (probes, shape, summary, state, checkpoints);
+//! - [`plot`]: SVG and PNG plots of the outputs;
+//! - [`run`]: one run of one case into a directory; [`modes`]: natural modes, also
+//!   against the deployed length;
+//! - [`compare`] (methods against each other), [`sweep`] (a case over a grid of keys or
+//!   sea-state seeds), [`batch`] (many runs on the machine's cores);
+//! - [`api`]: the library API, over all of the above;
+//! - the command line's own studies, [`converge`] and [`figures`] (the paper's figures),
+//!   public only for the tests and examples that drive them.
+//!
+//! The command line itself (`src/cli.rs`) belongs to the binary, `src/main.rs`.
 
 // Every `unsafe` block states why it is sound (the FFI layer in `sundials` has most of them).
 #![deny(clippy::undocumented_unsafe_blocks)]
@@ -22,7 +41,6 @@ pub mod api;
 pub mod banded;
 pub mod batch;
 pub mod case;
-pub mod cli;
 pub mod compare;
 pub mod config;
 pub mod converge;

@@ -107,6 +107,20 @@ pub enum RunError {
 /// The exit status of a run stopped by SIGINT (128 + 2, as the shells report it).
 pub const EXIT_INTERRUPTED: i32 = ExitStatus::Interrupted.code();
 
+/// A run's error as the process reports it: its message and exit status.
+impl From<RunError> for crate::exit::Failure {
+    fn from(e: RunError) -> Self {
+        crate::exit::Failure::new(e.status(), e.to_string())
+    }
+}
+
+/// A refused case as the process reports it (bad input, exit status 2).
+impl From<CaseError> for crate::exit::Failure {
+    fn from(e: CaseError) -> Self {
+        RunError::Case(e).into()
+    }
+}
+
 impl RunError {
     /// What kind of failure: bad input refused before any work, a failed run, or an
     /// interrupted one.

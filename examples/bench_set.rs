@@ -18,6 +18,9 @@
 //! reference), `--skip-slow` (skip method/case pairs marked slow: RK45 on the stiff and
 //! ocean cases, whose stability limit makes it take minutes).
 
+#[path = "common/mod.rs"]
+mod common;
+
 use drumline::case;
 use drumline::config::{Case, Method};
 use drumline::model::CableModel;
@@ -121,18 +124,20 @@ fn parse_args() -> Args {
         match k.as_str() {
             "--skip-slow" => a.skip_slow = true,
             _ => {
-                let v = it.next().unwrap_or_else(|| panic!("{k} needs a value"));
+                let v = it
+                    .next()
+                    .unwrap_or_else(|| common::refuse(format!("{k} needs a value"), USAGE));
                 match k.as_str() {
                     "--methods" => {
                         a.methods = v
                             .split(',')
-                            .map(|m| m.parse().unwrap_or_else(|e| panic!("{e}")))
+                            .map(|m| m.parse().unwrap_or_else(|e| common::refuse(e, USAGE)))
                             .collect()
                     }
                     "--cases" => a.cases = v.split(',').map(str::to_string).collect(),
                     "--set" => a.sets.push(v),
                     "--ref-dir" => a.ref_dir = PathBuf::from(v),
-                    _ => panic!("unknown option {k}"),
+                    _ => common::refuse(format!("unknown option {k}"), USAGE),
                 }
             }
         }
@@ -261,7 +266,14 @@ fn error(run: &Run, reference: &(Vec<f64>, Vec<Vec<f64>>)) -> f64 {
     diff / amplitude
 }
 
+const USAGE: &str =
+    "usage: cargo run --release --example bench_set -- [--methods a,b] [--cases substr,...]
+    [--set key=value]... [--skip-slow] [--ref-dir DIR]
+The benchmark set of BENCHMARKS.md at default solver settings, against cached references
+(out/bench-ref/).";
+
 fn main() {
+    common::help(USAGE);
     let args = parse_args();
     println!(
         "| case | method | wall [s] | steps | RHS + residual evals | Jacobians | error / amplitude | status |"

@@ -12,6 +12,9 @@
 //! Runs go one after another (the wall times are of a single run on an otherwise idle
 //! core) into `out/explicit-implicit/CASE/METHOD/`; one Markdown table row per figure.
 
+#[path = "common/mod.rs"]
+mod common;
+
 use drumline::case;
 use drumline::compare::{self, Comparison};
 use drumline::config::Method;
@@ -19,11 +22,16 @@ use drumline::figures::spec::{FIGURES, RUNS};
 use drumline::run::RunOptions;
 use std::path::Path;
 
+const USAGE: &str = "usage: cargo run --release --example explicit_implicit -- [METHOD [FIGURE...]]
+RK45 against METHOD (default ida) on every case file each of the paper's figures draws
+(FIGURE: fig03 ... fig13); one Markdown row per figure, runs in out/explicit-implicit/.";
+
 fn main() {
+    common::help(USAGE);
     let args: Vec<String> = std::env::args().skip(1).collect();
     let implicit: Method = args
         .first()
-        .map(|m| m.parse().unwrap_or_else(|e| panic!("{e}")))
+        .map(|m| m.parse().unwrap_or_else(|e| common::refuse(e, USAGE)))
         .unwrap_or(Method::Ida);
     let only: Vec<&str> = args.iter().skip(1).map(String::as_str).collect();
     println!(

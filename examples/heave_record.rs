@@ -15,6 +15,9 @@
 //! quintic ramp `s^3 (10 - 15 s + 6 s^2)`, `s = t / RAMP`, so the record starts at rest
 //! (`D = D' = D'' = 0` at t = 0: no impulse, and the natural spline's end is exact).
 
+#[path = "common/mod.rs"]
+mod common;
+
 use std::f64::consts::TAU;
 
 const HS: f64 = 2.0; // [m]
@@ -36,7 +39,12 @@ fn jonswap(f: f64) -> f64 {
     a_gamma * pm * GAMMA.powf(r)
 }
 
+const USAGE: &str =
+    "usage: cargo run --release --example heave_record > cases/ocean/heave-record.csv
+Writes the synthetic irregular sheave motion of cases/ocean/heave-record.toml to stdout.";
+
 fn main() {
+    common::help(USAGE);
     let fp = 1.0 / TP;
     let (f0, f1) = (0.5 * fp, 2.5 * fp);
     let df = (f1 - f0) / COMPONENTS as f64;

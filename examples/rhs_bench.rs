@@ -22,6 +22,9 @@
 //! per call under `valgrind --tool=callgrind` (the machine is shared, wall times are noisy;
 //! instruction counts are not).
 
+#[path = "common/mod.rs"]
+mod common;
+
 use drumline::case;
 use drumline::problem::FirstOrderSystem;
 use std::hint::black_box;
@@ -151,7 +154,13 @@ fn bench_state(sys: &FirstOrderSystem, y0: &[f64]) -> Vec<f64> {
     y
 }
 
+const USAGE: &str =
+    "usage: cargo run --release --example rhs_bench -- [--sizes 16,64,256,1024,4096] [--min-ms 200]
+    [--configs 0,1,2,3] [--parts rhs,setup,solve] [--calls 0]
+Cost of one step's building blocks (rhs, setup, solve) per element, in ns.";
+
 fn main() {
+    common::help(USAGE);
     let mut sizes = vec![16usize, 64, 256, 1024, 4096];
     let mut min_ms = 200.0;
     let mut configs: Vec<usize> = (0..CONFIGS.len()).collect();
@@ -161,7 +170,7 @@ fn main() {
     while let Some(flag) = args.next() {
         let value = args
             .next()
-            .unwrap_or_else(|| panic!("{flag} needs a value"));
+            .unwrap_or_else(|| common::refuse(format!("{flag} needs a value"), USAGE));
         match flag.as_str() {
             "--sizes" => {
                 sizes = value
@@ -179,7 +188,7 @@ fn main() {
             }
             "--parts" => parts = value,
             "--calls" => calls = value.parse().expect("--calls"),
-            _ => panic!("unknown option {flag}"),
+            _ => common::refuse(format!("unknown option {flag}"), USAGE),
         }
     }
     let min_s = min_ms * 1e-3;

@@ -11,6 +11,9 @@
 //! evaluates `D, D', D''` once) with the sampled wave motion, the sampled motion alone,
 //! and the exact sum of the sinusoids alone (what the RHS would pay without sampling).
 
+#[path = "common/mod.rs"]
+mod common;
+
 use drumline::model::vessel::VesselMotion;
 use drumline::model::CableModel;
 use drumline::problem::SecondOrderProblem;
@@ -30,7 +33,11 @@ fn per_call(f: &mut dyn FnMut(f64)) -> f64 {
     start.elapsed().as_secs_f64() / calls as f64
 }
 
+const USAGE: &str = "usage: cargo run --release --example sea_bench
+The cost of the sea's sheave motion in the right-hand side (cases/ocean/lift-jonswap.toml).";
+
 fn main() {
+    common::help(USAGE);
     let path =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/ocean/lift-jonswap.toml");
     let case = drumline::case::load(&path, &["model.elements=20".into()]).expect("the case loads");

@@ -20,6 +20,9 @@
 //! - `wall`: each of `--methods` at the case's own `[solver]` settings, `--reps` repetitions
 //!   after one warm-up: median wall time, RHS (or residual) evaluations, steps, error / b.
 
+#[path = "common/mod.rs"]
+mod common;
+
 use drumline::config::{Case, Method, Shape, SolverOptions};
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;
@@ -49,9 +52,14 @@ fn list<T: std::str::FromStr>(s: &str) -> Vec<T> {
 
 fn parse_args() -> Args {
     let mut it = std::env::args().skip(1);
-    let usage = "usage: stiff_bench study|wall CASE.toml [--set K=V]... [options]";
-    let mode = it.next().expect(usage);
-    let case = PathBuf::from(it.next().expect(usage));
+    let usage = USAGE;
+    let mode = it
+        .next()
+        .unwrap_or_else(|| common::refuse("no MODE", usage));
+    let case = PathBuf::from(
+        it.next()
+            .unwrap_or_else(|| common::refuse("no CASE.toml", usage)),
+    );
     let mut a = Args {
         mode,
         case,
@@ -66,7 +74,9 @@ fn parse_args() -> Args {
         psets: vec![],
     };
     while let Some(flag) = it.next() {
-        let v = it.next().unwrap_or_else(|| panic!("{flag} needs a value"));
+        let v = it
+            .next()
+            .unwrap_or_else(|| common::refuse(format!("{flag} needs a value"), usage));
         match flag.as_str() {
             "--set" => a.sets.push(v),
             "--pset" => a.psets.push(v),
@@ -83,11 +93,11 @@ fn parse_args() -> Args {
                         "rk45" => Method::Rk45,
                         "cvode" => Method::Cvode,
                         "ida" => Method::Ida,
-                        _ => panic!("unknown method {m}"),
+                        _ => common::refuse(format!("unknown method {m}"), usage),
                     })
                     .collect()
             }
-            _ => panic!("unknown option {flag}; {usage}"),
+            _ => common::refuse(format!("unknown option {flag}"), usage),
         }
     }
     a
@@ -192,9 +202,17 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
+const USAGE: &str =
+    "usage: cargo run --release --example stiff_bench -- study|grid|once|wall CASE.toml
+    [--set KEY=VALUE]... [--xi 0.5] [--rtols 1e-5,1e-6] [--orders 2,3,4,5] [--reps 5]
+    [--methods rk45,cvode,ida]
+Stiff-case benchmark and accuracy study against a tight RK45 reference (BENCHMARKS.md).";
+
 fn main() {
+    common::help(USAGE);
     let args = parse_args();
-    let case = drumline::case::load(&args.case, &args.sets).unwrap_or_else(|e| panic!("{e}"));
+    let case =
+        drumline::case::load(&args.case, &args.sets).unwrap_or_else(|e| common::refuse(e, USAGE));
     let model = CableModel::new(&case).unwrap_or_else(|e| panic!("{e}"));
     let b = amplitude(&case);
     let interval = case.output.interval;
@@ -314,6 +332,6 @@ fn main() {
                 print_row(&name, &r, error_in_b(&r, &reference.probe, b));
             }
         }
-        m => panic!("unknown mode {m}"),
+        m => common::refuse(format!("unknown mode {m}"), USAGE),
     }
 }

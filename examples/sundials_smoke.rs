@@ -3,6 +3,9 @@
 //! them does not behave as expected, so that memcheck sees every path: success, SUNDIALS
 //! failure, and a panic carried out of a callback.
 
+#[path = "common/mod.rs"]
+mod common;
+
 use drumline::banded::Banded;
 use drumline::config::*;
 use drumline::model::CableModel;
@@ -93,7 +96,12 @@ fn case(method: Method) -> Case {
     }
 }
 
+const USAGE: &str = "usage: cargo run --release --example sundials_smoke
+Drives CVODE, IDA and ARKODE through success, failure and a panicking callback, for
+valgrind's memcheck (scripts/valgrind.sh).";
+
 fn main() {
+    common::help(USAGE);
     let mut failures = 0;
     for method in [Method::Cvode, Method::Ida, Method::Arkode] {
         let case = case(method);

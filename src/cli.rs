@@ -134,9 +134,10 @@ pub enum Command {
         /// Shorten every run to a quarter of its duration (CI).
         #[arg(long)]
         quick: bool,
-        /// The directory of the paper's case files.
-        #[arg(long, default_value = "cases/paper")]
-        cases: PathBuf,
+        /// The directory of the paper's case files [default: cases/paper in the current
+        /// directory, else in the source tree drumline was built from].
+        #[arg(long, value_name = "DIR")]
+        cases: Option<PathBuf>,
         /// Width of the PNGs in pixels.
         #[arg(long, default_value_t = 1000)]
         png_width: u32,
@@ -746,13 +747,14 @@ fn figures(
     out: Option<PathBuf>,
     method: Option<MethodSetting>,
     quick: bool,
-    cases: PathBuf,
+    cases: Option<PathBuf>,
     (png_width, png_palette): (u32, bool),
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
     if !(16..=8000).contains(&png_width) {
         return Err(bad_input("--png-width must be between 16 and 8000 pixels"));
     }
+    let cases = paper_cases(cases)?;
     let opts = crate::figures::Options {
         out: out.unwrap_or_else(|| PathBuf::from("out/figures")),
         cases,
@@ -776,6 +778,29 @@ fn figures(
         Ok(())
     } else {
         Err(Failure::failed(outcome.problems.join("; ")))
+    }
+}
+
+/// The directory of the paper's case files: `--cases DIR` as given, else `cases/paper` here,
+/// else the one in the source tree the binary was built from (so that `figures` runs from
+/// any directory on the machine that built it); refused, naming `--cases`, when none exists.
+fn paper_cases(given: Option<PathBuf>) -> Result<PathBuf, Failure> {
+    const PAPER: &str = "cases/paper";
+    let here = PathBuf::from(PAPER);
+    let built_from = Path::new(env!("CARGO_MANIFEST_DIR")).join(PAPER);
+    match given {
+        Some(dir) if dir.is_dir() => Ok(dir),
+        Some(dir) => Err(bad_input(format!(
+            "--cases {}: no such directory (the paper's case files, fig03_convergence.toml ...)",
+            dir.display()
+        ))),
+        None if here.is_dir() => Ok(here),
+        None if built_from.is_dir() => Ok(built_from),
+        None => Err(bad_input(format!(
+            "figures: the paper's case files are not in ./{PAPER} nor in {}; give their \
+             directory with --cases DIR",
+            built_from.display()
+        ))),
     }
 }
 

@@ -51,3 +51,28 @@ fn unknown_method_missing_file_and_bad_usage_exit_2() {
     let o = drumline(&["--help"], dir.path());
     assert_eq!(o.status.code(), Some(0));
 }
+
+#[test]
+fn figures_names_cases_when_the_paper_cases_are_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no-such-dir");
+    let out = dir.path().join("figs");
+    let o = drumline(
+        &[
+            "figures",
+            "--quick",
+            "--cases",
+            missing.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("--cases") && err.contains("no-such-dir"),
+        "{err}"
+    );
+    assert!(!out.exists(), "refused before any work");
+}

@@ -444,7 +444,7 @@ pub struct SolverOptions {
     pub max_steps: u64,
     /// BDF maximum order (CVODE, IDA).
     pub max_order: u32,
-    /// The order of ARKODE's ESDIRK table (3, 4 or 5; see `crate::sundials::arkode`).
+    /// The order of ARKODE's ESDIRK table (3, 4 or 5; see `crate::sundials::ArkodeEsdirk`).
     pub order: u32,
     /// 0 = let the method choose.
     pub initial_step: f64,

@@ -39,12 +39,19 @@
 
 pub mod api;
 pub mod banded;
+// `batch`, `converge` and `figures` (hidden from the docs): the command line's own studies
+// and the batch runner behind them, public only because the tests (tests/paper) and the
+// examples drive them; moving them into the binary would move those tests and examples
+// with them. They are not part of the library API (that is `api`).
+#[doc(hidden)]
 pub mod batch;
 pub mod case;
 pub mod compare;
 pub mod config;
+#[doc(hidden)]
 pub mod converge;
 pub mod exit;
+#[doc(hidden)]
 pub mod figures;
 pub mod mesh;
 pub mod model;

@@ -42,7 +42,7 @@ pub struct Options {
 
 /// What `figures` produced.
 #[derive(Debug)]
-pub struct Outcome {
+pub struct Report {
     /// `(svg, png)` per figure drawn.
     pub files: Vec<(PathBuf, PathBuf)>,
     /// The runs, by name.
@@ -91,7 +91,7 @@ pub fn jobs(opts: &Options) -> Result<Vec<Job>, Failure> {
 }
 
 /// Run everything and draw every figure.
-pub fn make_all(opts: &Options) -> Result<Outcome, Failure> {
+pub fn make_all(opts: &Options) -> Result<Report, Failure> {
     let jobs = jobs(opts)?;
     std::fs::create_dir_all(&opts.out)
         .map_err(|e| Failure::failed(format!("{}: {e}", opts.out.display())))?;
@@ -142,7 +142,7 @@ pub fn make_all(opts: &Options) -> Result<Outcome, Failure> {
     let text = claims::report(&claims);
     let path = opts.out.join("claims.txt");
     std::fs::write(&path, text).map_err(|e| Failure::failed(format!("{}: {e}", path.display())))?;
-    Ok(Outcome {
+    Ok(Report {
         files,
         runs,
         problems,

@@ -12,7 +12,7 @@
 //!   through the banded `K + cj C + cj^2 M` of [`FirstOrderSystem::solve_ida`]. The
 //!   initial `y'` is the consistent one, `(p, -M^{-1} h)`.
 //! - [`Arkode`] (`method = "arkode"`): ARKStep, fully implicit, with an L-stable ESDIRK
-//!   table of order `solver.order` (3, 4 or 5; see `crate::sundials::Arkode`). The Newton
+//!   table of order `solver.order` (3, 4 or 5; see `crate::sundials::ArkodeEsdirk`). The Newton
 //!   systems of every stage, `(I - gamma J) x = b`, are CVODE's.
 
 use super::{
@@ -22,7 +22,7 @@ use super::{
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalCounts, EvalError, FirstOrderSystem};
 use crate::sundials::{
-    self, CallbackError, Counters, DaeSystem, Failure, NewtonPoint, NewtonSystem, OdeSystem,
+    self, CallbackError, Counters, DaeSystem, NewtonPoint, NewtonSystem, OdeSystem, RunFailure,
     Settings,
 };
 
@@ -163,7 +163,7 @@ integrators! {
 }
 
 fn cvode(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
-    let bdf = sundials::Cvode {
+    let bdf = sundials::CvodeBdf {
         max_order: call.opts.max_order,
         stab_lim_det: call.opts.stab_lim_det,
     };
@@ -171,7 +171,7 @@ fn cvode(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError>
 }
 
 fn ida(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
-    let residual = sundials::Ida {
+    let residual = sundials::IdaBdf {
         max_order: call.opts.max_order,
     };
     let (t0, y0) = (call.t0, call.y0);
@@ -183,7 +183,7 @@ fn ida(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
 }
 
 fn arkode(sys: &mut FirstOrderSystem, call: Call) -> Result<Solution, SolveError> {
-    let esdirk = sundials::Arkode {
+    let esdirk = sundials::ArkodeEsdirk {
         order: call.opts.order,
     };
     run(
@@ -206,7 +206,7 @@ fn run<S, I>(
 ) -> Result<Solution, SolveError>
 where
     S: NewtonSystem<Error = EvalError> + Wraps,
-    I: sundials::Integrator<S>,
+    I: sundials::Package<S>,
 {
     let Call {
         t0,
@@ -261,30 +261,32 @@ where
 }
 
 /// The layer's failure as this crate's [`FailureKind`].
-fn kind_of(failure: Failure<EvalError>, max_steps: u64) -> FailureKind {
+fn kind_of(failure: RunFailure<EvalError>, max_steps: u64) -> FailureKind {
     match failure {
-        Failure::Panic(msg) => FailureKind::Panic(msg),
-        Failure::Callback(e) => FailureKind::Eval(e),
-        Failure::TooMuchWork => FailureKind::TooManySteps(max_steps),
-        Failure::TooMuchAccuracy => FailureKind::TooMuchAccuracy,
-        Failure::ErrorTest { last_recoverable } => FailureKind::ErrorTest { last_recoverable },
-        Failure::Convergence { last_recoverable } => FailureKind::Convergence { last_recoverable },
-        Failure::LinearSolver { last_recoverable } => {
+        RunFailure::Panic(msg) => FailureKind::Panic(msg),
+        RunFailure::Callback(e) => FailureKind::Eval(e),
+        RunFailure::TooMuchWork => FailureKind::TooManySteps(max_steps),
+        RunFailure::TooMuchAccuracy => FailureKind::TooMuchAccuracy,
+        RunFailure::ErrorTest { last_recoverable } => FailureKind::ErrorTest { last_recoverable },
+        RunFailure::Convergence { last_recoverable } => {
+            FailureKind::Convergence { last_recoverable }
+        }
+        RunFailure::LinearSolver { last_recoverable } => {
             FailureKind::LinearSolver { last_recoverable }
         }
-        Failure::Evaluation {
+        RunFailure::Evaluation {
             last_recoverable,
             flag,
         } => FailureKind::RepeatedEval {
             last_recoverable,
             flag,
         },
-        Failure::Input { flag } => FailureKind::Input(format!("flag {flag}")),
-        Failure::Configure(e) => FailureKind::Input(e),
-        Failure::Unknown { flag } => FailureKind::Unknown(flag),
-        Failure::Output(e) => FailureKind::Output(e),
-        Failure::Library(e) => FailureKind::Library(e),
-        Failure::Setup(e) => FailureKind::Setup(e),
+        RunFailure::Input { flag } => FailureKind::Input(format!("flag {flag}")),
+        RunFailure::Configure(e) => FailureKind::Input(e),
+        RunFailure::Unknown { flag } => FailureKind::Unknown(flag),
+        RunFailure::Output(e) => FailureKind::Output(e),
+        RunFailure::Library(e) => FailureKind::Library(e),
+        RunFailure::Setup(e) => FailureKind::Setup(e),
     }
 }
 

@@ -9,7 +9,7 @@ use super::arkode_ffi as ark;
 use super::check_flag;
 use super::driver::{ode_rhs, ode_root};
 use super::failure::Column;
-use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint, Roots};
+use super::integrator::{calls, Advance, Calls, Create, Mem, Package, RawPoint, Roots};
 use super::system::OdeSystem;
 use std::ffi::{c_int, c_void};
 use std::ptr;
@@ -17,11 +17,11 @@ use sundials_sys::N_Vector;
 
 /// ARKStep with the ESDIRK table of `order` (3, 4 or 5).
 #[derive(Debug, Clone, Copy)]
-pub struct Arkode {
+pub struct ArkodeEsdirk {
     pub order: u32,
 }
 
-impl Arkode {
+impl ArkodeEsdirk {
     /// ARKStep's "variable order" stage predictor (method 2; the default 0 is the
     /// trivial predictor, the last step's solution). The matrix-embedded solve disables
     /// ARKODE's `lsetup`, so its Newton convergence-rate estimate restarts at 1 in every
@@ -42,9 +42,9 @@ impl Arkode {
     }
 }
 
-impl<S: OdeSystem> Integrator<S> for Arkode {
+impl<S: OdeSystem> Package<S> for ArkodeEsdirk {
     // `f` is the implicit part; there is no explicit one.
-    const CALLS: Calls = calls! { ark, ARKStep; Column::Arkode,
+    const CALLS: Calls = calls! { ark, ARKStep; Column::ArkodeEsdirk,
     Create::Implicit { create: ark::ARKStepCreate, fi: ode_rhs::<S> },
     Advance::Ode(ark::ARKStepEvolve, ark::ARK_ONE_STEP),
     Roots::Ode(ark::ARKStepRootInit, ode_root::<S>), None };

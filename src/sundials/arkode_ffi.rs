@@ -75,7 +75,6 @@ extern "C" {
     ) -> c_int;
     pub fn ARKStepSetTableNum(arkode_mem: *mut c_void, itable: c_int, etable: c_int) -> c_int;
     pub fn ARKStepSetPredictorMethod(arkode_mem: *mut c_void, method: c_int) -> c_int;
-    pub fn ARKStepSetMaxNumSteps(arkode_mem: *mut c_void, mxsteps: c_long) -> c_int;
     pub fn ARKStepSetStopTime(arkode_mem: *mut c_void, tstop: sunrealtype) -> c_int;
     pub fn ARKStepSetInitStep(arkode_mem: *mut c_void, hin: sunrealtype) -> c_int;
     pub fn ARKStepSetMaxStep(arkode_mem: *mut c_void, hmax: sunrealtype) -> c_int;
@@ -99,7 +98,6 @@ extern "C" {
     pub fn ARKStepGetNumNonlinSolvIters(arkode_mem: *mut c_void, nniters: *mut c_long) -> c_int;
     pub fn ARKStepGetNumNonlinSolvConvFails(arkode_mem: *mut c_void, nnfails: *mut c_long)
         -> c_int;
-    pub fn ARKStepGetCurrentTime(arkode_mem: *mut c_void, tcur: *mut sunrealtype) -> c_int;
     pub fn ARKStepGetLastStep(arkode_mem: *mut c_void, hlast: *mut sunrealtype) -> c_int;
     pub fn ARKStepGetNonlinearSystemData(
         arkode_mem: *mut c_void,

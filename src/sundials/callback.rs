@@ -16,14 +16,14 @@ pub enum CallbackFailure<E> {
 
 /// The record of callback failures during one solve; read after SUNDIALS returns.
 #[derive(Debug)]
-pub struct Outcome<E> {
+pub struct CallbackRecord<E> {
     /// The first unrecoverable failure (SUNDIALS stops right after it).
     pub failure: Option<CallbackFailure<E>>,
     /// The last recoverable error (SUNDIALS retried with a smaller step).
     pub recoverable: Option<E>,
 }
 
-impl<E> Default for Outcome<E> {
+impl<E> Default for CallbackRecord<E> {
     fn default() -> Self {
         Self {
             failure: None,
@@ -32,7 +32,7 @@ impl<E> Default for Outcome<E> {
     }
 }
 
-impl<E: CallbackError> Outcome<E> {
+impl<E: CallbackError> CallbackRecord<E> {
     /// The SUNDIALS return code for a callback's result (from `catch_unwind`): 0 on
     /// success, 1 (retry with a smaller step) for a recoverable error, -1 (stop) for
     /// anything else, including a panic.

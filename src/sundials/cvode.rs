@@ -4,7 +4,7 @@
 use super::check_flag;
 use super::driver::{ode_rhs, ode_root};
 use super::failure::Column;
-use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint, Roots};
+use super::integrator::{calls, Advance, Calls, Create, Mem, Package, RawPoint, Roots};
 use super::system::OdeSystem;
 use std::ffi::{c_int, c_void};
 use std::ptr;
@@ -12,15 +12,15 @@ use sundials_sys::{self as s, N_Vector};
 
 /// CVODE's BDF with its method settings.
 #[derive(Debug, Clone, Copy)]
-pub struct Cvode {
+pub struct CvodeBdf {
     /// 1 to 5.
     pub max_order: u32,
     /// BDF stability-limit detection (`CVodeSetStabLimDet`).
     pub stab_lim_det: bool,
 }
 
-impl<S: OdeSystem> Integrator<S> for Cvode {
-    const CALLS: Calls = calls! { s, CVode; Column::Cvode,
+impl<S: OdeSystem> Package<S> for CvodeBdf {
+    const CALLS: Calls = calls! { s, CVode; Column::CvodeBdf,
     Create::Ode { create: s::CVodeCreate, lmm: s::CV_BDF, init: s::CVodeInit, rhs: ode_rhs::<S> },
     Advance::Ode(s::CVode, s::CV_ONE_STEP), Roots::Ode(s::CVodeRootInit, ode_root::<S>),
     Some(s::CVodeGetLastOrder) };

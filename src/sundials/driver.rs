@@ -1,14 +1,12 @@
 //! One run of any SUNDIALS integrator: the owners, the callbacks (panic-safe), the
 //! matrix-embedded Newton solve with its Jacobian policy, and the sampling loop that
-//! spends one step budget over the whole run. An [`Integrator`] supplies only the calls
+//! spends one step budget over the whole run. An [`Package`] supplies only the calls
 //! that differ.
 
 use super::arkode_ffi as ark;
-use super::callback::{wide, JacobianPolicy, Outcome};
-use super::failure::{classify, Failure};
-use super::integrator::{
-    Advance, Calls, Create, GetLong, GetReal, Integrator, Mem, RawPoint, Roots,
-};
+use super::callback::{wide, CallbackRecord, JacobianPolicy};
+use super::failure::{classify, RunFailure};
+use super::integrator::{Advance, Calls, Create, GetLong, GetReal, Mem, Package, RawPoint, Roots};
 use super::linsol::{EmbeddedSolve, MatrixEmbeddedSolver};
 use super::memory::{Memory, RawBox};
 use super::nvector::{slice, slice_mut, SerialVector};
@@ -92,7 +90,7 @@ pub struct Finished {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stopped<E> {
     pub t: f64,
-    pub failure: Failure<E>,
+    pub failure: RunFailure<E>,
     pub counters: Counters,
     /// The last message SUNDIALS logged, if any.
     pub message: Option<String>,
@@ -115,7 +113,7 @@ struct UserData<'s, S: NewtonSystem> {
     /// The integrator memory (for the Newton point and counters in the solve).
     mem: Mem,
     n: usize,
-    outcome: Outcome<S::Error>,
+    outcome: CallbackRecord<S::Error>,
     policy: JacobianPolicy,
     calls: Calls,
     point: unsafe fn(Mem) -> RawPoint,
@@ -244,13 +242,13 @@ impl<S: NewtonSystem> EmbeddedSolve for UserData<'_, S> {
 }
 
 /// Integrate `sys` with `integrator` from `(t0, y0)` (and `yp0` for an integrator with
-/// [`Integrator::RATES`]), handing `y` to `observer` at each of `samples` (increasing; the
+/// [`Package::RATES`]), handing `y` to `observer` at each of `samples` (increasing; the
 /// first is `t0`, the last `t_end`), at every accepted step and at every located sign
 /// change of the system's switching functions, where the integrator restarts.
 ///
 /// Every SUNDIALS object is created and freed here, once, on every path.
 #[allow(clippy::too_many_arguments)]
-pub fn solve<S: NewtonSystem, I: Integrator<S>>(
+pub fn solve<S: NewtonSystem, I: Package<S>>(
     integrator: &I,
     sys: &mut S,
     t0: f64,
@@ -266,8 +264,8 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
         counters: Counters::default(),
         message: None,
     };
-    version::ensure().map_err(|e| early(Failure::Library(e)))?;
-    let internal = |e: String| early(Failure::Setup(e));
+    version::ensure().map_err(|e| early(RunFailure::Library(e)))?;
+    let internal = |e: String| early(RunFailure::Setup(e));
     let n = y0.len();
     let switches = sys.switch_count();
     let ctx = Context::new().map_err(internal)?;
@@ -284,7 +282,7 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
         sys,
         mem: ptr::null_mut(),
         n,
-        outcome: Outcome::default(),
+        outcome: CallbackRecord::default(),
         policy: JacobianPolicy::default(),
         calls: I::CALLS,
         point: I::newton_point,
@@ -295,7 +293,7 @@ pub fn solve<S: NewtonSystem, I: Integrator<S>>(
     let yp_raw = yp.as_ref().map_or(ptr::null_mut(), |v| v.as_raw());
     let configure_failed = |e: String| {
         let msg = ctx.take_message().unwrap_or_default();
-        early(Failure::Configure(format!("{e}: {msg}")))
+        early(RunFailure::Configure(format!("{e}: {msg}")))
     };
     // Declared last, so freed first. SAFETY: a live context; the vectors are live and of
     // length n (SUNDIALS copies them).
@@ -370,7 +368,7 @@ unsafe fn create<'c>(
 ///
 /// # Safety
 /// As at the call in [`solve`].
-unsafe fn configure<S: NewtonSystem, I: Integrator<S>>(
+unsafe fn configure<S: NewtonSystem, I: Package<S>>(
     integrator: &I,
     m: Mem,
     atol: &SerialVector,
@@ -435,7 +433,7 @@ struct Run<'r, 's, 'c, S: NewtonSystem, I> {
     roots: Vec<c_int>,
 }
 
-impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
+impl<S: NewtonSystem, I: Package<S>> Run<'_, '_, '_, S, I> {
     fn yp_raw(&self) -> N_Vector {
         self.yp.as_ref().map_or(ptr::null_mut(), |v| v.as_raw())
     }
@@ -499,7 +497,7 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
 
     /// Restart at the current `(t, y)`: the counters so far are kept in `base`, and the
     /// Jacobian is re-evaluated at the first solve (the force law changed).
-    fn restart(&mut self, t: f64) -> Result<(), Failure<S::Error>> {
+    fn restart(&mut self, t: f64) -> Result<(), RunFailure<S::Error>> {
         let mut base = self.counters();
         base.restarts += 1;
         let (mem, y, yp) = (self.mem, self.y.as_raw(), self.yp_raw());
@@ -513,8 +511,8 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
                 .restart(mem, &mut *data.sys, t, y, yp, data.n)
         };
         match flag {
-            Err(e) => Err(Failure::Callback(e)),
-            Ok(f) if f < 0 => Err(Failure::Configure(format!(
+            Err(e) => Err(RunFailure::Callback(e)),
+            Ok(f) if f < 0 => Err(RunFailure::Configure(format!(
                 "{}ReInit failed with flag {f}",
                 I::CALLS.prefix
             ))),
@@ -527,7 +525,7 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
                     // SAFETY: the memory is live and idle.
                     let flag = unsafe { (I::CALLS.set_init_step)(mem, base.last_step) };
                     if flag < 0 {
-                        return Err(Failure::Configure(format!(
+                        return Err(RunFailure::Configure(format!(
                             "{}SetInitStep failed with flag {flag}",
                             I::CALLS.prefix
                         )));
@@ -539,7 +537,7 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
         }
     }
 
-    fn outcome(&mut self) -> &Outcome<S::Error> {
+    fn outcome(&mut self) -> &CallbackRecord<S::Error> {
         // SAFETY: no solver call is running (`advance` needs `&mut self`).
         &unsafe { self.data.get() }.outcome
     }
@@ -548,7 +546,7 @@ impl<S: NewtonSystem, I: Integrator<S>> Run<'_, '_, '_, S, I> {
 /// Deliver `y0` at `t0`, then step by step (one-step mode, to the stop time `t_end`): the
 /// samples within each step (interpolated), the step's end, and at a located root its
 /// events and a restart; at most `settings.max_steps` steps over the whole run.
-fn sample<S: NewtonSystem, I: Integrator<S>>(
+fn sample<S: NewtonSystem, I: Package<S>>(
     run: &mut Run<'_, '_, '_, S, I>,
     ctx: &Context,
     t0: f64,
@@ -564,7 +562,7 @@ fn sample<S: NewtonSystem, I: Integrator<S>>(
         counters: run.counters(),
         message,
     };
-    let output = |run: &Run<'_, '_, '_, S, I>, t, e| stop(run, t, Failure::Output(e), None);
+    let output = |run: &Run<'_, '_, '_, S, I>, t, e| stop(run, t, RunFailure::Output(e), None);
     while samples.next_if(|&ts| ts <= t0).is_some() {
         observer.sample(t0, y0).map_err(|e| output(run, t0, e))?;
     }
@@ -572,7 +570,7 @@ fn sample<S: NewtonSystem, I: Integrator<S>>(
     let mut t = t0;
     while t < settings.t_end {
         if run.counters().steps >= settings.max_steps {
-            return Err(stop(run, t, Failure::TooMuchWork, ctx.take_message()));
+            return Err(stop(run, t, RunFailure::TooMuchWork, ctx.take_message()));
         }
         let mut t_reached = t;
         let flag = run.advance(settings.t_end, &mut t_reached);
@@ -586,7 +584,7 @@ fn sample<S: NewtonSystem, I: Integrator<S>>(
             } else {
                 let flag = run.interpolate(ts);
                 if flag < 0 {
-                    let failure = Failure::Unknown { flag };
+                    let failure = RunFailure::Unknown { flag };
                     return Err(stop(run, ts, failure, ctx.take_message()));
                 }
                 observer.sample(ts, run.y_sample.as_slice())
@@ -596,7 +594,7 @@ fn sample<S: NewtonSystem, I: Integrator<S>>(
         if flag == ROOT_RETURN {
             let info = run.root_info();
             if info < 0 {
-                let failure = Failure::Unknown { flag: info };
+                let failure = RunFailure::Unknown { flag: info };
                 return Err(stop(run, t_reached, failure, ctx.take_message()));
             }
             for i in 0..run.roots.len() {

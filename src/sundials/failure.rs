@@ -3,13 +3,13 @@
 //! the case (the layer does not).
 
 use super::arkode_ffi as ark;
-use super::callback::{CallbackFailure, Outcome};
+use super::callback::{CallbackFailure, CallbackRecord};
 use std::ffi::c_int;
 use sundials_sys as s;
 
 /// What stopped a run. `E` is the system's callback error.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Failure<E> {
+pub enum RunFailure<E> {
     /// A callback panicked (its message); caught at the FFI boundary.
     Panic(String),
     /// A callback failed in a way no smaller step can cure.
@@ -46,9 +46,9 @@ pub enum Failure<E> {
 /// The integrator a flag came from: the column of [`FLAGS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Column {
-    Cvode = 0,
-    Ida = 1,
-    Arkode = 2,
+    CvodeBdf = 0,
+    IdaBdf = 1,
+    ArkodeEsdirk = 2,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -88,10 +88,14 @@ const FLAGS: [(Class, [c_int; 3]); 14] = {
 /// What a negative return flag of the integrator in `column` means. A failure recorded
 /// by a callback takes precedence: the flag then only says that SUNDIALS gave up
 /// because of it.
-pub fn classify<E: Clone>(column: Column, flag: c_int, outcome: &Outcome<E>) -> Failure<E> {
+pub fn classify<E: Clone>(
+    column: Column,
+    flag: c_int,
+    outcome: &CallbackRecord<E>,
+) -> RunFailure<E> {
     match &outcome.failure {
-        Some(CallbackFailure::Panic(msg)) => return Failure::Panic(msg.clone()),
-        Some(CallbackFailure::Error(e)) => return Failure::Callback(e.clone()),
+        Some(CallbackFailure::Panic(msg)) => return RunFailure::Panic(msg.clone()),
+        Some(CallbackFailure::Error(e)) => return RunFailure::Callback(e.clone()),
         None => {}
     }
     let last_recoverable = outcome.recoverable.clone();
@@ -100,17 +104,17 @@ pub fn classify<E: Clone>(column: Column, flag: c_int, outcome: &Outcome<E>) -> 
         .find(|(_, flags)| flags[column as usize] == flag)
         .map(|(class, _)| *class);
     match class {
-        Some(Class::Work) => Failure::TooMuchWork,
-        Some(Class::Accuracy) => Failure::TooMuchAccuracy,
-        Some(Class::ErrorTest) => Failure::ErrorTest { last_recoverable },
-        Some(Class::Convergence) => Failure::Convergence { last_recoverable },
-        Some(Class::Linear) => Failure::LinearSolver { last_recoverable },
-        Some(Class::Evaluation) => Failure::Evaluation {
+        Some(Class::Work) => RunFailure::TooMuchWork,
+        Some(Class::Accuracy) => RunFailure::TooMuchAccuracy,
+        Some(Class::ErrorTest) => RunFailure::ErrorTest { last_recoverable },
+        Some(Class::Convergence) => RunFailure::Convergence { last_recoverable },
+        Some(Class::Linear) => RunFailure::LinearSolver { last_recoverable },
+        Some(Class::Evaluation) => RunFailure::Evaluation {
             last_recoverable,
             flag,
         },
-        Some(Class::Input) => Failure::Input { flag },
-        None => Failure::Unknown { flag },
+        Some(Class::Input) => RunFailure::Input { flag },
+        None => RunFailure::Unknown { flag },
     }
 }
 
@@ -123,27 +127,27 @@ mod tests {
 
     #[test]
     fn flags_map_to_their_class_in_each_column() {
-        let none = Outcome::<Oops>::default();
-        for column in [Column::Cvode, Column::Ida, Column::Arkode] {
+        let none = CallbackRecord::<Oops>::default();
+        for column in [Column::CvodeBdf, Column::IdaBdf, Column::ArkodeEsdirk] {
             let flag = FLAGS[0].1[column as usize];
-            assert_eq!(classify(column, flag, &none), Failure::TooMuchWork);
+            assert_eq!(classify(column, flag, &none), RunFailure::TooMuchWork);
             let flag = FLAGS[3].1[column as usize];
             assert!(matches!(
                 classify(column, flag, &none),
-                Failure::Convergence { .. }
+                RunFailure::Convergence { .. }
             ));
         }
         assert_eq!(
-            classify(Column::Ida, -12345, &none),
-            Failure::Unknown { flag: -12345 }
+            classify(Column::IdaBdf, -12345, &none),
+            RunFailure::Unknown { flag: -12345 }
         );
-        let panicked = Outcome::<Oops> {
+        let panicked = CallbackRecord::<Oops> {
             failure: Some(CallbackFailure::Panic("boom".into())),
             recoverable: Some(Oops),
         };
         assert_eq!(
-            classify(Column::Cvode, s::CV_TOO_MUCH_WORK, &panicked),
-            Failure::Panic("boom".into())
+            classify(Column::CvodeBdf, s::CV_TOO_MUCH_WORK, &panicked),
+            RunFailure::Panic("boom".into())
         );
     }
 }

@@ -4,7 +4,7 @@
 use super::check_flag;
 use super::driver::{dae_residual, dae_root};
 use super::failure::Column;
-use super::integrator::{calls, Advance, Calls, Create, Integrator, Mem, RawPoint, Roots};
+use super::integrator::{calls, Advance, Calls, Create, Mem, Package, RawPoint, Roots};
 use super::nvector::{slice, slice_mut};
 use super::system::DaeSystem;
 use std::ffi::{c_int, c_void};
@@ -13,12 +13,12 @@ use sundials_sys::{self as s, N_Vector};
 
 /// IDA's BDF with its maximum order (1 to 5).
 #[derive(Debug, Clone, Copy)]
-pub struct Ida {
+pub struct IdaBdf {
     pub max_order: u32,
 }
 
-impl<S: DaeSystem> Integrator<S> for Ida {
-    const CALLS: Calls = calls! { s, IDA; Column::Ida,
+impl<S: DaeSystem> Package<S> for IdaBdf {
+    const CALLS: Calls = calls! { s, IDA; Column::IdaBdf,
     Create::Dae { create: s::IDACreate, init: s::IDAInit, residual: dae_residual::<S> },
     Advance::Dae(s::IDASolve, s::IDA_ONE_STEP), Roots::Dae(s::IDARootInit, dae_root::<S>),
     Some(s::IDAGetLastOrder) };

@@ -109,7 +109,6 @@ pub struct Calls {
     pub sv_tolerances: unsafe extern "C" fn(Mem, sunrealtype, N_Vector) -> c_int,
     pub set_user_data: unsafe extern "C" fn(Mem, *mut c_void) -> c_int,
     pub set_linear_solver: unsafe extern "C" fn(Mem, SUNLinearSolver, SUNMatrix) -> c_int,
-    pub set_max_num_steps: unsafe extern "C" fn(Mem, c_long) -> c_int,
     pub set_stop_time: SetReal,
     pub set_init_step: SetReal,
     pub set_max_step: SetReal,
@@ -117,7 +116,6 @@ pub struct Calls {
     pub get_num_err_test_fails: GetLong,
     pub get_num_nonlin_solv_iters: GetLong,
     pub get_num_nonlin_solv_conv_fails: GetLong,
-    pub get_current_time: GetReal,
     pub get_last_step: GetReal,
     pub get_dky: unsafe extern "C" fn(Mem, sunrealtype, c_int, N_Vector) -> c_int,
     pub free: unsafe extern "C" fn(*mut Mem),
@@ -132,7 +130,7 @@ pub struct Calls {
     pub get_root_info: unsafe extern "C" fn(Mem, *mut c_int) -> c_int,
     pub set_no_inactive_root_warn: unsafe extern "C" fn(Mem) -> c_int,
     /// `*GetLastOrder` of a variable-order method (`None`: a fixed order, see
-    /// [`Integrator::fixed_order`]).
+    /// [`Package::fixed_order`]).
     pub get_last_order: Option<GetInt>,
     /// SUNDIALS 6: the per-memory error handler (7 has one on the context).
     #[cfg(drumline_sundials = "6")]
@@ -158,7 +156,6 @@ macro_rules! calls {
                 sv_tolerances: $module::[<$prefix SVtolerances>],
                 set_user_data: $module::[<$prefix SetUserData>],
                 set_linear_solver: $module::[<$prefix SetLinearSolver>],
-                set_max_num_steps: $module::[<$prefix SetMaxNumSteps>],
                 set_stop_time: $module::[<$prefix SetStopTime>],
                 set_init_step: $module::[<$prefix SetInitStep>],
                 set_max_step: $module::[<$prefix SetMaxStep>],
@@ -166,7 +163,6 @@ macro_rules! calls {
                 get_num_err_test_fails: $module::[<$prefix GetNumErrTestFails>],
                 get_num_nonlin_solv_iters: $module::[<$prefix GetNumNonlinSolvIters>],
                 get_num_nonlin_solv_conv_fails: $module::[<$prefix GetNumNonlinSolvConvFails>],
-                get_current_time: $module::[<$prefix GetCurrentTime>],
                 get_last_step: $module::[<$prefix GetLastStep>],
                 get_dky: $module::[<$prefix GetDky>],
                 free: $module::[<$prefix Free>],
@@ -193,7 +189,7 @@ pub struct RawPoint {
 /// integrator, made as [`Calls::create`] says; the vectors
 /// are live serial vectors of the system's length; no other call on `mem` is running
 /// except where a method says it is called from inside one (`newton_point`).
-pub trait Integrator<S: NewtonSystem> {
+pub trait Package<S: NewtonSystem> {
     const CALLS: Calls;
     /// Does it integrate `y'` alongside `y` (IDA)? Then the driver keeps a second vector.
     const RATES: bool = matches!(Self::CALLS.advance, Advance::Dae(..));

@@ -121,6 +121,20 @@ pub enum RunError {
 /// The exit status of a run stopped by SIGINT (128 + 2, as the shells report it).
 pub const EXIT_INTERRUPTED: i32 = ExitStatus::Interrupted.code();
 
+/// A run's error as the process reports it: its message and exit status.
+impl From<RunError> for crate::exit::Failure {
+    fn from(e: RunError) -> Self {
+        crate::exit::Failure::new(e.status(), e.to_string())
+    }
+}
+
+/// A refused case as the process reports it (bad input, exit status 2).
+impl From<CaseError> for crate::exit::Failure {
+    fn from(e: CaseError) -> Self {
+        RunError::Case(e).into()
+    }
+}
+
 impl RunError {
     /// What kind of failure: bad input refused before any work, a failed run, or an
     /// interrupted one.
@@ -607,7 +621,7 @@ fn execute(
     let failure = files.finish(&state, &mut summary, failure);
 
     if let Some(out_dir) = out_dir.filter(|_| options.plot) {
-        plot_outputs(out_dir, &case.title, &mut warnings);
+        plot_outputs(out_dir, case, &mut warnings);
     }
     let (probes, shape) = (files.probes.take_kept(), files.shape.take_kept());
     drop(files);
@@ -676,11 +690,13 @@ fn initial_summary(
     }
 }
 
-/// `probes.svg` and `shape.svg`; a plot that fails is a warning, not a failed run.
-fn plot_outputs(dir: &Path, title: &str, warnings: &mut Vec<String>) {
+/// `probes.svg` and `shape.svg` with a PNG of each; a plot that fails is a warning, not a
+/// failed run.
+fn plot_outputs(dir: &Path, case: &Case, warnings: &mut Vec<String>) {
+    let title = &case.title;
     let csv = dir.join(PROBES_CSV);
     let svg = dir.join(PROBES_SVG);
-    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title) {
+    if let Err(e) = crate::plot::plot_probes(&csv, &svg, title, Some(case)) {
         // No half-written picture (a full disk).
         let _ = std::fs::remove_file(&svg);
         warnings.push(format!("cannot plot {}: {e}", csv.display()));

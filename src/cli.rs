@@ -112,6 +112,21 @@ pub enum Command {
         /// Output directory [default: out/<case file stem>-compare].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Measure each method's error against a reference, METHOD[:RTOL] (e.g.
+        /// rk45:1e-11; default RTOL: 1e-3 of the case's). Computed once, cached in OUT.
+        #[arg(long, value_name = "METHOD[:RTOL]")]
+        reference: Option<String>,
+        /// Channels the error is measured on, e.g. v@0.5,N@0 [default: the probes'
+        /// displacements and N@0].
+        #[arg(long, value_delimiter = ',')]
+        channels: Vec<String>,
+        /// Work-precision diagram: each method at each of these relative tolerances
+        /// (e.g. 1e-4,1e-6,1e-8) against one reference; writes work_precision.csv/.svg/.png.
+        #[arg(long, value_delimiter = ',', num_args = 0..)]
+        rtols: Option<Vec<f64>>,
+        /// With --rtols: timed repetitions of each run (the median is reported).
+        #[arg(long, default_value_t = 1)]
+        reps: usize,
         #[command(flatten)]
         display: DisplayArgs,
     },
@@ -339,8 +354,35 @@ pub fn execute(command: Command) -> Result<(), Failure> {
             case,
             methods,
             out,
+            reference,
+            channels,
+            rtols,
+            reps,
             display,
-        } => compare(&case, &methods, out, &display),
+        } => {
+            let reference = reference
+                .map(|r| {
+                    crate::compare::ReferenceSpec::parse(&r)
+                        .map_err(|e| bad_input(format!("--reference {r}: {e}")))
+                })
+                .transpose()?;
+            match rtols {
+                Some(rtols) => work_precision(
+                    &case,
+                    &methods,
+                    out,
+                    crate::work_precision::Settings {
+                        methods: Vec::new(),
+                        rtols,
+                        reference,
+                        reps,
+                        channels,
+                    },
+                    &display,
+                ),
+                None => compare(&case, &methods, out, reference, &channels, &display),
+            }
+        }
         Command::Plot { dir } => plot(&dir),
         Command::Figures {
             out,
@@ -537,26 +579,104 @@ fn default_out(case: &Path, suffix: &str) -> PathBuf {
     PathBuf::from("out").join(format!("{stem}{suffix}"))
 }
 
+/// The methods of `--methods`, each named (not `auto`).
+fn named_methods(names: &[MethodSetting]) -> Result<Vec<Method>, Failure> {
+    names
+        .iter()
+        .map(|setting| {
+            setting.method().ok_or_else(|| {
+                bad_input(format!(
+                    "--methods: `auto` is not one method to compare; name them ({})",
+                    Method::names()
+                ))
+            })
+        })
+        .collect()
+}
+
+/// `--channels`: each a channel name this version knows (whether the case writes it is
+/// checked against the reference's columns).
+fn check_channels(channels: &[String]) -> Result<(), Failure> {
+    for c in channels {
+        if matches!(
+            crate::output::Channel::parse(c),
+            crate::output::Channel::Other(_)
+                | crate::output::Channel::Time
+                | crate::output::Channel::Length
+        ) {
+            return Err(bad_input(format!(
+                "--channels: `{c}` is not a channel (e.g. v@0.5, u@end, N@0, energy)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn work_precision(
+    args: &CaseArgs,
+    names: &[MethodSetting],
+    out: Option<PathBuf>,
+    mut settings: crate::work_precision::Settings,
+    display: &DisplayArgs,
+) -> Result<(), Failure> {
+    use crate::work_precision::{
+        WORK_PRECISION_CSV, WORK_PRECISION_JSON, WORK_PRECISION_PNG, WORK_PRECISION_SVG,
+    };
+    settings.methods = named_methods(names)?;
+    check_channels(&settings.channels)?;
+    settings.check().map_err(bad_input)?;
+    let resolved = case::load(&args.case, &args.overrides)?;
+    let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
+    let options = run_options(display, "work-precision")?;
+    let wp = crate::work_precision::measure(&resolved, &settings, &out, &options)?;
+    wp.write(&out)?;
+    if !display.quiet {
+        print!("{}", wp.table());
+        println!(
+            "wrote {}/{WORK_PRECISION_CSV}, {WORK_PRECISION_JSON}, {WORK_PRECISION_SVG}, \
+             {WORK_PRECISION_PNG} (against wall time), work_precision_evaluations.svg, .png",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
 fn compare(
     args: &CaseArgs,
     names: &[MethodSetting],
     out: Option<PathBuf>,
+    reference: Option<crate::compare::ReferenceSpec>,
+    channels: &[String],
     display: &DisplayArgs,
 ) -> Result<(), Failure> {
-    let mut methods: Vec<Method> = Vec::new();
-    for &setting in names {
-        let Some(m) = setting.method() else {
-            return Err(bad_input(format!(
-                "--methods: `auto` is not one method to compare; name them ({})",
-                Method::names()
-            )));
-        };
-        methods.push(m);
-    }
+    let methods = named_methods(names)?;
     crate::api::check_methods(&methods)?;
+    check_channels(channels)?;
+    if reference.is_none() && !channels.is_empty() {
+        return Err(bad_input(
+            "--channels: only with --reference or --rtols (the errors it selects)",
+        ));
+    }
     // The case is read once, before any run, so bad input costs nothing.
     let resolved = case::load(&args.case, &args.overrides)?;
     let out = out.unwrap_or_else(|| default_out(&args.case, "-compare"));
+    // The reference first: a reference that fails stops the comparison before its runs.
+    let reference = match reference {
+        Some(spec) => {
+            let rtol = spec.rtol_for(&resolved);
+            let r = crate::compare::reference_run(
+                &resolved,
+                spec.method,
+                rtol,
+                &out,
+                &run_options(display, "reference")?,
+            )?;
+            let chosen = crate::compare::error_channels(&r.table, channels)
+                .map_err(|e| bad_input(format!("--channels: {e}")))?;
+            Some((r, chosen))
+        }
+        None => None,
+    };
     let mut runs: Vec<(Summary, ProbeTable)> = Vec::new();
     let mut failed = Vec::new();
     for &m in &methods {
@@ -583,7 +703,10 @@ fn compare(
         runs.push((report.summary, table));
     }
     let title = resolved.title.clone();
-    let comparison = Comparison::new(&title, &runs);
+    let mut comparison = Comparison::new(&title, &runs);
+    if let Some((r, chosen)) = &reference {
+        comparison.reference = Some(crate::compare::ReferenceReport::new(r, chosen, &runs));
+    }
     write_comparison(&out, &comparison, &runs)?;
     if !display.quiet {
         print!("{}", comparison.table());

@@ -2,6 +2,13 @@
 //! difference between each pair, that difference relative to the channel's amplitude,
 //! and each result's dominant frequency (where it oscillates); per method, the cost.
 //! Channels that are zero in every result are left out.
+//!
+//! With a reference ([`ReferenceSpec`], `compare --reference METHOD[:RTOL]`), each method's
+//! error against one tight solution as well: per chosen channel (default: the probes'
+//! displacements and the drum tension `N@0`) the largest absolute difference in the
+//! channel's unit and that difference relative to the channel's range in the reference.
+//! The reference is computed once and cached in the output directory
+//! ([`reference_run`]); `crate::work_precision` builds its diagrams on the same pieces.
 
 use crate::config::{Case, Method};
 use crate::output::{Channel, ProbeTable, Status, Summary, PROBES_CSV};
@@ -9,7 +16,7 @@ use crate::run::{run_case, RunError, RunOptions, RunReport};
 use crate::signal::{amplitude, dominant_frequency, max_abs_diff, oscillates, uniform_len};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// One method's run of `case` into `dir`, for a comparison: the run's report (a failed run
 /// keeps its samples; its reason comes back beside the report) and the probes it wrote.
@@ -77,6 +84,9 @@ pub struct Comparison {
     pub samples: usize,
     pub t_compared: f64,
     pub channels: Vec<ChannelComparison>,
+    /// Each method's error against a reference solution (`compare --reference`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<ReferenceReport>,
 }
 
 impl Comparison {
@@ -155,6 +165,7 @@ impl Comparison {
             samples,
             t_compared,
             channels,
+            reference: None,
         }
     }
 
@@ -249,6 +260,333 @@ impl Comparison {
                 );
             }
         }
+        if let Some(r) = &self.reference {
+            s.push_str(&r.table());
+        }
+        s
+    }
+}
+
+/// The reference solution of a comparison: a method at a (tight) relative tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceSpec {
+    /// The method that computes the reference.
+    pub method: Method,
+    /// Its `solver.rtol`; `None`: [`DEFAULT_REFERENCE_TIGHTENING`] times the case's.
+    pub rtol: Option<f64>,
+}
+
+/// Without a stated tolerance, the reference runs this much tighter than the case: three
+/// orders of magnitude put its error well below the differences being measured for a
+/// tolerance-proportional method.
+pub const DEFAULT_REFERENCE_TIGHTENING: f64 = 1e-3;
+
+/// The tightest reference tolerance: a few hundred ulps, beyond which no method's error
+/// estimate means anything in double precision.
+pub const TIGHTEST_REFERENCE_RTOL: f64 = 1e-13;
+
+impl ReferenceSpec {
+    /// `METHOD` or `METHOD:RTOL` (`rk45:1e-11`); the message names what is wrong.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let (name, rtol) = match text.split_once(':') {
+            Some((m, r)) => (m, Some(r)),
+            None => (text, None),
+        };
+        let method: Method = name.parse()?;
+        let rtol = match rtol {
+            None => None,
+            Some(r) => {
+                let v: f64 = r.trim().parse().map_err(|_| {
+                    format!("`{r}` is not a number (METHOD[:RTOL], e.g. rk45:1e-11)")
+                })?;
+                if !(TIGHTEST_REFERENCE_RTOL..1.0).contains(&v) {
+                    return Err(format!(
+                        "rtol {v} out of range: between {TIGHTEST_REFERENCE_RTOL:e} and 1"
+                    ));
+                }
+                Some(v)
+            }
+        };
+        Ok(Self { method, rtol })
+    }
+
+    /// The tolerance the reference runs at for `case`.
+    pub fn rtol_for(&self, case: &Case) -> f64 {
+        self.rtol.unwrap_or_else(|| {
+            (case.solver.rtol * DEFAULT_REFERENCE_TIGHTENING).max(TIGHTEST_REFERENCE_RTOL)
+        })
+    }
+}
+
+/// `case` run by `method` at relative tolerance `rtol` (the absolute tolerances follow
+/// where the case derives them: they are `rtol` times the case's scales).
+pub fn at_tolerance(case: &Case, method: Method, rtol: f64) -> Case {
+    let mut c = case.clone();
+    crate::case::method_choice::apply(&mut c, Some(method));
+    c.solver.rtol = rtol;
+    c
+}
+
+/// A reference solution and where it came from.
+#[derive(Debug, Clone)]
+pub struct Reference {
+    /// Its summary (method, cost, how it ended).
+    pub summary: Summary,
+    /// Its samples.
+    pub table: ProbeTable,
+    /// The relative tolerance it ran at.
+    pub rtol: f64,
+    /// Its directory (`OUT/reference-METHOD-RTOL`).
+    pub dir: PathBuf,
+    /// Read from an earlier run of the same case rather than computed.
+    pub cached: bool,
+}
+
+/// The file in a reference's directory that holds the resolved case it was computed for:
+/// a later comparison reuses the reference only when its case is the same, key by key.
+pub const REFERENCE_CASE: &str = "reference_case.toml";
+
+/// The reference `method` at `rtol` for `case`, computed into `out/reference-METHOD-RTOL/`
+/// or, when that directory holds a completed run of the same resolved case, read from it.
+/// A reference that fails is an error (nothing is measured against half a solution).
+pub fn reference_run(
+    case: &Case,
+    method: Method,
+    rtol: f64,
+    out: &Path,
+    options: &RunOptions,
+) -> Result<Reference, RunError> {
+    let c = at_tolerance(case, method, rtol);
+    let dir = out.join(format!("reference-{}-{rtol:e}", method.name()));
+    let key = crate::case::resolved::to_toml(&c, Path::new("."));
+    if let Some(found) = cached_reference(&dir, &key) {
+        return Ok(Reference {
+            summary: found.0,
+            table: found.1,
+            rtol,
+            dir,
+            cached: true,
+        });
+    }
+    // A stale key must not survive a run that fails half-way.
+    let _ = std::fs::remove_file(dir.join(REFERENCE_CASE));
+    let (report, failure, table) = run_method(&c, method, &dir, options)?;
+    if let Some(reason) = failure {
+        return Err(RunError::Input(format!(
+            "the reference ({} at rtol {rtol:e}) failed: {reason}",
+            method.name()
+        )));
+    }
+    let key_path = dir.join(REFERENCE_CASE);
+    std::fs::write(&key_path, &key).map_err(|source| RunError::Io {
+        what: key_path.display().to_string(),
+        source,
+    })?;
+    Ok(Reference {
+        summary: report.summary,
+        table,
+        rtol,
+        dir,
+        cached: false,
+    })
+}
+
+/// A completed reference run in `dir` computed for the resolved case `key`.
+fn cached_reference(dir: &Path, key: &str) -> Option<(Summary, ProbeTable)> {
+    let stored = std::fs::read_to_string(dir.join(REFERENCE_CASE)).ok()?;
+    if stored != key {
+        return None;
+    }
+    let summary = Summary::read(&dir.join(crate::output::SUMMARY_JSON)).ok()?;
+    if summary.status != Status::Ok {
+        return None;
+    }
+    let table = ProbeTable::read(&dir.join(PROBES_CSV)).ok()?;
+    Some((summary, table))
+}
+
+/// The channels errors are measured on: `chosen` (each must be a column of the
+/// reference), or by default every displacement column that is not zero throughout the
+/// reference, and the drum tension `N@0`.
+pub fn error_channels(reference: &ProbeTable, chosen: &[String]) -> Result<Vec<String>, String> {
+    if !chosen.is_empty() {
+        for c in chosen {
+            if reference.column(c).is_none()
+                || matches!(Channel::parse(c), Channel::Time | Channel::Length)
+            {
+                return Err(format!(
+                    "`{c}` is not a channel of this case's probes.csv ({})",
+                    reference.names[2.min(reference.names.len())..].join(", ")
+                ));
+            }
+        }
+        return Ok(chosen.to_vec());
+    }
+    Ok(reference
+        .names
+        .iter()
+        .filter(|n| {
+            let ch = Channel::parse(n);
+            let moving = reference
+                .column(n)
+                .is_some_and(|c| c.iter().any(|&v| v != 0.0));
+            (ch.is_displacement() && moving) || *n == "N@0"
+        })
+        .cloned()
+        .collect())
+}
+
+/// One channel's error against the reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelError {
+    /// The column, e.g. `v@0.5`, `N@0`.
+    pub channel: String,
+    /// Its SI unit.
+    pub unit: String,
+    /// `max x - min x` of the reference over the compared samples.
+    pub range: f64,
+    /// `max |x - x_ref|` over the compared samples (NaN where the result is).
+    pub max_abs_error: f64,
+    /// `max_abs_error / range` (absent when the reference does not move).
+    pub relative: Option<f64>,
+}
+
+/// One method's errors against the reference.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MethodErrors {
+    /// The method.
+    pub method: String,
+    /// Samples compared (the leading samples whose times agree with the reference's).
+    pub samples: usize,
+    /// Per chosen channel.
+    pub channels: Vec<ChannelError>,
+}
+
+impl MethodErrors {
+    /// Errors of `table` against `reference` on `channels`, over the leading samples at
+    /// the same times (a failed run is measured up to where it stopped).
+    pub fn new(
+        method: &str,
+        reference: &ProbeTable,
+        table: &ProbeTable,
+        channels: &[String],
+    ) -> Self {
+        let (tr, tm) = (reference.time(), table.time());
+        let samples = tr
+            .iter()
+            .zip(tm)
+            .take_while(|(a, b)| (*a - *b).abs() <= 1e-9 * a.abs().max(1.0))
+            .count();
+        let channels = channels
+            .iter()
+            .filter_map(|name| {
+                let r = &reference.column(name)?[..samples];
+                let x = &table.column(name)?[..samples];
+                let (lo, hi) = r
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                        (lo.min(v), hi.max(v))
+                    });
+                let range = if samples > 0 { hi - lo } else { 0.0 };
+                let max_abs_error = if samples > 0 {
+                    max_abs_diff(x, r)
+                } else {
+                    f64::NAN
+                };
+                Some(ChannelError {
+                    channel: name.clone(),
+                    unit: Channel::parse(name).unit().to_string(),
+                    range,
+                    max_abs_error,
+                    relative: (range > 0.0).then(|| max_abs_error / range),
+                })
+            })
+            .collect();
+        Self {
+            method: method.to_string(),
+            samples,
+            channels,
+        }
+    }
+
+    /// The largest relative error over the channels, and its channel (NaN propagates: a
+    /// result that went NaN is not accurate).
+    pub fn worst(&self) -> Option<(&str, f64)> {
+        self.channels
+            .iter()
+            .filter_map(|c| c.relative.map(|r| (c.channel.as_str(), r)))
+            .fold(None, |w: Option<(&str, f64)>, (c, r)| match w {
+                Some((_, wr)) if wr.is_nan() || (!r.is_nan() && wr >= r) => w,
+                _ => Some((c, r)),
+            })
+    }
+}
+
+/// The reference part of a comparison.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceReport {
+    /// The reference's method.
+    pub method: String,
+    /// Its relative tolerance.
+    pub rtol: f64,
+    /// Its wall time [s] (of the run that computed it, when cached).
+    pub wall_seconds: f64,
+    /// Read from the output directory rather than computed.
+    pub cached: bool,
+    /// The channels measured.
+    pub channels: Vec<String>,
+    /// Per compared method.
+    pub errors: Vec<MethodErrors>,
+}
+
+impl ReferenceReport {
+    /// Each of `runs` measured against `reference` on `channels`.
+    pub fn new(reference: &Reference, channels: &[String], runs: &[(Summary, ProbeTable)]) -> Self {
+        Self {
+            method: reference.summary.method.clone(),
+            rtol: reference.rtol,
+            wall_seconds: reference.summary.wall_seconds,
+            cached: reference.cached,
+            channels: channels.to_vec(),
+            errors: runs
+                .iter()
+                .map(|(s, t)| MethodErrors::new(&s.method, &reference.table, t, channels))
+                .collect(),
+        }
+    }
+
+    /// The error table printed after the comparison's.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "\nerror against the reference ({} at rtol {:e}{}):",
+            self.method,
+            self.rtol,
+            if self.cached { ", cached" } else { "" }
+        );
+        let _ = writeln!(
+            s,
+            "{:<8} {:<14} {:>12} {:>12} {:>12} {:>8}",
+            "method", "channel", "range", "max |error|", "relative", "samples"
+        );
+        for m in &self.errors {
+            for (k, c) in m.channels.iter().enumerate() {
+                let rel = c
+                    .relative
+                    .map_or_else(|| "-".to_string(), |r| format!("{r:.3e}"));
+                let _ = writeln!(
+                    s,
+                    "{:<8} {:<14} {:>12.4e} {:>12.4e} {:>12} {:>8}",
+                    if k == 0 { m.method.as_str() } else { "" },
+                    format!("{} [{}]", c.channel, c.unit),
+                    c.range,
+                    c.max_abs_error,
+                    rel,
+                    m.samples
+                );
+            }
+        }
         s
     }
 }
@@ -323,5 +661,53 @@ mod tests {
             table.contains("v@m [m]") && table.contains("energy [J]"),
             "{table}"
         );
+    }
+
+    #[test]
+    fn errors_against_a_reference() {
+        // A reference v = sin(t), N = 100 + 10 sin(t) (range 20 N); a result off by a
+        // constant 1e-3 m in v and 0.5 N in N: the errors are exactly those, relative to
+        // ranges 2 m and 20 N (up to the sampled peaks, within 1 - cos(dt/2)).
+        let mk = |dv: f64, dn: f64, rows: usize| {
+            let mut text = String::from("t,l,u@1,v@1,N@0\n");
+            for k in 0..rows {
+                let t = k as f64 * 0.01;
+                let _ = writeln!(
+                    text,
+                    "{t},1,0,{},{}",
+                    t.sin() + dv,
+                    100.0 + 10.0 * t.sin() + dn
+                );
+            }
+            ProbeTable::parse(&text).unwrap()
+        };
+        let reference = mk(0.0, 0.0, 700);
+        let channels = error_channels(&reference, &[]).unwrap();
+        // u is zero throughout: left out.
+        assert_eq!(channels, ["v@1", "N@0"]);
+        let e = MethodErrors::new("x", &reference, &mk(1e-3, 0.5, 700), &channels);
+        assert_eq!(e.samples, 700);
+        let v = &e.channels[0];
+        assert!((v.max_abs_error - 1e-3).abs() < 1e-12);
+        assert!((v.range - 2.0).abs() < 1.0 - (0.005f64).cos() + 1e-12);
+        let n = &e.channels[1];
+        assert!((n.max_abs_error - 0.5).abs() < 1e-9 && n.unit == "N");
+        assert_eq!(e.worst().unwrap().0, "N@0");
+        // A shorter (failed) run is measured over what it computed.
+        assert_eq!(
+            MethodErrors::new("x", &reference, &mk(0.0, 0.0, 300), &channels).samples,
+            300
+        );
+        assert!(error_channels(&reference, &["w@1".to_string()]).is_err());
+    }
+
+    #[test]
+    fn reference_spec_parses_method_and_tolerance() {
+        let r = ReferenceSpec::parse("rk45:1e-11").unwrap();
+        assert_eq!((r.method, r.rtol), (Method::Rk45, Some(1e-11)));
+        assert_eq!(ReferenceSpec::parse("ida").unwrap().rtol, None);
+        assert!(ReferenceSpec::parse("rk45:x").is_err());
+        assert!(ReferenceSpec::parse("rk45:0").is_err());
+        assert!(ReferenceSpec::parse("foo:1e-9").is_err());
     }
 }

@@ -41,6 +41,7 @@ pub mod solver;
 pub mod stats;
 pub mod sundials;
 pub mod sweep;
+pub mod work_precision;
 
 #[cfg(test)]
 mod doc_references;

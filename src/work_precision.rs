@@ -1,0 +1,591 @@
+//! Work-precision diagrams: each method at each relative tolerance against one tight
+//! reference, error against cost (`drumline compare CASE --methods ... --rtols ...`).
+//!
+//! The error of a run is the largest over the chosen channels of its maximum absolute
+//! difference from the reference relative to the channel's range in the reference
+//! (`crate::compare::MethodErrors`); the cost is the median wall time of `reps` runs and
+//! the number of right-hand-side plus residual evaluations (the same in every repetition:
+//! the integration is deterministic). The reference is computed once and cached
+//! (`crate::compare::reference_run`); its own convergence is checked against a second
+//! reference [`CHECK_TIGHTENING`] times tighter, and reported, so that a reader knows
+//! down to which error the diagram means anything.
+
+use crate::compare::{
+    at_tolerance, error_channels, reference_run, MethodErrors, Reference, ReferenceSpec,
+    TIGHTEST_REFERENCE_RTOL,
+};
+use crate::config::{Case, Method};
+use crate::output::{ProbeTable, Status};
+use crate::plot::{Axes, Figure, Panel, Series};
+use crate::run::{run_in_memory, RunError, RunOptions};
+use crate::solver::integrator_for;
+use serde::Serialize;
+use std::fmt::Write;
+use std::path::Path;
+
+/// `work_precision.csv`: one row per method and tolerance.
+pub const WORK_PRECISION_CSV: &str = "work_precision.csv";
+/// `work_precision.svg`: error against cost, log-log.
+pub const WORK_PRECISION_SVG: &str = "work_precision.svg";
+/// `work_precision.png`: the same, rasterised.
+pub const WORK_PRECISION_PNG: &str = "work_precision.png";
+/// `work_precision_evaluations.svg`: error against the evaluations, log-log.
+pub const EVALUATIONS_SVG: &str = "work_precision_evaluations.svg";
+/// `work_precision_evaluations.png`: the same, rasterised.
+pub const EVALUATIONS_PNG: &str = "work_precision_evaluations.png";
+/// `work_precision.json`: everything the CSV holds, and the reference check.
+pub const WORK_PRECISION_JSON: &str = "work_precision.json";
+
+/// Width [px] of [`WORK_PRECISION_PNG`] (as the convergence study's).
+pub const PNG_WIDTH: u32 = 1000;
+
+/// The convergence check of the reference runs this much tighter than the reference.
+pub const CHECK_TIGHTENING: f64 = 0.1;
+
+/// Without `--reference`: RK45 (no linear algebra whose convergence could hide an error)
+/// this many times tighter than the tightest tolerance asked.
+pub const DEFAULT_REFERENCE_MARGIN: f64 = 1e-2;
+
+/// The check's tolerance for a reference at `rtol`, rounded to 12 digits (`1e-10 * 0.1`
+/// is `1.0000000000000001e-11` in binary; the directory and the report say `1e-11`).
+pub fn check_rtol(rtol: f64) -> f64 {
+    let r = rtol * CHECK_TIGHTENING;
+    format!("{r:.12e}").parse().unwrap_or(r)
+}
+
+/// What to measure.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// The methods compared (at least one).
+    pub methods: Vec<Method>,
+    /// The relative tolerances (at least one, each in (0, 1)).
+    pub rtols: Vec<f64>,
+    /// The reference; `None`: RK45 at [`DEFAULT_REFERENCE_MARGIN`] times the tightest rtol.
+    pub reference: Option<ReferenceSpec>,
+    /// Timed repetitions of each run (the median is reported).
+    pub reps: usize,
+    /// The channels measured (empty: the default of [`error_channels`]).
+    pub channels: Vec<String>,
+}
+
+impl Settings {
+    /// Refuse settings that cannot give a diagram, before any run; the message names the
+    /// option (`--rtols`, `--reference`, `--reps`).
+    pub fn check(&self) -> Result<(), String> {
+        if self.rtols.is_empty() {
+            return Err("--rtols: give at least one relative tolerance, e.g. 1e-4,1e-6".into());
+        }
+        for &r in &self.rtols {
+            if !(r > 0.0 && r < 1.0) {
+                return Err(format!(
+                    "--rtols: {r} is not a relative tolerance (each must be in (0, 1))"
+                ));
+            }
+            if r < f64::EPSILON {
+                return Err(format!(
+                    "--rtols: {r:e} is below the machine epsilon {:e}",
+                    f64::EPSILON
+                ));
+            }
+        }
+        for (i, r) in self.rtols.iter().enumerate() {
+            if self.rtols[..i].contains(r) {
+                return Err(format!("--rtols: {r:e} given twice"));
+            }
+        }
+        for (i, m) in self.methods.iter().enumerate() {
+            if self.methods[..i].contains(m) {
+                return Err(format!("--methods: `{}` given twice", m.name()));
+            }
+        }
+        if self.methods.is_empty() {
+            return Err("--methods: name at least one method".into());
+        }
+        if self.reps == 0 {
+            return Err("--reps: at least one repetition".into());
+        }
+        let tightest = self.tightest();
+        if let Some(ReferenceSpec { rtol: Some(r), .. }) = self.reference {
+            if r >= tightest {
+                return Err(format!(
+                    "--reference: rtol {r:e} is not tighter than the tightest of --rtols \
+                     ({tightest:e}); a reference must be more accurate than what it measures"
+                ));
+            }
+        }
+        let check = check_rtol(self.reference_rtol());
+        if check < TIGHTEST_REFERENCE_RTOL {
+            return Err(format!(
+                "--reference: its convergence check would run at rtol {check:e}, below \
+                 {TIGHTEST_REFERENCE_RTOL:e}; loosen the reference or --rtols"
+            ));
+        }
+        Ok(())
+    }
+
+    fn tightest(&self) -> f64 {
+        self.rtols.iter().copied().fold(f64::INFINITY, f64::min)
+    }
+
+    /// The reference's method.
+    pub fn reference_method(&self) -> Method {
+        self.reference.map_or(Method::Rk45, |r| r.method)
+    }
+
+    /// The reference's relative tolerance.
+    pub fn reference_rtol(&self) -> f64 {
+        self.reference
+            .and_then(|r| r.rtol)
+            .unwrap_or_else(|| self.tightest() * DEFAULT_REFERENCE_MARGIN)
+    }
+}
+
+/// One method at one tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Point {
+    /// The method.
+    pub method: String,
+    /// Its `solver.rtol`.
+    pub rtol: f64,
+    /// How the run ended (a failed run's error covers what it computed).
+    pub status: Status,
+    /// Median wall time [s] of the repetitions.
+    pub wall_seconds: f64,
+    /// Accepted steps.
+    pub steps: u64,
+    /// Right-hand-side evaluations (RK45, CVODE, ARKODE).
+    pub rhs_evals: u64,
+    /// Residual evaluations (IDA).
+    pub residual_evals: u64,
+    /// Jacobian evaluations.
+    pub jacobian_evals: u64,
+    /// The largest relative error over the channels (`max |x - x_ref| / range`).
+    pub error: f64,
+    /// The channel of that error.
+    pub worst_channel: String,
+    /// Per channel.
+    pub errors: MethodErrors,
+}
+
+impl Point {
+    /// Right-hand-side plus residual evaluations: the model work of the run.
+    pub fn evaluations(&self) -> u64 {
+        self.rhs_evals + self.residual_evals
+    }
+}
+
+/// The cost on a diagram's horizontal axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Cost {
+    /// Median wall time [s].
+    Wall,
+    /// Right-hand-side plus residual evaluations.
+    Evaluations,
+}
+
+impl Cost {
+    fn of(self, p: &Point) -> f64 {
+        match self {
+            Cost::Wall => p.wall_seconds,
+            Cost::Evaluations => p.evaluations() as f64,
+        }
+    }
+
+    fn axis(self) -> &'static str {
+        match self {
+            Cost::Wall => "log10 wall time [s], median",
+            Cost::Evaluations => "log10 RHS + residual evaluations",
+        }
+    }
+}
+
+/// The reference and its convergence check.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReferenceCheck {
+    /// The reference's method.
+    pub method: String,
+    /// Its relative tolerance.
+    pub rtol: f64,
+    /// The check's relative tolerance ([`CHECK_TIGHTENING`] times the reference's).
+    pub check_rtol: f64,
+    /// The reference's largest relative difference from the check: an estimate of the
+    /// reference's own error, the floor below which the diagram's errors mean nothing.
+    pub error: f64,
+    /// Its channel.
+    pub worst_channel: String,
+    /// Whether each was read from the output directory.
+    pub cached: [bool; 2],
+}
+
+/// A work-precision measurement.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WorkPrecision {
+    /// The case's title.
+    pub title: String,
+    /// The channels measured.
+    pub channels: Vec<String>,
+    /// The reference and its check.
+    pub reference: ReferenceCheck,
+    /// Method-major, tolerances in the order given.
+    pub points: Vec<Point>,
+}
+
+/// The median of `x` (not empty).
+fn median(mut x: Vec<f64>) -> f64 {
+    x.sort_by(f64::total_cmp);
+    let n = x.len();
+    if n % 2 == 1 {
+        x[n / 2]
+    } else {
+        0.5 * (x[n / 2 - 1] + x[n / 2])
+    }
+}
+
+/// Measure `case` as `settings` asks; references are cached under `out`. `options` are
+/// the run options of every run (progress, stop flag); the measured runs are kept in
+/// memory (no output files: disk writes are not the integrator's cost).
+pub fn measure(
+    case: &Case,
+    settings: &Settings,
+    out: &Path,
+    options: &RunOptions,
+) -> Result<WorkPrecision, RunError> {
+    settings.check().map_err(RunError::Input)?;
+    let method = settings.reference_method();
+    let rtol = settings.reference_rtol();
+    let reference = reference_run(case, method, rtol, out, options)?;
+    let check = reference_run(case, method, check_rtol(rtol), out, options)?;
+    let channels = error_channels(&reference.table, &settings.channels)
+        .map_err(|e| RunError::Input(format!("--channels: {e}")))?;
+    let reference_check = check_reference(&reference, &check, &channels);
+    let mut points = Vec::new();
+    for &m in &settings.methods {
+        for &r in &settings.rtols {
+            points.push(measure_point(
+                case,
+                m,
+                r,
+                settings.reps,
+                &reference.table,
+                &channels,
+                options,
+            )?);
+        }
+    }
+    Ok(WorkPrecision {
+        title: case.title.clone(),
+        channels,
+        reference: reference_check,
+        points,
+    })
+}
+
+fn check_reference(
+    reference: &Reference,
+    check: &Reference,
+    channels: &[String],
+) -> ReferenceCheck {
+    let e = MethodErrors::new(
+        &reference.summary.method,
+        &check.table,
+        &reference.table,
+        channels,
+    );
+    let (worst_channel, error) = e
+        .worst()
+        .map_or((String::new(), f64::NAN), |(c, r)| (c.to_string(), r));
+    ReferenceCheck {
+        method: reference.summary.method.clone(),
+        rtol: reference.rtol,
+        check_rtol: check.rtol,
+        error,
+        worst_channel,
+        cached: [reference.cached, check.cached],
+    }
+}
+
+fn measure_point(
+    case: &Case,
+    method: Method,
+    rtol: f64,
+    reps: usize,
+    reference: &ProbeTable,
+    channels: &[String],
+    options: &RunOptions,
+) -> Result<Point, RunError> {
+    let c = at_tolerance(case, method, rtol);
+    let mut walls = Vec::with_capacity(reps);
+    let mut last = None;
+    for _ in 0..reps {
+        let mut integrator = integrator_for(c.solver.method);
+        let report = match run_in_memory(&c, integrator.as_mut(), options) {
+            Ok(r) => r,
+            Err(RunError::Failed { report, .. }) => *report,
+            Err(e) => return Err(e),
+        };
+        walls.push(report.summary.wall_seconds);
+        last = Some(report);
+    }
+    let report = last.expect("reps >= 1 (Settings::check)");
+    let table = report.probes.clone().unwrap_or_else(|| ProbeTable {
+        names: Vec::new(),
+        columns: Vec::new(),
+    });
+    let errors = MethodErrors::new(method.name(), reference, &table, channels);
+    let (worst_channel, error) = errors
+        .worst()
+        .map_or((String::new(), f64::NAN), |(c, r)| (c.to_string(), r));
+    let s = &report.summary;
+    Ok(Point {
+        method: method.name().to_string(),
+        rtol,
+        status: s.status,
+        wall_seconds: median(walls),
+        steps: s.stats.steps,
+        rhs_evals: s.stats.rhs_evals,
+        residual_evals: s.stats.residual_evals,
+        jacobian_evals: s.stats.jacobian_evals,
+        error,
+        worst_channel,
+        errors,
+    })
+}
+
+impl WorkPrecision {
+    /// `work_precision.csv`: `method, rtol, status, wall_s, steps, rhs_evals,
+    /// residual_evals, jacobian_evals, evaluations, error, worst_channel`, then per channel
+    /// its maximum absolute error in its unit (`err_v@0.5 [m]`).
+    pub fn csv(&self) -> String {
+        let mut s = String::from(
+            "method,rtol,status,wall_s,steps,rhs_evals,residual_evals,jacobian_evals,\
+             evaluations,error,worst_channel",
+        );
+        for c in &self.channels {
+            let unit = crate::output::Channel::parse(c).unit();
+            let _ = write!(s, ",err_{c} [{unit}]");
+        }
+        s.push('\n');
+        for p in &self.points {
+            let _ = write!(
+                s,
+                "{},{:e},{},{:.6},{},{},{},{},{},{:e},{}",
+                p.method,
+                p.rtol,
+                status_name(p.status),
+                p.wall_seconds,
+                p.steps,
+                p.rhs_evals,
+                p.residual_evals,
+                p.jacobian_evals,
+                p.evaluations(),
+                p.error,
+                p.worst_channel
+            );
+            for c in &self.channels {
+                let e = p
+                    .errors
+                    .channels
+                    .iter()
+                    .find(|e| &e.channel == c)
+                    .map_or(f64::NAN, |e| e.max_abs_error);
+                let _ = write!(s, ",{e:e}");
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The table `drumline compare --rtols` prints.
+    pub fn table(&self) -> String {
+        let mut s = String::new();
+        let r = &self.reference;
+        let _ = writeln!(
+            s,
+            "{}: error = max over {} of max|x - x_ref| / range(x_ref)",
+            self.title,
+            self.channels.join(", ")
+        );
+        let _ = writeln!(
+            s,
+            "reference {} at rtol {:e}: differs from rtol {:e} by {:.3e} ({}){}",
+            r.method,
+            r.rtol,
+            r.check_rtol,
+            r.error,
+            r.worst_channel,
+            if r.cached[0] { " [cached]" } else { "" }
+        );
+        let _ = writeln!(
+            s,
+            "\n{:<8} {:>8} {:>8} {:>10} {:>10} {:>12} {:>11} {:<10}",
+            "method", "rtol", "status", "wall [s]", "steps", "evaluations", "error", "channel"
+        );
+        for p in &self.points {
+            let _ = writeln!(
+                s,
+                "{:<8} {:>8.0e} {:>8} {:>10.4} {:>10} {:>12} {:>11.3e} {:<10}",
+                p.method,
+                p.rtol,
+                status_name(p.status),
+                p.wall_seconds,
+                p.steps,
+                p.evaluations(),
+                p.error,
+                p.worst_channel
+            );
+        }
+        s
+    }
+
+    /// The diagram: log10 error against log10 `cost`, one line per method through its
+    /// tolerances (loosest first, at the left).
+    pub fn svg(&self, cost: Cost) -> String {
+        let methods = self.methods();
+        let xs: Vec<Vec<f64>> = methods
+            .iter()
+            .map(|m| self.line(m).map(|p| cost.of(p).log10()).collect())
+            .collect();
+        let series = methods
+            .iter()
+            .enumerate()
+            .map(|(k, m)| Series {
+                label: m.clone(),
+                t: &xs[k],
+                y: self.line(m).map(|p| p.error.log10()).collect(),
+                color: k,
+            })
+            .collect();
+        let rtols = self.rtols();
+        let note = match (rtols.first(), rtols.last()) {
+            (Some(a), Some(b)) => Some(format!("rtol {a:.0e} .. {b:.0e}")),
+            _ => None,
+        };
+        let figure = Figure {
+            title: format!("{}: work-precision", self.title),
+            subtitle: format!(
+                "error = max|x - x_ref| / range(x_ref) over {}; reference {} at rtol {:e} \
+                 (own error {:.1e})",
+                self.channels.join(", "),
+                self.reference.method,
+                self.reference.rtol,
+                self.reference.error
+            ),
+            panels: vec![Panel {
+                quantity: "log10 error".into(),
+                unit: "1",
+                series,
+                note,
+            }],
+        };
+        let axes = Axes {
+            x_quantity: cost.axis(),
+            x_unit: "1",
+            y_down: false,
+            time_series: false,
+        };
+        crate::plot::render_on(&figure, &axes)
+    }
+
+    /// Write [`WORK_PRECISION_CSV`], [`WORK_PRECISION_JSON`], and the diagrams against
+    /// wall time ([`WORK_PRECISION_SVG`], [`WORK_PRECISION_PNG`]) and against evaluations
+    /// ([`EVALUATIONS_SVG`], [`EVALUATIONS_PNG`]) into `out`.
+    pub fn write(&self, out: &Path) -> Result<(), RunError> {
+        let io = |path: &Path| {
+            let what = path.display().to_string();
+            move |source| RunError::Io { what, source }
+        };
+        let csv = out.join(WORK_PRECISION_CSV);
+        std::fs::write(&csv, self.csv()).map_err(io(&csv))?;
+        let json = out.join(WORK_PRECISION_JSON);
+        crate::output::write_json(self, &json, true).map_err(io(&json))?;
+        let raster = crate::figures::raster::Rasteriser::new();
+        for (cost, svg, png) in [
+            (Cost::Wall, WORK_PRECISION_SVG, WORK_PRECISION_PNG),
+            (Cost::Evaluations, EVALUATIONS_SVG, EVALUATIONS_PNG),
+        ] {
+            let svg_text = self.svg(cost);
+            let svg = out.join(svg);
+            std::fs::write(&svg, &svg_text).map_err(io(&svg))?;
+            let png = out.join(png);
+            let bytes = raster
+                .png(&svg_text, PNG_WIDTH)
+                .map_err(|e| io(&png)(std::io::Error::other(e)))?;
+            std::fs::write(&png, bytes).map_err(io(&png))?;
+        }
+        Ok(())
+    }
+
+    fn methods(&self) -> Vec<String> {
+        let mut m: Vec<String> = Vec::new();
+        for p in &self.points {
+            if !m.contains(&p.method) {
+                m.push(p.method.clone());
+            }
+        }
+        m
+    }
+
+    fn rtols(&self) -> Vec<f64> {
+        let mut r: Vec<f64> = Vec::new();
+        for p in &self.points {
+            if !r.contains(&p.rtol) {
+                r.push(p.rtol);
+            }
+        }
+        r.sort_by(|a, b| b.total_cmp(a));
+        r
+    }
+
+    /// The points of `method`, loosest tolerance first.
+    fn line<'s>(&'s self, method: &'s str) -> impl Iterator<Item = &'s Point> + 's {
+        let mut v: Vec<&Point> = self.points.iter().filter(|p| p.method == method).collect();
+        v.sort_by(|a, b| b.rtol.total_cmp(&a.rtol));
+        v.into_iter()
+    }
+}
+
+fn status_name(s: Status) -> &'static str {
+    match s {
+        Status::Ok => "ok",
+        Status::Failed => "failed",
+        Status::Interrupted => "stopped",
+        Status::Running => "running",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings(rtols: &[f64], reference: Option<&str>) -> Settings {
+        Settings {
+            methods: vec![Method::Rk45],
+            rtols: rtols.to_vec(),
+            reference: reference.map(|r| ReferenceSpec::parse(r).unwrap()),
+            reps: 1,
+            channels: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn settings_are_checked_naming_the_option() {
+        assert!(settings(&[1e-4, 1e-6], None).check().is_ok());
+        assert_eq!(settings(&[1e-4, 1e-6], None).reference_rtol(), 1e-6 * 1e-2);
+        let e = settings(&[], None).check().unwrap_err();
+        assert!(e.starts_with("--rtols"), "{e}");
+        let e = settings(&[1e-4, -1e-6], None).check().unwrap_err();
+        assert!(e.starts_with("--rtols"), "{e}");
+        let e = settings(&[1e-4, 1e-8], Some("rk45:1e-7"))
+            .check()
+            .unwrap_err();
+        assert!(e.starts_with("--reference"), "{e}");
+        let e = settings(&[1e-4], Some("rk45:1e-13")).check().unwrap_err();
+        assert!(e.starts_with("--reference"), "{e}");
+    }
+
+    #[test]
+    fn median_of_odd_and_even() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 2.0, 3.0]), 2.5);
+    }
+}

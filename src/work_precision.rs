@@ -163,6 +163,12 @@ pub struct Point {
     pub error: f64,
     /// The channel of that error.
     pub worst_channel: String,
+    /// The range `max - min` of the drum tension over the run [N] (from every step:
+    /// `tension_statistics` of `summary.json`), where the run records it.
+    pub drum_range_newtons: Option<f64>,
+    /// `|range - range_ref| / range_ref`: the error of the answer of a long oscillatory run
+    /// whose result is the tension's range rather than its history.
+    pub drum_range_error: Option<f64>,
     /// Per channel.
     pub errors: MethodErrors,
 }
@@ -215,6 +221,22 @@ pub struct ReferenceCheck {
     pub worst_channel: String,
     /// Whether each was read from the output directory.
     pub cached: [bool; 2],
+    /// The reference's drum tension range [N].
+    pub drum_range_newtons: Option<f64>,
+    /// Its relative difference from the check's.
+    pub drum_range_error: Option<f64>,
+}
+
+/// `max - min` of the drum tension over a run, from its summary.
+fn drum_range(s: &crate::output::Summary) -> Option<f64> {
+    let t = s.tension_statistics.as_ref()?;
+    Some(t.drum_max_N? - t.drum_min_N?)
+}
+
+/// `|x - reference| / reference` of two ranges.
+fn range_error(x: Option<f64>, reference: Option<f64>) -> Option<f64> {
+    let (x, r) = (x?, reference?);
+    (r > 0.0).then(|| (x - r).abs() / r)
 }
 
 /// A work-precision measurement.
@@ -266,7 +288,7 @@ pub fn measure(
                 m,
                 r,
                 settings.reps,
-                &reference.table,
+                &reference,
                 &channels,
                 options,
             )?);
@@ -301,6 +323,8 @@ fn check_reference(
         error,
         worst_channel,
         cached: [reference.cached, check.cached],
+        drum_range_newtons: drum_range(&reference.summary),
+        drum_range_error: range_error(drum_range(&reference.summary), drum_range(&check.summary)),
     }
 }
 
@@ -309,7 +333,7 @@ fn measure_point(
     method: Method,
     rtol: f64,
     reps: usize,
-    reference: &ProbeTable,
+    reference: &Reference,
     channels: &[String],
     options: &RunOptions,
 ) -> Result<Point, RunError> {
@@ -331,7 +355,7 @@ fn measure_point(
         names: Vec::new(),
         columns: Vec::new(),
     });
-    let errors = MethodErrors::new(method.name(), reference, &table, channels);
+    let errors = MethodErrors::new(method.name(), &reference.table, &table, channels);
     let (worst_channel, error) = errors
         .worst()
         .map_or((String::new(), f64::NAN), |(c, r)| (c.to_string(), r));
@@ -347,6 +371,8 @@ fn measure_point(
         jacobian_evals: s.stats.jacobian_evals,
         error,
         worst_channel,
+        drum_range_newtons: drum_range(s),
+        drum_range_error: range_error(drum_range(s), drum_range(&reference.summary)),
         errors,
     })
 }
@@ -358,7 +384,7 @@ impl WorkPrecision {
     pub fn csv(&self) -> String {
         let mut s = String::from(
             "method,rtol,status,wall_s,steps,rhs_evals,residual_evals,jacobian_evals,\
-             evaluations,error,worst_channel",
+             evaluations,error,worst_channel,drum_range_N,drum_range_error",
         );
         for c in &self.channels {
             let unit = crate::output::Channel::parse(c).unit();
@@ -381,6 +407,9 @@ impl WorkPrecision {
                 p.error,
                 p.worst_channel
             );
+            for v in [p.drum_range_newtons, p.drum_range_error] {
+                let _ = write!(s, ",{}", v.map_or_else(String::new, |v| format!("{v:e}")));
+            }
             for c in &self.channels {
                 let e = p
                     .errors
@@ -407,23 +436,36 @@ impl WorkPrecision {
         );
         let _ = writeln!(
             s,
-            "reference {} at rtol {:e}: differs from rtol {:e} by {:.3e} ({}){}",
+            "reference {} at rtol {:e}: differs from rtol {:e} by {:.3e} ({}); drum tension \
+             range {} N, differs by {}{}",
             r.method,
             r.rtol,
             r.check_rtol,
             r.error,
             r.worst_channel,
+            r.drum_range_newtons
+                .map_or_else(|| "-".to_string(), |v| format!("{v:.6e}")),
+            r.drum_range_error
+                .map_or_else(|| "-".to_string(), |v| format!("{v:.2e}")),
             if r.cached[0] { " [cached]" } else { "" }
         );
         let _ = writeln!(
             s,
-            "\n{:<8} {:>8} {:>8} {:>10} {:>10} {:>12} {:>11} {:<10}",
-            "method", "rtol", "status", "wall [s]", "steps", "evaluations", "error", "channel"
+            "\n{:<8} {:>8} {:>8} {:>10} {:>10} {:>12} {:>11} {:<10} {:>12}",
+            "method",
+            "rtol",
+            "status",
+            "wall [s]",
+            "steps",
+            "evaluations",
+            "error",
+            "channel",
+            "drum range"
         );
         for p in &self.points {
             let _ = writeln!(
                 s,
-                "{:<8} {:>8.0e} {:>8} {:>10.4} {:>10} {:>12} {:>11.3e} {:<10}",
+                "{:<8} {:>8.0e} {:>8} {:>10.4} {:>10} {:>12} {:>11.3e} {:<10} {:>12}",
                 p.method,
                 p.rtol,
                 status_name(p.status),
@@ -431,7 +473,9 @@ impl WorkPrecision {
                 p.steps,
                 p.evaluations(),
                 p.error,
-                p.worst_channel
+                p.worst_channel,
+                p.drum_range_error
+                    .map_or_else(|| "-".to_string(), |e| format!("{e:.2e}"))
             );
         }
         s

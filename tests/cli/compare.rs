@@ -102,3 +102,76 @@ fn plot_redraws_a_run_directory() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(std::fs::read(&svg).unwrap(), before);
 }
+
+#[test]
+fn compare_reports_each_method_against_a_cached_reference() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = write_case(dir.path(), "tiny.toml", TINY);
+    let args = |reference: &str| {
+        vec![
+            "compare".to_string(),
+            case.to_str().unwrap().to_string(),
+            "--methods".into(),
+            "rk45,cvode".into(),
+            "--reference".into(),
+            reference.into(),
+            "--out".into(),
+            "cmp".into(),
+        ]
+    };
+    let run = |a: Vec<String>| {
+        let a: Vec<&str> = a.iter().map(String::as_str).collect();
+        drumline(&a, dir.path())
+    };
+    // Refused before any run: an unknown method, a tolerance that is not one.
+    for bad in ["foo:1e-9", "rk45:2", "rk45:x"] {
+        let o = run(args(bad));
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--reference"), "{}", stderr(&o));
+        assert!(!dir.path().join("cmp").exists());
+    }
+    let o = run(args("rk45:1e-11"));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = dir.path().join("cmp");
+    assert!(out.join("reference-rk45-1e-11/probes.csv").exists());
+    let c = json(&out.join("comparison.json"));
+    let r = &c["reference"];
+    assert_eq!(r["method"], "rk45");
+    assert_eq!(r["cached"], false);
+    // The default channels: the displacements that move (v only, 1-D) and N@0.
+    let channels: Vec<&str> = r["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    assert_eq!(channels, ["v@0.25", "v@0.5", "N@0"]);
+    // Both at rtol 1e-8 against rtol 1e-11: a global error of a modest multiple of rtol
+    // relative to the range; 1e-5 leaves a factor 1000 for error growth (as above) and
+    // still fails on any real disagreement. The linear string's tension is constant:
+    // no range, no relative error.
+    for e in r["errors"].as_array().unwrap() {
+        for ch in e["channels"].as_array().unwrap() {
+            match ch["relative"].as_f64() {
+                Some(rel) => assert!(rel < 1e-5, "{ch}"),
+                None => assert!(ch["channel"] == "N@0" && ch["range"] == 0.0, "{ch}"),
+            }
+        }
+    }
+    assert!(stdout(&o).contains("error against the reference (rk45 at rtol 1e-11)"));
+    // The same reference again: read from the output directory, the same numbers.
+    let o = run(args("rk45:1e-11"));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let again = json(&out.join("comparison.json"));
+    assert_eq!(again["reference"]["cached"], true);
+    assert_eq!(again["reference"]["errors"], r["errors"]);
+    // A changed case is not the cached reference's.
+    let mut a = args("rk45:1e-11");
+    a.extend(["--set".into(), "initial.v.amplitude=0.004".into()]);
+    let o = run(a);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        json(&out.join("comparison.json"))["reference"]["cached"],
+        false
+    );
+}

@@ -11,3 +11,4 @@ mod ocean_cases;
 mod ocean_outputs;
 mod run;
 mod sweep;
+mod work_precision;

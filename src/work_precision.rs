@@ -505,7 +505,7 @@ impl WorkPrecision {
             _ => None,
         };
         let figure = Figure {
-            title: format!("{}: work-precision", self.title),
+            title: format!("work-precision: {}", short_title(&self.title)),
             subtitle: format!(
                 "error = max|x - x_ref| / range(x_ref) over {}; reference {} at rtol {:e} \
                  (own error {:.1e})",
@@ -586,6 +586,17 @@ impl WorkPrecision {
         v.sort_by(|a, b| b.rtol.total_cmp(&a.rtol));
         v.into_iter()
     }
+}
+
+/// A case title cut to fit the diagram's title line (at a word, with an ellipsis).
+fn short_title(title: &str) -> String {
+    const MAX: usize = 70;
+    if title.chars().count() <= MAX {
+        return title.to_string();
+    }
+    let cut: String = title.chars().take(MAX).collect();
+    let cut = cut.rsplit_once(' ').map_or(cut.as_str(), |(a, _)| a);
+    format!("{}...", cut.trim_end_matches([',', ':', ';']))
 }
 
 fn status_name(s: Status) -> &'static str {

@@ -181,8 +181,12 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
     Ok(case)
 }
 
-/// Replace the absolute tolerances the case did not set by the case's scales.
+/// Replace the tolerances the case did not set: `rtol` by the case's default, the absolute
+/// ones by the case's scales.
 fn resolve_tolerances(case: &mut Case) {
+    if case.solver.rtol.is_nan() {
+        case.solver.rtol = tolerance::default_rtol(case);
+    }
     let scales = tolerance::derive(case);
     let solver = &mut case.solver;
     if let AbsTolerance::Scaled(_) = solver.atol_q {
@@ -836,7 +840,8 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
         MethodSetting::Named(m) => (m, MethodOrigin::Given),
         MethodSetting::Auto => (d.method, MethodOrigin::Auto),
     };
-    let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(d.rtol);
+    // NaN: derived from the case once it is known (`tolerance::default_rtol`).
+    let rtol = number(s, "rtol", TOLERANCE)?.unwrap_or(f64::NAN);
     // Explicit absolute tolerances; the others are derived from the case's scales once
     // the whole case is known (`resolve_tolerances`), NaN scales until then.
     let atol = number(s, "atol", TOLERANCE)?;

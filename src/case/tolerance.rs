@@ -32,6 +32,15 @@
 //!   free end; `|l'|max / l_min` is the transport rate of the variable domain.
 //!
 //! `L` is the longest length over the run and `Hbar` the mean static tension there.
+//!
+//! The relative tolerance itself, where the case gives none ([`default_rtol`]):
+//! [`DEFAULT_RTOL`], except on a long heave run ([`long_heave_run`]: the winch holds the
+//! length, the sheave heaves, and the run lasts at least [`LONG_RUN_CYCLES`] periods of
+//! the heave), whose answer is a statistic of many oscillations (the drum tension's range,
+//! its extremes), not one trajectory: there [`LONG_HEAVE_RTOL`]. Measured on
+//! `heave-600s` and `heave-record` against ARKODE at rtol 1e-9 (BENCHMARKS.md, "The heave
+//! target"): the drum tension's range within 0.18 % and 0.65 % at 0.22x and 0.13x of the
+//! CPU time of rtol 1e-6; the trajectory itself drifts in phase (1.7e-3 of the range).
 
 use super::ranges::short;
 use crate::config::{
@@ -48,6 +57,70 @@ const SCALE_FLOOR_RATIO: f64 = 1e-3;
 const STILL_SCALE_RATIO: f64 = 1e-9;
 /// Samples of the length history when it is not monotone.
 const LENGTH_SAMPLES: usize = 4096;
+
+/// `solver.rtol` where the case gives none and the run is not a long heave run.
+pub const DEFAULT_RTOL: f64 = 1e-6;
+/// `solver.rtol` of a long heave run: the drum tension's range to better than 1 %
+/// (measured, see the module head).
+pub const LONG_HEAVE_RTOL: f64 = 1e-4;
+/// A heave run is long from this many periods of its longest heave component on: the
+/// range of the drum tension is then a statistic over many cycles (`snap-heave`, 45 s of
+/// a 5.5 s heave, 8 cycles of slack and snap, is not).
+pub const LONG_RUN_CYCLES: f64 = 10.0;
+
+/// The relative tolerance of a case that names none: [`LONG_HEAVE_RTOL`] on a long
+/// heave run ([`long_heave_run`]), [`DEFAULT_RTOL`] otherwise.
+pub fn default_rtol(case: &Case) -> f64 {
+    if long_heave_run(case).is_some() {
+        LONG_HEAVE_RTOL
+    } else {
+        DEFAULT_RTOL
+    }
+}
+
+/// The longest heave period [s] of a run whose length the winch holds (`motion.law =
+/// "fixed"`, no compensation) while the sheave heaves, if the run lasts at least
+/// [`LONG_RUN_CYCLES`] of them. The heave's period: the longest of the vessel's `x`
+/// sinusoids, or a record's mean zero up-crossing period of `x` (its duration over the
+/// number of up-crossings of its mean), whichever is longer. Waves through an RAO
+/// (`[sea]`) do not count: their spectrum's longest period is not bounded here.
+pub fn long_heave_run(case: &Case) -> Option<f64> {
+    if !matches!(case.motion, Motion::Fixed) || case.compensation.is_some() {
+        return None;
+    }
+    let v = &case.vessel;
+    if v.waves.is_some() {
+        return None;
+    }
+    let sinusoids =
+        v.x.iter()
+            .filter(|s| s.amplitude != 0.0)
+            .map(|s| s.period)
+            .fold(None, |m: Option<f64>, p| Some(m.map_or(p, |m| m.max(p))));
+    let recorded = v
+        .record
+        .as_ref()
+        .and_then(|r| upcrossing_period(&r.t, &r.d[0]));
+    let period = match (sinusoids, recorded) {
+        (Some(a), Some(b)) => a.max(b),
+        (a, b) => a.or(b)?,
+    };
+    (period > 0.0 && case.solver.t_end >= LONG_RUN_CYCLES * period).then_some(period)
+}
+
+/// The mean zero up-crossing period of `x(t)` about its mean: the duration over the
+/// number of up-crossings (`None` with fewer than two).
+fn upcrossing_period(t: &[f64], x: &[f64]) -> Option<f64> {
+    if x.len() < 3 || t.len() != x.len() {
+        return None;
+    }
+    let mean = x.iter().sum::<f64>() / x.len() as f64;
+    let crossings = x
+        .windows(2)
+        .filter(|w| w[0] - mean < 0.0 && w[1] - mean >= 0.0)
+        .count();
+    (crossings >= 2).then(|| (t[t.len() - 1] - t[0]) / crossings as f64)
+}
 
 /// The scales of one case (the tolerances are `rtol` times these).
 #[derive(Debug, Clone, PartialEq)]
@@ -288,6 +361,16 @@ pub fn describe(case: &Case) -> String {
     let opts = &case.solver;
     let d = derive(case);
     let mut out = format!("tolerances: solver.rtol = {}\n", short(opts.rtol));
+    if let Some(period) = long_heave_run(case) {
+        if opts.rtol == LONG_HEAVE_RTOL {
+            out.push_str(&format!(
+                "  (the default of a long heave run: {} s >= {LONG_RUN_CYCLES} heave periods \
+                 of {} s at a held length; the answer is the tension's range)\n",
+                short(case.solver.t_end),
+                short(period)
+            ));
+        }
+    }
     for (name, unit, atol) in [("atol_q", "m", opts.atol_q), ("atol_p", "m/s", opts.atol_p)] {
         let line = match atol {
             AbsTolerance::Value(v) => format!("  solver.{name} = {} {unit} (set by the case)\n", short(v)),
@@ -338,5 +421,48 @@ mod tests {
             })
             .sum();
         assert!((free_end_offset(f, len, h, w) - q).abs() < 1e-8 * q);
+    }
+
+    #[test]
+    fn long_heave_runs_get_the_looser_default() {
+        let case = |name: &str, overrides: &[&str]| {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("cases/ocean")
+                .join(name);
+            let o: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+            crate::case::load(&path, &o).unwrap()
+        };
+        // 600 s of heave at 8 s and 11 s: 54 cycles of the longest.
+        let heave = case("heave-600s.toml", &[]);
+        assert_eq!(long_heave_run(&heave), Some(11.0));
+        assert_eq!(heave.solver.rtol, LONG_HEAVE_RTOL);
+        // Nine cycles are not long; a stated rtol is kept.
+        assert_eq!(
+            case("heave-600s.toml", &["solver.t_end=99"]).solver.rtol,
+            DEFAULT_RTOL
+        );
+        let given = case("heave-600s.toml", &["solver.rtol=1e-7"]);
+        assert_eq!(given.solver.rtol, 1e-7);
+        // The record's mean up-crossing period: 300 s of it, at least 10 cycles.
+        let record = case("heave-record.toml", &[]);
+        let period = long_heave_run(&record).unwrap();
+        assert!((2.0..=30.0).contains(&period), "{period}");
+        // 8 cycles of slack and snap; a pay-out; a deployment without heave.
+        for name in ["snap-heave.toml", "lift-jonswap.toml", "deploy-1000m.toml"] {
+            assert_eq!(case(name, &[]).solver.rtol, DEFAULT_RTOL, "{name}");
+        }
+    }
+
+    #[test]
+    fn upcrossing_period_of_a_sampled_sine() {
+        // sin(2 pi t / 8) over 80 s sampled at 0.1 s: 10 up-crossings of the mean (the
+        // one at t = 0 is not crossed from below), period 80 / 10 = 8 s up to one cycle.
+        let t: Vec<f64> = (0..=800).map(|k| k as f64 * 0.1).collect();
+        let x: Vec<f64> = t
+            .iter()
+            .map(|t| (2.0 * std::f64::consts::PI * t / 8.0 + 0.1).sin())
+            .collect();
+        let p = upcrossing_period(&t, &x).unwrap();
+        assert!((p - 8.0).abs() <= 8.0 / 10.0 + 1e-9, "{p}");
     }
 }

@@ -68,7 +68,8 @@ fn auto_is_the_default_and_says_why() {
         "axial waves",
         "the first axial mode",
         "rk45",
-        "rtol 1e-6",
+        // The long heave run's default tolerance (`case::tolerance::default_rtol`).
+        "rtol 0.0001",
     ] {
         assert!(reason.contains(part), "{part}: {reason}");
     }

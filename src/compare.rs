@@ -44,45 +44,66 @@ pub fn run_method(
 /// One method's result and cost.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MethodResult {
+    /// The method's name (`rk45`, `cvode`, `ida`, `arkode`).
     pub method: String,
+    /// How its run ended.
     pub status: Status,
+    /// Why it did not finish, if it did not.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
+    /// The last sample's time [s].
     pub t_reached: f64,
+    /// Wall time of the run [s].
     pub wall_seconds: f64,
+    /// Accepted steps.
     pub steps: u64,
+    /// Right-hand-side evaluations (explicit and ODE methods).
     pub rhs_evals: u64,
+    /// Residual evaluations (IDA).
     pub residual_evals: u64,
+    /// Jacobian evaluations (implicit methods).
     pub jacobian_evals: u64,
 }
 
+/// How far two methods' results of one channel are apart.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PairDiff {
+    /// The first method.
     pub a: String,
+    /// The second method.
     pub b: String,
+    /// `max |x_a - x_b|` over the compared samples, in the channel's unit.
     pub max_abs_diff: f64,
     /// `max_abs_diff / amplitude` (absent when the amplitude is zero).
     pub relative: Option<f64>,
 }
 
+/// One channel of `probes.csv` compared across the methods.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChannelComparison {
+    /// The column's name (`v@0.5`, `N@0`, ...).
     pub channel: String,
     /// `max |x|` of the first method's result.
     pub amplitude: f64,
+    /// Every pair of methods, in method order.
     pub pairs: Vec<PairDiff>,
     /// Dominant frequency [Hz] per method, in method order (`None`: a signal that does not
     /// oscillate about its trend, [`oscillates`]).
     pub frequency_hz: Vec<Option<f64>>,
 }
 
+/// `comparison.json`: one case computed by several methods and how the results differ.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
+    /// The case's title.
     pub title: String,
+    /// Each method's result and cost, in the order given.
     pub methods: Vec<MethodResult>,
     /// Samples compared (the common leading part of all results).
     pub samples: usize,
+    /// The time of the last sample compared [s].
     pub t_compared: f64,
+    /// Every channel compared.
     pub channels: Vec<ChannelComparison>,
     /// Each method's error against a reference solution (`compare --reference`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

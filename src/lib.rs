@@ -36,6 +36,7 @@
 
 // Every `unsafe` block states why it is sound (the FFI layer in `sundials` has most of them).
 #![deny(clippy::undocumented_unsafe_blocks)]
+#![deny(missing_docs)]
 
 pub mod api;
 pub mod banded;

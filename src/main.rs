@@ -8,6 +8,7 @@ mod cli;
 
 use drumline::{
     api, case, compare, config, converge, exit, figures, modes, output, plot, run, sweep,
+    work_precision,
 };
 
 fn main() {

@@ -10,7 +10,9 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::Write;
 use std::time::{Duration, Instant};
 
+/// How often the progress bar is redrawn on a terminal.
 pub const REDRAW_EVERY: Duration = Duration::from_millis(200);
+/// How often a progress line is printed where stderr is not a terminal.
 pub const LINE_EVERY: Duration = Duration::from_secs(1);
 /// Bar positions: the fraction of simulated time done, in these units.
 const TICKS: u64 = 10_000;
@@ -18,6 +20,7 @@ const TICKS: u64 = 10_000;
 /// What the progress line shows of the run's current state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Snapshot {
+    /// Simulated time [s].
     pub t: f64,
     /// Cable length [m].
     pub length: f64,
@@ -25,6 +28,7 @@ pub struct Snapshot {
     pub drum_tension: f64,
 }
 
+/// The progress line of one run: a bar on a terminal, periodic lines otherwise.
 pub struct Progress {
     label: String,
     t0: f64,

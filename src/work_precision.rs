@@ -492,11 +492,9 @@ impl WorkPrecision {
         let series = methods
             .iter()
             .enumerate()
-            .map(|(k, m)| Series {
-                label: m.clone(),
-                t: &xs[k],
-                y: self.line(m).map(|p| p.error.log10()).collect(),
-                color: k,
+            .map(|(k, m)| {
+                let y = self.line(m).map(|p| p.error.log10()).collect();
+                Series::new(m.clone(), xs[k].as_slice(), y, k)
             })
             .collect();
         let rtols = self.rtols();
@@ -515,10 +513,8 @@ impl WorkPrecision {
                 self.reference.error
             ),
             panels: vec![Panel {
-                quantity: "log10 error".into(),
-                unit: "1",
-                series,
                 note,
+                ..Panel::new("log10 error", "1", series)
             }],
         };
         let axes = Axes {
@@ -526,6 +522,7 @@ impl WorkPrecision {
             x_unit: "1",
             y_down: false,
             time_series: false,
+            ..crate::plot::TIME_AXES
         };
         crate::plot::render_on(&figure, &axes)
     }
@@ -542,7 +539,7 @@ impl WorkPrecision {
         std::fs::write(&csv, self.csv()).map_err(io(&csv))?;
         let json = out.join(WORK_PRECISION_JSON);
         crate::output::write_json(self, &json, true).map_err(io(&json))?;
-        let raster = crate::figures::raster::Rasteriser::new();
+        let raster = crate::plot::raster::Rasteriser::shared();
         for (cost, svg, png) in [
             (Cost::Wall, WORK_PRECISION_SVG, WORK_PRECISION_PNG),
             (Cost::Evaluations, EVALUATIONS_SVG, EVALUATIONS_PNG),

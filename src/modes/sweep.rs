@@ -23,6 +23,7 @@ const LENGTH_SAMPLES: usize = 4096;
 /// The natural periods at each length of the sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LengthSweep {
+    /// The case's title.
     pub title: String,
     /// The deployed lengths [m], increasing.
     pub lengths_m: Vec<f64>,
@@ -35,7 +36,9 @@ pub struct LengthSweep {
 /// One mode followed over the lengths.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Curve {
+    /// Axial or transverse.
     pub kind: ModeKind,
+    /// The mode's order within its kind (1: the fundamental).
     pub order: usize,
     /// The period at each length [s].
     pub periods_s: Vec<f64>,

@@ -7,9 +7,13 @@
 pub struct Envelope {
     /// Duration of one window [s].
     pub window: f64,
+    /// The windows' centres [s].
     pub t: Vec<f64>,
+    /// The smallest sample in each window.
     pub lo: Vec<f64>,
+    /// The largest sample in each window.
     pub hi: Vec<f64>,
+    /// The mean of the samples in each window.
     pub mean: Vec<f64>,
 }
 

@@ -38,9 +38,13 @@ const PALETTE: [&str; 10] = [
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Dash {
     #[default]
+    /// A continuous line.
     Solid,
+    /// Long dashes.
     Dashed,
+    /// Dots.
     Dotted,
+    /// Alternating dashes and dots.
     DashDot,
 }
 
@@ -74,12 +78,15 @@ impl Dash {
 
 /// One line of a panel.
 pub struct Series<'a> {
+    /// The legend's text.
     pub label: String,
     /// Borrowed from a table, or owned when computed for the plot (an envelope's windows).
     pub t: Cow<'a, [f64]>,
+    /// The values, one per abscissa.
     pub y: Vec<f64>,
     /// Index into the palette.
     pub color: usize,
+    /// The line's dash pattern.
     pub dash: Dash,
 }
 
@@ -109,9 +116,13 @@ impl<'a> Series<'a> {
 /// A filled band between two curves: the range (min to max) of a signal per window of a
 /// long run ([`envelope`]).
 pub struct Band {
+    /// The legend's text.
     pub label: String,
+    /// The abscissae (window centres).
     pub t: Vec<f64>,
+    /// The lower curve.
     pub lo: Vec<f64>,
+    /// The upper curve.
     pub hi: Vec<f64>,
     /// Index into the palette.
     pub color: usize,
@@ -119,10 +130,13 @@ pub struct Band {
 
 /// A horizontal line at a value (a limit such as slack, `N = 0`).
 pub struct Level {
+    /// The legend's text.
     pub label: String,
+    /// Where the line is, in the panel's unit.
     pub value: f64,
     /// Index into the palette.
     pub color: usize,
+    /// The line's dash pattern.
     pub dash: Dash,
 }
 
@@ -132,6 +146,7 @@ pub struct Panel<'a> {
     pub quantity: String,
     /// SI unit of the values, e.g. `m`, `J`.
     pub unit: &'static str,
+    /// The lines.
     pub series: Vec<Series<'a>>,
     /// Filled bands, drawn under the lines.
     pub bands: Vec<Band>,
@@ -155,9 +170,13 @@ impl<'a> Panel<'a> {
     }
 }
 
+/// A figure: a title and panels stacked over one horizontal axis.
 pub struct Figure<'a> {
+    /// The heading (the case's title).
     pub title: String,
+    /// The line under it (what is shown).
     pub subtitle: String,
+    /// The panels, top to bottom, sharing the horizontal axis.
     pub panels: Vec<Panel<'a>>,
 }
 
@@ -447,6 +466,8 @@ pub fn plot_comparison(
     std::fs::write(svg, render(&comparison_figure(channel, runs, title)))
 }
 
+/// One channel of several methods overlaid (each its own dash pattern), and their
+/// differences from the first.
 pub fn comparison_figure<'a>(
     channel: &str,
     runs: &[(String, &'a [f64], &[f64])],
@@ -505,6 +526,7 @@ pub struct Profiles {
 }
 
 impl Profiles {
+    /// The profiles of a `shape.csv`.
     pub fn read(csv: &Path) -> io::Result<Self> {
         let table = ProbeTable::read(csv)?;
         let col = |name: &str| {
@@ -604,6 +626,7 @@ impl Profiles {
         (PLOT_W / wide) / (self.panel_height() / deep)
     }
 
+    /// Axes for the profiles: offset across, depth downwards.
     pub fn axes(&self) -> Axes<'static> {
         Axes {
             x_quantity: self.offset_name,
@@ -631,6 +654,7 @@ pub fn unit_of(column: &str) -> &'static str {
 pub struct Axes<'s> {
     /// Quantity and SI unit on the horizontal axis (common to every panel).
     pub x_quantity: &'s str,
+    /// The horizontal axis's SI unit.
     pub x_unit: &'static str,
     /// Values grow downwards (a depth).
     pub y_down: bool,

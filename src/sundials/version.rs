@@ -32,8 +32,11 @@ const _: () = assert!(
 /// A SUNDIALS version number.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Version {
+    /// The major version (6 on Debian, 7 bundled).
     pub major: u32,
+    /// The minor version.
     pub minor: u32,
+    /// The patch level.
     pub patch: u32,
 }
 

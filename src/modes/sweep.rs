@@ -29,7 +29,8 @@ pub struct LengthSweep {
     pub lengths_m: Vec<f64>,
     /// One curve per mode (kind and order) found at every length.
     pub curves: Vec<Curve>,
-    /// The shortest and longest period of the vessel's motion [s], if it has sinusoids.
+    /// The shortest and longest period of the vessel's motion [s]: its sinusoids, its
+    /// regular waves and a random sea's half-power band; `None` for a still vessel.
     pub forcing_periods_s: Option<(f64, f64)>,
 }
 
@@ -68,14 +69,46 @@ pub fn length_range(case: &Case) -> (f64, f64) {
 /// The shortest and longest period among the vessel's sinusoids.
 fn forcing_periods(case: &Case) -> Option<(f64, f64)> {
     let v = &case.vessel;
-    v.x.iter()
-        .chain(&v.y)
-        .chain(&v.z)
-        .map(|s| s.period)
-        .fold(None, |r, p| match r {
-            None => Some((p, p)),
-            Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
-        })
+    let mut periods: Vec<f64> =
+        v.x.iter()
+            .chain(&v.y)
+            .chain(&v.z)
+            .map(|s| s.period)
+            .collect();
+    if let Some(w) = &v.waves {
+        // Regular waves by their periods; a random sea by its half-power band (where the
+        // wave spectrum is at least half its peak: the periods that carry the sea).
+        periods.extend(w.source.waves.iter().map(|wave| wave[1]));
+        if let Some(r) = &w.source.random {
+            periods.extend(half_power_band(r));
+        }
+    }
+    periods.into_iter().fold(None, |r, p| match r {
+        None => Some((p, p)),
+        Some((lo, hi)) => Some((lo.min(p), hi.max(p))),
+    })
+}
+
+/// The shortest and longest period [s] at which the sea's spectrum is half its peak,
+/// searched over its components' range (`sea.min_period` ... `sea.max_period`).
+fn half_power_band(r: &crate::config::RandomSea) -> [f64; 2] {
+    use crate::model::spectrum::{SeaSpectrum, Spectrum};
+    let shape = match r.jonswap_gamma {
+        Some(gamma) => Spectrum::Jonswap { gamma },
+        None => Spectrum::PiersonMoskowitz,
+    };
+    let spectrum = SeaSpectrum::new(shape, r.hs, r.tp);
+    let peak = spectrum.density(std::f64::consts::TAU / r.tp);
+    const SAMPLES: usize = 2000;
+    let (mut lo, mut hi) = (r.tp, r.tp);
+    for k in 0..=SAMPLES {
+        let t = r.min_period + (r.max_period - r.min_period) * k as f64 / SAMPLES as f64;
+        if spectrum.density(std::f64::consts::TAU / t) >= 0.5 * peak {
+            lo = lo.min(t);
+            hi = hi.max(t);
+        }
+    }
+    [lo, hi]
 }
 
 /// Sweep the lowest `count` modes over the case's range of `l(t)`; refused when the
@@ -152,7 +185,7 @@ impl LengthSweep {
             s.push('\n');
         }
         if let Some((lo, hi)) = self.forcing_periods_s {
-            let _ = writeln!(s, "vessel motion periods: {lo} to {hi} s");
+            let _ = writeln!(s, "vessel motion periods: {lo:.3} to {hi:.3} s");
             for c in &self.curves {
                 // The segments between neighbouring lengths whose periods overlap the
                 // band (a curve may cross a narrow band between two samples).
@@ -224,6 +257,40 @@ impl LengthSweep {
 mod tests {
     use super::*;
     use crate::config::{EndCondition, Motion};
+
+    /// A Pierson-Moskowitz sea's half-power periods solve `x^5 exp(5/4 (1 - x^4)) = 1/2`
+    /// with `x = T / Tp` (the spectrum `w^-5 exp(-5/4 (wp/w)^4)` against its peak), found
+    /// here by bisection; the band is sampled every `(2 Tp - Tp/4) / 2000`.
+    #[test]
+    fn a_random_sea_is_shaded_over_its_half_power_band() {
+        let ratio = |x: f64| x.powi(5) * (1.25 * (1.0 - x.powi(4))).exp() - 0.5;
+        let root = |mut a: f64, mut b: f64| {
+            for _ in 0..100 {
+                let m = 0.5 * (a + b);
+                if (ratio(a) > 0.0) == (ratio(m) > 0.0) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            0.5 * (a + b)
+        };
+        let tp = 10.0;
+        let sea = crate::config::RandomSea {
+            jonswap_gamma: None,
+            hs: 2.0,
+            tp,
+            seed: 0,
+            components: 200,
+            min_period: tp / 4.0,
+            max_period: 2.0 * tp,
+        };
+        let [lo, hi] = half_power_band(&sea);
+        let step = (2.0 * tp - tp / 4.0) / 2000.0;
+        let (x_lo, x_hi) = (root(0.5, 1.0), root(1.0, 2.0));
+        assert!((lo - x_lo * tp).abs() <= step, "{lo} vs {}", x_lo * tp);
+        assert!((hi - x_hi * tp).abs() <= step, "{hi} vs {}", x_hi * tp);
+    }
 
     /// A pendulum on a light cable deployed 10 -> 100 m: the first transverse period
     /// follows 2 pi sqrt(L (m + rho L / 3) / Hbar) at every length (Rayleigh), the curve

@@ -14,7 +14,9 @@
 //!   `K + a C + b M` ([`FirstOrderSystem::setup_structural`]), refactored when the step
 //!   changes and re-evaluated only when the iteration converges slowly or fails;
 //! - a local error estimate of the displacement (Zienkiewicz & Xie 1991, with the
-//!   generalized-alpha's own error constant, [`Coefficients::error_constant`]) and a PI
+//!   generalized-alpha's own error constant, [`Coefficients::error_constant`]) and of the
+//!   velocity ([`Coefficients::velocity_error_constant`], `q''''` from the last two steps'
+//!   accelerations), one weighted RMS norm over both as CVODE and IDA test, and a PI
 //!   step-size controller on it;
 //! - dense output by cubic Hermite interpolation of `q`, `q'` at both ends of a step (for
 //!   the samples and for locating switches), and the problem's switching functions
@@ -72,6 +74,21 @@ impl Coefficients {
     /// constant would overestimate the error (5/18 against 1/9 at `rho_inf = 0.5`).
     pub fn error_constant(&self) -> f64 {
         self.beta + 0.5 * (self.alpha_m - self.alpha_f) - 1.0 / 6.0
+    }
+
+    /// The constant `C_v` of the velocity's local error `C_v h^3 q''''`.
+    ///
+    /// With the same lag (`a_n = q''(t_n + delta h)`), the update
+    /// `v_n + h ((1 - gamma) a_n + gamma a_{n+1})` reproduces the Taylor series of `v` up
+    /// to `h^2 q'''` (second order: `gamma + delta = 1/2`) and leaves
+    /// `(((1 - gamma) delta^2 + gamma (1 + delta)^2) / 2 - 1/6) h^3 q''''`, which is
+    /// `1/12 - delta^2 / 2` on the second-order family. Without this term in the test the
+    /// velocities, whose error is as large as the displacements' times the frequency,
+    /// go unchecked: on the undamped stiff target (BENCHMARKS.md) galpha was 3x less
+    /// accurate than IDA at one rtol.
+    pub fn velocity_error_constant(&self) -> f64 {
+        let delta = self.alpha_m - self.alpha_f;
+        ((1.0 - self.gamma) * delta * delta + self.gamma * (1.0 + delta).powi(2)) / 2.0 - 1.0 / 6.0
     }
 }
 
@@ -158,6 +175,10 @@ struct Workspace {
     y_out: Vec<f64>,
     /// Absolute tolerance per component ([`abs_tolerances`]).
     atol: Vec<f64>,
+    /// `(a_n - a_{n-1}) / h_{n-1}` of the last accepted step, for the velocity's error.
+    jerk_prev: Vec<f64>,
+    /// `h_{n-1}`, `None` before the first step and after a restart (no history).
+    h_prev: Option<f64>,
 }
 
 impl Workspace {
@@ -174,6 +195,8 @@ impl Workspace {
             r: vec![0.0; n],
             y_out: vec![0.0; 2 * n],
             atol,
+            jerk_prev: vec![0.0; n],
+            h_prev: None,
         }
     }
 
@@ -202,9 +225,10 @@ impl Workspace {
     }
 
     /// Apply the correction `dq = self.r` of `q_{n+1}` (with its consequences for `v` and
-    /// `a`); returns its weighted RMS norm over `q` (the error test's norm: the velocity,
-    /// whose error is not tested, would hold the iteration to a correction of `q` far
-    /// below what the test accepts, by `gamma / (beta h)` against the weights' ratio).
+    /// `a`); returns its weighted RMS norm over `q`, the iteration's unknown (the velocity
+    /// follows from it by `gamma / (beta h)`: measured in the velocity's weights the
+    /// correction would hold the iteration to 3.3 residuals per step, against 1.05, with
+    /// no gain in the error on the stiff target).
     fn correct(&mut self, c: &Coefficients, h: f64, rtol: f64) -> f64 {
         let n = self.n;
         let dv_dq = c.gamma / (c.beta * h);
@@ -221,17 +245,40 @@ impl Workspace {
         (sum / n as f64).sqrt()
     }
 
-    /// The weighted RMS norm of the displacement's local error estimate
-    /// `C h^2 (a_{n+1} - a_n)` (`C h^3 q'''`, with `q''' ~ (a_{n+1} - a_n) / h`).
-    fn error_norm(&self, constant: f64, h: f64, rtol: f64) -> f64 {
+    /// The weighted RMS norm of the local error estimate: the displacement's
+    /// `C h^2 (a_{n+1} - a_n)` (`C h^3 q'''`, with `q''' ~ (a_{n+1} - a_n) / h`) and, once
+    /// a previous step is known, the velocity's `C_v h^3 q''''` with `q''''` the second
+    /// divided difference of the accelerations at `t_{n-1}, t_n, t_{n+1}`; over `q` alone
+    /// on the first step (and after a restart), over `(q, v)` after it.
+    fn error_norm(&self, c: &Coefficients, h: f64, rtol: f64) -> f64 {
         let n = self.n;
+        let (c_q, c_v) = (c.error_constant(), c.velocity_error_constant());
         let mut sum = 0.0;
         for i in 0..n {
-            let e = constant * h * h * (self.a_new[i] - self.a[i]);
+            let e = c_q * h * h * (self.a_new[i] - self.a[i]);
             let w = self.atol[i] + rtol * self.y[i].abs().max(self.y_new[i].abs());
             sum += (e / w).powi(2);
         }
-        (sum / n as f64).sqrt()
+        let Some(h_prev) = self.h_prev else {
+            return (sum / n as f64).sqrt();
+        };
+        let (v, v_new) = (&self.y[n..], &self.y_new[n..]);
+        for i in 0..n {
+            let jerk = (self.a_new[i] - self.a[i]) / h;
+            let snap = 2.0 * (jerk - self.jerk_prev[i]) / (h + h_prev);
+            let e = c_v * h * h * h * snap;
+            let w = self.atol[n + i] + rtol * v[i].abs().max(v_new[i].abs());
+            sum += (e / w).powi(2);
+        }
+        (sum / (2 * n) as f64).sqrt()
+    }
+
+    /// Keep the accepted step's jerk `(a_{n+1} - a_n) / h` for the next velocity error.
+    fn remember_step(&mut self, h: f64) {
+        for ((j, new), old) in self.jerk_prev.iter_mut().zip(&self.a_new).zip(&self.a) {
+            *j = (new - old) / h;
+        }
+        self.h_prev = Some(h);
     }
 
     /// The cubic Hermite interpolant of `(q, v)` at both ends of the step `[t, t + h]`, at
@@ -425,7 +472,6 @@ impl Integrator for GeneralizedAlpha {
             c: Coefficients::from_rho_inf(opts.rho_inf),
             opts,
         };
-        let error_constant = run.c.error_constant();
         let t_end = opts.t_end;
         let output = |e: std::io::Error| FailureKind::Output(e.to_string());
         let mut w = Workspace::new(abs_tolerances(sys, opts));
@@ -524,7 +570,7 @@ impl Integrator for GeneralizedAlpha {
             let err = if self.fixed_step.is_some() {
                 0.0
             } else {
-                let e = w.error_norm(error_constant, h, opts.rtol);
+                let e = w.error_norm(&run.c, h, opts.rtol);
                 if e.is_finite() {
                     e
                 } else {
@@ -594,8 +640,10 @@ impl Integrator for GeneralizedAlpha {
                     return Err(failure(sys, stats, t_new, e.into()));
                 }
                 ns.refresh = true;
+                w.h_prev = None;
                 stats.restarts += 1;
             } else {
+                w.remember_step(h);
                 std::mem::swap(&mut w.y, &mut w.y_new);
                 std::mem::swap(&mut w.a, &mut w.a_new);
             }
@@ -649,6 +697,33 @@ mod tests {
             (-1.0, 0.0, 1.5, 1.0)
         );
         assert!((c.error_constant() - 1.0 / 3.0).abs() < 1e-15);
+        // The velocity's constant, 1/12 - delta^2/2: the trapezoidal rule's 1/12 at
+        // delta = 0, -5/12 at rho_inf = 0 (delta = -1).
+        assert!((c.velocity_error_constant() + 5.0 / 12.0).abs() < 1e-15);
+        let c = Coefficients::from_rho_inf(1.0);
+        assert!((c.velocity_error_constant() - 1.0 / 12.0).abs() < 1e-15);
+    }
+
+    /// The velocity's error estimate uses the second divided difference of the
+    /// accelerations, exact for a quartic `q = t^4 / 24` (`q'''' = 1`, `a = t^2 / 2`) on
+    /// uneven steps (`h_prev = 0.2`, `h = 0.1`); the norm is the RMS over `q` and `v`.
+    #[test]
+    fn velocity_error_estimate_is_exact_for_quartics_on_uneven_steps() {
+        let a = |t: f64| 0.5 * t * t;
+        let (h_prev, h) = (0.2, 0.1);
+        let mut w = Workspace::new(vec![1.0, 1.0]);
+        w.a[0] = a(0.0);
+        w.a_new[0] = a(h);
+        w.jerk_prev[0] = (a(0.0) - a(-h_prev)) / h_prev;
+        let c = Coefficients::from_rho_inf(0.9);
+        let e_q = c.error_constant() * h * h * (a(h) - a(0.0));
+        // Before any step: the displacement alone.
+        assert!((w.error_norm(&c, h, 0.0) - e_q.abs()).abs() < 1e-15);
+        w.h_prev = Some(h_prev);
+        let e_v = c.velocity_error_constant() * h * h * h * 1.0;
+        let want = ((e_q * e_q + e_v * e_v) / 2.0).sqrt();
+        let got = w.error_norm(&c, h, 0.0);
+        assert!((got - want).abs() < 1e-12 * want, "{got} {want}");
     }
 
     /// The dense output reproduces a cubic `q(t)` exactly (with `v = q'`) at every

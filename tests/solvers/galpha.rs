@@ -208,21 +208,18 @@ fn max_difference(a: &CableRun, b: &CableRun) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The bound from galpha's tolerances: every accepted step passes `||e_q||_WRMS <= 1`, so
-/// its displacement error is `|e_i| <= sqrt(nq) (rtol |q_i| + atol_q)`. The velocity's
-/// local error is not tested; on a mode of frequency `omega` it is, at leading order,
-/// `C_v h^3 omega^4 A` against the displacement's `C h^3 omega^3 A`, so its share of the
-/// displacement (`e_v / omega`, an undamped oscillation being a rotation in
-/// `(q, p / omega)`) is `C_v / C` of the displacement's. The global error is at most the
-/// sum of the local ones.
+/// The bound from galpha's tolerances: every accepted step passes `||e||_WRMS <= 1` over
+/// the `2 nq` displacements and velocities (over the `nq` displacements on the first step),
+/// so its displacement error is `|e_i| <= sqrt(2 nq) (rtol |q_i| + atol_q)`. The velocity's
+/// local error, on a mode of frequency `omega`, is at leading order `C_v h^3 omega^4 A`
+/// against the displacement's `C h^3 omega^3 A`, so its share of the displacement
+/// (`e_v / omega`, an undamped oscillation being a rotation in `(q, p / omega)`) is at most
+/// `C_v / C` of the displacement's. The global error is at most the sum of the local ones.
 fn galpha_bound(run: &CableRun, opts: &SolverOptions, nq: usize) -> f64 {
     let c = Coefficients::from_rho_inf(opts.rho_inf);
-    // The velocity update's h^3 q'''' coefficient with the lagged accelerations
-    // (a_n = q''(t_n + delta h), the same analysis as `Coefficients::error_constant`).
-    let delta = c.alpha_m - c.alpha_f;
-    let c_v = ((1.0 - c.gamma) * delta * delta + c.gamma * (1.0 + delta).powi(2)) / 2.0 - 1.0 / 6.0;
-    let share = 1.0 + (c_v / c.error_constant()).abs();
-    let per_step = (nq as f64).sqrt() * (opts.rtol * run.q_max + opts.atol_q.of(1, opts.rtol));
+    let share = 1.0 + (c.velocity_error_constant() / c.error_constant()).abs();
+    let per_step =
+        (2.0 * nq as f64).sqrt() * (opts.rtol * run.q_max + opts.atol_q.of(1, opts.rtol));
     run.steps as f64 * per_step * share
 }
 

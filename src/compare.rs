@@ -328,7 +328,8 @@ impl ReferenceSpec {
     /// The tolerance the reference runs at for `case`.
     pub fn rtol_for(&self, case: &Case) -> f64 {
         self.rtol.unwrap_or_else(|| {
-            (case.solver.rtol * DEFAULT_REFERENCE_TIGHTENING).max(TIGHTEST_REFERENCE_RTOL)
+            (crate::case::tolerance::nominal_rtol(case) * DEFAULT_REFERENCE_TIGHTENING)
+                .max(TIGHTEST_REFERENCE_RTOL)
         })
     }
 }

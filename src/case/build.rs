@@ -195,6 +195,7 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
 fn resolve_tolerances(case: &mut Case) {
     if case.solver.rtol.is_nan() {
         case.solver.rtol = tolerance::default_rtol(case);
+        case.solver.rtol_origin = RtolOrigin::Default;
     }
     let scales = tolerance::derive(case);
     let solver = &mut case.solver;
@@ -1003,6 +1004,7 @@ fn solver(s: &Section) -> Result<SolverOptions, CaseError> {
         method,
         method_origin,
         rtol,
+        rtol_origin: RtolOrigin::Given,
         atol_q,
         atol_p,
         t_end,

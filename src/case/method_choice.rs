@@ -28,15 +28,23 @@
 //!   `IDA_STEP_COST` of an RK45 step; ARKODE's ESDIRK5 the same way with its fifth-order
 //!   error, at `ARKODE_STEP_COST`. The cheapest wins; ties go to the implicit method,
 //!   whose cost does not depend on the mesh.
+//! - **The tolerance, where the case leaves it to the default**: one `rtol` buys different
+//!   accuracies from different methods (ESDIRK5's error at one rtol is 1e2-1e5x below
+//!   BDF2's on the stiff cables). Where the implicit method wins on an undamped held cable
+//!   stretched by its initial shape (the answer needs its first axial mode over thousands
+//!   of periods), `auto` runs ARKODE at [`STRETCHED_ARKODE_RTOL`]: measured on eight
+//!   cases of that class, cheaper than IDA at the default rtol on all and more accurate
+//!   on six (BENCHMARKS.md, "The stretched class"). A case that gives `rtol` keeps it.
 //!
 //! The constants are measurements (BENCHMARKS.md, "Method choice"), the structure is the
 //! theory; `tests/case/method_choice.rs` checks the estimate against the measured step
 //! counts and the choice on the benchmark set.
 
 use super::ranges::short;
-use super::tolerance::{amplitude, current_extremes, end_tension, length_range};
+use super::tolerance::{amplitude, current_extremes, end_tension, length_range, nominal_rtol};
 use crate::config::{
-    Case, Coefficients, Dimension, EndCondition, Method, MethodOrigin, Motion, Shape, Strain,
+    Case, Coefficients, Dimension, EndCondition, Method, MethodOrigin, Motion, RtolOrigin, Shape,
+    Strain,
 };
 use crate::model::vessel::VesselMotion;
 use std::f64::consts::PI;
@@ -80,6 +88,19 @@ pub const IDA_STEP_COST: f64 = 0.4;
 /// three Newton iterations each, 24 right-hand sides and 15 linear solves per step).
 pub const ARKODE_STEP_COST: f64 = 22.0 * IDA_STEP_COST;
 
+/// `solver.rtol` of ARKODE where `auto` runs it on an undamped held cable stretched by its
+/// initial shape and the case gives no `rtol` (see the module's head). Measured on eight
+/// cases of the class (the stiff Fig. 6 pay-outs and retractions at EA = 1e6, 1e8 and 1e10
+/// on 32-96 elements) against RK45 at rtol 1e-11, the transverse probes in b
+/// (BENCHMARKS.md, "The stretched class"): ARKODE at 1e-3 took 1.5-2.9x fewer evaluations
+/// than IDA at 1e-6 on all eight and was more accurate on six (6.4e-4 against 2.1e-3 b on
+/// the 48-element EA = 1e8 pay-out); on the other two it was within 2e-3 b (1.8e-3 against
+/// 1.2e-3, 3.4e-4 against 7.1e-5). At 3e-3 the 48-element case is 2.6e-3 b off.
+pub const STRETCHED_ARKODE_RTOL: f64 = 1e-3;
+
+/// What the answer needs on a held cable stretched by its initial shape.
+const STRETCHED_NEED: &str = "the first axial mode of the cable stretched by its initial shape";
+
 /// What the estimate found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
@@ -100,6 +121,9 @@ pub struct Estimate {
     pub ida_steps: f64,
     /// Estimated steps of ARKODE (ESDIRK5) over the run.
     pub arkode_steps: f64,
+    /// The answer needs the first axial mode of a held cable stretched by its initial
+    /// shape (the class of [`STRETCHED_ARKODE_RTOL`]).
+    pub stretched: bool,
     /// Bound on the largest transverse frequency [rad/s] (`2 sqrt(3) c_t / h`): what
     /// bounds the explicit part's step of `method = "imex"`.
     pub omega_transverse: f64,
@@ -132,6 +156,9 @@ impl Estimate {
 pub struct MethodChoice {
     /// The method chosen.
     pub method: Method,
+    /// The relative tolerance to run it at, where `auto` sets one (the case left `rtol` to
+    /// the default): `None` keeps the case's.
+    pub rtol: Option<f64>,
     /// One line saying why, with the numbers (`summary.json` `method_reason`).
     pub reason: String,
     /// The estimate it rests on.
@@ -264,7 +291,7 @@ pub fn estimate(case: &Case) -> Estimate {
     let stretched = stretch >= h_mean - stretch;
     if has_axial && (excursion[0] > 0.0 || sinusoidal || out_of_equilibrium || stretched) {
         let why = if stretched && excursion[0] == 0.0 && !sinusoidal {
-            "the first axial mode of the cable stretched by its initial shape"
+            STRETCHED_NEED
         } else if excursion[0] > 0.0 {
             "the first axial mode, driven by the heave"
         } else if sinusoidal {
@@ -288,6 +315,7 @@ pub fn estimate(case: &Case) -> Estimate {
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .expect("at least the run's own cycle");
 
+    let stretched_need = need == STRETCHED_NEED;
     let per_radian = |constant: f64, order: i32| (constant / rtol).powf(1.0 / f64::from(order));
     let rk45_steps = t_end
         * (omega_max / RK45_OMEGA_H)
@@ -304,6 +332,7 @@ pub fn estimate(case: &Case) -> Estimate {
         rk45_steps,
         ida_steps,
         arkode_steps,
+        stretched: stretched_need,
         omega_transverse,
     }
 }
@@ -345,8 +374,21 @@ pub fn imex_step_limit(case: &Case) -> String {
     )
 }
 
-/// The method `"auto"` takes for `case`, and why.
+/// The method `"auto"` takes for `case`, and why; with the tolerance to run it at where the
+/// case leaves `rtol` to the default and the method's class has its own
+/// ([`STRETCHED_ARKODE_RTOL`]). The estimate is made at the case's nominal tolerance
+/// ([`nominal_rtol`]), so choosing again on a chosen case gives the same.
 pub fn choose(case: &Case) -> MethodChoice {
+    let nominal = nominal_rtol(case);
+    let at_nominal;
+    let case = if case.solver.rtol == nominal {
+        case
+    } else {
+        let mut c = case.clone();
+        c.solver.rtol = nominal;
+        at_nominal = c;
+        &at_nominal
+    };
     let e = estimate(case);
     let method = e.cheapest();
     let [(_, rk), (_, ida), (_, ark)] = e.costs();
@@ -369,8 +411,19 @@ pub fn choose(case: &Case) -> MethodChoice {
     } else {
         String::new()
     };
-    let reason = format!(
-        "auto chose {method}: fastest frequency of the mesh <= {} rad/s ({} waves {} m/s over \
+    // The class with its own tolerance (see the module's head): decided after the
+    // implicit method has won at the case's nominal rtol.
+    let class_rtol = (method != Method::Rk45
+        && e.stretched
+        && case.cable.axial_damping == 0.0
+        && case.solver.rtol_origin == RtolOrigin::Default)
+        .then_some(STRETCHED_ARKODE_RTOL);
+    let head = match class_rtol {
+        Some(r) => format!("arkode at rtol {}", short(r)),
+        None => method.to_string(),
+    };
+    let mut reason = format!(
+        "auto chose {head}: fastest frequency of the mesh <= {} rad/s ({} waves {} m/s over \
          {} m elements{damping}), the answer needs {} rad/s ({}); stiffness ratio {}; estimated steps \
          rk45 {} (stability limit), ida {} (BDF2 at rtol {}), arkode {}; cost against {method}: {}",
         short(round3(e.omega_max)),
@@ -386,8 +439,26 @@ pub fn choose(case: &Case) -> MethodChoice {
         short(round2(e.arkode_steps)),
         others.join(", ")
     );
+    if let Some(r) = class_rtol {
+        reason.push_str(&format!(
+            "; an implicit method wins, and on an undamped held cable stretched by its initial \
+             shape, whose answer needs its first axial mode over {} periods, arkode at rtol {} \
+             is at least as accurate as ida at {} with fewer evaluations (measured, \
+             BENCHMARKS.md \"The stretched class\"; a case that sets solver.rtol keeps it)",
+            short(round2(case.solver.t_end * e.omega_need / (2.0 * PI))),
+            short(r),
+            short(case.solver.rtol),
+        ));
+        return MethodChoice {
+            method: Method::Arkode,
+            rtol: Some(r),
+            reason,
+            estimate: e,
+        };
+    }
     MethodChoice {
         method,
+        rtol: None,
         reason,
         estimate: e,
     }
@@ -405,15 +476,22 @@ pub fn reason(case: &Case) -> Option<String> {
 
 /// Set the method of a validated case: `Some(m)` names it, `None` lets the estimate choose
 /// (`"auto"`), as `solver.method` in the case file would.
+/// A case whose `rtol` was left to the default runs a named method at the case's default
+/// ([`nominal_rtol`]: not at the tolerance an earlier `auto` chose for its own method).
 pub fn apply(case: &mut Case, method: Option<Method>) {
+    case.solver.rtol = nominal_rtol(case);
     match method {
         Some(m) => {
             case.solver.method = m;
             case.solver.method_origin = MethodOrigin::Given;
         }
         None => {
-            case.solver.method = choose(case).method;
+            let choice = choose(case);
+            case.solver.method = choice.method;
             case.solver.method_origin = MethodOrigin::Auto;
+            if let Some(r) = choice.rtol {
+                case.solver.rtol = r;
+            }
         }
     }
 }

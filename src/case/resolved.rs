@@ -463,6 +463,7 @@ mod tests {
                 // The method `auto` chose comes back as a method named by the case.
                 let mut case = case;
                 case.solver.method_origin = MethodOrigin::Given;
+                case.solver.rtol_origin = RtolOrigin::Given;
                 if let (Some(a), Some(b)) = (&case.vessel.record, &mut again.vessel.record) {
                     assert!(Path::new(&b.file).is_absolute(), "{}", b.file);
                     b.file = a.file.clone();

@@ -44,7 +44,7 @@
 
 use super::ranges::short;
 use crate::config::{
-    AbsTolerance, Case, Coefficients, Current, EndCondition, Motion, Shape, Tension,
+    AbsTolerance, Case, Coefficients, Current, EndCondition, Motion, RtolOrigin, Shape, Tension,
 };
 use crate::model::fluid::webster;
 use crate::model::motion::AxialMotion;
@@ -75,6 +75,16 @@ pub fn default_rtol(case: &Case) -> f64 {
         LONG_HEAVE_RTOL
     } else {
         DEFAULT_RTOL
+    }
+}
+
+/// The case's relative tolerance before `"auto"` adjusts it to its method: the one the
+/// case gives, else [`default_rtol`] (a case whose `rtol` was left to the default may
+/// carry the tolerance `auto` chose with its method, `crate::case::method_choice`).
+pub fn nominal_rtol(case: &Case) -> f64 {
+    match case.solver.rtol_origin {
+        RtolOrigin::Given => case.solver.rtol,
+        RtolOrigin::Default => default_rtol(case),
     }
 }
 
@@ -361,6 +371,14 @@ pub fn describe(case: &Case) -> String {
     let opts = &case.solver;
     let d = derive(case);
     let mut out = format!("tolerances: solver.rtol = {}\n", short(opts.rtol));
+    let nominal = nominal_rtol(case);
+    if opts.rtol != nominal {
+        out.push_str(&format!(
+            "  (auto's tolerance for the method it chose, where the case's default would be \
+             {}: see method)\n",
+            short(nominal)
+        ));
+    }
     if let Some(period) = long_heave_run(case) {
         if opts.rtol == LONG_HEAVE_RTOL {
             out.push_str(&format!(

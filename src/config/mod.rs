@@ -462,6 +462,19 @@ pub enum MethodOrigin {
     Auto,
 }
 
+/// How [`SolverOptions::rtol`] was decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RtolOrigin {
+    /// Set by the case (`solver.rtol`), `--set` or the caller.
+    #[default]
+    Given,
+    /// The case's default (`crate::case::tolerance::default_rtol`), or the tolerance
+    /// `"auto"` runs its method at (`crate::case::method_choice`): a case that names no
+    /// `rtol` leaves it to them.
+    Default,
+}
+
 /// An absolute tolerance: one value for every component, or scales per displacement
 /// component `(u, v, w)` that the relative tolerance multiplies (`atol = rtol * scale`,
 /// derived from the case, `crate::case::tolerance`), so that a changed `rtol` keeps the
@@ -513,6 +526,9 @@ pub struct SolverOptions {
     pub method_origin: MethodOrigin,
     /// Relative tolerance.
     pub rtol: f64,
+    /// Whether `rtol` was given or left to the case's default.
+    #[serde(default)]
+    pub rtol_origin: RtolOrigin,
     /// Absolute tolerance on displacements `q` [m].
     pub atol_q: AbsTolerance,
     /// Absolute tolerance on velocities `p` [m/s].
@@ -547,6 +563,7 @@ impl Default for SolverOptions {
             method: Method::Ida,
             method_origin: MethodOrigin::Given,
             rtol: 1e-6,
+            rtol_origin: RtolOrigin::Given,
             // Without a case; a case replaces both by scales derived from it
             // (`crate::case::tolerance`) unless it sets them.
             atol_q: AbsTolerance::Value(1e-10),

@@ -88,6 +88,7 @@ fn defaults_fill_every_optional_key() {
             method: Method::Ida,
             method_origin: MethodOrigin::Auto,
             rtol: 1e-6,
+            rtol_origin: RtolOrigin::Default,
             atol_q: c.solver.atol_q,
             atol_p: c.solver.atol_p,
             t_end: 0.3,

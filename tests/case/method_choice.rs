@@ -2,7 +2,7 @@
 //! step counts, and the choice on representative cases, derived from the estimate.
 
 use drumline::case::{load, method_choice, parse_in};
-use drumline::config::{Case, Method, MethodOrigin};
+use drumline::config::{Case, Method, MethodOrigin, RtolOrigin};
 use drumline::model::CableModel;
 use drumline::problem::FirstOrderSystem;
 use drumline::solver::{integrator_for, Recorder};
@@ -182,6 +182,8 @@ fn the_choice_follows_the_stiffness_ratio() {
         ("cases/paper/fig10_current_z.toml", &[], Method::Rk45),
         // Stiff, stretched: 16 elements are cheap for RK45, 48 are not.
         ("cases/stiff/fig06_payout_ea1e8.toml", &[], Method::Rk45),
+        // (where the implicit method wins on a stretched cable, `auto` then runs ARKODE at
+        // the class's tolerance: `the_stretched_class_gets_arkode_at_its_own_tolerance`)
         (
             "cases/stiff/fig06_payout_ea1e8.toml",
             &["model.elements=48", "solver.t_end=0.25"],
@@ -195,8 +197,15 @@ fn the_choice_follows_the_stiffness_ratio() {
     ];
     for (file, extra, want) in rows {
         let case = at_defaults(file, extra);
-        assert_eq!(case.solver.method, want, "{file} {extra:?}");
-        let e = method_choice::estimate(&case);
+        let choice = method_choice::choose(&case);
+        let e = choice.estimate;
+        assert_eq!(e.cheapest(), want, "{file} {extra:?}");
+        let chosen = if e.stretched && want != Method::Rk45 {
+            Method::Arkode
+        } else {
+            want
+        };
+        assert_eq!(case.solver.method, chosen, "{file} {extra:?}");
         let costs = e.costs();
         let chosen = costs.iter().find(|(m, _)| *m == want).unwrap().1;
         let runner_up = costs
@@ -209,6 +218,52 @@ fn the_choice_follows_the_stiffness_ratio() {
             "{file} {extra:?}: {want} {chosen:e} against {runner_up:e}"
         );
     }
+}
+
+/// The stretched class's tolerance (`method_choice::STRETCHED_ARKODE_RTOL`): where the
+/// implicit method wins on an undamped held cable stretched by its initial shape and the
+/// case leaves `rtol` to the default, `auto` runs ARKODE at the class's tolerance; a named
+/// method runs at the case's default, a given `rtol` or an axial damping keep the choice
+/// at the case's tolerance, and choosing again gives the same.
+#[test]
+fn the_stretched_class_gets_arkode_at_its_own_tolerance() {
+    let file = "cases/stiff/fig06_payout_ea1e8_n48.toml";
+    let case = at_true_defaults(file, &[]);
+    assert_eq!(case.solver.method, Method::Arkode);
+    assert_eq!(case.solver.rtol, method_choice::STRETCHED_ARKODE_RTOL);
+    assert_eq!(case.solver.rtol_origin, RtolOrigin::Default);
+    let reason = method_choice::reason(&case).unwrap();
+    for part in [
+        "auto chose arkode at rtol 0.001:",
+        "ida 950000 (BDF2 at rtol 1e-6)",
+        "stretched by its initial shape",
+        "2500 periods",
+    ] {
+        assert!(reason.contains(part), "{part}: {reason}");
+    }
+    let mut again = case.clone();
+    method_choice::apply(&mut again, None);
+    assert_eq!(again.solver, case.solver);
+    let mut named = case.clone();
+    method_choice::apply(&mut named, Some(Method::Ida));
+    assert_eq!(
+        (named.solver.method, named.solver.rtol),
+        (Method::Ida, 1e-6)
+    );
+    let given = at_true_defaults(file, &["solver.rtol=1e-6"]);
+    assert_eq!(
+        (given.solver.method, given.solver.rtol),
+        (Method::Ida, 1e-6)
+    );
+    // 1 % of critical in the first axial mode (docs/damping.md): c = 2 zeta EA / omega_1.
+    let damped = at_true_defaults(file, &["cable.axial_damping=31.8"]);
+    assert_ne!(damped.solver.rtol, method_choice::STRETCHED_ARKODE_RTOL);
+    // 16 elements: RK45 wins, at the case's default.
+    let coarse = at_true_defaults(file, &["model.elements=16"]);
+    assert_eq!(
+        (coarse.solver.method, coarse.solver.rtol),
+        (Method::Rk45, 1e-6)
+    );
 }
 
 #[test]

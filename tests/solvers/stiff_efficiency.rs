@@ -56,20 +56,8 @@ fn load(file: &str, extra: &[&str]) -> Case {
 
 /// Transverse midpoint displacement at every sample, and the statistics.
 fn run(model: &CableModel, opts: &SolverOptions, interval: f64) -> (Vec<f64>, Stats) {
-    let y0 = model.initial_state();
-    let mut sys = FirstOrderSystem::new(model);
-    let mut rec = Recorder::default();
-    let mut integrator = integrator_for(opts.method);
-    let sol = integrator
-        .integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec)
-        .unwrap_or_else(|e| panic!("{:?} failed: {e}", opts.method));
-    let nq = sys.nq();
-    let mid = rec
-        .y
-        .iter()
-        .map(|y| model.displacement_at(&y[..nq], 0.5)[1])
-        .collect();
-    (mid, sol.stats)
+    let (v, stats) = probes(model, opts, interval);
+    (v.iter().map(|p| p[1]).collect(), stats)
 }
 
 fn max_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -166,4 +154,97 @@ fn fig09_payout_ea1e8_cvode_needs_20x_fewer_rhs() {
         "solver.atol_p=1e-5",
     ];
     assert_ratio(file, measure(file, &sets));
+}
+
+/// The transverse displacement at the quarter points and the midpoint, per sample.
+fn probes(model: &CableModel, opts: &SolverOptions, interval: f64) -> (Vec<[f64; 3]>, Stats) {
+    let y0 = model.initial_state();
+    let mut sys = FirstOrderSystem::new(model);
+    let mut rec = Recorder::default();
+    let sol = integrator_for(opts.method)
+        .integrate(&mut sys, 0.0, &y0, opts, interval, &mut rec)
+        .unwrap_or_else(|e| panic!("{:?} failed: {e}", opts.method));
+    let nq = sys.nq();
+    let v = rec
+        .y
+        .iter()
+        .map(|y| [0.25, 0.5, 0.75].map(|s| model.displacement_at(&y[..nq], s)[1]))
+        .collect();
+    (v, sol.stats)
+}
+
+fn largest_difference(a: &[[f64; 3]], b: &[[f64; 3]]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .flat_map(|(x, y)| (0..3).map(move |k| (x[k] - y[k]).abs()))
+        .fold(0.0, f64::max)
+}
+
+/// Issue 17's undamped stiff target on the 48-element EA = 1e8 pay-out, at its default
+/// settings (`auto`: ARKODE at `STRETCHED_ARKODE_RTOL`, the stretched class's tolerance),
+/// over the first 0.05 s (the whole 0.25 s: BENCHMARKS.md, "The stretched class"): within
+/// the target's 2e-3 b of a tight RK45 reference at the three probes, at least as accurate
+/// as IDA at the case's default rtol with fewer evaluations, and at 20x fewer evaluations
+/// than RK45 at its default. Measured: ARKODE 31,935 evaluations, 8.0e-5 b; IDA 92,921,
+/// 3.9e-4 b; RK45 994,280 (31x).
+#[test]
+fn the_stretched_class_default_meets_the_undamped_stiff_target() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/stiff/fig06_payout_ea1e8_n48.toml");
+    let case = drumline::case::load(&path, &["solver.t_end=0.05".to_string()]).unwrap();
+    assert_eq!(case.solver.method, Method::Arkode);
+    assert_eq!(
+        case.solver.rtol,
+        drumline::case::method_choice::STRETCHED_ARKODE_RTOL
+    );
+    let b = match case.initial.v {
+        Shape::Sine { amplitude } => amplitude,
+        other => panic!("{other:?}"),
+    };
+    let model = CableModel::new(&case).unwrap();
+    let interval = case.output.interval;
+    let named = |m: Method| {
+        let mut c = case.clone();
+        drumline::case::method_choice::apply(&mut c, Some(m));
+        c.solver
+    };
+    // The reference: RK45, whose step is bound by its stability limit, at rtol 1e-10 (its
+    // default 1e-6 is already within 4e-11 b of it).
+    let mut reference = named(Method::Rk45);
+    reference.rtol = 1e-10;
+    reference.max_steps = 100_000_000;
+    let (exact, _) = probes(&model, &reference, interval);
+    let (auto, auto_stats) = probes(&model, &case.solver, interval);
+    let ida_opts = named(Method::Ida);
+    assert_eq!(
+        ida_opts.rtol, 1e-6,
+        "a named method runs at the case's default"
+    );
+    let (ida, ida_stats) = probes(&model, &ida_opts, interval);
+    let (_, rk_stats) = probes(&model, &named(Method::Rk45), interval);
+    let (auto_err, ida_err) = (
+        largest_difference(&auto, &exact) / b,
+        largest_difference(&ida, &exact) / b,
+    );
+    let evals = |s: &Stats| (s.rhs_evals + s.residual_evals) as f64;
+    eprintln!(
+        "auto (arkode 1e-3): {} evaluations, {auto_err:.2e} b; ida 1e-6: {}, {ida_err:.2e} b; \
+         rk45: {}",
+        evals(&auto_stats),
+        evals(&ida_stats),
+        evals(&rk_stats)
+    );
+    assert!(auto_err <= 2e-3, "auto's error {auto_err:e} b");
+    assert!(
+        auto_err <= ida_err,
+        "auto {auto_err:e} b, ida {ida_err:e} b"
+    );
+    assert!(evals(&auto_stats) < evals(&ida_stats));
+    assert!(
+        evals(&rk_stats) >= TARGET_RATIO * evals(&auto_stats),
+        "RK45 {} against auto's {}",
+        evals(&rk_stats),
+        evals(&auto_stats)
+    );
 }

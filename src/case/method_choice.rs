@@ -443,8 +443,9 @@ pub fn choose(case: &Case) -> MethodChoice {
         reason.push_str(&format!(
             "; an implicit method wins, and on an undamped held cable stretched by its initial \
              shape, whose answer needs its first axial mode over {} periods, arkode at rtol {} \
-             is at least as accurate as ida at {} with fewer evaluations (measured, \
-             BENCHMARKS.md \"The stretched class\"; a case that sets solver.rtol keeps it)",
+             costs less than ida at {} and was more accurate on six of the eight cases \
+             measured, within 2e-3 b on the others (BENCHMARKS.md \"The stretched class\"; a \
+             case that sets solver.rtol keeps it)",
             short(round2(case.solver.t_end * e.omega_need / (2.0 * PI))),
             short(r),
             short(case.solver.rtol),

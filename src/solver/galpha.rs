@@ -226,9 +226,9 @@ impl Workspace {
 
     /// Apply the correction `dq = self.r` of `q_{n+1}` (with its consequences for `v` and
     /// `a`); returns its weighted RMS norm over `q`, the iteration's unknown (the velocity
-    /// follows from it by `gamma / (beta h)`: measured in the velocity's weights the
-    /// correction would hold the iteration to 3.3 residuals per step, against 1.05, with
-    /// no gain in the error on the stiff target).
+    /// follows from it by `gamma / (beta h)`: measured in the velocity's weights too, the
+    /// correction held the iteration to 3.3 residuals per step on the stiff target, against
+    /// 1.05, BENCHMARKS.md "Generalized-alpha").
     fn correct(&mut self, c: &Coefficients, h: f64, rtol: f64) -> f64 {
         let n = self.n;
         let dv_dq = c.gamma / (c.beta * h);

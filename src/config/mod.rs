@@ -645,7 +645,8 @@ impl SolverOptions {
             return refuse(
                 "solver.order",
                 format!(
-                    "the order of ARKODE's ESDIRK method must be 3, 4 or 5, got {}",
+                    "the order of ARKODE's ESDIRK table (arkode) or ImEx pair (imex) must be \
+                     3, 4 or 5, got {}",
                     self.order
                 ),
             );

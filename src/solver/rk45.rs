@@ -506,13 +506,10 @@ impl Integrator for Rk45 {
                     err_old = err.max(ERR_OLD_MIN);
                     stats.steps += 1;
                     stats.last_step = h;
+                    // Reported by the run as a warning (summary.json, the CLI), not here:
+                    // a library prints nothing.
                     if stiffness.observe(w.h_lambda(h)) {
                         stats.stiffness_detected = true;
-                        eprintln!(
-                            "warning: the problem looks stiff at t = {t:.6e} s (RK45 step \
-                             limited by stability); an implicit method (`ida`, `cvode`, `arkode` or \
-                             `galpha`) is made for it"
-                        );
                     }
                     let planned = if last { t_end } else { t + h };
                     let mut out = std::mem::take(&mut w.y_out);

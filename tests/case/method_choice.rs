@@ -299,8 +299,9 @@ fn every_shipped_case_names_its_method_or_gets_one() {
 /// Every shipped case runs to its end at default settings: where `auto` chooses RK45, whose
 /// steps are set by its stability limit, the default step limit leaves room for the most
 /// the estimate has under-counted (1.3x, `rk45_takes_the_steps_of_its_stability_limit`).
-/// The EA = 1e8 retraction needs 955,058 steps (BENCHMARKS.md), just under the general
-/// limit of 1e6 that stopped it at t = 0.384 s.
+/// The EA = 1e8 retraction needed 955,058 steps to 0.4 s, just under the general limit of
+/// 1e6 that stopped it at t = 0.384 s; its file now ends at 0.3 s, the limit of what can
+/// be computed (525,105 steps, BENCHMARKS.md "The stiff case files' settings").
 #[test]
 fn the_default_step_limit_leaves_rk45_room_for_its_stability_limit() {
     let mut checked = 0;
@@ -333,7 +334,7 @@ fn the_default_step_limit_leaves_rk45_room_for_its_stability_limit() {
     let retract = at_true_defaults("cases/stiff/fig06_retract_ea1e8.toml", &[]);
     assert_eq!(retract.solver.method, Method::Rk45);
     assert!(
-        retract.solver.max_steps > 955_058,
+        retract.solver.max_steps as f64 > 1.3 * 525_105.0,
         "{}",
         retract.solver.max_steps
     );

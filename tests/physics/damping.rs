@@ -227,6 +227,10 @@ fn stiff_case(damping: f64) -> Case {
         "solver.t_end=0.05".into(),
         "output.interval=1e-4".into(),
         "solver.max_steps=10000000".into(),
+        // The absolute tolerances this study was measured with (the case file now leaves
+        // them to the derived defaults).
+        "solver.atol_q=1e-8".into(),
+        "solver.atol_p=1e-5".into(),
         format!("cable.axial_damping={damping}"),
     ]
     .to_vec();

@@ -335,11 +335,20 @@ impl ReferenceSpec {
 }
 
 /// `case` run by `method` at relative tolerance `rtol` (the absolute tolerances follow
-/// where the case derives them: they are `rtol` times the case's scales).
+/// where the case derives them: they are `rtol` times the case's scales). Below the case's
+/// own tolerance the step limit grows as the steps of the lowest-order methods do (BDF2's
+/// and generalized-alpha's local error is O(h^3): steps ~ rtol^(-1/3)), so a study's tight
+/// end does not stop at a limit sized for the case's tolerance (IDA at 1e-7 on the
+/// 48-element stiff case: 1,136,124 steps against the 1e6 limit at 1e-6).
 pub fn at_tolerance(case: &Case, method: Method, rtol: f64) -> Case {
     let mut c = case.clone();
     crate::case::method_choice::apply(&mut c, Some(method));
+    let own = c.solver.rtol;
     c.solver.rtol = rtol;
+    if rtol < own {
+        let grown = c.solver.max_steps as f64 * (own / rtol).cbrt();
+        c.solver.max_steps = grown.min(u64::MAX as f64).ceil() as u64;
+    }
     c
 }
 
@@ -618,6 +627,24 @@ impl ReferenceReport {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    /// A study's tighter tolerances get a step limit grown as rtol^(-1/3) (1000x tighter:
+    /// 10x the limit); its looser ones keep the case's.
+    #[test]
+    fn a_tighter_tolerance_gets_a_larger_step_limit() {
+        let case = crate::config::fixtures::string_case();
+        let own = case.solver;
+        let tight = at_tolerance(&case, Method::Ida, own.rtol * 1e-3);
+        assert_eq!(tight.solver.rtol, own.rtol * 1e-3);
+        let want = own.max_steps as f64 * 10.0;
+        assert!(
+            (tight.solver.max_steps as f64 - want).abs() <= 1e-9 * want + 1.0,
+            "{} against {want}",
+            tight.solver.max_steps
+        );
+        let loose = at_tolerance(&case, Method::Ida, own.rtol * 10.0);
+        assert_eq!(loose.solver.max_steps, own.max_steps);
+    }
 
     #[test]
     fn comparison_of_two_tables() {

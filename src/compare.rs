@@ -345,6 +345,9 @@ pub fn at_tolerance(case: &Case, method: Method, rtol: f64) -> Case {
     crate::case::method_choice::apply(&mut c, Some(method));
     let own = c.solver.rtol;
     c.solver.rtol = rtol;
+    // Given now: a later `method_choice::apply` (as `run_method` makes) must not put the
+    // case's default back.
+    c.solver.rtol_origin = crate::config::RtolOrigin::Given;
     if rtol < own {
         let grown = c.solver.max_steps as f64 * (own / rtol).cbrt();
         c.solver.max_steps = grown.min(u64::MAX as f64).ceil() as u64;
@@ -644,6 +647,24 @@ mod tests {
         );
         let loose = at_tolerance(&case, Method::Ida, own.rtol * 10.0);
         assert_eq!(loose.solver.max_steps, own.max_steps);
+    }
+
+    /// A case that left `rtol` to its default, run at a study's tolerance, keeps that
+    /// tolerance through the method's application in `run_method` (a reference computed at
+    /// the case's default instead would measure nothing).
+    #[test]
+    fn a_study_tolerance_survives_the_method_being_applied_again() {
+        let mut case = crate::config::fixtures::string_case();
+        case.solver.rtol_origin = crate::config::RtolOrigin::Default;
+        let nominal = crate::case::tolerance::nominal_rtol(&case);
+        let mut c = at_tolerance(&case, Method::Rk45, 1e-11);
+        crate::case::method_choice::apply(&mut c, Some(Method::Rk45));
+        assert_eq!(c.solver.rtol, 1e-11);
+        // Named without a study's tolerance, a method runs at the case's default.
+        let mut named = case.clone();
+        named.solver.rtol = 1e-3;
+        crate::case::method_choice::apply(&mut named, Some(Method::Ida));
+        assert_eq!(named.solver.rtol, nominal);
     }
 
     #[test]

@@ -349,8 +349,8 @@ pub fn at_tolerance(case: &Case, method: Method, rtol: f64) -> Case {
     // case's default back.
     c.solver.rtol_origin = crate::config::RtolOrigin::Given;
     if rtol < own {
-        let grown = c.solver.max_steps as f64 * (own / rtol).cbrt();
-        c.solver.max_steps = grown.min(u64::MAX as f64).ceil() as u64;
+        // `as` saturates at u64::MAX.
+        c.solver.max_steps = (c.solver.max_steps as f64 * (own / rtol).cbrt()).ceil() as u64;
     }
     c
 }

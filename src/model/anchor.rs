@@ -1,13 +1,5 @@
-//! The anchored lower end (docs/model.md section 18): the end node held at an earth-fixed
-//! anchor `A` while the sheave moves by `D(t)` and the length is `l(t)`.
-//!
-//! The unknowns are displacements from P, the straight vertical line `xi l(t) e_x` in the
-//! frame that moves with the sheave, so the end node's displacement is prescribed:
-//! `d_n = A - D(t) - l(t) e_x`, its rate (at fixed `xi`) `-D' - l' e_x` and its
-//! acceleration `-D'' - l'' e_x`. The model evaluates every law on *lifted* vectors: the
-//! unknowns followed by these three components ([`super::layout::Layout::lifted_nq`]), so
-//! the element laws, the fluid, the seabed and the outputs see the anchored node where it
-//! is without knowing it is held.
+//! The anchored lower end: the end node held at the earth-fixed anchor `A` while the sheave
+//! moves and the length changes, carried by lifted vectors (docs/model.md section 18.1).
 
 use super::motion::AxialState;
 use super::vessel::VesselState;

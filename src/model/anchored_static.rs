@@ -1,21 +1,5 @@
-//! `initial.u = "static"` for an anchored line (docs/model.md section 18.3): the elastic
-//! catenary with its grounded part ([`super::catenary`]) placed on the nodes, then relaxed
-//! to the discrete model's equilibrium.
-//!
-//! Placement: node `j` at `xi_j` lies `L0(l (1 - xi_j))` of unstretched rope above the
-//! anchor (the unstretched length of the P-segment below it, [`super::unstretched`]); the
-//! catenary point at that arc length, in the vertical plane through anchor and fairlead,
-//! minus its P position `D(0) + xi_j l e_x`, is the node's displacement. The catenary's
-//! weight per unstretched length is the model's total submerged weight over `L0`.
-//!
-//! Relaxation: the discrete model differs from the closed form by its mesh (linear
-//! elements), its seabed (a penalty spring: the rope sinks by `w / k_c`) and its material
-//! law (linear in Green strain relative to P, section 18.2), so the placed state is not in
-//! discrete equilibrium; a stiff chain started off it would ring with axial waves. Newton
-//! on all of `h(0, q, p0) = 0` with the full stiffness block `K` (backtracking on `|h|`)
-//! brings it there. The rates are those of rope at rest in the water while the sheave
-//! moves with `D'(0)` (`p = -D'(0)`, the material velocity zero), so drag and friction
-//! vanish in the static solve too.
+//! `initial.u = "static"` for an anchored line: the elastic catenary placed on the nodes,
+//! then relaxed to the discrete model's equilibrium (docs/model.md section 18.3).
 
 use super::catenary::{Catenary, Solution};
 use super::prestress::submerged_masses;

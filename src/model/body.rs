@@ -1,19 +1,5 @@
-//! The end body in water (issue 9, item 2): an isotropic added mass `m_a` and the
-//! quadratic drag
-//! `F = 0.5 rho_f C_d A |V_r| V_r` on the body's velocity relative to the current,
-//! `V_r = U_c(l) - V_end`, `V_end = (l' + p_u, p_v, p_w)` at the lower end, in the end's
-//! free directions (the constrained ones carry reactions).
-//!
-//! - Inertia: the fluid's reaction to the body's acceleration `A = l'' e_x + q_end''` (steady
-//!   current) is `-m_a A`, so the added mass adds to the end mass wherever the end mass acts:
-//!   on the diagonal of `M` at the free end unknowns, and in the axial `m l''` load. `M` stays
-//!   `l(t) M_1 + E` with a constant `E` (the adapter's cheap path).
-//! - Drag: `R_p` gains `-F` at the free end unknowns; `dV_r/dp = -I`, so
-//!   `C += 0.5 rho_f C_d A (|V_r| I + V_r V_r^T / |V_r|)` on the free x free block (zero at
-//!   `V_r = 0`, where `F` is `C^1`). The current is taken at the body's static depth `l(t)`,
-//!   so `F` does not depend on `q`: no `K` block.
-//! - Energy: the body's added mass carries `m_a |V_end - U_c|^2 / 2` (the entrained fluid in
-//!   the frame of the current, as for the cable); the drag dissipates `-F . (V_end - U_c)`.
+//! The end body in water: its added mass and its quadratic drag relative to the current, with
+//! their Jacobian blocks and energy (docs/fluid.md, "The end body").
 
 use crate::config::Case;
 use nalgebra::{Matrix3, Vector3};

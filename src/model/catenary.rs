@@ -1,28 +1,5 @@
-//! The elastic catenary of an anchored line, with a grounded part on a frictionless seabed
-//! (the closed-form equations of MAP++ and MoorPy; docs/model.md section 18.3).
-//!
-//! In the vertical plane through anchor and fairlead, `X` horizontal from the anchor
-//! towards the fairlead and `Z` up from the anchor, a line of unstretched length `L`,
-//! submerged weight `w` per unstretched length and axial stiffness `EA`, with horizontal
-//! and vertical tension `H_F`, `V_F` at the fairlead, reaches the fairlead at
-//!
-//! - hanging free (`V_A = V_F - w L >= 0`, or no seabed):
-//!   `X_F = H_F/w [asinh(V_F/H_F) - asinh(V_A/H_F)] + H_F L/EA`,
-//!   `Z_F = H_F/w [sqrt(1 + (V_F/H_F)^2) - sqrt(1 + (V_A/H_F)^2)] + (V_F L - w L^2/2)/EA`;
-//! - with `L_B = L - V_F/w` on the seabed (the anchor on it, no friction: the tension on
-//!   the seabed is `H_F`):
-//!   `X_F = L_B + H_F/w asinh(V_F/H_F) + H_F L/EA`,
-//!   `Z_F = H_F/w [sqrt(1 + (V_F/H_F)^2) - 1] + V_F^2/(2 EA w)`.
-//!
-//! The grounded equations are solved by nesting two monotone one-dimensional problems:
-//! at fixed `H_F`, `Z_F` grows strictly with `V_F`, which fixes `V_F(H_F)`; then `X_F`
-//! grows strictly with `H_F` along that curve (a larger horizontal tension lifts less and
-//! stretches more), so both are bracketed and bisected to round-off: robust for a nearly
-//! taut line, one mostly on the seabed and one slack at the anchor (`H_F -> 0`). When the
-//! grounded solution would need `V_F > w L` (no rope left on the seabed) the line hangs
-//! free, and the free equations are solved by Newton from it (they join it continuously
-//! at `V_A = 0`). No friction acts in the static solve: along a frictionless seabed the
-//! tension is `H_F` up to the touchdown point.
+//! The elastic catenary of an anchored line with a grounded part on a frictionless seabed (the
+//! closed form of MAP++ and MoorPy) and its bracketed solve (docs/model.md section 18.3).
 
 /// An anchored line between its anchor and its fairlead.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,15 +1,5 @@
-//! The passive heave compensator (`[vessel.compensator]`, docs/sea-and-winch.md): an
-//! in-line gas spring, a hydro-pneumatic cylinder whose rod carries the sheave (the
-//! cable's top end) and whose gas sits in an accumulator. The sheave's stroke `s` along
-//! the heave axis (x down, 0 at mid-stroke) is a state; the sheave's earth-fixed
-//! displacement is the vessel's `D(t)` plus `s e_x`.
-//!
-//! The rod's equation (absolute acceleration `D_x'' + s''`, mass `m`):
-//! `m (D_x'' + s'') = m g + N(0) - p(s) A - c s' - F_f(s') - F_stop(s)`,
-//! with the gas `p(s) = p0 (V0 / (V0 - A s))^n` (a stroke down compresses it), the rod's
-//! damping `c`, the seals' Coulomb friction `F_f = F tanh(s' / v_f)` and the end stops'
-//! buffers `F_stop`. The right-hand side over `m` is the sheave's absolute acceleration,
-//! which is why [`GasSpring::absolute_acceleration`] needs no vessel motion.
+//! The passive heave compensator (`[vessel.compensator]`): the gas spring whose rod carries the
+//! sheave, and the rod's equation (docs/sea-and-winch.md, "A passive heave compensator").
 
 use crate::config::Compensator;
 
@@ -86,6 +76,9 @@ impl GasSpring {
 
     /// The sheave's absolute acceleration along x [m/s^2] at stroke `s`, its rate `ds`,
     /// with the cable's pull `n0` [N] on it (down).
+    /// The rod's equation `m (D_x'' + s'') = m g + N(0) - p(s) A - c s' - F_f(s') - F_stop(s)`
+    /// has the absolute acceleration on its left, so its right-hand side over `m` needs no
+    /// vessel motion.
     #[inline]
     pub(crate) fn absolute_acceleration(&self, s: f64, ds: f64, n0: f64) -> f64 {
         let c = &self.keys;

@@ -1,24 +1,5 @@
-//! The Jacobian's border of a passive heave compensator (problem.rs [`Border`] on the
-//! stroke's unknown, docs/sea-and-winch.md): the stroke `s` moves the sheave, so every
-//! row that sees the sheave's `D`, `D'`, `D''` (the base excitation, the end's inertia,
-//! the fluid's relative motion and waterline, the body's drag, the seabed) gains a dense
-//! column, and the rod's acceleration `a` depends on the first element (through `N(0)`)
-//! and on `s`, `s'`. Computed into the caller's border with the model's border scratch
-//! (the winch's, winch_border.rs: a model has a winch or a compensator, never both):
-//! after the first call no Jacobian allocates.
-//!
-//! The columns are analytic, from one observation: the sheave's `D_x` (and `D_x'`) enters
-//! every force that sees it exactly as a uniform shift of every node's axial displacement
-//! (velocity) would, the top node's included. The fluid sees it through the nodes' depth
-//! `D_x + xi l + u` (the waterline and the dry weight) and their velocity `D' + l' e_x +
-//! N p + beta d_xi`, the body through its velocity, the seabed through the penetration
-//! `D_x + xi l + u_j` and the contact's velocity; the cable's elastic, damping and
-//! transport forces see only the nodes' differences and `l`, not `D`. So `dR_p/dD_x` is
-//! the sum of those forces' `K` blocks' axial columns over all the nodes of an element
-//! (or a contact), and `dR_p/dD_x'` the same of their `C` blocks; the node-0 columns, which
-//! the banded Jacobian drops (the top node is not an unknown), are part of the sums. And
-//! `R_p` is linear in `D''`: `dR_p/dD_x''` is the cable's base excitation `rho l Int N`,
-//! the end's inertia and the fluid's added mass summed over the columns, `Int N_i M_a`.
+//! The Jacobian's border of a passive heave compensator on the stroke's unknown, analytic
+//! (docs/sea-and-winch.md, "A passive heave compensator", the Jacobian).
 
 use super::motion::AxialState;
 use super::winch_border::{Buffers, BORDER_STEP};

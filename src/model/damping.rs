@@ -1,16 +1,5 @@
-//! Kelvin-Voigt axial internal damping (`cable.axial_damping = c` [N s]): the tension gains
-//! `c eps'`, `eps'` the strain rate of the element (docs/damping.md).
-//!
-//! On one linear element, with `s = d_x = (q_b - q_a)/(h l)` and
-//! `r = (p_b - p_a)/(h l) - (l'/l) s` (the rate of `s` at fixed `xi`; it equals the particle
-//! velocity gradient `V_x` of the element):
-//! - non-linear strain `eps = s_x + |s|^2/2`: `eps' = a . r`, `a = e_x + s`, and the force on
-//!   node `b` (minus on node `a`) is `f = c eps' a`;
-//! - linear strain `eps = s_x`: `eps' = r_x`, `f = c r_x e_x`.
-//!
-//! Derivatives for the Jacobian (`rho_l = l'/l`, `dr/ds = -rho_l I`):
-//! `df/dr = c a a^T` (linear: `c e_x e_x^T`) and the total
-//! `df/ds = c [a (r - rho_l a)^T + eps' I]` (linear: `-c rho_l e_x e_x^T`).
+//! Kelvin-Voigt axial internal damping (`cable.axial_damping`): the element kernel of the
+//! tension's `c eps'`, its force and Jacobian blocks (docs/damping.md).
 
 use crate::config::Strain;
 use nalgebra::{Matrix3, Vector3};

@@ -1,6 +1,5 @@
-//! Incremental strain energy per unit length of P (docs/model.md section 3) as a function of
-//! the displacement gradient `s = d_x = (u_x, v_x, w_x)`, with the element means of the
-//! prestress `H` and of `k = EA lambda0^3`.
+//! The incremental strain energy per unit length of P as a function of the displacement gradient
+//! `s = d_x`, with the element means of `H` and `k` (docs/model.md sections 3.3-3.5).
 
 use crate::config::Strain;
 use nalgebra::{Matrix3, Vector3};

@@ -1,8 +1,5 @@
-//! One linear element on the fixed mesh in `xi = x / l(t)` (docs/model.md section 6).
-//!
-//! The inertia integrals `M0 = Int N N^T`, `G1 = Int (1 - xi) N N_xi^T`,
-//! `K2 = Int (1 - xi)^2 N_xi N_xi^T`, `f0 = Int N` are polynomials in `xi` and are
-//! computed exactly once; only scalar factors (`rho l`, `rho l'`, ...) change in time.
+//! One linear element on the fixed mesh in `xi = x / l(t)`: its kinematics and its inertia
+//! integrals, computed once (docs/model.md section 6).
 
 use nalgebra::Vector3;
 

@@ -1,15 +1,5 @@
 //! The mesh's nodes in `xi = x / l(t)`: uniform, or graded toward the lower end
-//! (`model.end_element_length`, docs/slack.md "The mesh a snap needs").
-//!
-//! Why graded: when a light body on a heavy rope goes slack, the FE model moves the rope's
-//! lowest element with the body (its mass is shared by its nodes), and the rope loses that
-//! mass while the body gains it; the body's free fall and the snap that ends it are wrong by
-//! about `rho h_end / (m + m_a)`, first order in the element length at the body (measured
-//! in BENCHMARKS.md, "Slack and snap loads"). Short elements are needed there only. The
-//! power grading `xi_k = 1 - (1 - k/n)^p` makes the last element `(1/n)^p` of the cable
-//! (with `p = ln(l0 / h_end) / ln n` for the requested `h_end` at the initial length) and
-//! keeps the mesh smooth (neighbouring widths differ by `O(1/n)`); `p = 1` is the uniform
-//! mesh, whose nodes are computed as `k / n` exactly as before.
+//! (`model.end_element_length`, docs/model.md section 15.3; docs/slack.md "The mesh a snap needs").
 
 /// The nodes of a mesh of `n` elements on `[0, 1]`.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,20 +1,5 @@
-//! The `static` axial initial state: axial displacements and rates in equilibrium with the
-//! transverse initial state, solved on the discrete model.
-//!
-//! Why: a stiff cable (large `EA/H`) set off with an axial state that is not in discrete
-//! equilibrium carries axial waves `sqrt(EA/H)` times faster than the transverse motion for
-//! the whole run (undamped unless `cable.axial_damping` is set). They are physical for that
-//! initial state, so every method must resolve them, and an implicit method loses its
-//! advantage. Started on the slow manifold, the axial field follows the transverse motion
-//! quasi-statically and the fast modes carry only `O((omega_slow/omega_fast)^2)` of it.
-//!
-//! Displacements: Newton on `h_u(0, q, p) = 0` for the axial unknowns `q_u` (transverse
-//! `q`, `p` held), with the `K_uu` block. Rates: differentiating `h_u = 0` along the motion
-//! with the axial acceleration neglected gives
-//! `K_uu p_u = -(K_uv p_v + C_uu... )`, here `K_uu p_u = -(K_ut p_t + dh_u/dt)`, where `t`
-//! runs over the transverse unknowns and `dh_u/dt` (the prestress and transport terms that
-//! change with `l(t)`) is a central difference in time. The `p_u` dependence of `h_u`
-//! (gyroscopic terms) is folded in by repeating the displacement solve with the new rates.
+//! The `static` axial initial state: axial displacements and rates in discrete equilibrium with
+//! the transverse initial state (docs/model.md section 10.3).
 
 use super::{CableModel, ModelError};
 use crate::banded::{Banded, BandedLu};

@@ -1,11 +1,5 @@
-//! Numbering of the unknowns: node by node, `(u, v, w)` within a node, constrained
-//! components left out. With this order every global matrix is banded.
-//!
-//! An `anchored` lower end has no unknowns, but its displacement is prescribed and not zero
-//! (`A - D(t) - l(t) e_x`, docs/model.md section 18): the model evaluates its laws on a
-//! *lifted* vector, `q` followed by the end node's three prescribed components
-//! ([`Layout::lifted_nq`]), and [`Layout::nodal`] reads the end node from there. Stores
-//! and scatters see no index for it, so its rows are never written.
+//! The numbering of the unknowns, node by node with the constrained components left out, so that
+//! every global matrix is banded (docs/model.md sections 4.3 and 18.1).
 
 use crate::config::{Dimension, EndCondition};
 
@@ -155,6 +149,7 @@ impl Layout {
 
     /// Nodal displacement vector (zeros where constrained; an anchored end node's from the
     /// lifted part of `q`, which must then be a lifted vector).
+    /// Stores and scatters see no index for that node, so its rows are never written.
     #[inline]
     pub(crate) fn nodal(&self, q: &[f64], node: usize) -> [f64; 3] {
         if let Some(i) = self.full[node] {

@@ -1,11 +1,5 @@
-//! The variable-domain finite-element cable (docs/model.md sections 2-11).
-//!
-//! `n` linear elements on the fixed mesh `xi = x / l(t)` in `[0, 1]`; per component, the
-//! Lagrange equations are
-//! `rho l M0 q'' + rho l' (M0 + G1 - G1^T) q' + rho (l'' G1 - (l'^2/l) K2) q
-//!  + rho l l'' f0 (axial only) + dU/dq = Q`,
-//! plus the end mass in its free directions. [`CableModel`] implements
-//! [`SecondOrderProblem`]: forces, mass and the Jacobian blocks, nothing about solvers.
+//! The variable-domain finite-element cable (docs/model.md sections 2-11): [`CableModel`]
+//! implements [`SecondOrderProblem`] (forces, mass, Jacobian blocks), nothing about solvers.
 
 pub(crate) mod anchor;
 pub(crate) mod anchored_static;

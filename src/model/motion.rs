@@ -1,6 +1,5 @@
-//! Prescribed axial motion `l(t)` (docs/model.md section 5): the winch's nominal law
-//! (fixed, constant speed, sinusoidal, a speed profile, a table) and, on top of it, the
-//! heave compensation `- g e (D_x(t - lag) - D_x(-lag))` (section 5.7).
+//! The prescribed axial motion `l(t)`: the winch's nominal law and, on top of it, the heave
+//! compensation (docs/model.md sections 5.1, 5.6 and 5.7).
 
 use super::profile::Profile;
 use super::spline::NaturalSpline;

@@ -1,13 +1,5 @@
-//! The static tension `H(xi, l)` and the axial modulus `k = EA (1 + H/EA)^3` (docs/model.md
-//! sections 3.1-3.2), and their element means, cached where they do not change.
-//!
-//! `H` depends on the length `l(t)` (gravity tension: `H = g (m + rho l (1 - xi))`), not on
-//! the state. In water with `fluid.buoyancy` (issue 9) the weights are the submerged ones:
-//! `rho - rho_f pi d^2/4` per length and `m - rho_f V` for the end body. The element means (2-point Gauss: exact, `k` is cubic in `xi`) are therefore
-//! constants of the run when the tension is constant or the length fixed, and are computed
-//! once; otherwise they are evaluated per call from `1 - xi` at the Gauss points, which are
-//! kept. Either way the arithmetic is the same as evaluating [`Prestress::at`] at the Gauss
-//! points, so cached and uncached means agree bit for bit.
+//! The static tension `H(xi, l)` and the axial modulus `k = EA (1 + H/EA)^3`, and their element
+//! means, cached where they do not change (docs/model.md sections 3.1-3.2 and 9.9).
 
 use super::element::{ElementConstants, GAUSS2};
 use crate::config::{Motion, Tension};
@@ -23,9 +15,12 @@ pub(crate) struct Prestress {
     /// The cable's weight per length over `g` (`rho`, or `rho - rho_f pi d^2/4`).
     rho: f64,
     ea: f64,
-    /// `1 - xi` at the two Gauss points of each element.
+    /// `1 - xi` at the two Gauss points of each element (2-point Gauss: the means are exact,
+    /// `k` is cubic in `xi`), kept for the means evaluated per call when `l` changes.
     one_minus_xi: Vec<[f64; 2]>,
-    /// `(mean H, mean k)` of each element when they do not depend on `l`.
+    /// `(mean H, mean k)` of each element when they do not depend on `l` (a constant
+    /// tension or a fixed length), computed once by the same arithmetic as the per-call
+    /// means, so cached and uncached means agree bit for bit.
     fixed: Option<Vec<(f64, f64)>>,
 }
 

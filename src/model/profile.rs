@@ -1,15 +1,4 @@
-//! The winch's speed profile (`motion.law = "profile"`, docs/model.md section 5.6): from
-//! rest, the drum accelerates to the cruise speed `v` with the jerk `j` until the
-//! acceleration reaches `a`, holds `a`, and eases off with `-j` so that the speed arrives
-//! at `v` with zero acceleration; it runs; it decelerates by the mirror image of the
-//! start, stopping exactly at the target length; then it holds. `l''` is continuous
-//! (piecewise linear, `|l'''| <= j`), so `l` is C2 as the model needs.
-//!
-//! The start takes `T = v / a + a / j` (or `2 sqrt(v / j)` when `v < a^2 / j`, where the
-//! acceleration peaks at `sqrt(v j) < a` and is never held) and covers `v T / 2` (the
-//! speed rises symmetrically about `v / 2`). A target closer than the start and the stop
-//! together (`v T`) lowers the peak speed to the one whose start and stop just cover it:
-//! `v^2 / a + v a / j = d`, or `2 v^(3/2) / sqrt(j) = d` below `a^2 / j`.
+//! The winch's jerk-limited speed profile (`motion.law = "profile"`, docs/model.md section 5.6).
 
 /// The profile of one run, in the direction of the motion (pay-out or recovery).
 #[derive(Debug, Clone, Copy, PartialEq)]

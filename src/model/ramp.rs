@@ -1,8 +1,4 @@
-//! The C2 fade-in of the vessel's motion (`vessel.ramp`, docs/model.md section 5.4):
-//! `r(s) = s^3 (10 - 15 s + 6 s^2)`, `s = t / T`, 0 before the ramp and 1 after it. Its
-//! first and second derivatives vanish at both ends, so `r D` keeps `D`, `D'` and `D''`
-//! continuous: a motion that starts with a non-zero acceleration no longer kicks the
-//! cable at `t = 0`.
+//! The C2 fade-in of the vessel's motion (`vessel.ramp`, docs/model.md section 5.4, "Ramp").
 
 /// `r`, `r'`, `r''` at `t` for a ramp of `duration` [s] (0: no ramp, `r = 1`).
 pub(crate) fn ramp(t: f64, duration: f64) -> (f64, f64, f64) {

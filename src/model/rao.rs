@@ -1,19 +1,5 @@
-//! The vessel's displacement RAOs and the sheave's motion they cause (docs/model.md
-//! section 5.5).
-//!
-//! Conventions (those of OrcaFlex's defaults, so that its tables can be used as they
-//! are): vessel axes `x` forward, `y` to port, `z` up at the motion reference point;
-//! roll, pitch, yaw right-handed about them (roll starboard down, pitch bow down, yaw bow
-//! to port); a wave `eta = a cos(w t + e)` at the reference point gives the motion
-//! `a R cos(w t + e - phi)`: amplitudes `R` per metre of wave amplitude (m/m, deg/m),
-//! phases `phi` [deg] lags behind the wave crest at the reference point. The wave heading
-//! is the direction the waves travel, from the bow towards port: 0 following seas, 90
-//! waves travelling to port (from starboard), 180 head seas.
-//!
-//! RAOs are interpolated as complex numbers `R e^(-i phi)` (no phase wrap): linearly in
-//! the period between the table's periods, then linearly in the heading; outside the
-//! periods the end values hold (long waves: the vessel follows the surface; short ones:
-//! give the table's small values down to the sea's shortest period).
+//! The vessel's displacement RAOs and the sheave's motion they cause (docs/model.md section 5.5;
+//! the conventions in docs/sea-and-winch.md, "The vessel").
 
 use nalgebra::Complex;
 

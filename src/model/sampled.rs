@@ -1,18 +1,5 @@
-//! A sum of many sinusoids sampled onto a uniform grid and interpolated by quintic
-//! Hermite polynomials (docs/model.md section 5.5): the random sea's sheave motion, whose
-//! hundreds of components would otherwise cost hundreds of `sin_cos` per right-hand side.
-//!
-//! At every knot `t_k = k h` the exact `D`, `D'`, `D''` are stored; on each interval the
-//! quintic that matches all three at both knots is evaluated. So `D`, `D'`, `D''` are
-//! continuous (C2, as the exact sum) and at the knots exact; between them the error of
-//! Hermite interpolation with three conditions per end is `O(h^6)` in `D`, `O(h^4)` in
-//! `D''`: with `h = T_min / 32` (`T_min` the shortest component's period, `w h = 0.196`)
-//! `|D''| error / (A w^2) ~ (w h)^4 / 384 ~ 4e-6` (measured by the test below), far below
-//! any solver tolerance. Beyond the grid the exact sum is evaluated.
-//!
-//! Knots are computed by rotating each component's phasor by `e^(i w h)` (one complex
-//! product per component and knot), restarted from the exact `sin_cos` every 256 knots
-//! so the round-off of the recurrence stays below 1e-13.
+//! A sum of many sinusoids sampled onto a uniform grid and interpolated by quintic Hermite
+//! polynomials: the random sea's sheave motion (docs/model.md section 5.5, "Sampling").
 
 use crate::config::Sinusoid;
 use std::f64::consts::TAU;

@@ -1,27 +1,5 @@
-//! Contact with a flat seabed (docs/model.md section 16): the end body and every cable node
-//! below node 0 touch a horizontal plane at earth-fixed depth `x = depth`.
-//!
-//! At a contact point with penetration `d = D_x + xi l + u - depth` and material velocity
-//! `V = D' + l' e_x + p + beta s` (the transport term `beta s` with `s` the mean slope `d_xi`
-//! of the node's two elements: the nodes move along the cable, the material does not), the
-//! seabed pushes up with the penalty spring-damper
-//!
-//! ```text
-//! N = K (d + tau V_x)          while d > 0 and d + tau V_x > 0, else 0,
-//! ```
-//!
-//! and resists sliding with the regularised Coulomb friction
-//! `F_t = -mu N V_t / sqrt(|V_t|^2 + v_s^2)`, `V_t = (0, V_y, V_z)`. The damper never pulls
-//! (`N >= 0`): contact ends when the force reaches zero, before the penetration does. So each
-//! point has one switching function, `g = -min(d, d + tau V_x)` [m] (negative in contact,
-//! continuous in the state), and the force law on either side of `g = 0` is smooth: the
-//! integrators locate the zeros of `g` (docs/model.md section 16.3).
-//!
-//! - Body: `K = body_stiffness`, `tau = 2 zeta_b sqrt(m_b / K)` with `m_b` the end mass plus the
-//!   body's added mass (`zeta_b = body_damping`, a fraction of critical).
-//! - Cable node `j`: `K = cable_stiffness l w_j`, `w_j` its share of the mesh in `xi` (half of
-//!   each adjacent element), and `tau = 2 zeta_c sqrt((rho + m_a) / cable_stiffness)`: the same
-//!   fraction of critical for every node whatever the mesh or length.
+//! Contact with a flat seabed: the penalty spring-damper, the regularised Coulomb friction and the
+//! switching functions of the end body and the cable's nodes (docs/model.md section 16).
 
 use super::layout::Layout;
 use super::motion::AxialState;

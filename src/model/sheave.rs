@@ -1,6 +1,5 @@
-//! The sheave's state: the vessel's prescribed `D(t)` plus, with a passive heave
-//! compensator (compensator.rs), its stroke `s e_x` from the state, whose acceleration
-//! `s''` follows from the rod's equation at `(q, p)`.
+//! The sheave's state: the vessel's prescribed `D(t)` plus, with a passive heave compensator, its
+//! stroke `s e_x`, whose acceleration follows from the rod's equation (compensator.rs).
 
 use super::motion::AxialState;
 use super::vessel::VesselState;

@@ -1,33 +1,5 @@
-//! The tension-only cable (`cable.compression = "slack"`, docs/model.md section 15): an
-//! element whose total tension `N = H + k eps + c eps'` would be negative carries none.
-//!
-//! The law is integrated exactly over each element, not switched per element. With linear
-//! elements `eps` and `eps'` are constant on an element, but the prestress `H` is not: in
-//! the gravity tension it is linear in `xi`, falling by `dH = g rho_sub l h` from the
-//! element's upper end to its lower end. The element's total tension is therefore linear
-//! along it, `N(t) = N_e + dH (1/2 - t)` (`N_e` its mean, `t` in `[0, 1]` along it), and the
-//! element force is the mean of `max(0, N(t))` over the element: fully taut it is `N_e`
-//! (today's element law), partly slack it carries only its taut part. This is the
-//! pointwise law integrated exactly, and it puts the slack/taut boundary inside elements.
-//! The element-mean switch it replaces (slack when `N_e < 0`) held an element taut until
-//! its *middle* went slack, which delays the slack of the lowest element near a light
-//! package by `dH / 2`: a first-order error in `h` in every snap load (BENCHMARKS.md,
-//! "Slack and snap loads"). The mean of the positive part is `C^1` in `N_e` (its
-//! derivative is the element's taut fraction, continuous at both ends of the partly slack
-//! range), so the force and its Jacobian are continuous; the switch located (one per
-//! element, [`element_switch`]) is where a part of the element first goes slack, the lower
-//! of its end tensions.
-//!
-//! In the incremental formulation the element force on node `b` is
-//! `f = N a - H e_x` (`a = e_x + s`); with the tension-only law `N` is replaced by the
-//! mean `P(N_e) = mean max(0, N(t))` and `f = P a - H e_x`: fully slack the total force
-//! vanishes and `f = -H e_x` (the element's share of the prestress returns to the nodes),
-//! with zero tangent. Partly slack the tangent is the taut one scaled by the taut fraction
-//! `tau = P'(N_e)` plus `(P - tau N_e) I` (see [`partial_tangent_shift`]). The strain
-//! energy density is `phi = -H s_x + mean psi(eps; H(t))`, `psi = (max(0, H + k eps)^2 -
-//! H^2) / (2k)`: `psi = H eps + k eps^2/2` taut and `-H^2/(2k)` slack, continuous with its
-//! first derivative, `dpsi/deps = max(0, H + k eps)`; its element mean is exact in closed
-//! form for the linear profile (with the element mean `k`).
+//! The tension-only cable (`cable.compression = "slack"`): the law `max(0, N)` integrated exactly
+//! over each element, its tangent and its switches (docs/model.md sections 15.1-15.2).
 
 use crate::config::Strain;
 use nalgebra::{Matrix3, Vector3};

@@ -1,23 +1,5 @@
-//! Wave spectra and their discretisation into the components of a random sea
-//! (docs/model.md section 5.5).
-//!
-//! One-sided spectra in angular frequency, `m0 = Int S dw = (Hs / 4)^2`:
-//!
-//! - Pierson-Moskowitz (the Bretschneider form in `Hs`, `Tp`):
-//!   `S(w) = 5/16 Hs^2 wp^4 w^-5 exp(-5/4 (wp/w)^4)`, `wp = 2 pi / Tp`;
-//! - JONSWAP: `S_PM(w) gamma^r`, `r = exp(-(w - wp)^2 / (2 sigma^2 wp^2))`,
-//!   `sigma = 0.07` below the peak and `0.09` above (DNV-RP-C205 section 3.5.5), scaled
-//!   so that `m0 = (Hs / 4)^2` exactly (the normalisation is integrated numerically, not
-//!   taken from the approximate `1 - 0.287 ln gamma`).
-//!
-//! The discretisation: `n` equal bins of width `dw` over `[w_lo, w_hi]`, one component
-//! per bin at a frequency drawn uniformly inside its bin, amplitude
-//! `a_k = sqrt(2 S(w_k) dw)` and phase uniform in `[0, 2 pi)`. The jitter of the
-//! frequencies is what keeps the record from repeating: with equal spacing the sum would
-//! be periodic with period `2 pi / dw` (514 s for 200 components over `[wp/2, 4 wp]` at
-//! `Tp = 9 s`); with incommensurate frequencies it has no period, and its correlation at
-//! a lag `tau` is the sampled autocorrelation of the spectrum, which decays like the
-//! continuous one.
+//! Wave spectra (Pierson-Moskowitz, JONSWAP) and their discretisation into the components of a
+//! random sea (docs/model.md section 5.5).
 
 use super::splitmix::SplitMix64;
 use std::f64::consts::TAU;

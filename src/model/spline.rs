@@ -1,18 +1,5 @@
-//! The natural cubic spline through samples `(t_k, y_k)`: the interpolant of a recorded
-//! vessel displacement (docs/model.md section 5.4), continuous with its first and second
-//! derivatives, which the base excitation needs (`D''` is a force).
-//!
-//! On `[t_k, t_k+1]` with `h = t_k+1 - t_k`, `a = (t_k+1 - t)/h`, `b = 1 - a` and the knot
-//! second derivatives `m_k` (the solution of the usual tridiagonal system with the natural
-//! ends `m_0 = m_N = 0`):
-//! `S = a y_k + b y_k+1 + ((a^3 - a) m_k + (b^3 - b) m_k+1) h^2/6`.
-//! Outside the samples it continues as the straight line of its end value and slope: with
-//! `m = 0` at the ends that keeps `S`, `S'` and `S''` continuous everywhere (a solver may
-//! look a little past the last sample).
-//!
-//! Errors for a smooth `f` sampled every `h` (with `f''` = 0 at the ends, as the natural
-//! ends assume; else `O(h^2)` near them): `O(h^4)` in `S`, `O(h^3)` in `S'`, `O(h^2)` in
-//! `S''` (de Boor, *A Practical Guide to Splines*, ch. IV).
+//! The natural cubic spline through samples: the interpolant of a recorded vessel motion and of a
+//! winch table, C2 as the base excitation needs (docs/model.md sections 5.4 and 5.6).
 
 /// A natural cubic spline through samples `(t_k, y_k)`.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,8 +1,5 @@
-//! SplitMix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number generators",
-//! OOPSLA 2014; the constants of Vigna's public-domain `splitmix64.c`): the random phases
-//! and frequencies of a sea state (`sea.seed`). Written here, not taken from a crate, so
-//! that a seed gives the same sea on every platform and every version of drumline's
-//! dependencies: the stream is fixed by the eight lines below and pinned by a test.
+//! SplitMix64, the random phases and frequencies of a sea state (`sea.seed`), written here so
+//! that a seed gives the same sea everywhere (docs/model.md section 5.5).
 
 /// The generator's state.
 #[derive(Debug, Clone)]

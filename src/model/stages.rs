@@ -1,28 +1,5 @@
-//! A staged winch program in the model (docs/model.md section 19.4): the stage being run
-//! and how it drives the winch's unknowns `l, l'`, and the switching function that ends
-//! it.
-//!
-//! A program has a tension stage, so `l, l'` are unknowns for the whole run (the last of
-//! `q` and `p`, section 19): the Jacobian's border, the bordered solve and every method
-//! stay as they are. A tension stage is the winch of section 19 with its own set point
-//! and limits. A length stage drives `l` along its prescribed path `l_p(t)` (the law from
-//! the stage's start length) by
-//!
-//! `l'' = l_p'' + 2 w (l_p' - l') + w^2 (l_p - l)`,
-//!
-//! the path's own acceleration plus a critically damped servo of rate `w =`
-//! [`SERVO_RATE`]: on the path (`l = l_p`, `l' = l_p'`) it is `l_p''` exactly, and a
-//! start off the path (a speed left from a tension stage) or the integrator's error is
-//! taken back as `(A + B t) exp(-w t)`. The drum's acceleration is then a function of
-//! `(t, l, l')` only, so the border's finite differences of `l''` stay exact.
-//!
-//! A stage ends at a time known at its start (`until_time`; `until_length` of a length
-//! law: the time its path reaches the length, exact), where the integrator is stopped by
-//! its stop time, or at a condition on the state (`until = "landed" | "slack"`,
-//! `until_tension`): a switching function of the model ([`StageSwitch`]), located by the
-//! integrators' switch machinery like a slack switch (src/solver/switches.rs and the
-//! SUNDIALS root functions), whose crossing ends the stage (the run's stage loop,
-//! src/stages_run.rs).
+//! A staged winch program in the model: the stage being run, how it drives `l, l'`, and the
+//! switching function that ends it (docs/model.md section 19.4).
 
 use super::motion::{first_table_time, AxialMotion};
 use super::winch::Winch;

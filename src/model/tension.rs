@@ -1,17 +1,5 @@
-//! The total tension `N = H + k eps` along the discrete cable (docs/model.md section 3), the
-//! winch load and the quantity a marine engineer checks first.
-//!
-//! With linear elements the displacement gradient `s = (q_b - q_a) / (h l)` is constant
-//! on an element, so `eps` is too; `H` (and with it `k = EA (1 + H/EA)^3`) varies along
-//! the element and is evaluated at the point itself. At an interior node the two
-//! adjacent elements are averaged (the one-sided value is first-order accurate there,
-//! the mean second-order for a smooth field); at the drum and at the lower end the one
-//! element there is used.
-//!
-//! The tension includes the axial damping's `c eps'` (from the element's strain rate), and
-//! with the tension-only law (`cable.compression = "slack"`) it is the clamped one,
-//! `max(0, N)` at the point: the law integrates exactly that over each element (slack.rs),
-//! so a partly slack element reports zero on its slack part and its tension on the rest.
+//! The total tension `N = H + k eps + c eps'` along the discrete cable, the winch load and the
+//! quantity a marine engineer checks first (docs/model.md section 3.5, "The reported tension").
 
 use super::motion::AxialState;
 use super::{damping, CableModel};

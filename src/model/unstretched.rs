@@ -1,16 +1,5 @@
-//! The unstretched length of the cable in P, the convention of other cable codes and of a
-//! winch's pay-out counter (docs/model.md section 17): an element `dx` of P under the static
-//! tension `H(x)` is `dx / (1 + H(x)/EA)` of unstretched rope (linear elastic law), so
-//!
-//! `L0(l) = Int_0^l dx / (1 + H(x)/EA)`.
-//!
-//! Both tension laws are affine in the distance from the body, `H = H_end + w (l - x)`
-//! (`H_end = g m`, `w = g rho` with the submerged weights for gravity; `H_end = H`, `w = 0`
-//! for a constant tension), so the integral is closed:
-//! `L0 = (EA / w) ln(1 + w l / (EA + H_end))`, or `l EA / (EA + H)` for `w = 0`.
-//! `L0(l)` increases strictly (`dL0/dl = EA / (EA + H(0))` at the drum: adding rope at the
-//! top adds its unstretched share and stretches nothing below), so the inverse `l(L0)` is
-//! found by Newton's method from `l = L0`.
+//! The unstretched length `L0(l)` of the cable in P and its inverse, the convention of other cable
+//! codes and of a winch's pay-out counter (docs/model.md section 17).
 
 use crate::config::Tension;
 

@@ -1,16 +1,5 @@
-//! The prescribed motion of the sheave (docs/model.md section 5.4): its displacement
-//! `D(t)` from the mean position and the two derivatives the equations need.
-//!
-//! The `xi` frame translates with `D(t)`, so every particle's absolute velocity gains `D'`
-//! and its acceleration `D''`: a base excitation (the inertial load `rho l Int N D''` on
-//! every node and `m D''` on the end mass), and the fluid sees the relative velocity
-//! `U_c - V - D'`. `D` depends on `t` only: no Jacobian block of its own.
-//!
-//! `D` is a sum of sinusoids per component plus, optionally, a recorded motion
-//! interpolated by a natural cubic spline ([`NaturalSpline`]) and the motion in the waves
-//! (section 5.5: exact, or sampled onto quintic Hermite knots when it has many
-//! components, [`SampledSinusoids`]), all faded in by the C2 ramp `r(t)`
-//! (`vessel.ramp`): `r D`, `r' D + r D'`, `r'' D + 2 r' D' + r D''`.
+//! The prescribed motion of the sheave, `D(t)` and the two derivatives the equations need:
+//! sinusoids, a record and the sea, faded in by the ramp (docs/model.md sections 5.4-5.5).
 
 use super::ramp::ramp;
 use super::sampled::SampledSinusoids;

@@ -1,21 +1,5 @@
-//! The tension-controlled winch (`motion.law = "tension"`, docs/model.md section 19): the
-//! drum's equation `(J / r^2) l'' = N(0, t) - T_set - B(l')` within the winch's limits.
-//!
-//! The length `l` and its rate `l'` are the last unknowns of `q` and `p`; `l''` is not a
-//! state: the drum's equation gives it from the drum tension `N(0, t)`, which depends on
-//! the displacements and rates only (the first element's strain and strain rate), so the
-//! cable's equations see `l''` as a function of the state.
-//!
-//! The limits, in the order they apply:
-//! - the brake `B(l') = deadband * clamp(l' / V_BRAKE, -1, 1)`: a Coulomb friction of
-//!   capacity `deadband` at the rope, regularised over `|l'| < V_BRAKE`: while
-//!   `|N(0) - T_set| < deadband` the drum stops (it creeps at `V_BRAKE |N(0) - T_set| /
-//!   deadband` at most);
-//! - `|l''| <= max_accel`;
-//! - the speed limits: pay-out at most `v_up = min(max_speed, sqrt(2 max_accel (max_length
-//!   - l)))` (the braking curve stops the drum where the rope on the drum ends), and
-//!   recovery at most `v_down = min(max_speed, sqrt(2 max_accel (l - min_length)))`,
-//!   through a servo: `l'' <= (v_up - l') / T_STOP` and `l'' >= -(v_down + l') / T_STOP`.
+//! The tension-controlled winch (`motion.law = "tension"`): the drum's equation within the
+//! winch's limits, and the PI controller (docs/model.md sections 19, 19.2 and 19.5).
 
 use crate::config::WinchControl;
 

@@ -1,6 +1,5 @@
-//! The Jacobian's border of a tension-controlled winch (problem.rs [`Border`],
-//! docs/model.md section 19.1), computed into the caller's border with the model's own
-//! scratch buffers: after the first call no Jacobian allocates.
+//! The Jacobian's border of a tension-controlled winch (problem.rs [`Border`], docs/model.md
+//! section 19.1), in the model's own scratch buffers: after the first call no Jacobian allocates.
 
 use super::motion::AxialState;
 use super::winch::WinchLimit;

@@ -1,25 +1,5 @@
-//! The border's length columns of a tension-controlled winch, `g_l = dR_p/dl` and
-//! `g_dl = dR_p/dl'` (docs/model.md section 19.1), analytic: every term of
-//! `R_p = M(l) p' + h` that depends on the length or its rate, differentiated where it is
-//! computed.
-//!
-//! Per element, with `s = (q_b - q_a) / (h l)` and its rate `r = (p_b - p_a) / (h l) -
-//! (l'/l) s`, so `ds/dl = -s / l`, `dr/dl = -(p_b - p_a) / (h l^2) + 2 (l' / l^2) s` and
-//! `dr/dl' = -s / l`:
-//! - the transport `rho l' (M0 + G1 - G1^T) p + rho (l'' G1 - (l'^2/l) K2) q + rho l l'' f0`
-//!   and the base excitation `rho l D'' f0`, and the cable's `d(rho l M0 p')/dl = rho M0 p'`;
-//! - the internal force on node `b`, `f = P a - H e_x` (non-linear strain, `a = e_x + s`,
-//!   `N = H + k eps + c eps'` and `P` its clamped mean with the tension-only law, else `N`):
-//!   `df = P' dN a + P da - dH e_x`, with `dP/dN = tau` (the taut fraction) and, partly
-//!   slack, `dP/d|spread| = tau (1 - tau) / 2` for the spread `|dH| = g rho_sub h l`;
-//!   linear strain `f = H s + (k s_x + c r_x) e_x`; `H`, `k` from
-//!   [`super::prestress::Prestress::element_mean_rates`];
-//! - the fluid ([`super::fluid::FluidModel::element_length_rates`]), the end body's drag
-//!   (the current at the body's depth `l`, its velocity `l' e_x + ...`) and the seabed
-//!   ([`super::seabed::SeabedContact::add_length_rates`]).
-//!
-//! The end inertia `m l''` and the drum's row `-l''` do not depend on `l` or `l'` (their
-//! `l''` is the border's `g_a` column).
+//! The border's length columns of a tension-controlled winch, `dR_p/dl` and `dR_p/dl'`, analytic:
+//! each term differentiated where it is computed (docs/model.md section 19.1).
 
 use super::motion::AxialState;
 use super::{damping, element_kinematics, slack, CableModel};

@@ -1,9 +1,5 @@
-//! The steady current `U_c(x)` as a function of the depth `x` below the drum.
-//!
-//! Depth is the axial coordinate of the prestressed configuration P, `x = xi l(t)`: the
-//! current at a material point is taken at its static depth (the dynamic axial
-//! displacement `u` is a small correction that the paper also ignores). A profile is
-//! linear between its tabulated depths and constant beyond both ends.
+//! The steady current `U_c(x)`, uniform or a depth profile, taken at the static depth
+//! `x = xi l(t)` (docs/model.md section 9.8).
 
 use crate::config::Current;
 use nalgebra::Vector3;

@@ -1,21 +1,5 @@
-//! The fluid forces' derivatives with respect to the length `l` and its rate `l'`, for
-//! the border of a tension-controlled winch (docs/model.md section 19.1): the exact
-//! derivatives of the same quadrature as [`FluidModel::element_forces`] plus the added
-//! mass's `M_f p'` (as [`FluidModel::element_jacobian`] is for `q` and `p`).
-//!
-//! At a point `xi` of the element, with `f = M_a A - f_D` the load (`M_a = m_a P + m_t t t^T`) and `w h l` the weight:
-//! - the weight grows with `l` (`d/dl (w h l) = w h`);
-//! - the tangent `a = e_x + d_xi / l`: `da/dl = -d_xi / l^2`, so `dt/dl = dt/ds (-s / l)`
-//!   (`s = d_xi`: `l` moves `t` as `s` would by `-s / l`);
-//! - `beta = l' (1 - xi) / l`: `d/dl = -beta / l`, `d/dl' = (1 - xi) / l`;
-//! - `gamma = (1 - xi)(l''/l - 2 l'^2/l^2)`: `d/dl = (1 - xi)(-l''/l^2 + 4 l'^2/l^3)`,
-//!   `d/dl' = -4 (1 - xi) l' / l^2`;
-//! - `V_r = U_c(xi l) - (D' + l' e_x + N p + beta s)`: `d/dl = xi U_c' - beta_l s`,
-//!   `d/dl' = -e_x - beta_l' s`;
-//! - `A = B + N p'`, `B = D'' + l'' e_x + 2 beta d_xi,t + gamma s`;
-//! - on an element that crosses the surface, `tau_c` moves with the depths
-//!   `X_k = D_x + xi_k l + u_k`: `d tau_c / dl = xi_a d tau_c / du_a + xi_b d tau_c / du_b`,
-//!   through the same `d r / d tau_c` as the Jacobian's; the load in air grows as `l`.
+//! The fluid forces' exact derivatives in the length `l` and its rate `l'`, for the border of a
+//! tension-controlled winch (docs/model.md section 19.1, "The fluid's length rates").
 
 use super::{FluidModel, PointDrag, Tangent};
 use crate::model::element::ElementKinematics;

@@ -1,16 +1,5 @@
-//! Webster's drag and added-mass coefficients as functions of the Reynolds number
-//! (the paper's eq. 16, docs/model.md section 9.3), with their derivatives `dC/dRe` for the
-//! exact Jacobian.
-//!
-//! `Re = rho_f d |v| / mu` on the *fluid* density (the paper's eq. 17 prints the cable's
-//! `rho`: a misprint, docs/model.md section 12, item 2).
-//!
-//! Interval conventions (docs/model.md section 9.3): `C_N = 0` for `Re <= 0.1`, the power law on
-//! `(0.1, 400]`, `1.27` on `(400, 1e5]`, `0.3` above; `C_T` is the power law on
-//! `(0.1, 100.55]`, `0.062` above, and below `0.1` it holds its value at `0.1` (so its
-//! derivative is zero there). Where a coefficient is constant its derivative is zero; at
-//! the jumps (`C_N` at 0.1 and 1e5) the one-sided value of the interval containing `Re`
-//! is returned. The table is continuous to three digits at `C_N`'s 400 and `C_T`'s 100.55.
+//! Webster's drag and added-mass coefficients of the Reynolds number, with `dC/dRe` for the
+//! exact Jacobian (docs/model.md section 9.3).
 
 /// Lower end of both power laws.
 pub(crate) const RE_LOW: f64 = 0.1;

@@ -1,29 +1,5 @@
 //! The time scales the winch and the heave compensator add to the cost estimate
-//! (`drumline check`'s step estimate, `auto`'s choice; docs/sea-and-winch.md, "What the
-//! estimate knows of the machinery"):
-//!
-//! - **A free drum** (a tension-controlled winch, docs/model.md section 19) moves with the
-//!   rope: the rope's axial spring `k = EA / l` sits between the payload `M` (end body,
-//!   its added mass, a third of the rope) and the drum's inertia at the rope
-//!   `mu = J / r^2`, which the proportional gain stiffens `1 + kp` times. On the stretch
-//!   `d = x_end - l`: `M x'' = -k d`, `mu l'' = (1 + kp) k d + I`, `I' = ki k d`, so
-//!   `d'' + k (1 / M + (1 + kp) / mu) d + (ki k / mu) Int d = 0`: the first axial mode at
-//!   `omega_w^2 = k (1 / M + (1 + kp) / mu)` (the fixed drum's `k / M` as `mu -> oo`), the
-//!   integral's root near `(ki k / mu)^(1/3)` where that is larger. A braked drum (a
-//!   deadband above the heave's dynamic tension), a length stage (driven along its path)
-//!   and the speed limits (a 0.02 s servo) hold the drum: the fixed drum's mode.
-//! - **A program** runs each stage with its own drum: the stages whose span is known
-//!   before the run (a length stage to its length from a known start, an `until_time`) are
-//!   weighted by it, the rest of the run by the fastest of the stages left. Each stage
-//!   change on a condition is a located event, after which an implicit method restarts.
-//! - **The compensator's friction**, `F tanh(s' / v_f)`, switches by `2 F` at each
-//!   reversal of the stroke within `~ v_f / a` (`a` the stroke's acceleration there): a
-//!   force step that rings the cable's axial modes up to `a / v_f` rad/s, which the
-//!   integrator then follows (on `cases/ocean/phc-lift.toml`: 164 k IDA steps with 500 N
-//!   of friction, 157 k with 50 N, 2.2 k with none: the frequency, not the force, sets
-//!   the cost). The stroke's acceleration is the heave's times the relative
-//!   transmissibility of the gas spring `r^2 / sqrt((1 - r^2)^2 + (2 zeta r)^2)`,
-//!   `r = omega / omega_n`, `omega_n = sqrt(k_gas / (m + M + rho l))`.
+//! (docs/sea-and-winch.md, "What the estimate knows of the machinery").
 
 use super::frequency::axial_mass;
 use super::tolerance::end_tension;
@@ -37,8 +13,8 @@ use crate::short_number::{round3, short};
 /// stride's scale).
 pub(crate) const RESTART_STEPS: f64 = 20.0;
 
-/// The first axial frequency [rad/s] at length `l` with the winch `w`'s drum free (see
-/// the module's head): `sqrt(k (1 / M + (1 + kp) / mu))`, or the integral's root
+/// The first axial frequency [rad/s] at length `l` with the winch `w`'s drum free
+/// (docs/sea-and-winch.md, "What the estimate knows of the machinery"): `sqrt(k (1 / M + (1 + kp) / mu))`, or the integral's root
 /// `(ki k / mu)^(1/3)` where larger.
 pub(crate) fn free_drum_axial(case: &Case, w: &WinchControl, l: f64) -> f64 {
     let k = case.cable.axial_stiffness / l;
@@ -62,7 +38,7 @@ fn drum_free(case: &Case, w: &WinchControl, l: f64, heave_acceleration: f64) -> 
 
 /// The first axial mode over the run of a case with a winch (a tension law or a
 /// program), as the estimate needs it: the frequency [rad/s] averaged over the run's
-/// time (see the module's head) and what sets it. `fixed` is the fixed drum's first
+/// time (a program's stages weighted by their known spans) and what sets it. `fixed` is the fixed drum's first
 /// axial frequency, `l` the shortest length over the run (the fastest), `heave` the
 /// heave's largest acceleration. `None` without a winch.
 pub(crate) fn winch_axial(case: &Case, fixed: f64, l: f64, heave: f64) -> Option<(f64, String)> {
@@ -162,7 +138,7 @@ pub(crate) fn stage_changes(case: &Case) -> f64 {
     (case.stages.len().saturating_sub(1) + usize::from(ending)) as f64
 }
 
-/// What the compensator's seal friction needs (see the module's head): `a / v_f` [rad/s]
+/// What the compensator's seal friction needs (docs/sea-and-winch.md): `a / v_f` [rad/s]
 /// with `a` the stroke's acceleration at a reversal, from the heave's `excursion` and
 /// `acceleration` along x; `None` without a compensator, without friction or heave.
 pub(crate) fn friction_need(

@@ -1,48 +1,5 @@
-//! `solver.method = "auto"` (the default): which integrator a case needs, decided before
-//! the run from a cheap estimate (no eigenvalue solve: the modes solver costs more than a
-//! long pay-out's whole run).
-//!
-//! - **The fastest frequency of the discrete system**, bounded element by element: a
-//!   linear element of length `h` with consistent mass has the largest frequency
-//!   `2 sqrt(3) c / h` for a wave speed `c` (axial `sqrt(EA / rho)`, transverse
-//!   `sqrt(H / (rho + added mass))`), and no frequency of the assembled mesh exceeds the
-//!   largest element frequency (Irons & Treharne's element eigenvalue bound; end masses
-//!   only lower it). `h` is the shortest element over the run (`l_min / n`), `H` the
-//!   largest tension: the static tension at the longest length, plus, with the lower end
-//!   held and the non-linear strain, the tension `EA eps` of the stretch the initial
-//!   transverse shape imposes (`eps` = the mean of `(v_x^2 + w_x^2) / 2`: the stiff
-//!   Fig. 6 cable's 100 N become ~2.5e4 N at EA = 1e8), plus the heave's dynamic load.
-//! - **The fastest time scale the answer needs**, `omega_need`: the forcing (the vessel's
-//!   components `sqrt(max|D''| / max|D|)`, a sinusoidal pay-out's `omega`), the first
-//!   transverse mode over the run (taut string or pendulum; twice its frequency with the
-//!   lower end held and the non-linear strain, where the tension, and with it the axial
-//!   response, oscillates at `2 omega`), and the first axial mode where something excites
-//!   it (heave, a sinusoidal pay-out, a start out of axial equilibrium, or a held cable
-//!   stretched by its initial shape beyond its static tension, whose axial and transverse
-//!   motions are one); at least one cycle over the run. An anchored tension-only line
-//!   whose mesh's axial modes are underdamped needs those modes: its snaps and landings
-//!   ring them (`snap_need`, measured on the Lindahl chain).
-//! - **The cost** of each method in RK45 steps. RK45 (Dormand-Prince) at its stability
-//!   limit takes `omega_max h ~ RK45_OMEGA_H`, on a damped mesh whose shortest elements'
-//!   axial modes are overdamped `h |lambda| ~ RK45_REAL_H` on their fast real root (or its
-//!   accuracy-limited steps on `omega_need`, if more). A BDF2 step (IDA) resolves `omega_need` with the local error
-//!   `(2/9) (omega h)^3` of the method (its error constant) equal to `rtol` at rtol 1e-6,
-//!   its steps growing with the measured effective order 2.5 away from it, and costs
-//!   `IDA_STEP_COST` of an RK45 step; ARKODE's ESDIRK5 the same way with the error of its
-//!   measured effective order (3.5, not 5), at `ARKODE_STEP_COST`. A given absolute
-//!   tolerance tighter than the derived one tightens `rtol` in the estimate by as much. The
-//!   cheapest wins; ties go to the implicit method, whose cost does not depend on the mesh.
-//! - **The tolerance, where the case leaves it to the default**: one `rtol` buys different
-//!   accuracies from different methods (ESDIRK5's error at one rtol is 1e2-1e5x below
-//!   BDF2's on the stiff cables). Where the implicit method wins on an undamped held cable
-//!   stretched by its initial shape (the answer needs its first axial mode over thousands
-//!   of periods), `auto` runs ARKODE at [`STRETCHED_ARKODE_RTOL`]: measured on eight
-//!   cases of that class, cheaper than IDA at the default rtol on all and more accurate
-//!   on six (BENCHMARKS.md, "The stretched class"). A case that gives `rtol` keeps it.
-//!
-//! The constants are measurements (BENCHMARKS.md, "Method choice"), the structure is the
-//! theory; `src/tests/method_choice.rs` checks the estimate against the measured step
-//! counts and the choice on the benchmark set.
+//! `solver.method = "auto"` (the default): which integrator a case needs, decided before the
+//! run from a cheap estimate of each method's cost (docs/estimates.md; docs/methods.md).
 
 use super::machinery;
 use super::tolerance::{
@@ -111,7 +68,8 @@ pub(crate) const IDA_STEP_COST: f64 = 0.4;
 pub(crate) const ARKODE_STEP_COST: f64 = 22.0 * IDA_STEP_COST;
 
 /// `solver.rtol` of ARKODE where `auto` runs it on an undamped held cable stretched by its
-/// initial shape and the case gives no `rtol` (see the module's head). Measured on eight
+/// initial shape and the case gives no `rtol` (docs/methods.md, "How it decides"): one
+/// `rtol` buys ESDIRK5 an error 1e2-1e5x below BDF2's on the stiff cables. Measured on eight
 /// cases of the class (the stiff Fig. 6 pay-outs and retractions at EA = 1e6, 1e8 and 1e10
 /// on 32-96 elements) against RK45 at rtol 1e-11, the transverse probes in b
 /// (BENCHMARKS.md, "The stretched class"): ARKODE at 1e-3 took 1.5-2.9x fewer evaluations
@@ -222,7 +180,8 @@ fn mean_stretch(shape: &Shape, l: f64) -> f64 {
     }
 }
 
-/// Estimate what `case` needs of an integrator (see the module's head).
+/// Estimate what `case` needs of an integrator (docs/estimates.md, "The method `auto`
+/// chooses").
 pub(crate) fn estimate(case: &Case) -> Estimate {
     let t_end = case.solver.t_end;
     let rtol = case.solver.rtol;
@@ -502,7 +461,7 @@ pub(crate) fn choose(case: &Case) -> MethodChoice {
     } else {
         String::new()
     };
-    // The class with its own tolerance (see the module's head): decided after the
+    // The class with its own tolerance (docs/methods.md, "How it decides"): decided after the
     // implicit method has won at the case's nominal rtol.
     let class_rtol = (method != Method::Rk45
         && e.stretched

@@ -1,7 +1,5 @@
-//! Physics estimates from a case alone, before or without a run: the first natural
-//! periods and frequencies, the slack estimate and the mesh a snap needs, the default
-//! tolerances and what each method costs (the choice of `auto`). Both the case reader
-//! (defaults that depend on them) and the outputs (warnings) use them.
+//! Physics estimates from a case alone, before or without a run, that both the case reader
+//! and the outputs use (docs/estimates.md).
 
 pub(crate) mod frequency;
 pub(crate) mod machinery;

@@ -1,6 +1,5 @@
 //! What a winch program's stages say before the run: the lengths it runs between and the
-//! times its stages end where those are known (the method choice, the tolerances and the
-//! case reader's checks use them).
+//! times its stages end where those are known (docs/estimates.md).
 
 use crate::config::{Case, Motion, StageEnd};
 use crate::model::stages::LengthDrive;

@@ -1,7 +1,5 @@
-//! The one resolution of a case's solver settings: what the user asked
-//! ([`SolverRequest`]: the case file, `--method`, a study's tolerance) and the case turned
-//! into the run's [`SolverOptions`], then checked. It reads the request only, never an
-//! earlier resolution, so resolving again with another request undoes nothing by hand.
+//! The one resolution of a case's solver settings: a [`SolverRequest`] and the case turned
+//! into the run's [`SolverOptions`], then checked (docs/estimates.md).
 
 use super::method_choice::{choose, default_max_steps};
 use super::tolerance::{default_rtol, derive, long_heave_run};

@@ -1,56 +1,5 @@
-//! Before a run: is the cable likely to go slack? (issue 15 section 2; docs/slack.md
-//! "Before the run".) A quasi-static estimate with the axial resonance, printed by
-//! `drumline check`.
-//!
-//! Along a vertical cable of length `l` under a heaving sheave, the tension at height `s`
-//! above the end body swings about its static value `H(s) = W_b + w s` (submerged weights)
-//! by at most
-//!
-//! ```text
-//! dT(s) = Q (m + m_a + rho s) a_max + F_b(v_max) + f_c(v_max) s
-//! ```
-//!
-//! - `a_max`, `v_max`: the sheave's largest vertical acceleration and speed over the run;
-//! - `Q = 1 / |1 - (T_1 / T_min)^2|`: the dynamic amplification of the first axial mode
-//!   (period `T_1`, the end mass on the cable's spring `EA / l` with a third of the cable's
-//!   mass, Rayleigh) at the shortest forcing period `T_min`. Below resonance `Q` grows with
-//!   the forcing frequency, so the shortest period bounds every component's;
-//! - `F_b = rho_f C_d A v^2 / 2` the body's drag and `f_c = C_T rho_f d v^2 / 2` the cable's
-//!   skin friction per length (docs/model.md section 9.2) at the sheave's largest speed.
-//!   Inertia peaks with the acceleration and drag with the speed, a quarter period apart:
-//!   adding the peaks bounds their sum from above;
-//! - the cable moves along its axis: no added mass for it (the body's is `end.added_mass`;
-//!   a cable's `fluid.coefficients.axial_added_mass` is left out: 0 by default; the
-//!   OrcaFlex chain of `cases/validation/` has 0.5, 6.5 % of its mass, by which the
-//!   estimate would underrate the cable's inertia).
-//!
-//! Both `H` and `dT` are linear in `s`, so `dT / H` is largest at an end: the body
-//! (`s = 0`, where a light package's rope goes slack first) or the drum (`s = l`, where a
-//! heavy rope's own inertia decides: the -1197 N example of issue 15). The design rule keeps
-//! the dynamic load below 0.9 of the static one; at or above it the cable is likely to go
-//! slack, above 1 the estimate says it will.
-//!
-//! Where slack is likely, [`snap_mesh`] says whether the mesh resolves the snap
-//! (docs/slack.md, "The mesh a snap needs"; measured in BENCHMARKS.md "Slack and snap
-//! loads"): the snap load converges at first order in the element at the body and at second
-//! order in the others, and two conditions keep each error near half a percent:
-//!
-//! - the rope in the element at the body at most 1 % of the body's mass with added mass,
-//!   `rho h_end <= 0.01 (m + m_a)`: while the body falls freely the model moves that
-//!   element's rope with it, so the body's fall and the snap that ends it are wrong by
-//!   about `rho h_end / (m + m_a)`;
-//! - every element no longer than the Kelvin-Voigt length `c / sqrt(EA rho)`: the damping
-//!   `zeta(omega) = c omega / (2 EA)` reaches critical at the wavelength `pi` times it, the
-//!   width over which the snap's front rises; a coarser element cuts the front's peak
-//!   (measured in BENCHMARKS.md, "Slack and snap loads"). An undamped
-//!   rope's front is a discontinuity whose peak no mesh converges.
-//!
-//! The sheave's motion is what reaches the lower end: the heave plus the length's departure
-//! from the winch's nominal law, so a heave compensation's share comes off it. The
-//! estimate is made at the initial length and at the shortest and the longest length the
-//! winch's law reaches over the run (a pay-out lengthens the axial period towards the
-//! forcing and adds rope to move), and the worst of them is reported. Not in it: the
-//! winch's own `l''` (an abrupt start or stop is [`winch_outruns_body`]'s).
+//! Before a run: is the cable likely to go slack, and does its mesh resolve the snap?
+//! (docs/slack.md, "Before the run" and "The mesh a snap needs"; docs/estimates.md).
 
 use super::frequency::{first_axial_period, first_axial_period_at};
 use crate::config::{Case, Coefficients, EndCondition, Tension};

@@ -1,50 +1,5 @@
-//! Absolute tolerances from the case's own scales (README "Tolerances", docs/model.md).
-//!
-//! An error test `|e_i| <= rtol |y_i| + atol_i` with one `atol` for every unknown cannot
-//! fit a 0.5 m laboratory string (5 mm amplitudes) and a 1000 m ocean cable (tens of
-//! metres of offset) at once: `atol = 1e-10 m` is needlessly tight on the second by six
-//! orders of magnitude. Here each displacement component `c` (u axial, v, w transverse)
-//! gets a characteristic size `s_c` from the case, its rates a characteristic speed
-//! `s_c (omega_slow + |l'|max / l_min)`, and
-//!
-//! `atol_q[c] = rtol * s_c`, `atol_p[c] = rtol * s_c (omega_slow + |l'|max / l_min)`,
-//!
-//! so that every unknown is controlled to the relative accuracy `rtol` of its own scale,
-//! whatever the case's size. The scales:
-//!
-//! - transverse `s_v`, `s_w`: the largest of the initial amplitude of that component and
-//!   the static deflection the current's component would cause (uniform normal drag
-//!   `f = 0.5 rho_f C_N d U^2` per length on a string under the static tension: midspan
-//!   `f L^2 / (8 Hbar)` with the lower end held, end offset
-//!   `Int_0^L f s / (H_end + w s) ds` with a free end);
-//!   and, with a moving sheave, the excursion `max |D_c|` of the sheave in that direction
-//!   (the cable lags behind the sheave by up to its whole excursion, relative to the frame
-//!   that moves with it);
-//! - axial `s_u`: the largest of the initial axial amplitude, the static stretch
-//!   `Hbar L / EA`, the geometric shortening `s_t^2 / L` of the largest transverse scale
-//!   and, with a heaving sheave, the stretch it causes: `max |D_x|` with the lower end
-//!   held, the dynamic stretch `(m + rho L) max |D_x''| L / EA` with it free;
-//! - every scale is at least `1e-3` of the largest (an error below a thousandth of the
-//!   largest motion is irrelevant), and at least `1e-9 L` when nothing moves;
-//! - `omega_slow` is the slowest transverse natural frequency over the run (at the longest
-//!   length): the taut string `(pi / L) sqrt(Hbar / rho)` with the lower end held, the
-//!   pendulum `sqrt(Hbar / (L (m + rho L / 3)))` (Rayleigh, cable mass included) with a
-//!   free end; `|l'|max / l_min` is the transport rate of the variable domain.
-//!
-//! `L` is the longest length over the run and `Hbar` the mean static tension there.
-//!
-//! The relative tolerance itself, where the case gives none ([`default_rtol`]):
-//! [`DEFAULT_RTOL`], except on a long run whose answer is a statistic ([`long_heave_run`]:
-//! the winch holds the length, the sheave heaves through sinusoids, a record or a sea state
-//! through the RAOs, and the run lasts at least [`LONG_RUN_CYCLES`] periods of the heave's
-//! longest component), whose answer is a statistic of many oscillations (the drum tension's
-//! range, its most probable maximum and its minimum), not one trajectory: there
-//! [`LONG_HEAVE_RTOL`], except where a regular heave snaps the cable
-//! ([`regular_heave_snaps`]: the snap load of one trajectory is the answer). The accuracy target, stated on the statistic: the drum tension's
-//! largest and smallest value over the run (of a sea state: what its MPM and slack margin
-//! are made of) within 1 % of a tight reference of the same seed; how well each case
-//! class meets it, and at what cost, is measured in BENCHMARKS.md ("The heave target",
-//! "Sea states at 1000x real time").
+//! Absolute tolerances from the case's own scales, and the default relative tolerance
+//! (docs/methods.md, "Tolerances" and "Tolerances of long runs whose answer is a statistic").
 
 use crate::config::{
     AbsTolerance, Case, Coefficients, Current, EndCondition, Motion, Shape, Tension,
@@ -65,8 +20,8 @@ const LENGTH_SAMPLES: usize = 4096;
 /// `solver.rtol` where the case gives none and the run is not a long heave run.
 pub(crate) const DEFAULT_RTOL: f64 = 1e-6;
 /// `solver.rtol` of a long run whose answer is a statistic (a long heave run, a sea
-/// state): the drum tension's range, maximum and minimum to better than 1 % (measured, see
-/// the module head).
+/// state): the drum tension's range, maximum and minimum to better than 1 % (measured:
+/// BENCHMARKS.md, "The heave target", "Sea states at 1000x real time").
 pub(crate) const LONG_HEAVE_RTOL: f64 = 1e-4;
 /// A heave run is long from this many periods of its longest heave component on: the
 /// range of the drum tension is then a statistic over many cycles (`snap-heave`, 45 s of

@@ -1,25 +1,5 @@
-//! The confidence interval of a Gumbel MPM fitted to `K` seeds' maxima, and carried to
-//! another duration, by a **parametric bootstrap of a pivot**.
-//!
-//! The method-of-moments fit is location-scale equivariant: maxima `x = mu + beta g`
-//! (`g` standard Gumbel) give `mu^ = mu + beta mu^_g`, `beta^ = beta beta^_g`. So the
-//! error of the MPM over `n` times the duration, `x^_n = mu^ + beta^ ln n` against the
-//! true `x_n = mu + beta ln n`, in units of the fitted scale,
-//!
-//! ```text
-//! Q = (x^_n - x_n) / beta^ = (mu^_g + (beta^_g - 1) ln n) / beta^_g
-//! ```
-//!
-//! has a law that depends on `K` and `n` only, not on `mu` or `beta`: it is a pivot. Its
-//! quantiles `q_lo`, `q_hi` come from [`REPLICATES`] samples of `K` standard Gumbel
-//! variates (fixed seed: the same interval every time), and `x_n` lies in
-//! `[x^_n - q_hi beta^, x^_n - q_lo beta^]` with the stated probability, exactly for
-//! Gumbel maxima (up to the bootstrap's own sampling error, about 0.3 % in the coverage)
-//! and for any `K >= 2`. The asymptotic standard error of the moment quantile
-//! (`beta sqrt(1.1 c^2 + 1.14 c + 1) pi / sqrt(6 K)`, Gumbel's frequency-factor variance)
-//! is the large-`K` limit of the same interval, but it is too narrow for the 5-20
-//! seeds of practice (its normal approximation ignores the skew of `beta^`), which is
-//! why the bootstrap is used.
+//! The confidence interval of a Gumbel MPM fitted to `K` seeds' maxima, carried to another
+//! duration, by a parametric bootstrap of a pivot ([`Pivot::new`]; docs/sweeps.md).
 
 use super::rng::SplitMix64;
 use super::{Estimate, Gumbel, StatsError};
@@ -41,7 +21,19 @@ pub(crate) struct Pivot {
 }
 
 impl Pivot {
-    /// Bootstrap the pivot (module documentation).
+    /// Bootstrap the pivot. The moment fit is location-scale equivariant: maxima
+    /// `x = mu + beta g` (`g` standard Gumbel) give `mu^ = mu + beta mu^_g`,
+    /// `beta^ = beta beta^_g`. So the error of the MPM over `n` times the duration,
+    /// `x^_n = mu^ + beta^ ln n` against the true `x_n = mu + beta ln n`, in units of the
+    /// fitted scale, `Q = (x^_n - x_n) / beta^ = (mu^_g + (beta^_g - 1) ln n) / beta^_g`,
+    /// has a law that depends on `K` and `n` only: a pivot. Its quantiles `q_lo`, `q_hi`
+    /// come from [`REPLICATES`] samples of `K` standard Gumbel variates (fixed seed), and
+    /// `x_n` lies in `[x^_n - q_hi beta^, x^_n - q_lo beta^]` with the stated probability,
+    /// exactly for Gumbel maxima and any `K >= 2` (up to the bootstrap's own sampling
+    /// error, about 0.3 % in the coverage). The asymptotic standard error of the moment
+    /// quantile, `beta sqrt(1.1 c^2 + 1.14 c + 1) pi / sqrt(6 K)` (Gumbel's
+    /// frequency-factor variance), is this interval's large-`K` limit, too narrow for the
+    /// 5-20 seeds of practice (its normal approximation ignores the skew of `beta^`).
     pub(crate) fn new(samples: usize, ratio: f64, confidence: f64) -> Result<Pivot, StatsError> {
         if samples < 2 {
             return Err(StatsError::TooFew(samples));

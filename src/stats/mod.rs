@@ -1,31 +1,5 @@
-//! Statistics across runs for design: the most probable maximum (MPM) of a response from
-//! the maxima of several realisations (sea-state seeds) by a Gumbel fit.
-//!
-//! The maximum of a response over a run of fixed duration is, for a long run of a
-//! stationary process with light tails, distributed by Gumbel's law (extreme value type
-//! I), `F(x) = exp(-exp(-(x - mu)/beta))`. Its mode, `mu`, is the most probable maximum
-//! over that duration. The fit here is the **method of moments** (Gumbel 1958, §6.2):
-//! with the sample mean `m` and the sample standard deviation `s` (`n - 1` in the
-//! denominator) of the `n` maxima,
-//!
-//! ```text
-//! beta = s sqrt(6) / pi,        mu = m - gamma beta        (gamma = 0.5772..., Euler)
-//! ```
-//!
-//! because the Gumbel law has mean `mu + gamma beta` and variance `pi^2 beta^2 / 6`. It is
-//! the fit the offshore standards use for the MPM line tension from a few seeds (e.g. DNV
-//! Offshore Standard DNV-OS-E301, Position Mooring: Gumbel fit to the maxima of several
-//! realisations of the same sea state). With few seeds (5-10 is usual) maximum likelihood
-//! is not more accurate and has no closed form; the method of moments is unbiased in the
-//! mean and needs no iteration.
-//!
-//! Reference: E. J. Gumbel, *Statistics of Extremes*, Columbia University Press, 1958.
-//!
-//! The MPM refers to the duration over which each maximum was taken (the statistics
-//! window of the runs): it grows with that duration, so state it beside the value.
-//! [`Gumbel::over`] carries the fit to another duration, [`gumbel_interval`] gives the
-//! MPM's confidence interval from the seeds, and [`weibull`] with [`peaks`] is the
-//! second estimator, peaks over a threshold.
+//! Statistics across runs for design: the most probable maximum (MPM) from several seeds'
+//! maxima by a Gumbel fit, its interval, and peaks over threshold (docs/sweeps.md).
 
 pub(crate) mod estimate;
 pub mod gumbel_interval;
@@ -65,7 +39,19 @@ pub enum StatsError {
 }
 
 impl Gumbel {
-    /// Fit by the method of moments (see the module documentation).
+    /// Fit by the method of moments (Gumbel 1958, §6.2). The maximum of a response over a
+    /// long run of a stationary process with light tails follows Gumbel's law (extreme
+    /// value type I), `F(x) = exp(-exp(-(x - mu)/beta))`, of mean `mu + gamma beta` and
+    /// variance `pi^2 beta^2 / 6`; so with the sample mean `m` and the sample standard
+    /// deviation `s` (`n - 1` in the denominator) of the `n` maxima,
+    /// `beta = s sqrt(6) / pi` and `mu = m - gamma beta` (`gamma` = [`EULER_GAMMA`]).
+    ///
+    /// It is the fit the offshore standards use for the MPM line tension from a few seeds
+    /// (e.g. DNV-OS-E301, Position Mooring: a Gumbel fit to the maxima of several
+    /// realisations of one sea state). With 5-10 seeds maximum likelihood is not more
+    /// accurate and has no closed form; the method of moments is unbiased in the mean and
+    /// needs no iteration. Reference: E. J. Gumbel, *Statistics of Extremes*, Columbia
+    /// University Press, 1958.
     pub fn fit_moments(maxima: &[f64]) -> Result<Gumbel, StatsError> {
         let n = check_sample(maxima)?;
         let mean = maxima.iter().sum::<f64>() / n as f64;

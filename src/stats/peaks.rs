@@ -1,12 +1,11 @@
 //! The peaks of a response record for a peaks-over-threshold fit: the largest value of
-//! each cycle about the mean, a cycle running from one up-crossing of the mean to the
-//! next (the usual definition of a "global" peak; the local wiggles of a broad-band
-//! record inside one cycle are not counted as peaks of their own, so the peaks are
-//! close to independent).
+//! each cycle about the mean ([`cycle_maxima`]).
 
 /// Push onto `out` the largest value of each complete cycle of `x` about `level`: the
 /// values from one up-crossing (`x[i-1] < level <= x[i]`) to the next. The partial cycles
-/// before the first and after the last up-crossing are left out.
+/// before the first and after the last up-crossing are left out. This is the usual
+/// "global" peak: the local wiggles of a broad-band record inside one cycle are not peaks
+/// of their own, so the peaks are close to independent.
 pub(crate) fn cycle_maxima(x: &[f64], level: f64, out: &mut Vec<f64>) {
     let mut peak: Option<f64> = None;
     for (i, &v) in x.iter().enumerate() {

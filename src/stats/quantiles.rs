@@ -1,13 +1,8 @@
 //! Quantiles of the standard normal and Student's t laws, for confidence intervals.
-//!
-//! - Normal: P. J. Acklam's rational approximation (relative error below 1.2e-9 over
-//!   (0, 1)), enough for an interval's multiplier.
-//! - Student's t with `nu` degrees of freedom: exact for `nu = 1` (Cauchy) and `nu = 2`
-//!   (closed form); for `nu >= 3` the Cornish-Fisher expansion in `1/nu` about the normal
-//!   quantile to the fourth order (Abramowitz & Stegun 26.7.5), within 2e-3 of the tables
-//!   at 95 % for `nu = 3` and far closer for more degrees of freedom.
 
-/// The standard normal quantile `z` with `P(Z <= z) = p`, `0 < p < 1`.
+/// The standard normal quantile `z` with `P(Z <= z) = p`, `0 < p < 1`: P. J. Acklam's
+/// rational approximation (relative error below 1.2e-9 over (0, 1)), enough for an
+/// interval's multiplier.
 pub(crate) fn normal_quantile(p: f64) -> f64 {
     const A: [f64; 6] = [
         -3.969_683_028_665_376e1,
@@ -56,7 +51,10 @@ pub(crate) fn normal_quantile(p: f64) -> f64 {
     }
 }
 
-/// Student's t quantile with `nu >= 1` degrees of freedom: `P(T <= t) = p`.
+/// Student's t quantile with `nu >= 1` degrees of freedom: `P(T <= t) = p`. Exact for
+/// `nu = 1` (Cauchy) and `nu = 2` (closed form); for `nu >= 3` the Cornish-Fisher
+/// expansion in `1/nu` about the normal quantile to the fourth order (Abramowitz & Stegun
+/// 26.7.5), within 2e-3 of the tables at 95 % for `nu = 3`, far closer for more.
 pub(crate) fn student_quantile(p: f64, nu: usize) -> f64 {
     match nu {
         0 => f64::NAN,

@@ -1,9 +1,8 @@
 //! A small deterministic generator for the parametric bootstrap (the library has no
-//! random-number dependency): SplitMix64 (G. Steele, D. Lea, C. Flood, "Fast splittable
-//! pseudorandom number generators", OOPSLA 2014), whose 64-bit outputs pass BigCrush.
-//! Fixed seeds make every interval reproducible to the bit.
+//! random-number dependency): fixed seeds make every interval reproducible to the bit.
 
-/// SplitMix64.
+/// SplitMix64 (G. Steele, D. Lea, C. Flood, "Fast splittable pseudorandom number
+/// generators", OOPSLA 2014), whose 64-bit outputs pass BigCrush.
 pub(crate) struct SplitMix64(u64);
 
 impl SplitMix64 {

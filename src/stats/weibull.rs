@@ -1,31 +1,15 @@
 //! Peaks over threshold: a Weibull law fitted to the peaks of one seed's record above a
-//! threshold, and the most probable maximum over a duration from it.
-//!
-//! - **Peaks**: the largest value of each cycle about the record's mean ([`super::peaks`]).
-//! - **Threshold rule**: the mean plus [`THRESHOLD_STD`] standard deviations of the
-//!   record. For a narrow-band Gaussian response the peaks above the mean are Rayleigh
-//!   with the record's standard deviation, so this keeps `exp(-1/2)`, 61 %, of them
-//!   (`0.61 x 1800 / 8`, about 140, in a 30-minute record of 8-second cycles): enough for a two-parameter fit,
-//!   high enough that the fit follows the upper tail, not the bulk.
-//! - **Law**: the excesses `y = peak - mean` above the threshold `u` follow a Weibull law
-//!   truncated at `u`, `P(Y > y | Y > u) = exp(-((y/sigma)^k - (u/sigma)^k))` (exact for
-//!   the Rayleigh peaks of a Gaussian response, `k = 2`; the shape `k` takes up the
-//!   nonlinearity of drag and slack), fitted by maximum likelihood: for a given `k` the
-//!   likelihood's maximum is at `sigma^k = sum(y^k - u^k) / N`, and `k` solves the
-//!   profile equation `N/k - N sum(r^k ln r) / sum(r^k - 1) + sum(ln r) = 0` (`r = y/u`).
-//! - **Maximum over a duration `D`**: the exceedances arrive at the rate `lambda` (per
-//!   second, counted in the record), as a Poisson process, so `P(max <= y) =
-//!   exp(-lambda D P(Y > y | Y > u))`. Its mode, the MPM, is where the density's
-//!   logarithmic derivative vanishes: with `w = (y/sigma)^k`,
-//!   `lambda D w exp(w_u - w) - w + (k - 1)/k = 0`, solved by bisection.
-//! - **Across seeds**: each seed gives its own MPM; the estimate is their mean, with the
-//!   Student-t interval of a mean (the seeds are independent; [`super::estimate`]).
+//! threshold, and the most probable maximum over a duration from it (docs/sweeps.md).
 
 use super::estimate::{mean_interval, Estimate};
 use super::peaks::cycle_maxima;
 use super::StatsError;
 
-/// The threshold: the record's mean plus this many of its standard deviations.
+/// The threshold: the record's mean plus this many of its standard deviations. For a
+/// narrow-band Gaussian response the peaks above the mean are Rayleigh with the record's
+/// standard deviation, so this keeps `exp(-1/2)`, 61 %, of them (about 140 in a 30-minute
+/// record of 8-second cycles): enough for a two-parameter fit, high enough that the fit
+/// follows the upper tail, not the bulk.
 pub(crate) const THRESHOLD_STD: f64 = 1.0;
 /// Fewer exceedances than this give no fit (two parameters need a handful of points).
 pub(crate) const MIN_EXCEEDANCES: usize = 10;
@@ -50,6 +34,13 @@ impl PeakFit {
     /// Fit the excesses `y > u` of `excesses` (the peaks minus the mean; the others are
     /// left out) over a record of `duration`. `None` with fewer than
     /// [`MIN_EXCEEDANCES`] above `u`, or a threshold that is not positive.
+    ///
+    /// The law is a Weibull truncated at `u`, `P(Y > y | Y > u) = exp(-((y/sigma)^k -
+    /// (u/sigma)^k))` (exact for the Rayleigh peaks of a Gaussian response, `k = 2`; the
+    /// shape takes up the nonlinearity of drag and slack), fitted by maximum likelihood: for
+    /// a given `k` the likelihood's maximum is at `sigma^k = sum(y^k - u^k) / N`, and `k`
+    /// solves the profile equation `N/k - N sum(r^k ln r) / sum(r^k - 1) + sum(ln r) = 0`
+    /// (`r = y/u`).
     pub(crate) fn fit(excesses: &[f64], threshold: f64, duration: f64) -> Option<PeakFit> {
         if threshold.is_nan() || threshold <= 0.0 || duration.is_nan() || duration <= 0.0 {
             return None;
@@ -125,8 +116,11 @@ impl PeakFit {
         Some((mean, PeakFit::fit(peaks, THRESHOLD_STD * std, duration)?))
     }
 
-    /// The most probable maximum excess over `duration` (module documentation): at least
-    /// the threshold.
+    /// The most probable maximum excess over `duration`: at least the threshold. The
+    /// exceedances arrive at the rate `lambda` as a Poisson process, so over `D`
+    /// `P(max <= y) = exp(-lambda D P(Y > y | Y > u))`; its mode is where the density's
+    /// logarithmic derivative vanishes, with `w = (y/sigma)^k`:
+    /// `lambda D w exp(w_u - w) - w + (k - 1)/k = 0`, solved by bisection.
     pub(crate) fn mpm_excess(&self, duration: f64) -> f64 {
         let k = self.shape;
         let n = self.rate * duration;
@@ -152,7 +146,7 @@ impl PeakFit {
 }
 
 /// The MPM over `duration` from the seeds' fits `(mean, fit)`: the mean of the seeds'
-/// own MPMs with its Student-t `confidence` interval.
+/// own MPMs with its Student-t `confidence` interval (the seeds are independent).
 pub(crate) fn mpm(
     fits: &[(f64, PeakFit)],
     duration: f64,

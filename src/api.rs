@@ -1,52 +1,5 @@
-//! The library's entry point: load a case, run it in memory (or into a directory), and
-//! read what it computed; natural modes; comparisons of methods.
-//!
-//! ```
-//! use drumline::api::{self, RunSettings};
-//!
-//! // The paper's 0.5 m laboratory string, its first mode plucked, on 8 elements.
-//! let case = api::load_str(
-//!     r#"
-//!     title = "plucked string"
-//!     [cable]
-//!     length = 0.5
-//!     mass_per_length = 0.1
-//!     axial_stiffness = 1e4
-//!     [end]
-//!     condition = "fixed"
-//!     [tension]
-//!     model = "constant"
-//!     value = 40.0
-//!     [initial]
-//!     v = { shape = "sine", amplitude = 0.002 }
-//!     [solver]
-//!     t_end = 0.05
-//!     "#,
-//! )?
-//! .with("model.elements", "8")?;
-//!
-//! // In memory: no file is written.
-//! let result = api::run(&case, &RunSettings::default())?;
-//! assert_eq!(result.summary.status, drumline::output::Status::Ok);
-//! let t = result.probes.time();
-//! let v_mid = result.probes.column("v@0.5").expect("a probe at x/l = 0.5");
-//! assert_eq!(result.unit("v@0.5"), Some("m"));
-//! assert_eq!(t.len(), v_mid.len());
-//! // Transverse period 2 l / sqrt(H / rho) = 0.05 s: back near the start after one period.
-//! assert!((v_mid[t.len() - 1] - v_mid[0]).abs() < 0.1 * v_mid[0]);
-//!
-//! // The lowest natural frequency: the string's sqrt(H / rho) / (2 l) = 20 Hz.
-//! let modes = api::modes(case.case(), 1)?;
-//! assert!((modes.modes[0].frequency_hz - 20.0).abs() < 0.5);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
-//!
-//! A run that fails (the integrator gives up) or is stopped ([`RunSettings::stop`]) keeps
-//! what it computed: [`RunError::Failed`] and [`RunError::Interrupted`] carry the report,
-//! and [`RunResult::from`] turns it into the same result as a finished run's.
-//!
-//! Runs are independent of one another (each has its own model, integrator and SUNDIALS
-//! context): several may run on several threads at once.
+//! The library's entry point: load a case, run it in memory (or into a directory) and read
+//! what it computed ([`run`] has an example); natural modes; comparisons of methods.
 
 use crate::case::{self, CaseError};
 use crate::compare::Comparison;
@@ -244,6 +197,49 @@ impl From<RunReport> for RunResult {
 /// Run a case: in memory, or also into [`RunSettings::out`]. A case the model refuses is
 /// [`RunError::Input`] (nothing run); a run that stops early is [`RunError::Failed`] or
 /// [`RunError::Interrupted`], with what it computed.
+/// [`RunResult::from`] turns that report into the same result as a finished run's. Runs
+/// are independent of one another (each has its own model, integrator and SUNDIALS
+/// context): several may run on several threads at once.
+///
+/// ```
+/// use drumline::api::{self, RunSettings};
+///
+/// // The paper's 0.5 m laboratory string, its first mode plucked, on 8 elements.
+/// let case = api::load_str(
+///     r#"
+///     title = "plucked string"
+///     [cable]
+///     length = 0.5
+///     mass_per_length = 0.1
+///     axial_stiffness = 1e4
+///     [end]
+///     condition = "fixed"
+///     [tension]
+///     model = "constant"
+///     value = 40.0
+///     [initial]
+///     v = { shape = "sine", amplitude = 0.002 }
+///     [solver]
+///     t_end = 0.05
+///     "#,
+/// )?
+/// .with("model.elements", "8")?;
+///
+/// // In memory: no file is written.
+/// let result = api::run(&case, &RunSettings::default())?;
+/// assert_eq!(result.summary.status, drumline::output::Status::Ok);
+/// let t = result.probes.time();
+/// let v_mid = result.probes.column("v@0.5").expect("a probe at x/l = 0.5");
+/// assert_eq!(result.unit("v@0.5"), Some("m"));
+/// assert_eq!(t.len(), v_mid.len());
+/// // Transverse period 2 l / sqrt(H / rho) = 0.05 s: back near the start after one period.
+/// assert!((v_mid[t.len() - 1] - v_mid[0]).abs() < 0.1 * v_mid[0]);
+///
+/// // The lowest natural frequency: the string's sqrt(H / rho) / (2 l) = 20 Hz.
+/// let modes = api::modes(case.case(), 1)?;
+/// assert!((modes.modes[0].frequency_hz - 20.0).abs() < 0.5);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn run(case: &LoadedCase, settings: &RunSettings) -> Result<RunResult, RunError> {
     let case_dir = case.source().and_then(Path::parent).map(Path::to_path_buf);
     run_resolved(case.case(), settings, case_dir)

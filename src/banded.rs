@@ -1,16 +1,13 @@
-//! Banded matrices and their LU factorisation with partial pivoting.
-//!
-//! Every global matrix of the model (`M`, `C`, `K` of docs/model.md section 8, and the Newton
-//! matrices `M + gamma C + gamma^2 K`) is banded because the unknowns are ordered node by
-//! node. Storage is LAPACK's band layout (`dgbtrf`): column `j` holds rows
-//! `j - ku ..= j + kl` plus `kl` extra rows on top for the fill-in of row interchanges,
-//! so a matrix can be factored in place of a copy without reallocating.
-//!
-//! faer 0.24 has dense and general sparse factorisations but no banded one; this
-//! `O(n (kl + ku) kl)` kernel is what keeps the cost per step linear in the number of
-//! elements. Dense copies (`to_dense`) are faer matrices, used to verify it.
+//! Banded matrices and their LU and `L D L^T` factorisations, for every global matrix of
+//! the model and its Newton matrices (docs/model.md section 8.5).
 
-/// A square banded matrix with `kl` sub- and `ku` super-diagonals.
+/// A square banded matrix with `kl` sub- and `ku` super-diagonals. Every global matrix of
+/// the model is banded because the unknowns are ordered node by node. Storage is LAPACK's
+/// band layout (`dgbtrf`): column `j` holds rows `j - ku ..= j + kl` plus `kl` extra rows
+/// on top for the fill-in of row interchanges, so a matrix can be factored in place of a
+/// copy without reallocating. faer 0.24 has no banded factorisation; this
+/// `O(n (kl + ku) kl)` kernel keeps the cost per step linear in the number of elements.
+/// Dense copies (`to_dense`) are faer matrices, used to verify it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Banded {
     n: usize,

@@ -1,14 +1,5 @@
-//! The key reference `docs/case-keys.md` lists every key a case file may hold, and only
-//! those: the sections as `### [section]` headings of its `## Keys` part, every other key
-//! (sub-tables such as `end.drag` and their keys included) in the first column of a table
-//! row there, as `` `section.key` ``.
-//!
-//! The keys are read from the case reader itself, through the public [`crate::case::parse`]:
-//! an override of a key that does not exist is refused with the valid names beside it
-//! ("valid keys in `end.drag`: area, coefficient"), and one below a plain value with "is a
-//! value", so asking for a nonsense name under every key walks the whole schema. A key
-//! added to the reader without a line in the reference (or a line left behind by a key
-//! that is gone) fails this test.
+//! docs/case-keys.md lists every key a case file may hold, and only those: a key added to the
+//! reader without a line there (or a line left behind by a key that is gone) fails this test.
 
 use std::collections::BTreeSet;
 
@@ -98,6 +89,13 @@ fn documented(doc: &str) -> (BTreeSet<String>, BTreeSet<String>) {
     (sections, keys)
 }
 
+/// The keys are read from the case reader itself, through the public [`crate::case::parse`]:
+/// an override of a key that does not exist is refused with the valid names beside it
+/// ("valid keys in `end.drag`: area, coefficient"), and one below a plain value with "is a
+/// value", so asking for a nonsense name under every key walks the whole schema. In the
+/// reference, the sections are `### [section]` headings of its `## Keys` part and every
+/// other key (sub-tables such as `end.drag` and their keys included) the first cell of a
+/// table row there, as `` `section.key` ``.
 #[test]
 fn the_key_reference_lists_every_case_key_and_no_other() {
     let mut schema = Vec::new();

@@ -1,14 +1,5 @@
-//! Comparing the same case computed by several methods: per channel, the largest
-//! difference between each pair, that difference relative to the channel's amplitude,
-//! and each result's dominant frequency (where it oscillates); per method, the cost.
-//! Channels that are zero in every result are left out.
-//!
-//! With a reference ([`ReferenceSpec`], `compare --reference METHOD[:RTOL]`), each method's
-//! error against one tight solution as well: per chosen channel (default: the probes'
-//! displacements and the drum tension `N@0`) the largest absolute difference in the
-//! channel's unit and that difference relative to the channel's range in the reference.
-//! The reference is computed once and cached in the output directory
-//! ([`reference_run`]); `crate::work_precision` builds its diagrams on the same pieces.
+//! Comparing the same case computed by several methods: pairwise differences per channel,
+//! dominant frequencies, each method's cost and error against a cached reference (docs/methods.md).
 
 use crate::config::{Case, Method};
 use crate::estimate::settings::{resolve, with_method};
@@ -103,7 +94,7 @@ pub struct Comparison {
     pub samples: usize,
     /// The time of the last sample compared [s].
     pub t_compared: f64,
-    /// Every channel compared.
+    /// Every channel compared (channels that are zero in every result are left out).
     pub channels: Vec<ChannelComparison>,
     /// Each method's error against a reference solution (`compare --reference`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -282,7 +273,11 @@ impl Comparison {
     }
 }
 
-/// The reference solution of a comparison: a method at a (tight) relative tolerance.
+/// The reference solution of a comparison: a method at a (tight) relative tolerance
+/// (`compare --reference METHOD[:RTOL]`). Each method's error is then measured against it,
+/// per chosen channel (default: the probes' displacements and the drum tension `N@0`): the
+/// largest absolute difference in the channel's unit, and that difference relative to the
+/// channel's range in the reference.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct ReferenceSpec {
     /// The method that computes the reference.

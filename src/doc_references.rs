@@ -1,6 +1,5 @@
-//! Every citation of the model document (`docs/model.md section N`, `sections N-M`,
-//! `section N.M and K`, `section 12, item I`) in the sources, tests, case files and README
-//! names a section (or an item of the corrections, section 12) that the document has.
+//! Every citation of docs/model.md (`section N`, `sections N-M`, `section 12, item I`) in the
+//! sources, tests, case files and README names a section or item the document has.
 
 use std::path::{Path, PathBuf};
 

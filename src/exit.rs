@@ -1,10 +1,10 @@
-//! Process exit statuses: one type for the binary (its subcommands) and the examples.
-//!
-//! `0` success; `1` a run failed (its outputs up to the failure are on disk); `2` bad
-//! input refused before any work (case file, options, checkpoint, a busy output
-//! directory); `130` a run stopped by Ctrl-C (128 + SIGINT, as the shells report it).
+//! Process exit statuses: one type for the binary (its subcommands) and the examples
+//! (docs/case-keys.md, "Commands and exit codes").
 
-/// Why a command did not succeed, as its process exit status.
+/// Why a command did not succeed, as its process exit status: `0` success; `1` a run
+/// failed (its outputs up to the failure are on disk); `2` bad input refused before any
+/// work (case file, options, checkpoint, a busy output directory); `130` a run stopped by
+/// Ctrl-C (128 + SIGINT, as the shells report it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum ExitStatus {
     /// A run failed, or its outputs could not be written: status 1.

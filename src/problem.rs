@@ -1,22 +1,5 @@
-//! The interface between physics and integrators.
-//!
-//! A mechanical model is a second-order system `M(t, q) q'' + h(t, q, q') = 0` with banded
-//! `M` (docs/model.md sections 7.2 and 8). [`SecondOrderProblem`] is all a model provides: forces, mass,
-//! and the three Jacobian blocks. [`FirstOrderSystem`] turns it into the first-order forms
-//! every integrator consumes, with `y = (q, p)`, `p = q'`:
-//!
-//! - the explicit right-hand side `f = (p, -M^{-1} h)` (RK45, CVODE);
-//! - the implicit residual `R(t, y, y') = (q' - p, M p' + h)` (IDA);
-//! - the Jacobian blocks `M, C, K` and one factored Newton matrix `m M + c C + k K`
-//!   ([`NewtonMatrix`]) of the size of `q`, to which every implicit method reduces its
-//!   Newton system (never forming `M^{-1}`; the reductions live with the integrators);
-//! - ARKODE's ImEx split by component ([`FirstOrderSystem::rhs_implicit`],
-//!   [`FirstOrderSystem::rhs_explicit`], [`FirstOrderSystem::keep_axial_rows`]): the axial
-//!   forces implicit, the transverse ones explicit;
-//! - for methods on the second-order form itself (generalized-alpha), the force residual
-//!   `M(t, q) a + h(t, q, p)`.
-//!
-//! The adapter owns all scratch space, so no evaluation allocates.
+//! The interface between physics and integrators: a second-order system `M q'' + h = 0` with
+//! banded `M` and the first-order forms every integrator consumes (docs/model.md sections 7.2, 8).
 
 use crate::banded::{Banded, BandedLdl, BandedLu, Singular};
 
@@ -510,7 +493,18 @@ impl ImexSplit {
     }
 }
 
-/// First-order forms of a [`SecondOrderProblem`], with all scratch space.
+/// First-order forms of a [`SecondOrderProblem`], with all scratch space (so no evaluation
+/// allocates), with `y = (q, p)`, `p = q'`:
+///
+/// - the explicit right-hand side `f = (p, -M^{-1} h)` (RK45, CVODE);
+/// - the implicit residual `R(t, y, y') = (q' - p, M p' + h)` (IDA);
+/// - the Jacobian blocks `M, C, K` and one factored Newton matrix `m M + c C + k K`
+///   ([`NewtonMatrix`]) of the size of `q`, to which every implicit method reduces its
+///   Newton system (never forming `M^{-1}`; the reductions live with the integrators);
+/// - ARKODE's ImEx split by component ([`Self::rhs_implicit`], [`Self::rhs_explicit`],
+///   [`Self::keep_axial_rows`]): the axial forces implicit, the transverse ones explicit;
+/// - for methods on the second-order form itself (generalized-alpha), the force residual
+///   `M(t, q) a + h(t, q, p)`.
 pub struct FirstOrderSystem<'a> {
     problem: &'a dyn SecondOrderProblem,
     nq: usize,

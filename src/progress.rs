@@ -1,10 +1,5 @@
-//! A progress line on stderr for long runs: simulated time against `t_end`, the cable
-//! length, the tension at the drum, wall time and an estimate of the time left.
-//!
-//! On a terminal the line is drawn by `indicatif`, which fits it to the terminal width
-//! and redraws it in place (at most every [`REDRAW_EVERY`]); when stderr is a file or
-//! pipe (`--progress`), plain lines are printed at most once per [`LINE_EVERY`], so logs
-//! stay readable. Runs that finish within the first interval print nothing on a terminal.
+//! A progress line on stderr for long runs: simulated time against `t_end`, the length, the
+//! drum tension, wall time and the time left (docs/long-runs-and-checkpoints.md).
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::Write;
@@ -28,7 +23,11 @@ pub(crate) struct Snapshot {
     pub drum_tension: f64,
 }
 
-/// The progress line of one run: a bar on a terminal, periodic lines otherwise.
+/// The progress line of one run: a bar on a terminal, periodic lines otherwise. On a
+/// terminal `indicatif` fits the line to the width and redraws it in place (at most every
+/// [`REDRAW_EVERY`]); when stderr is a file or pipe (`--progress`), plain lines are printed
+/// at most once per [`LINE_EVERY`], so logs stay readable. Runs that finish within the
+/// first interval print nothing on a terminal.
 pub(crate) struct Progress {
     label: String,
     t0: f64,

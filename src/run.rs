@@ -1,11 +1,5 @@
-//! One run of one case: model, integrator, streamed outputs, summary, final state, plot;
-//! and the continuation of a run from its checkpoint ([`resume`]).
-//!
-//! Whatever happens after the output directory exists, `summary.json` is written (with
-//! `status = "failed"` and the reason when the integration stops early, `"interrupted"`
-//! after a stop request), `probes.csv` and `shape.csv` keep every whole row written
-//! before the stop, and `state.json` holds the last good state. The reason reported is
-//! the first thing that went wrong (a full disk fails `probes.csv` before `state.json`).
+//! One run of one case into a directory (model, integrator, streamed outputs, summary, final
+//! state, plot), and its continuation from a checkpoint ([`resume`]).
 
 use crate::case::CaseError;
 use crate::config::{Case, Method, OptionError};
@@ -175,6 +169,11 @@ impl From<OpenError> for RunError {
 }
 
 /// Run `case` with its configured method, writing into `out_dir` (created if needed).
+/// Whatever happens after the directory exists, `summary.json` is written (with
+/// `status = "failed"` and the reason when the integration stops early, `"interrupted"`
+/// after a stop request), `probes.csv` and `shape.csv` keep every whole row written before
+/// the stop, and `state.json` holds the last good state. The reason reported is the first
+/// thing that went wrong (a full disk fails `probes.csv` before `state.json`).
 pub fn run_case(case: &Case, out_dir: &Path, options: &RunOptions) -> Result<RunReport, RunError> {
     let mut integrator = integrator_for(case.solver.method);
     run_with(case, integrator.as_mut(), out_dir, options)

@@ -1,6 +1,5 @@
-//! Signal measures shared by `compare` and `converge`: the largest difference of two
-//! sampled signals, an amplitude, the uniformly sampled part of a record, whether a signal
-//! oscillates, and its dominant frequency.
+//! Signal measures shared by `compare` and `converge`: the largest difference of two records,
+//! an amplitude, the uniformly sampled part, whether a signal oscillates, its frequency.
 
 /// `max_k |a_k - b_k|` over the common length; NaN if any difference is NaN.
 pub(crate) fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {

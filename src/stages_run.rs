@@ -1,16 +1,5 @@
-//! A run of a staged winch program (docs/model.md section 19.4): one call of the
-//! integrator per stage, on the stage's model (src/model/stages.rs), like a run over
-//! mesh segments (src/mesh/segments.rs) but with ends found on the way:
-//!
-//! - a stage that ends at a time (`until_time`, or the time a length law's path reaches
-//!   `until_length`, known when the stage starts) is stopped by its stop time;
-//! - a stage that ends on a condition has it as the model's last switching function,
-//!   which the integrator locates like any switch (and restarts at: the function is
-//!   marked so); the sample sink of the stage takes that event as the stage's end and
-//!   stops the integrator there, with the state at the switch.
-//!
-//! The state is carried unchanged from stage to stage (`l, l'` are unknowns throughout),
-//! so `l` and `l'` are continuous at every change.
+//! A run of a staged winch program: one integrator call per stage, ended by a stop time or by
+//! the stage's condition as a located switch (docs/model.md section 19.4).
 
 use crate::config::{SolverOptions, Stage, StageEnd};
 use crate::mesh::segments::{add as add_stats, on_grid};

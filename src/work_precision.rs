@@ -1,14 +1,5 @@
-//! Work-precision diagrams: each method at each relative tolerance against one tight
-//! reference, error against cost (`drumline compare CASE --methods ... --rtols ...`).
-//!
-//! The error of a run is the largest over the chosen channels of its maximum absolute
-//! difference from the reference relative to the channel's range in the reference
-//! (`crate::compare::MethodErrors`); the cost is the median wall time of `reps` runs and
-//! the number of right-hand-side plus residual evaluations (the same in every repetition:
-//! the integration is deterministic). The reference is computed once and cached
-//! (`crate::compare::reference_run`); its own convergence is checked against a second
-//! reference [`CHECK_TIGHTENING`] times tighter, and reported, so that a reader knows
-//! down to which error the diagram means anything.
+//! Work-precision diagrams: each method at each relative tolerance against one tight cached
+//! reference, error against cost (`drumline compare --rtols`; docs/methods.md).
 
 use crate::compare::{
     at_tolerance, error_channels, reference_run, MethodErrors, Reference, ReferenceSpec,
@@ -57,7 +48,13 @@ pub(crate) fn check_rtol(rtol: f64) -> f64 {
     format!("{r:.12e}").parse().unwrap_or(r)
 }
 
-/// What to measure.
+/// What to measure. The error of a run is the largest over the chosen channels of its
+/// maximum absolute difference from the reference relative to the channel's range in the
+/// reference (`crate::compare::MethodErrors`); the cost is the median wall time of `reps`
+/// runs and the number of right-hand-side plus residual evaluations (the same in every
+/// repetition: the integration is deterministic). The reference's own convergence is
+/// checked against one [`CHECK_TIGHTENING`] times tighter, so that a reader knows down to
+/// which error the diagram means anything.
 #[derive(Debug, Clone)]
 pub(crate) struct Settings {
     /// The methods compared (at least one).

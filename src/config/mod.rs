@@ -1,9 +1,5 @@
-//! The resolved, validated description of one run.
-//!
-//! This is the contract between the case-file layer (`crate::case`, which parses TOML,
-//! applies `--set` overrides and refuses bad input) and everything downstream: the
-//! model (`crate::model`) and the integrators (`crate::solver`). Every value here is
-//! already checked and in SI units; nothing downstream re-validates.
+//! The resolved, validated description of one run, in SI units: the contract between the case
+//! reader (`crate::case`) and everything downstream, which re-validates nothing.
 
 #[cfg(test)]
 pub(crate) mod fixtures;

@@ -1,8 +1,5 @@
-//! When the mesh changes: the length history `l(t)` is known before the run, so the
-//! times at which `l / n` reaches `model.max_element_length` (bisection, `n -> 2n`) or
-//! `model.min_element_length` (merging, `n -> n/2`) are computed ahead, and each
-//! integrator is stopped exactly there with its stop time: no root finding in the
-//! integration (docs/long-payouts.md).
+//! When the mesh changes, computed ahead from the known `l(t)`: each integrator is stopped
+//! exactly there by its stop time (docs/long-payouts.md; docs/model.md section 14).
 
 use crate::config::Case;
 use crate::model::motion::AxialMotion;

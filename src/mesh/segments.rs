@@ -1,11 +1,5 @@
-//! A run over segments of constant mesh: each segment is one call of the integrator,
-//! stopped exactly at the mesh change by its stop time (`solver.t_end` of the segment);
-//! the state is carried onto the next mesh ([`super::transfer`]) and the integrator
-//! restarted on the new system (IDA recomputes its consistent `y'` at every start).
-//!
-//! Samples stay those of one run: a segment's first sample (its start, the previous
-//! segment's end) is not repeated, and a segment's end that is not a sample time is not
-//! written.
+//! A run over segments of constant mesh: one integrator call per segment, the state carried
+//! onto the next mesh and the integrator restarted (docs/long-payouts.md).
 
 use super::plan::{Plan, PlanError};
 use super::settle::settle_midpoints;

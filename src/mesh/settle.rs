@@ -1,15 +1,5 @@
-//! The new nodes of a bisection settled into the fine mesh's equilibrium.
-//!
-//! Why: a coarse mesh under a distributed load (drag, weight) carries it at its nodes,
-//! where the cable kinks; in between it is straight. Embedded exactly in the fine mesh,
-//! that shape leaves every new midpoint with its share of the load and no kink to carry
-//! it: a sawtooth of forces (55 N per node for 40 m elements in a 0.5 m/s current) that
-//! starts the fine mesh's shortest transverse wave, and through the stretching it causes
-//! rings the drum tension (about 2.5 % there; docs/long-payouts.md). The coarse nodal
-//! values are kept (they are the coarse solution's best values); each midpoint is moved
-//! so that its equation of motion holds with the acceleration the coarse solution has
-//! there (interpolated): `h_j(q) + (M a)_j = 0`. A midpoint couples to old nodes only, so
-//! the Newton steps are one small system per midpoint. The velocities stay interpolated.
+//! The new nodes of a bisection settled into the fine mesh's equilibrium, so that the change
+//! does not ring the cable (docs/long-payouts.md, "What the change does to the state").
 
 use super::transfer::bisect;
 use crate::banded::Banded;

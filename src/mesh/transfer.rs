@@ -1,12 +1,5 @@
-//! A state `y = (q, p)` carried from one uniform mesh of `xi = x / l` to another.
-//!
-//! Bisection (`n -> 2n`) is exact: the linear-element field of the coarse mesh is a field
-//! of the fine one, so the fine nodes take the coarse nodal values and the midpoints the
-//! means of their neighbours; `q` and `p = d_t q|_xi` are both linear on each element, so
-//! displacements and velocities are the same functions of `x` after the change as before.
-//! Merging (`n -> n/2`) keeps the values at the nodes the two meshes share (nodal
-//! interpolation): the ends, so the end body's position and velocity, are unchanged; what
-//! the fine mesh carried between them (its shortest waves) is dropped.
+//! A state `y = (q, p)` carried from one uniform mesh of `xi = x / l` to another: bisection
+//! exact, merging by nodal interpolation (docs/long-payouts.md; docs/model.md section 14).
 
 use crate::model::layout::Layout;
 

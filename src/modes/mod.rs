@@ -1,30 +1,5 @@
-//! `drumline modes`: natural frequencies and mode shapes of the discrete model.
-//!
-//! The model is linearised about its static configuration P (`q = p = 0`) at `t = 0` and
-//! **frozen at the length `l(0)`**: the case's axial motion is replaced by a fixed length,
-//! because the transport terms of a moving cable (the gyroscopic `C` and the
-//! `-rho l'^2/l K2` stiffness) make natural modes meaningless (the paper's introduction).
-//! What remains is the generalised symmetric eigenproblem `K x = omega^2 M x` of the
-//! banded Jacobian blocks ([`SecondOrderProblem::jacobian`], [`SecondOrderProblem::mass`]),
-//! `M` symmetric positive definite. It is reduced to a standard one by the Cholesky factor
-//! `M = L L^T`: `(L^-1 K L^-T) z = omega^2 z`, `x = L^-T z`, solved densely with faer
-//! (the problems are small: `3 (n + 1)` unknowns at most).
-//!
-//! A fluid contributes its added mass to `M`; its drag, quadratic in the relative velocity,
-//! contributes no stiffness in still water (a current's linearised drag would: `K` is
-//! symmetrised and its damping `C` left out, which the output says).
-//!
-//! Each mode is classified by the component holding most of its squared amplitude:
-//! `u` axial, `v` or `w` transverse. Beside each frequency stands the continuum value where
-//! a closed form exists, for the mean static tension `Hbar` and `kbar = k(Hbar)`:
-//! - fixed (held) end: `f_k = (k / 2l) sqrt(S / rho_e)`, with `S = Hbar` (transverse) or
-//!   `Hbar + kbar` (axial) and `rho_e` the cable's mass per length plus the fluid's added
-//!   mass (transverse: the normal added mass; axial: the axial added mass,
-//!   `fluid.coefficients.axial_added_mass`, 0 by default);
-//! - end free with the mass `m` (the flexible pendulum): `f_k = beta_k c / (2 pi l)`,
-//!   `beta_k` the `k`-th root of `beta tan(beta) = rho_e l / m`, `c = sqrt(S / rho_e)`.
-//!   Its first root gives the pendulum, `omega^2 ~ Hbar / (l (m + rho l / 3))`, close to
-//!   `g / l`, and the spring-mass `omega^2 ~ (Hbar + kbar) / (l (m + rho l / 3))`.
+//! `drumline modes`: natural frequencies and mode shapes of the discrete model, linearised
+//! about its static state at a frozen length ([`compute_at`]), beside the continuum's.
 
 pub mod sweep;
 
@@ -123,6 +98,20 @@ pub fn compute(case: &Case, count: usize) -> Result<Modes, ModesError> {
 
 /// The lowest `count` modes of `case` with `length` [m] deployed (the static state of
 /// that length; `case.cable.length` is `l(0)`).
+///
+/// The model is linearised about its static configuration P (`q = p = 0`) and frozen at
+/// that length: the axial motion is replaced by a fixed length, because the transport
+/// terms of a moving cable (the gyroscopic `C` and the `-rho l'^2/l K2` stiffness) make
+/// natural modes meaningless (the paper's introduction). What remains is the generalised
+/// symmetric eigenproblem `K x = omega^2 M x` of the banded Jacobian blocks
+/// ([`SecondOrderProblem::jacobian`], [`SecondOrderProblem::mass`]), `M` symmetric
+/// positive definite, reduced to a standard one by the Cholesky factor `M = L L^T`:
+/// `(L^-1 K L^-T) z = omega^2 z`, `x = L^-T z`, solved densely with faer (at most
+/// `3 (n + 1)` unknowns). A fluid adds its added mass to `M`; its drag, quadratic in the
+/// relative velocity, adds no stiffness in still water (a current's linearised drag would:
+/// `K` is symmetrised and its damping `C` left out, which the output says). Each mode is
+/// classified by the component holding most of its squared amplitude: `u` axial, `v` or
+/// `w` transverse.
 pub(crate) fn compute_at(case: &Case, count: usize, length: f64) -> Result<Modes, ModesError> {
     if case.end.condition == crate::config::EndCondition::Anchored {
         return Err(ModesError::Model(
@@ -236,7 +225,16 @@ fn normalise(shape: &mut [f64]) {
     }
 }
 
-/// The continuum closed forms of a case (see the module documentation).
+/// The continuum closed forms of a case, shown beside each frequency, for the mean static
+/// tension `Hbar` and `kbar = k(Hbar)`:
+/// - fixed (held) end: `f_k = (k / 2l) sqrt(S / rho_e)`, with `S = Hbar` (transverse) or
+///   `Hbar + kbar` (axial) and `rho_e` the cable's mass per length plus the fluid's added
+///   mass (transverse: the normal added mass; axial: the axial added mass,
+///   `fluid.coefficients.axial_added_mass`, 0 by default);
+/// - end free with the mass `m` (the flexible pendulum): `f_k = beta_k c / (2 pi l)`,
+///   `beta_k` the `k`-th root of `beta tan(beta) = rho_e l / m`, `c = sqrt(S / rho_e)`.
+///   Its first root gives the pendulum, `omega^2 ~ Hbar / (l (m + rho l / 3))`, close to
+///   `g / l`, and the spring-mass `omega^2 ~ (Hbar + kbar) / (l (m + rho l / 3))`.
 #[derive(Debug, Clone, Copy)]
 struct Continuum {
     length: f64,

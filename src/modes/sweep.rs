@@ -1,11 +1,5 @@
-//! `drumline modes CASE --sweep-length`: the natural periods against the deployed length
-//! over the case's `l(t)`, with the periods of the vessel's motion shaded. Where a curve
-//! crosses the band, the cable and its body resonate with the waves at that length: a
-//! deployment plan avoids that depth or passes it quickly.
-//!
-//! Each length is an ordinary [`compute_at`]: the static state of that length, frozen
-//! (no transport terms). The curves follow a mode by its kind and order (`transverse 1`,
-//! `axial 1`, ...), not by its rank, so that a curve stays one mode where two cross.
+//! `drumline modes CASE --sweep-length`: the natural periods against the deployed length over
+//! the case's `l(t)`, with the periods of the vessel's motion shaded.
 
 use super::{compute_at, Mode, ModeKind, ModesError};
 use crate::config::Case;
@@ -112,7 +106,12 @@ fn half_power_band(r: &crate::config::RandomSea) -> [f64; 2] {
 }
 
 /// Sweep the lowest `count` modes over the case's range of `l(t)`; refused when the
-/// length does not change (then `--length` asks for one length).
+/// length does not change (then `--length` asks for one length). Where a curve crosses
+/// the band of the vessel's periods, the cable and its body resonate with the waves at that
+/// length: a deployment plan avoids that depth or passes it quickly. Each length is an
+/// ordinary [`compute_at`] (the static state of that length, frozen: no transport terms);
+/// the curves follow a mode by its kind and order (`transverse 1`, `axial 1`, ...), not by
+/// its rank, so that a curve stays one mode where two cross.
 pub fn sweep(case: &Case, count: usize) -> Result<LengthSweep, ModesError> {
     let (lo, hi) = length_range(case);
     if hi <= lo {

@@ -1,16 +1,5 @@
-//! `end.anchor` of an anchored lower end, and the checks that need the rest of the case:
-//! refused before any work, naming the keys and the numbers.
-//!
-//! - `anchored` without `end.anchor`, an anchor for another end, a non-finite anchor, an
-//!   anchor off the model's plane (2-D keeps `u, v`: `z = 0`), a 1-D model;
-//! - mesh changes during a run (they do not carry the prescribed node);
-//! - an anchor farther from the sheave than the unstretched length allows (the straight
-//!   line at the largest tension the rope can carry, strain 1, is the limit no static
-//!   state reaches; beyond `L0` the line is stretched taut, which the check reports with
-//!   the strain it would need);
-//! - with a `[seabed]`: an anchor above the seabed, or below it by more than the static
-//!   penetration of the rope lying on it, `w / k_c` (`w` its submerged weight per length,
-//!   `k_c` the seabed's `cable_stiffness`).
+//! `end.anchor` of an anchored lower end, and the checks that need the rest of the case,
+//! refused before any work with the keys and the numbers (docs/model.md section 18.5).
 
 use super::ranges::short;
 use super::reader::{value_vector3, Section};
@@ -47,7 +36,12 @@ pub(super) fn anchor(s: &Section, condition: EndCondition) -> Result<Option<[f64
     Ok(Some(a))
 }
 
-/// The checks of an anchored case that need the whole case.
+/// The checks of an anchored case that need the whole case (docs/model.md section 18.5).
+/// The distance limit: the straight line at the largest tension the rope can carry,
+/// strain 1, is the limit no static state reaches; an anchor beyond `L0` is reported with
+/// the strain the taut line would need. With a `[seabed]` the anchor may lie below it by
+/// the static penetration `w / k_c` of the rope lying on it (`w` its submerged weight per
+/// length, `k_c` the seabed's `cable_stiffness`).
 pub(super) fn check(case: &Case, unstretched: f64) -> Result<(), CaseError> {
     let Some(a) = case.end.anchor else {
         return Ok(());

@@ -1,6 +1,5 @@
-//! `[vessel.compensator]`: the passive heave compensator's keys (docs/case-keys.md), and
-//! the checks that need the whole case: the features it cannot be combined with, and
-//! where the static load puts its stroke (src/model/compensator.rs).
+//! `[vessel.compensator]`: the passive heave compensator's keys, and the checks that need the
+//! whole case: incompatible features, the static stroke (docs/case-keys.md).
 
 use super::ranges::{short, Range};
 use super::reader::{number, required_number, Section};

@@ -1,6 +1,5 @@
-//! A numeric CSV file a case names (`motion.file`, `vessel.file`, `vessel.rao`): a UTF-8
-//! byte-order mark, `#` comment lines and blank lines skipped, one header of known column names, then rows of finite numbers.
-//! Every refusal names the case key and the file's line.
+//! A numeric CSV file a case names (`motion.file`, `vessel.file`, `vessel.rao`): a BOM, `#` and
+//! blank lines skipped, a header of known columns, finite numbers; refusals name key and line.
 
 use super::CaseError;
 use std::path::Path;

@@ -1,6 +1,5 @@
-//! Checks that need several keys at once: the memory a discretisation needs, the
-//! first natural frequency that `omega_ratio` refers to, and whether the length
-//! history stays above its minimum for the whole run.
+//! Checks that need several keys at once: the memory a discretisation needs, the first
+//! natural frequency `omega_ratio` refers to, the length history above its minimum.
 
 use super::ranges::short;
 use super::CaseError;

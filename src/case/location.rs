@@ -1,9 +1,5 @@
 //! Where a refused key is written in the case text, so that a message can start with
 //! `file:line:column` like a compiler's.
-//!
-//! The validated document is a `DocumentMut` (overrides edit it), which keeps no spans;
-//! only on the failure path is the text parsed once more into a spanned `Document` and
-//! the key looked up in it.
 
 use super::Location;
 use std::ops::Range;
@@ -12,7 +8,9 @@ use toml_edit::{Document, Item, TableLike, Value};
 /// The position of `key` (a dotted path, possibly with `[i]` indices) in `text`: the key
 /// itself, an array element, or, when the key is missing, the deepest section of its path
 /// that is written. `None` when the value came from an override (it is not in the file)
-/// or nothing of the path is written.
+/// or nothing of the path is written. The validated document is a `DocumentMut`
+/// (overrides edit it), which keeps no spans: only on this failure path is the text parsed
+/// once more into a spanned `Document` and the key looked up in it.
 pub(crate) fn of_key(text: &str, key: &str, overrides: &[String]) -> Option<Location> {
     if key.is_empty() || overridden(key, overrides) {
         return None;

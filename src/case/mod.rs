@@ -1,18 +1,5 @@
-//! Case files: TOML in, a validated [`Case`](crate::config::Case) out.
-//!
-//! The text is parsed with `toml_edit` (which keeps the text of every value, so that a
-//! probe written `1.0` is labelled "1.0"), the `--set` overrides are applied to the
-//! document, every key is checked against the schema (unknown keys are refused with
-//! the nearest valid name), and the case is built section by section, refusing the
-//! first value out of its physical range or combination that does not fit, before any
-//! work is done. The first refusal is reported: its key, its reason and, when the key is
-//! written in the file, where (`file:line:column`).
-//!
-//! Modules: [`schema`] (valid names, suggestions), [`overrides`] (`--set`),
-//! [`reader`] (typed access), [`ranges`] (numeric ranges), [`limits`] (memory, the
-//! first natural frequency, the length history), [`crate::estimate::method_choice`] (`solver.method =
-//! "auto"`), [`build`] (assembly), [`location`]
-//! (where a key is written).
+//! Case files: TOML in (with `--set` overrides), checked against the schema and built section
+//! by section, a validated [`Case`](crate::config::Case) out (docs/case-keys.md).
 
 mod anchor;
 mod build;

@@ -1,6 +1,5 @@
-//! The case file's spelling of every choice, in one place: the builder reads a case with
-//! these tables and [`super::resolved`] writes one with them, so a name cannot drift
-//! between the two.
+//! The case file's spelling of every choice, in one place: the builder reads with these tables
+//! and [`super::resolved`] writes with them, so a name cannot drift between the two.
 
 use crate::config::{Compression, EndCondition, RateConvention, Strain};
 

@@ -1,12 +1,5 @@
-//! Physical ranges of the numeric keys.
-//!
-//! The lower bounds are physical (lengths, masses, stiffnesses, tolerances are
-//! positive). The upper bounds, and the small positive lower bounds of the sizes, are
-//! not physics but the envelope inside which every product the model forms (element
-//! masses `rho l / n`, stiffnesses `k n / l` with `k = EA (1 + H/EA)^3`, drag
-//! `rho_f d |v|^2`) stays many orders of magnitude away from overflow and underflow
-//! of double precision. Each is several decades beyond any real cable, so a value
-//! outside it is a typo or a unit error, and is refused rather than integrated.
+//! Physical ranges of the numeric keys: physical lower bounds, and an envelope far from
+//! overflow and underflow beyond any real cable (docs/case-keys.md, "Case format").
 
 use super::CaseError;
 // The one number formatter of messages, for the case reader next to its ranges.

@@ -1,18 +1,5 @@
-//! `vessel.rao`: the vessel's displacement RAOs, a CSV file (relative to the case file)
-//!
-//! ```text
-//! # source, conventions (src/model/rao.rs: OrcaFlex's defaults)
-//! period, heading, surge_amp, surge_phase, sway_amp, sway_phase, heave_amp, heave_phase, roll_amp, roll_phase, pitch_amp, pitch_phase, yaw_amp, yaw_phase
-//! 4.0, 180, 0.01, 90, 0, 0, 0.02, 10, 0, 0, 0.1, 100, 0, 0
-//! ```
-//!
-//! periods [s]; headings [deg] (the column may be left out for one heading); amplitudes
-//! per metre of wave amplitude (m/m, deg/m), phases [deg] as lags. A motion left out (both
-//! its columns) is zero. With headings, the rows come heading by heading (headings
-//! increasing), each with the same increasing periods. Refused, naming the file's line:
-//! unknown or repeated columns, an amplitude without its phase (or the reverse), a field
-//! that is not a finite number, a negative amplitude, periods that do not increase
-//! strictly, headings out of order or with other periods, fewer than two periods.
+//! `vessel.rao`: the vessel's displacement RAOs, a CSV file relative to the case file
+//! (docs/sea-and-winch.md for the columns and conventions; docs/case-keys.md, `[sea]`).
 
 use super::csv::CsvTable;
 use super::ranges::short;

@@ -1,18 +1,5 @@
-//! `vessel.file`: a recorded motion of the sheave, a CSV file of samples
-//!
-//! ```text
-//! # any comment lines (the record's source)
-//! t,x,y,z
-//! 0.0,0.0,0.0,0.0
-//! 0.5,0.21,0.02,0.0
-//! ```
-//!
-//! with the times [s] in column `t` and the displacements [m] in any of `x` (down), `y`,
-//! `z`, in any order (a column left out is zero). Refused, naming the file's line: a
-//! missing or unknown column, a field that is not a number, a non-finite or repeated or
-//! decreasing time, a displacement beyond the accepted magnitude, a column for a
-//! component the model does not have (unless all zero), fewer than two samples, and
-//! samples that do not cover the run `[0, solver.t_end]` (the spline would extrapolate).
+//! `vessel.file`: a recorded motion of the sheave, a CSV file of samples `t,x,y,z` covering
+//! the run (docs/ocean-cases.md, "Vessel motion").
 
 use super::ranges::{check, short, Range};
 use super::CaseError;

@@ -1,13 +1,5 @@
-//! The resolved case written back as a case file: every default filled in, every choice
-//! in its case-file spelling ([`super::names`]), every number in SI units. Loading the
-//! text gives the same [`Case`] (tested on every shipped case), so a run of it gives the
-//! same results: `drumline check CASE --resolved FILE` writes it, `check --json` prints it
-//! as JSON, and `summary.json` keeps it beside the results.
-//!
-//! Two things are not keys of their own: absolute tolerances derived from the case's
-//! scales (`crate::estimate::tolerance`) are left out, since loading the file derives them
-//! again from the same values (a comment states them), and a recorded vessel motion is
-//! named by its file's absolute path, so that the file can be read from anywhere.
+//! The resolved case written back as a case file (`drumline check --resolved`, `--json`,
+//! `summary.json`): loading it gives the same [`Case`] (docs/case-keys.md, "Commands and exit codes").
 
 use super::names::*;
 use crate::config::*;
@@ -15,7 +7,10 @@ use std::path::Path;
 use toml_edit::{value, Array, DocumentMut, InlineTable, Item, Table, Value};
 
 /// The case file of `case`; `base` is the directory the original case's files
-/// (`vessel.file`) are relative to.
+/// (`vessel.file`) are relative to. Absolute tolerances derived from the case's scales
+/// (`crate::estimate::tolerance`) are left out, since loading the file derives them again
+/// from the same values (a comment states them); a recorded vessel motion is named by its
+/// file's absolute path, so that the file can be read from anywhere.
 pub fn to_toml(case: &Case, base: &Path) -> String {
     let mut doc = DocumentMut::new();
     doc["title"] = value(case.title.as_str());

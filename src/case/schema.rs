@@ -1,11 +1,5 @@
-//! The set of valid case-file keys, and the refusal of every other key with the
-//! nearest valid name suggested.
-//!
-//! The schema only knows names, not types: types, ranges and combinations are checked
-//! while the case is built (`build`). A key whose schema entry has children may be a
-//! table (walked here) or, for the keys that also accept a plain value
-//! (`fluid.current`, `fluid.coefficients`, the initial shapes), something else, which
-//! `build` then type-checks.
+//! The set of valid case-file keys, and the refusal of every other key with the nearest
+//! valid name suggested (docs/case-keys.md).
 
 use super::CaseError;
 use toml_edit::TableLike;
@@ -222,7 +216,11 @@ fn join(prefix: &str, name: &str) -> String {
     }
 }
 
-/// Refuse the first key of `table` (recursively) that the schema does not know.
+/// Refuse the first key of `table` (recursively) that the schema does not know. The schema
+/// knows names only: types, ranges and combinations are checked while the case is built
+/// (`build`). A key whose entry has children may be a table (walked here) or, for the keys
+/// that also take a plain value (`fluid.current`, `fluid.coefficients`, the initial
+/// shapes), something else, which `build` then type-checks.
 pub(crate) fn check_keys(table: &dyn TableLike) -> Result<(), CaseError> {
     check_level(table, ROOT, "")
 }

@@ -1,16 +1,5 @@
 //! `[sea]` and the vessel keys that turn waves into the sheave's motion: `vessel.rao`,
-//! `vessel.sheave`, `vessel.heading` (docs/model.md section 5.5, src/model/rao.rs for the
-//! conventions).
-//!
-//! A random sea: `sea.hs` [m], `sea.tp` [s], `sea.spectrum` (`"jonswap"`, the default,
-//! with `sea.gamma` = 3.3, or `"pierson-moskowitz"`), `sea.heading` [deg] (the waves'
-//! direction of travel relative to the bow, towards port; 0 following seas, 180 head
-//! seas, the default), `sea.seed` (default 0), `sea.components` (default 200) over the
-//! periods `sea.min_period` ... `sea.max_period` (defaults `Tp / 4` and `2 Tp`: 99.5 % of
-//! a Pierson-Moskowitz sea's variance, more of a JONSWAP's). Regular waves:
-//! `sea.waves = [{ height, period, heading, phase }]` (height crest to trough [m], period
-//! [s], heading [deg] default `sea.heading`, phase [deg] of the crest at the reference
-//! point, default 0). Both add up; either needs `vessel.rao`.
+//! `vessel.sheave`, `vessel.heading` (docs/case-keys.md; docs/model.md section 5.5).
 
 use super::ranges::{check, short, Range};
 use super::reader::{entries, number, Section};

@@ -1,10 +1,5 @@
-//! The `[seabed]` section: a flat seabed at `depth` below the sheave's mean position, with
-//! penalty stiffnesses under the body and the cable, damping as fractions of critical and
-//! regularised Coulomb friction (docs/model.md section 16, docs/slack.md "Seabed").
-//!
-//! Refused before any work: values out of range (negative, zero stiffness, non-finite), a
-//! lower end that cannot land (fixed or guided: it moves with the sheave), a model without
-//! the axial displacement (1-D), and a seabed at or above the body's initial depth.
+//! The `[seabed]` section and its checks before any work (docs/model.md section 16,
+//! docs/slack.md "Seabed").
 
 use super::ranges::{short, Range};
 use super::reader::{number, required_number, Section};

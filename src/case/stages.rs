@@ -1,14 +1,5 @@
-//! `[[motion.stage]]`: a staged winch program (docs/model.md section 19.4,
-//! docs/sea-and-winch.md "Staged programs"). Each stage has its own law (a length law,
-//! `constant-speed`, `profile` or `table`, or `tension`) and the condition that ends it:
-//! `until_time` (the program's clock), `until_length` (length laws), `until = "landed" |
-//! "slack"` or `until_tension` (tension stages). The last stage may have none: it runs to
-//! `solver.t_end`.
-//!
-//! Everything that can be refused before the run is: a law the program cannot drive,
-//! an end condition of the wrong kind for its law, times out of order, a length already
-//! passed (where the start of the stage is known ahead: after a length or a time), a
-//! tension condition no stage can reach, `"landed"` without a seabed.
+//! `[[motion.stage]]`: a staged winch program, each stage a law and its end, refused before
+//! the run where it can be (docs/model.md section 19.4, docs/case-keys.md `[motion]`).
 
 use super::names::{Law, MOTION_LAWS};
 use super::ranges::{check, short, Range};

@@ -1,9 +1,5 @@
-//! The `[vessel]` section: the prescribed displacement of the sheave, per component a sum
-//! of sinusoids `vessel.x = [{ amplitude = 2.0, period = 8.0, phase = 0.0 }, ...]`
-//! (docs/model.md section 5.4), `vessel.file`, a recorded motion (src/case/record.rs),
-//! and the motion in the waves of `[sea]` (src/case/sea.rs), all added, and faded in over
-//! `vessel.ramp` [s] (default: two peak periods of a sea, two periods of the longest
-//! sinusoid, the longer of the two; 0 with neither).
+//! The `[vessel]` section: sinusoids, a recorded motion and the motion in the waves of `[sea]`,
+//! all added and faded in over `vessel.ramp` (docs/model.md section 5.4; docs/case-keys.md).
 
 use super::ranges::{check, Range};
 use super::reader::{entries, Section};

@@ -1,7 +1,5 @@
-//! The winch laws of `[motion]` beyond the closed forms: `law = "profile"` (a speed
-//! profile with acceleration and jerk limits, src/model/profile.rs), `law = "table"`
-//! (`motion.file`, lengths or speeds at times) and `[motion.compensation]` (docs/model.md
-//! sections 5.6 and 5.7).
+//! The winch laws of `[motion]` beyond the closed forms: `profile`, `table` and
+//! `[motion.compensation]` (docs/model.md sections 5.6 and 5.7).
 
 use super::ranges::{check, short, Range};
 use super::reader::Section;

@@ -1,5 +1,5 @@
 //! `drumline modes`: natural frequencies and mode shapes of the discrete model, linearised
-//! about its static state at a frozen length ([`compute_at`]), beside the continuum's.
+//! about its static state at a frozen length (`compute_at`), beside the continuum's.
 
 pub mod sweep;
 

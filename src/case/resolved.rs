@@ -1,5 +1,5 @@
-//! The resolved case written back as a case file (`drumline check --resolved`, `--json`,
-//! `summary.json`): loading it gives the same [`Case`] (docs/case-keys.md, "Commands and exit codes").
+//! The resolved case written back as a case file (`check --resolved`, `--json`, `summary.json`):
+//! loading it gives the same [`Case`] (docs/case-keys.md, "Commands and exit codes").
 
 use super::names::*;
 use crate::config::*;

@@ -14,7 +14,8 @@ use crate::short_number::{round3, short};
 pub(crate) const RESTART_STEPS: f64 = 20.0;
 
 /// The first axial frequency [rad/s] at length `l` with the winch `w`'s drum free
-/// (docs/sea-and-winch.md, "What the estimate knows of the machinery"): `sqrt(k (1 / M + (1 + kp) / mu))`, or the integral's root
+/// (docs/sea-and-winch.md, "What the estimate knows of the machinery"):
+/// `sqrt(k (1 / M + (1 + kp) / mu))`, or the integral's root
 /// `(ki k / mu)^(1/3)` where larger.
 pub(crate) fn free_drum_axial(case: &Case, w: &WinchControl, l: f64) -> f64 {
     let k = case.cable.axial_stiffness / l;
@@ -38,9 +39,9 @@ fn drum_free(case: &Case, w: &WinchControl, l: f64, heave_acceleration: f64) -> 
 
 /// The first axial mode over the run of a case with a winch (a tension law or a
 /// program), as the estimate needs it: the frequency [rad/s] averaged over the run's
-/// time (a program's stages weighted by their known spans) and what sets it. `fixed` is the fixed drum's first
-/// axial frequency, `l` the shortest length over the run (the fastest), `heave` the
-/// heave's largest acceleration. `None` without a winch.
+/// time (a program's stages weighted by their known spans) and what sets it. `fixed` is
+/// the fixed drum's first axial frequency, `l` the shortest length over the run (the
+/// fastest), `heave` the heave's largest acceleration. `None` without a winch.
 pub(crate) fn winch_axial(case: &Case, fixed: f64, l: f64, heave: f64) -> Option<(f64, String)> {
     let stage_axial = |law: &Motion| match law {
         Motion::Tension(w) if drum_free(case, w, l, heave) => free_drum_axial(case, w, l),

@@ -499,10 +499,10 @@ impl ImexSplit {
 /// - the explicit right-hand side `f = (p, -M^{-1} h)` (RK45, CVODE);
 /// - the implicit residual `R(t, y, y') = (q' - p, M p' + h)` (IDA);
 /// - the Jacobian blocks `M, C, K` and one factored Newton matrix `m M + c C + k K`
-///   ([`NewtonMatrix`]) of the size of `q`, to which every implicit method reduces its
+///   (`NewtonMatrix`) of the size of `q`, to which every implicit method reduces its
 ///   Newton system (never forming `M^{-1}`; the reductions live with the integrators);
-/// - ARKODE's ImEx split by component ([`Self::rhs_implicit`], [`Self::rhs_explicit`],
-///   [`Self::keep_axial_rows`]): the axial forces implicit, the transverse ones explicit;
+/// - ARKODE's ImEx split by component (`rhs_implicit`, `rhs_explicit`,
+///   `keep_axial_rows`): the axial forces implicit, the transverse ones explicit;
 /// - for methods on the second-order form itself (generalized-alpha), the force residual
 ///   `M(t, q) a + h(t, q, p)`.
 pub struct FirstOrderSystem<'a> {

@@ -1,5 +1,5 @@
 //! One run of one case into a directory (model, integrator, streamed outputs, summary, final
-//! state, plot), and its continuation from a checkpoint ([`resume`]).
+//! state, plot), and its continuation from a checkpoint (`resume`).
 
 use crate::case::CaseError;
 use crate::config::{Case, Method, OptionError};

@@ -1,5 +1,5 @@
 //! Case files: TOML in (with `--set` overrides), checked against the schema and built section
-//! by section, a validated [`Case`](crate::config::Case) out (docs/case-keys.md).
+//! by section, a validated [`Case`] out (docs/case-keys.md).
 
 mod anchor;
 mod build;

@@ -109,7 +109,7 @@ fn half_power_band(r: &crate::config::RandomSea) -> [f64; 2] {
 /// length does not change (then `--length` asks for one length). Where a curve crosses
 /// the band of the vessel's periods, the cable and its body resonate with the waves at that
 /// length: a deployment plan avoids that depth or passes it quickly. Each length is an
-/// ordinary [`compute_at`] (the static state of that length, frozen: no transport terms);
+/// ordinary `compute_at` (the static state of that length, frozen: no transport terms);
 /// the curves follow a mode by its kind and order (`transverse 1`, `axial 1`, ...), not by
 /// its rank, so that a curve stays one mode where two cross.
 pub fn sweep(case: &Case, count: usize) -> Result<LengthSweep, ModesError> {

@@ -1,5 +1,5 @@
 //! The confidence interval of a Gumbel MPM fitted to `K` seeds' maxima, carried to another
-//! duration, by a parametric bootstrap of a pivot ([`Pivot::new`]; docs/sweeps.md).
+//! duration, by a parametric bootstrap of a pivot (`Pivot::new`; docs/sweeps.md).
 
 use super::rng::SplitMix64;
 use super::{Estimate, Gumbel, StatsError};

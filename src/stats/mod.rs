@@ -44,7 +44,7 @@ impl Gumbel {
     /// value type I), `F(x) = exp(-exp(-(x - mu)/beta))`, of mean `mu + gamma beta` and
     /// variance `pi^2 beta^2 / 6`; so with the sample mean `m` and the sample standard
     /// deviation `s` (`n - 1` in the denominator) of the `n` maxima,
-    /// `beta = s sqrt(6) / pi` and `mu = m - gamma beta` (`gamma` = [`EULER_GAMMA`]).
+    /// `beta = s sqrt(6) / pi` and `mu = m - gamma beta` (`gamma` = `EULER_GAMMA`).
     ///
     /// It is the fit the offshore standards use for the MPM line tension from a few seeds
     /// (e.g. DNV-OS-E301, Position Mooring: a Gumbel fit to the maxima of several

@@ -1,5 +1,5 @@
 //! drumline: dynamics of an underwater cable whose length changes in time. Start at [`api`];
-//! the model is docs/model.md, the modules' floors and the public surface docs/estimates.md.
+//! the model is docs/model.md, the modules' floors and the public surface docs/architecture.md.
 
 // Every `unsafe` block states why it is sound (the FFI layer in `sundials` has most of them).
 #![deny(clippy::undocumented_unsafe_blocks)]

@@ -1,8 +1,5 @@
-//! The typed columns of `probes.csv` and `shape.csv`: what each one measures, where,
-//! and in which unit. The writer builds the list from the case, the readers (plots,
-//! comparisons) recover it from the header; the column name is derived from the
-//! channel in one place ([`Channel::name`]) and parsed back in one place
-//! ([`Channel::parse`]).
+//! The typed columns of `probes.csv` and `shape.csv` (what, where, which unit): built from the case
+//! by the writer, recovered from the header by the readers, named and parsed in one place each.
 
 use crate::config::Probe;
 use serde::{Deserialize, Serialize};

@@ -1,17 +1,5 @@
-//! `checkpoint.json`: everything `drumline resume` needs to continue a run where it
-//! stopped and append to the same outputs.
-//!
-//! - the state `(t, y)` and the case (solver settings included);
-//! - RK45's step state ([`StepState`]: step size, controller memory, FSAL stage,
-//!   counters), so that a resumed RK45 run is the uninterrupted one, bit for bit. CVODE
-//!   and IDA restart from `(t, y)` at a sample time (their step-size and order history is
-//!   not kept), so their resumed run agrees within the solver tolerance;
-//! - how far the output files had got (bytes and rows after the last flush): what was
-//!   written after the checkpoint is cut off on resume, so every row appears once;
-//! - the checkpoint schedule and the wall time spent.
-//!
-//! The file is written to a temporary name and renamed, so a checkpoint is whole or
-//! absent. A checkpoint of another format or drumline version is refused naming the key.
+//! `checkpoint.json`: everything `drumline resume` needs to continue a run and append to the same
+//! outputs (docs/long-runs-and-checkpoints.md).
 
 use crate::config::Case;
 use crate::solver::StepState;

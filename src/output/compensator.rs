@@ -1,7 +1,5 @@
-//! The `compensator` object of `summary.json` (a passive heave compensator,
-//! docs/sea-and-winch.md): the largest and smallest stroke over every accepted step, and
-//! the times its end stops were hit (the located events of their buffers), with the
-//! warning that says so.
+//! `summary.json`'s `compensator` object (docs/sea-and-winch.md): the stroke's extremes over every
+//! accepted step and the located times its end stops were hit, with their warning.
 
 use crate::model::CableModel;
 use serde::{Deserialize, Serialize};

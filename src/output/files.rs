@@ -1,8 +1,5 @@
-//! The files of one run directory, from opening to the end ([`RunFiles`]): the directory
-//! checked, created and locked; `probes.csv` and `shape.csv` created (or continued from a
-//! checkpoint); `state.json` and `summary.json` written at the start (a run killed
-//! outright says "running") and at the end. A run held in memory has the same writers
-//! writing no file ([`RunFiles::in_memory`]), so that both compute the same numbers.
+//! The files of one run directory, from opening (checked, created, locked, or continued from a
+//! checkpoint) to the end; a run held in memory has the same writers writing no file.
 
 use super::lock::{DirLock, LockError};
 use super::{
@@ -36,7 +33,9 @@ fn io_error(what: String) -> impl FnOnce(io::Error) -> OpenError {
 }
 
 /// An open run directory: held (locked) until dropped, with its two CSV writers; or, for
-/// a run held in memory, the writers alone (nothing is written).
+/// a run held in memory, the writers alone (nothing is written, so that both compute the
+/// same numbers). `state.json` and `summary.json` are written at the start (a run killed
+/// outright says "running") and at the end.
 pub(crate) struct RunFiles<'m> {
     dir: Option<PathBuf>,
     /// The probe table, one row per sample.

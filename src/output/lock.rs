@@ -1,13 +1,5 @@
-//! The lock of an output directory: one run (or sweep) writes a directory at a time.
-//!
-//! The lock is an OS file lock (`flock`, through [`std::fs::File::try_lock`]) on
-//! `DIR/drumline.lock`, so it dies with the process that holds it: a run killed with
-//! `kill -9`, or a node of a cluster that went down, leaves a lock file that the next run
-//! simply takes over. A pid file alone could not be judged from another node. The file's
-//! text names the holder (process id and host) so that a refusal can say who it is.
-//!
-//! The file is never removed (removing a lock file while another process waits on it
-//! would let two processes hold "the" lock); on release its text is cleared.
+//! The lock of an output directory, one writer at a time: an OS file lock on `DIR/drumline.lock`
+//! that dies with its process (docs/sweeps.md, "Output directories are locked").
 
 use super::LOCK_FILE;
 use std::fs::{File, OpenOptions, TryLockError};
@@ -15,6 +7,12 @@ use std::io::{self, Read, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// An output directory held for writing; released when dropped (or when the process ends).
+///
+/// An OS lock (`flock`, [`std::fs::File::try_lock`]) rather than a pid file, which could not
+/// be judged from another node of a cluster. The file's text names the holder (process id
+/// and host) for the refusal. The file is never removed (removing a lock file while another
+/// process waits on it would let two processes hold "the" lock); on release its text is
+/// cleared.
 #[derive(Debug)]
 pub struct DirLock {
     file: File,

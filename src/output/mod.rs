@@ -1,20 +1,5 @@
-//! Run outputs, written as they are computed so that a long or failing run leaves
-//! everything it got to on disk:
-//!
-//! - `probes.csv`: one row per sample ([`ProbeWriter`], a [`SampleSink`](crate::solver::SampleSink)),
-//!   one typed column per [`Channel`](channels::Channel);
-//! - `shape.csv`: every node at intervals, long format ([`ShapeWriter`]);
-//! - `summary.json`: what ran (the resolved case, version, source commit), how it ended,
-//!   the solver statistics, the columns and their units ([`Summary`]);
-//! - `case.toml`: the resolved case, every default filled in (it runs to the same results);
-//! - `state.json`: the last good state with its case ([`State`]);
-//! - `checkpoint.json`: what `drumline resume` continues from ([`Checkpoint`]).
-//!
-//! The CSV files hold whole rows only, also after a full disk or a `kill -9`
-//! ([`rows::RowFile`]).
-//!
-//! Numbers are printed in Rust's shortest round-trip form ([`format::push_f64`]): the files
-//! read back bit for bit, and identical runs give identical bytes.
+//! Run outputs, written as they are computed so that a long or failing run leaves everything it got
+//! to on disk (the files and their columns: docs/case-keys.md, "Outputs").
 
 pub(crate) mod channels;
 pub(crate) mod checkpoint;

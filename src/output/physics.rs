@@ -1,6 +1,5 @@
-//! What the output writers need to know of the physics, as a small trait: the writers
-//! turn a state `y = (q, p)` into the values of typed columns and nothing else, so they
-//! can be tested with a stand-in and do not depend on how the model is built.
+//! What the output writers need of the physics, as a small trait: a state `y = (q, p)` turned into
+//! typed column values, so the writers can be tested with a stand-in.
 
 use crate::model::{CableModel, Touchdown};
 

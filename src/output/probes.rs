@@ -1,6 +1,5 @@
-//! `probes.csv`: one row per sample, one typed column per [`Channel`] (time, length,
-//! energy, the displacements at every probe, then the tensions and the lower end's
-//! position and speed), streamed to disk while the integration runs.
+//! `probes.csv`, one row per sample and one typed column per [`Channel`], streamed to disk while
+//! the integration runs (the columns: docs/case-keys.md, "Outputs").
 
 use super::channels::{probe_columns, Channel, ColumnUnit, Extras, Point};
 use super::format::push_f64;

@@ -1,10 +1,4 @@
-//! A CSV file that only ever holds whole rows.
-//!
-//! Rows are buffered in memory and written in whole-row chunks, so after a `kill -9`
-//! the file ends on a row boundary. When a write fails (a full disk) the file is cut
-//! back to the last chunk that was written completely, the error (naming the file) is
-//! returned, and every later write returns that same first error: what the run reports
-//! is the cause, not a consequence.
+//! A CSV file that only ever holds whole rows, also after a `kill -9` or a full disk.
 
 use std::fs::{File, OpenOptions};
 use std::io::{self, Seek, SeekFrom, Write};
@@ -36,7 +30,11 @@ impl Target for File {
     }
 }
 
-/// A CSV file written in whole rows (see the module head).
+/// A CSV file written in whole rows. Rows are buffered in memory and written in whole-row
+/// chunks, so after a `kill -9` the file ends on a row boundary. When a write fails (a full
+/// disk) the file is cut back to the last chunk written completely, the error (naming the
+/// file) is returned, and every later write returns that same first error: what the run
+/// reports is the cause, not a consequence.
 pub(crate) struct RowFile {
     path: PathBuf,
     target: Box<dyn Target>,

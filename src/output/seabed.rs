@@ -1,6 +1,5 @@
-//! What a run reports of the seabed: `summary.json`'s `seabed` object (when the body
-//! landed and last lifted off, the largest contact force) and the warning for cable piling
-//! up on the seabed, which the model cannot represent (docs/model.md section 16.4).
+//! `summary.json`'s `seabed` object (landing, lift-off, largest contact force) and the warning for
+//! cable piling up on the seabed, which the model cannot represent (docs/model.md section 16.4).
 
 use crate::model::CableModel;
 use serde::{Deserialize, Serialize};

@@ -1,9 +1,5 @@
-//! `shape.csv`: the whole cable at intervals, in long format (one row per node and
-//! snapshot: `t, node, xi, x, y, z, tension`), e.g. `pandas.read_csv("shape.csv")`
-//! then `groupby("t")` for one profile per time.
-//!
-//! A snapshot is taken at the first sample at or after each multiple of
-//! `output.shape_interval`, and at the last sample of the run (`t = t_end`).
+//! `shape.csv`: the whole cable at the first sample after each `output.shape_interval` and at the
+//! end, one row per node and snapshot (the format: docs/case-keys.md, "Outputs").
 
 use super::channels::SHAPE_COLUMNS;
 use super::format::push_f64;

@@ -1,6 +1,5 @@
-//! `summary.json`: what ran (the resolved case, the drumline version and source commit),
-//! how it ended, the solver's statistics, and the columns of each CSV file with their
-//! units.
+//! `summary.json`: what ran, how it ended, the solver's statistics and the CSV files' columns with
+//! their units (docs/case-keys.md, "Outputs").
 
 use super::channels::ColumnUnit;
 use super::tension_statistics::TensionStatistics;

@@ -1,18 +1,5 @@
-//! `summary.json`'s `tension_statistics`: the extremes of the tension over the run, the
-//! slack intervals and the snap loads, observed at every accepted step of the integrator
-//! (not only at samples: a snap lasts a fraction of the first axial period), and the
-//! warnings they call for (docs/slack.md).
-//!
-//! - Tensions are the node tensions ([`CableModel::node_tension`], clamped with the
-//!   tension-only law), at `t >= output.statistics_from`.
-//! - "Slack" means some element is slack. Each step of a run with located switches lies on
-//!   one side of every switch, so the state at a step's start says whether the cable was
-//!   slack during the step (`slack_seconds` adds such steps).
-//! - A slack interval that starts less than one first axial period after the previous one
-//!   ended continues it: after a snap an undamped rope chatters about zero tension on the
-//!   time scale of its axial waves, and that is one slack event, not many.
-//! - `snap_max_N`: the largest tension within one first axial period after the end of a
-//!   slack interval (the snap); `first_snap_N` the same after the first re-tensioning alone.
+//! `summary.json`'s `tension_statistics` (extremes, slack intervals, snap loads) observed at every
+//! accepted step, and the warnings they call for (docs/slack.md, "What you are told").
 
 use crate::estimate::frequency::first_axial_period;
 use crate::estimate::slack::snap_mesh;
@@ -85,7 +72,10 @@ const LOOP_FRACTION: f64 = 0.25;
 /// ... or one element slack without interruption for this many first axial periods.
 const LOOP_PERIODS: f64 = 20.0;
 
-/// Accumulates [`TensionStatistics`] from the states at accepted steps.
+/// Accumulates [`TensionStatistics`] from the states at accepted steps, from
+/// `output.statistics_from` on, on the node tensions ([`CableModel::node_tension`], clamped
+/// with the tension-only law). A run with located switches has each step on one side of every
+/// switch, so the state at a step's start says whether the cable was slack during the step.
 pub(crate) struct TensionObserver<'m> {
     model: &'m CableModel,
     from: f64,

@@ -1,6 +1,5 @@
-//! The `winch` object of `summary.json` (a tension-controlled winch, docs/model.md
-//! section 19): the largest speed and power, the energy the drum took from the rope and
-//! gave back, and the time spent at each limit, from every accepted step.
+//! `summary.json`'s `winch` object (docs/model.md section 19): the largest speed and power, the
+//! energy taken and given back, and the time at each limit, from every accepted step.
 
 use crate::model::winch::WinchLimit;
 use crate::model::CableModel;

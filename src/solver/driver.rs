@@ -1,7 +1,5 @@
-//! The step loop of the in-house methods (RK45, generalized-alpha): the sample grid, the
-//! switches (located on the method's continuous extension, the step ended and the method
-//! restarted there), the step count limit, the statistics and the failures. A method
-//! supplies a [`Stepper`]: an attempted step with its verdict, dense output and a restart.
+//! The step loop of the in-house methods (RK45, generalized-alpha): sample grid, switches, step
+//! limit, statistics and failures; a method supplies a [`Stepper`] (step, dense output, restart).
 
 use super::step_state::{MethodMemory, StepState};
 use super::switches::SwitchState;

@@ -1,28 +1,5 @@
-//! The generalized-alpha method (Chung & Hulbert 1993, "A time integration algorithm for
-//! structural dynamics with improved numerical dissipation: the generalized-alpha method",
-//! J. Appl. Mech. 60, 371-375) on the model's own second-order form
-//! `M(t, q) q'' + h(t, q, q') = 0`, with no first-order conversion:
-//!
-//! - the Newmark updates `q_{n+1} = q_n + h v_n + h^2 ((1/2 - beta) a_n + beta a_{n+1})`,
-//!   `v_{n+1} = v_n + h ((1 - gamma) a_n + gamma a_{n+1})`, and the equation of motion at
-//!   the intermediate point: `M a_{n+1-alpha_m} + h(t_{n+1-alpha_f}, q_{n+1-alpha_f},
-//!   v_{n+1-alpha_f}) = 0`, where `x_{n+1-alpha} = (1 - alpha) x_{n+1} + alpha x_n`;
-//! - the parameters from the spectral radius at infinite frequency `rho_inf`
-//!   ([`Coefficients::from_rho_inf`]): second order, unconditionally stable, with the
-//!   high-frequency dissipation controlled by one number;
-//! - modified Newton on `q_{n+1}` with the analytic blocks: the matrix is
-//!   `K + a C + b M` ([`FirstOrderSystem::factor_newton`]), refactored when the step
-//!   changes and re-evaluated only when the iteration converges slowly or fails;
-//! - a local error estimate of the displacement (Zienkiewicz & Xie 1991, with the
-//!   generalized-alpha's own error constant, [`Coefficients::error_constant`]) and of the
-//!   velocity ([`Coefficients::velocity_error_constant`], `q''''` from the last two steps'
-//!   accelerations), one weighted RMS norm over both as CVODE and IDA test, and a PI
-//!   step-size controller on it;
-//! - dense output by cubic Hermite interpolation of `q`, `q'` at both ends of a step (for
-//!   the samples and for locating switches), and the problem's switching functions
-//!   located and restarted from as RK45 does ([`super::switches`]).
-//!
-//! All vectors are allocated once per call.
+//! The generalized-alpha method on the model's own second-order form, adaptive, with dense output
+//! and located switches (docs/methods.md, "Generalized-alpha"). Vectors allocated once per call.
 
 use super::driver::{drive, Attempt, Start, Stepper};
 use super::{FailureKind, Integrator, SampleSink, Solution, SolveError, Stats};

@@ -1,6 +1,5 @@
-//! Time integrators. Every method consumes a [`FirstOrderSystem`], reports samples at the
-//! requested times through a [`SampleSink`] as soon as they are computed, and fills the
-//! same [`Stats`].
+//! Time integrators: each consumes a [`FirstOrderSystem`], reports samples through a [`SampleSink`]
+//! as soon as they are computed, and fills the same [`Stats`] (docs/methods.md, "The methods").
 
 mod driver;
 pub(crate) mod galpha;

@@ -1,20 +1,5 @@
-//! Dormand-Prince 5(4), written after Hairer's DOPRI5 (Hairer, Norsett & Wanner,
-//! "Solving Ordinary Differential Equations I", 2nd ed., section II.5 and the code
-//! `dopri5.f`):
-//!
-//! - the 7-stage pair with FSAL (the last stage of an accepted step is the first of the
-//!   next, so a step costs 6 right-hand sides), propagating the 5th-order solution;
-//! - the PI ("Lund-stabilised") step-size controller with DOPRI5's constants;
-//! - Hairer's initial step selection (`hinit`);
-//! - the 4th-order continuous extension, to sample at fixed intervals without letting the
-//!   sample times shorten the steps;
-//! - the stiffness test of DOPRI5 (`h lambda` estimated from the last two stages);
-//! - the problem's switching functions checked at the end of every accepted step: a sign
-//!   change is located on the continuous extension ([`super::switches`]), the step ends
-//!   there and the method restarts from that state (a fresh first stage); the step loop
-//!   is [`super::driver`]'s.
-//!
-//! It consumes only [`FirstOrderSystem::rhs`]. All vectors are allocated once per call.
+//! Dormand-Prince 5(4) after Hairer's DOPRI5, with continuous extension, stiffness test and located
+//! switches (docs/methods.md, "The methods"). All vectors are allocated once per call.
 
 use super::driver::{drive, Attempt, Start, Stepper};
 use super::step_state::{MethodMemory, Rk45Memory, StepState};

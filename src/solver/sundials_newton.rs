@@ -1,7 +1,5 @@
-//! The SUNDIALS methods' Newton systems on `y = (q, p)`, each reduced to the one banded
-//! Newton matrix of the problem ([`NewtonMatrix`], `m M + c C + k K`, the size of `q`):
-//! CVODE's and ARKODE's `I - gamma J` ([`OdeNewton`]) and IDA's `dR/dy + cj dR/dy'`
-//! ([`DaeNewton`]). Each owns the scratch of its solve, so no solve allocates.
+//! The SUNDIALS methods' Newton systems on `y = (q, p)` (CVODE's and ARKODE's `I - gamma J`,
+//! IDA's), each reduced to the one banded [`NewtonMatrix`] with its scratch: no solve allocates.
 
 use crate::problem::{Block, EvalError, FirstOrderSystem, NewtonMatrix};
 

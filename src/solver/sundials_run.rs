@@ -1,27 +1,5 @@
-//! The crate's side of the SUNDIALS layer: the SUNDIALS methods as [`Integrator`]s,
-//! the first-order system as the layer's [`OdeSystem`] (CVODE, ARKODE: `I - gamma J`
-//! through `M + gamma C + gamma^2 K`) and [`DaeSystem`] (IDA: `K + cj C + cj^2 M`), and
-//! one run of a layer integrator turned into this module's [`Solution`] / [`SolveError`].
-//!
-//! - [`Cvode`] (`method = "cvode"`): variable-order BDF with Newton iteration on
-//!   `y' = f(t, y)`, the Newton systems `(I - gamma J) x = b` solved through the banded
-//!   `M + gamma C + gamma^2 K` of [`OdeNewton`] (`O(n)` per solve,
-//!   `M^{-1}` never formed).
-//! - [`Ida`] (`method = "ida"`): variable-order BDF on the implicit residual
-//!   `R(t, y, y') = 0` itself, the Newton systems `(dR/dy + cj dR/dy') x = b` solved
-//!   through the banded `K + cj C + cj^2 M` of [`DaeNewton`]. The
-//!   initial `y'` is the consistent one, `(p, -M^{-1} h)`.
-//! - [`Arkode`] (`method = "arkode"`): ARKStep, fully implicit, with an L-stable ESDIRK
-//!   table of order `solver.order` (3, 4 or 5; see `crate::sundials::ArkodeEsdirk`). The Newton
-//!   systems of every stage, `(I - gamma J) x = b`, are CVODE's. ARKODE's Newton settings
-//!   are `crate::sundials::ArkNewton::DEFAULT` (the implicit RHS deduced, Newton
-//!   coefficient 0.1).
-//! - [`Imex`] (`method = "imex"`): ARKStep's additive pair of order `solver.order` on the
-//!   split by component of [`FirstOrderSystem::rhs_implicit`] (the axial forces) and
-//!   [`FirstOrderSystem::rhs_explicit`] (the transverse ones), the Newton systems
-//!   `(I - gamma J_I) x = b` through `M + gamma C_a + gamma^2 K_a`
-//!   ([`OdeNewton::setup_implicit_part`]). Its step is bounded by the transverse waves'
-//!   stability limit (docs/methods.md, "IMEX").
+//! The crate's side of the SUNDIALS layer: CVODE, IDA, ARKODE and IMEX as [`Integrator`]s on the
+//! first-order system, their runs turned into [`Solution`] / [`SolveError`] (docs/methods.md).
 
 use super::sundials_newton::{DaeNewton, OdeNewton};
 use super::{

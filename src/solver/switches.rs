@@ -1,19 +1,14 @@
-//! Locating sign changes of a problem's switching functions inside one step of a method
-//! with a continuous extension (RK45, generalized-alpha): the SUNDIALS integrators do this
-//! themselves (`*RootInit`), with the same conventions. The step loop that ends a step at
-//! a switch and restarts there is [`super::driver`]'s.
-//!
-//! A function is on its negative side when `g < 0` and on the other when `g >= 0` (the
-//! two force laws agree at `g = 0`). A step "switches" when some function's side at its
-//! end differs from the side at its start; the switch time is found by bisection on the
-//! continuous extension to CVODE's root tolerance `100 eps (|t| + |h|)`, and the state
-//! is restarted at the upper end of the final bracket, where the side has changed (as
-//! CVODE returns `thi`).
+//! Locating the sign changes of a problem's switching functions inside one step of RK45 or
+//! generalized-alpha, on its continuous extension (docs/model.md section 15.2).
 
 use super::{SampleSink, Stats};
 use crate::problem::FirstOrderSystem;
 
-/// The switching functions at the start and end of a step, and scratch for bisection.
+/// The switching functions at the start and end of a step, and scratch for bisection. A step
+/// switches when some function's side at its end differs from its side at the start; the
+/// time is bisected to CVODE's root tolerance `100 eps (|t| + |h|)` and the state restarted
+/// at the bracket's upper end, where the side has changed (as CVODE returns `thi`). The step
+/// loop that ends a step there and restarts is [`super::driver`]'s.
 #[derive(Debug, Clone, Default)]
 pub(super) struct SwitchState {
     /// `g` at the start of the current step.
@@ -29,7 +24,8 @@ pub(super) struct SwitchState {
     pub restart_always: bool,
 }
 
-/// Is `g` on its negative side?
+/// Is `g` on its negative side? `g >= 0` is the other side: the two force laws agree at
+/// `g = 0`, and SUNDIALS' `*RootInit` uses the same convention.
 #[inline]
 fn negative(g: f64) -> bool {
     g < 0.0

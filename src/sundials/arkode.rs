@@ -1,16 +1,5 @@
-//! ARKODE's ARKStep, two ways:
-//!
-//! - [`ArkodeEsdirk`]: fully implicit (`fi = f`, `fe = NULL`), with an L-stable, stiffly
-//!   accurate ESDIRK table of order 3, 4 or 5 (Kennedy & Carpenter's ARK*L2SA implicit
-//!   parts: `ARK324L2SA_DIRK_4_2_3`, `ARK436L2SA_DIRK_6_3_4`, `ARK548L2SA_DIRK_8_4_5`; the
-//!   same ones ARKStep uses for ImEx at those orders). Without a mass matrix the Newton
-//!   matrix is `I - gamma J`, as in CVODE, with `gamma = h a_ii` the same for every
-//!   implicit stage: the system's CVODE Newton solve serves unchanged.
-//! - [`ArkodeImex`]: the additive pair of the same order (the ESDIRK above on the
-//!   system's implicit part, its explicit partner table on the explicit part), for an
-//!   [`ImexSystem`]; the Newton matrix is `I - gamma J_I`.
-//!
-//! Both take ARKStep's Newton settings from [`ArkNewton`].
+//! ARKODE's ARKStep, fully implicit with an ESDIRK table ([`ArkodeEsdirk`]) or as its additive
+//! ImEx pair ([`ArkodeImex`]), with the Newton settings of [`ArkNewton`] (docs/methods.md).
 
 use super::arkode_ffi as ark;
 use super::check_flag;

@@ -1,12 +1,5 @@
-//! The ARKStep functions and constants drumline uses, declared by hand: `sundials-sys`
-//! 0.6.2's `arkode` feature links `libsundials_arkode` but its `wrapper.h` includes no
-//! ARKODE header, so no bindings are generated for it (see `vendor-notes.md`).
-//!
-//! Every declaration is checked against `arkode/arkode_arkstep.h` of SUNDIALS 6.4.1
-//! (Debian) and 7.1.1 (bundled): the same signatures in both (`realtype` and
-//! `sunrealtype` are `double`, `long int` is `c_long`). In 7 the `ARKStep*` names are
-//! deprecated wrappers of the `ARKode*` ones but still exported; `ARKStepSetErrHandlerFn`
-//! exists only in 6 (7 reports errors through the context's handler stack).
+//! The ARKStep functions and constants drumline uses, declared by hand and checked against SUNDIALS
+//! 6.4.1's and 7.1.1's `arkode_arkstep.h` (vendor-notes.md, "ARKODE is linked but not bound").
 
 #![allow(non_snake_case, non_upper_case_globals)]
 

@@ -1,10 +1,5 @@
-//! The SUNDIALS context, and where SUNDIALS' own error messages go.
-//!
-//! SUNDIALS prints its error messages to stderr by default. The integrators turn every
-//! failure into a Rust error, so the messages are
-//! captured instead (the last one is kept and quoted in the error) and nothing is printed.
-//! The mechanism differs between SUNDIALS 6 (a handler per integrator memory, installed by
-//! [`Context::error_handler`]) and 7 (a handler stack on the context, installed here).
+//! The SUNDIALS context, and the capture of SUNDIALS' own error messages (kept and quoted in the
+//! Rust error, never printed): a handler per memory on SUNDIALS 6, the context's stack on 7.
 
 use std::ffi::{c_char, c_int, c_void, CStr};
 use std::ptr;

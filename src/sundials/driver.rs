@@ -1,7 +1,5 @@
-//! One run of any SUNDIALS integrator: the owners, the callbacks (panic-safe), the
-//! matrix-embedded Newton solve with its Jacobian policy, and the sampling loop that
-//! spends one step budget over the whole run. An [`Package`] supplies only the calls
-//! that differ.
+//! One run of any SUNDIALS integrator: owners, panic-safe callbacks, the matrix-embedded Newton
+//! solve and its Jacobian policy, one step budget over the sampling loop; a [`Package`] the rest.
 
 use super::arkode_ffi as ark;
 use super::callback::{wide, CallbackRecord, JacobianPolicy};

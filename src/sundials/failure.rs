@@ -1,6 +1,5 @@
-//! Why a SUNDIALS run stopped, as data: the callbacks' own failures first, then the
-//! integrator's return flag. What to tell the user is decided by the caller, who knows
-//! the case (the layer does not).
+//! Why a SUNDIALS run stopped, as data: the callbacks' own failures first, then the return flag.
+//! What to tell the user is the caller's (it knows the case).
 
 use super::arkode_ffi as ark;
 use super::callback::{CallbackFailure, CallbackRecord};

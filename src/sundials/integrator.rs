@@ -1,6 +1,5 @@
-//! The per-integrator trait: what CVODE, IDA and ARKODE do differently. Everything else
-//! (owners, callbacks, the embedded linear solve, failures, the sampling loop) is shared,
-//! in [`super::driver`].
+//! The per-integrator trait: what CVODE, IDA and ARKODE do differently. Everything else (owners,
+//! callbacks, linear solve, failures, sampling loop) is shared, in [`super::driver`].
 
 use super::failure::Column;
 use super::system::NewtonSystem;

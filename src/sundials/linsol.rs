@@ -1,24 +1,5 @@
-//! A custom matrix-embedded `SUNLinearSolver` (`SUNLINEARSOLVER_MATRIX_EMBEDDED`).
-//!
-//! The Newton systems of CVODE and ARKODE (`I - gamma J`) and IDA (`dR/dy + cj dR/dy'`)
-//! are solved by the system itself ([`super::system::NewtonSystem`]), not by a SUNDIALS
-//! matrix: the solver "embeds" its matrix, so it is attached with a NULL `SUNMatrix`.
-//!
-//! What CVLS/IDALS/ARKLS do with such a solver (read in the SUNDIALS 6.1-7.1 sources,
-//! `cvLsInitialize`/`cvLsSolve`, `idaLsInitialize`/`idaLsSolve`,
-//! `arkLsInitialize`/`arkLsSetup`/`arkLsSolve`):
-//! - `lsetup` is disabled: `SUNLinSolSetup` is never called, so the solve itself must
-//!   decide when to re-evaluate the Jacobian (see [`super::callback::JacobianPolicy`])
-//!   and fetch `t`, the predicted state and `gamma`/`cj` with
-//!   `CVodeGetNonlinearSystemData`/`IDAGetNonlinearSystemData`/
-//!   `ARKStepGetNonlinearSystemData`;
-//! - the solution is *not* scaled by `2/(1 + gamrat)` (`scalesol` is switched off), so the
-//!   solve must use the current `gamma`/`cj` exactly (refactor when it changed);
-//! - it is treated as an iterative solver: `tol` is a 2-norm tolerance on the residual
-//!   (ignored here, the solve is direct), and when `||b||_WRMS <= 0.05 tq[4]` CVLS skips
-//!   the call altogether;
-//! - return codes: 0 success, positive recoverable (the step is retried smaller), negative
-//!   unrecoverable.
+//! A custom matrix-embedded `SUNLinearSolver`: the Newton systems are solved by the system itself
+//! ([`super::system::NewtonSystem`]), so it is attached with a NULL `SUNMatrix` (vendor-notes.md).
 
 use super::Context;
 use std::ffi::c_int;
@@ -27,10 +8,25 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use sundials_sys::{sunrealtype, N_Vector, SUNLinearSolver, SUNLinearSolver_Type, SUNMatrix};
 
 /// What the embedded solver does; implemented by the integrators' callback data.
+///
+/// What CVLS/IDALS/ARKLS do with such a solver (read in the SUNDIALS 6.1-7.1 sources,
+/// `cvLsInitialize`/`cvLsSolve`, `idaLsInitialize`/`idaLsSolve`,
+/// `arkLsInitialize`/`arkLsSetup`/`arkLsSolve`):
+/// - `lsetup` is disabled: `SUNLinSolSetup` is never called, so the solve itself decides
+///   when to re-evaluate the Jacobian ([`super::callback::JacobianPolicy`]) and fetches `t`,
+///   the predicted state and `gamma`/`cj` with `CVodeGetNonlinearSystemData`/
+///   `IDAGetNonlinearSystemData`/`ARKStepGetNonlinearSystemData`;
+/// - the solution is *not* scaled by `2/(1 + gamrat)` (`scalesol` is off), so the solve must
+///   use the current `gamma`/`cj` exactly (refactor when it changed);
+/// - it is treated as an iterative solver: `tol` is a 2-norm tolerance on the residual
+///   (ignored here, the solve is direct), and when `||b||_WRMS <= 0.05 tq[4]` CVLS skips the
+///   call altogether;
+/// - return codes: 0 success, positive recoverable (the step is retried smaller), negative
+///   unrecoverable.
 pub(crate) trait EmbeddedSolve {
     /// Length of the vectors.
     fn vector_len(&self) -> usize;
-    /// `SUNLinSolSetup` (not called by CVODE/IDA for this type; see the module docs).
+    /// `SUNLinSolSetup` (not called by CVODE/IDA for this type; see the trait's docs).
     fn setup(&mut self) -> c_int;
     /// `x = A^{-1} b`. Implementations catch their own panics and record why they fail.
     fn solve(&mut self, x: &mut [f64], b: &[f64]) -> c_int;

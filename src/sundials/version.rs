@@ -1,10 +1,5 @@
-//! Which SUNDIALS is linked, and the guard against linking one we did not mean to.
-//!
-//! Three versions must agree: the one `build.rs` found (the Debian headers, or "bundled"
-//! with the `bundled-sundials` feature), the headers the `sundials-sys` bindings were
-//! generated from (`sundials_sys::SUNDIALS_VERSION_*`), and the library loaded at run
-//! time (`SUNDIALSGetVersionNumber`). The first comparison is made at compile time: if
-//! `sundials-sys` silently fell back to its bundled 7.1.1, the crate does not build.
+//! Which SUNDIALS is linked, and the guard against linking another: `build.rs`'s, the bindings' and
+//! the loaded library's versions must agree (vendor-notes.md, "The silent fallback").
 
 use std::ffi::{c_char, c_int};
 

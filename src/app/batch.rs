@@ -1,9 +1,5 @@
-//! Running many cases at once, on the machine's cores, one progress line per case.
-//!
-//! Each case is an ordinary `drumline run` into its own directory (so every run of a
-//! figure or a convergence study can be inspected, re-plotted or compared later); the
-//! probe table is read back for drawing. Workers take the next case from a shared counter
-//! (`std::thread::scope`), so a slow case does not hold up the others.
+//! Running many cases at once, each an ordinary `drumline run` into its own directory (to inspect
+//! or re-plot later), one progress line per case; the probe tables are read back for drawing.
 
 use drumline::config::Case;
 use drumline::exit::Failure;
@@ -47,7 +43,8 @@ pub(crate) fn workers(jobs: usize) -> usize {
 /// Run every job; the results are in job order. A job whose integration failed still
 /// returns its (partial) table; `Err` only for jobs that could not run at all (bad input,
 /// unwritable output) or whose outputs cannot be read back. With `progress`, one line
-/// per finished job goes to stderr.
+/// per finished job goes to stderr. Workers take the next job from a shared counter
+/// (`std::thread::scope`), so a slow case does not hold up the others.
 pub(crate) fn run_all(jobs: &[Job], progress: bool) -> Vec<Result<Done, Failure>> {
     let finished = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<Done, Failure>>>> =

@@ -1,12 +1,5 @@
-//! The `drumline` command line: `run`, `resume`, `check`, `compare`, `plot`, `figures`,
-//! `converge`, `sweep`, `modes` (each with `--help`). Every `--method` takes `auto` (the
-//! default: the case's `solver.method`, chosen before the run) or one of `rk45` (in-house
-//! Dormand-Prince), `cvode`, `ida`, `arkode`, `imex` (SUNDIALS); `compare --methods` takes names only.
-//!
-//! Exit status: 0 success; 1 a run failed (its outputs up to the failure are on disk);
-//! 2 bad input refused before any work (case file, options, checkpoint); 130 a run
-//! stopped by Ctrl-C (SIGINT; its outputs and a checkpoint are on disk). Errors are
-//! printed as `error: ...` on stderr.
+//! The `drumline` command line: the subcommands with their options and exit statuses
+//! (docs/case-keys.md, "Commands and exit codes"; `--method`: docs/methods.md).
 
 use clap::builder::{PossibleValue, TypedValueParser};
 use clap::error::ErrorKind;

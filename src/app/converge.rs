@@ -1,17 +1,5 @@
-//! `drumline converge`: a mesh-convergence study of any case (the paper's Fig. 3).
-//!
-//! The case is run with each number of elements (in parallel, [`crate::batch`]),
-//! all on the same sample times. Per channel (every probe column but the all-zero ones):
-//! - the dominant frequency of each mesh where the channel oscillates
-//!   ([`drumline::signal::dominant_frequency`], [`drumline::signal::oscillates`]);
-//! - the largest difference from the finest mesh, also relative to its amplitude;
-//! - the observed order from successive differences `d_i = max |x_i - x_{i+1}|`:
-//!   `p_i = ln(d_i / d_{i+1}) / ln(n_{i+1} / n_i)`. For an error `C n^-p` the successive
-//!   differences shrink like `n^-p` too, so `p_i -> p`; unlike the difference from the
-//!   finest mesh, this does not need the finest mesh to be exact.
-//!
-//! The overlay plot has one panel per channel that is not identically zero, the meshes
-//! drawn finest first.
+//! `drumline converge`: a mesh-convergence study of any case (the paper's Fig. 3): per channel the
+//! frequencies, differences and observed orders across meshes (docs/verification.md).
 
 use crate::batch::{self, Done, Job};
 use drumline::config::{Case, MethodSetting};

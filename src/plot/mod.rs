@@ -1,13 +1,5 @@
-//! Dependency-free SVG plots of the run outputs.
-//!
-//! [`plot_probes`]: one panel per displacement component that is not identically zero
-//! (`u`, `v`, `w`), the tension (at the drum and at every probe), the length when it
-//! varies, and the energy; time on x, one line per probe. [`plot_shape`]: the cable's
-//! profile (depth against horizontal offset) at a few times, from `shape.csv`. Columns
-//! are found by their typed [`Channel`]. Axes carry SI units with a prefix chosen so that tick
-//! labels stay short (`v [mm]`). Long series are reduced per pixel column to their
-//! first, smallest, largest and last values, which keeps the envelope exact and the file
-//! small. The output depends only on the data, so identical runs give identical files.
+//! Dependency-free SVG plots of the run outputs (`probes.svg`, `shape.svg`: docs/case-keys.md,
+//! "Outputs"), columns found by their typed [`Channel`]; the same data give the same file.
 
 pub(crate) mod envelope;
 pub(crate) mod raster;
@@ -1205,7 +1197,8 @@ fn draw_panel(
 }
 
 /// Indices to draw: all points when there are few, otherwise per pixel column the first,
-/// smallest, largest and last finite point, in time order.
+/// smallest, largest and last finite point, in time order: the drawn envelope stays exact
+/// and the file small.
 fn reduce(t: &[f64], y: &[f64], columns: usize) -> Vec<usize> {
     let finite: Vec<usize> = (0..t.len())
         .filter(|&i| t[i].is_finite() && y[i].is_finite())

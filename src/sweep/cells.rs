@@ -1,6 +1,5 @@
-//! The cells of one run in `sweep.csv`, read from its directory (or, for the Python
-//! package, from its results in memory): status, counts, statistics, the tension channels'
-//! statistics and peak fits, the body's offset (the columns: [`super::table`]).
+//! The cells of one run in `sweep.csv`, read from its directory (or, for Python, its results in
+//! memory): status, counts, statistics, peak fits, offset (the columns: [`super::table`]).
 
 use super::extremes::pot_cells;
 use super::table::{number, Row, CHANNEL_STATS, OFFSET_MAX, RUN_STATISTICS};

@@ -1,25 +1,5 @@
-//! The extremes a lifting analysis states, per grid point of a sweep with seeds
-//! (`summary.csv`): the most probable maximum (MPM) and minimum of each tension channel
-//! over a target duration (`--duration`, by default the simulated one), their
-//! confidence intervals, the seeds an interval of a given relative half-width needs, and
-//! the 0.9 rule on the drum's minimum.
-//!
-//! Two estimators (`--stats-method`), both from the seeds' records alone:
-//!
-//! - `gumbel` (the default): a Gumbel law fitted to the seeds' maxima (minima: the
-//!   negated minima), carried to the target duration ([`Gumbel::over`]); the
-//!   interval by a parametric bootstrap of a pivot ([`crate::stats::gumbel_interval`]).
-//! - `pot`: peaks over threshold, a Weibull law fitted to each seed's peaks above its
-//!   mean plus one standard deviation ([`crate::stats::weibull`]); the estimate is the mean of
-//!   the seeds' MPMs, the interval Student's t. The per-seed fits are columns of
-//!   `sweep.csv` (`N@P.pot_max.*`, `N@P.pot_min.*`, [`POT_FIELDS`]), so that the summary
-//!   is built from the table alone, as for resumed, sharded and merged sweeps.
-//!
-//! The 0.9 rule (docs/slack.md): the dynamic load stays below 0.9 of the static one, i.e.
-//! the drum tension's minimum stays above 0.1 of its static value. `N@0.dynamic_ratio` is
-//! `(static - MPM of the minimum) / static`; `N@0.rule_0.9` is `met` when even the
-//! interval's end (the lowest minimum) keeps the ratio at or below 0.9, `not met` when
-//! even the highest minimum does not, `undecided` otherwise (more seeds decide).
+//! The extremes a lifting analysis states per grid point (`summary.csv`): MPMs of each tension's
+//! maximum and minimum, intervals, seeds needed, the 0.9 rule (docs/sweeps.md, "Extremes ...").
 
 use super::table::{number, Row, Table, POT_FIELDS, POT_SIDES};
 use crate::exit::Failure;

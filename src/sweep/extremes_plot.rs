@@ -1,12 +1,5 @@
-//! `DIR/extremes-N@0.svg` and `.png`, drawn by every sweep with seeds: the seeds' drum
-//! tension maxima on Gumbel paper, one colour per grid point (the first
-//! [`MAX_POINTS`]). Gumbel paper plots the reduced variate `-ln(-ln F)` against the
-//! maximum, so that a Gumbel law is the straight line `x = mu + beta y`: the seeds lie
-//! along the fitted line if the law fits. `F` of the `i`-th smallest of `K` maxima is
-//! Gringorten's plotting position `(i - 0.44) / (K + 0.12)`, the unbiased one for
-//! Gumbel's law. The MPM over the target duration `D = n T` is the fitted line's value
-//! at the reduced variate `ln n` (the mode of `F^n`, [`crate::stats::Gumbel::over`]); it
-//! is marked there with its interval (by the chosen `--stats-method`).
+//! `DIR/extremes-N@0.svg` and `.png`: the seeds' drum tension maxima on Gumbel paper, a colour per
+//! grid point, with the fitted line and the MPM over the target duration (docs/sweeps.md).
 
 use super::extremes::{ExtremesOptions, PivotCache, DRUM};
 use super::summary::finished_points;

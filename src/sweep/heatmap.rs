@@ -1,8 +1,5 @@
-//! `drumline sweep --plot KEY1 KEY2 STAT`: an operability chart, the statistic STAT over
-//! two swept keys, drawn from `summary.csv` (when STAT is one of its columns, e.g.
-//! `N@0.mpm`) or `sweep.csv`. Where several rows fall in one cell (other keys or seeds
-//! vary), the cell shows their largest value, the one that decides operability; the
-//! title says so.
+//! `drumline sweep --plot KEY1 KEY2 STAT`: the operability chart, STAT over two swept keys from
+//! `summary.csv` or `sweep.csv`, a cell's largest value where rows share it (docs/sweeps.md).
 
 use super::table::{CHANNEL_STATS, OFFSET_MAX, RUN_STATISTICS};
 use super::{Table, SUMMARY_CSV, SWEEP_CSV};

@@ -1,21 +1,5 @@
-//! `drumline sweep`: one case run over a grid of key values (or the rows of a samples
-//! file), each point possibly repeated over sea-state seeds, on threads, into one
-//! directory:
-//!
-//! - `DIR/runs/<id>/`: each run's ordinary outputs (as `drumline run` writes them);
-//! - `DIR/sweep.csv`: one row per run ([`table`] lists the columns), rewritten after every
-//!   run and built from the run directories alone;
-//! - `DIR/summary.csv` (with seeds): the most probable maximum and minimum of each
-//!   tension channel per grid point over a target duration, with their intervals
-//!   ([`summary::summary_with`], [`extremes`]), and `DIR/extremes-N@0.svg`, `.png`, the
-//!   seeds' maxima on Gumbel paper ([`extremes_plot`]);
-//! - `DIR/sweep.json`: the plan ([`Record`]), so that rerunning the same command resumes
-//!   the sweep (finished runs are skipped) and another sweep is refused.
-//!
-//! Runs are independent (one SUNDIALS context each), so they run on `jobs` threads in
-//! one process. `--shard I/N` runs every N-th run from the I-th (a batch system's job
-//! array), and [`merge`] joins the shards' tables into the one the whole sweep gives.
-//! The library entry point is [`run`]; the command line only parses into a [`Plan`].
+//! `drumline sweep`: one case over a grid of key values (or a samples file) and sea-state seeds, on
+//! threads, into one directory, resumable, sharded and merged (docs/sweeps.md).
 
 pub mod cells;
 pub mod extremes;

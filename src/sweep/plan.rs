@@ -1,6 +1,5 @@
-//! What a sweep runs: a case, the keys it varies and their values at each point (a grid's
-//! Cartesian product, or the rows of a samples file), and the sea-state seeds repeated at
-//! each point. Every run's case is loaded and validated before any run starts.
+//! What a sweep runs: a case, the swept keys and their values at each point (a grid's product or a
+//! samples file's rows), and the seeds; every run's case is validated before any run starts.
 
 use crate::case;
 use crate::config::Case;

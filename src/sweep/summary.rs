@@ -1,6 +1,5 @@
-//! `summary.csv`: one row per grid point of a sweep with seeds, built from `sweep.csv`
-//! alone (the most probable maximum of each tension channel over the seeds, then the
-//! extremes of [`super::extremes`]).
+//! `summary.csv`: one row per grid point of a sweep with seeds, built from `sweep.csv` alone (each
+//! tension channel's MPM over the seeds, then the extremes of [`super::extremes`]).
 
 use super::extremes::{self, ExtremesOptions, PivotCache, Seeds};
 use super::table::{number, Table};

@@ -1,20 +1,5 @@
-//! The tables of a sweep: `sweep.csv` (one row per run, [`Table`]) built from the run
-//! directories alone, so that a resumed, sharded or merged sweep gives the same table;
-//! and `summary.csv` (one row per grid point: the most probable maximum of each tension
-//! channel over the seeds).
-//!
-//! Columns of `sweep.csv`, in this order: `run`; one per swept key (named as the key);
-//! `seed` (with `--seeds`); `status` (`ok`, `failed`, `interrupted`, `running`, `error`:
-//! could not run, `pending`: not run yet); `steps`; `wall_seconds`; `duration_s` (the span
-//! of `probes.csv` that the statistics cover: from the run's `output.statistics_from`); every numeric field of the run's
-//! `tension_statistics` in `summary.json` as `tension_statistics.<field>`; for every
-//! tension channel `N@P` of `probes.csv`: `N@P.max`, `.min`, `.mean`, `.std` (over the
-//! samples from `output.statistics_from` on, population standard deviation) and the
-//! record's peaks-over-threshold fits `N@P.pot_max.*`, `N@P.pot_min.*`
-//! ([`super::extremes::pot_cells`]); `offset.max`, the body's largest horizontal
-//! distance from its position at t = 0 (the static position of a case that starts at
-//! rest in its steady state); `message` (why a run failed; always there, empty for a
-//! finished run). A run's cells: [`super::cells`]; `summary.csv`: [`super::summary`].
+//! The tables of a sweep, `sweep.csv` (one row per run, [`Table`]; its columns: docs/sweeps.md,
+//! "Outputs") and `summary.csv`, built from the run directories alone, so resumed or merged agree.
 
 use crate::output::format::push_f64;
 use std::collections::BTreeMap;

@@ -1,10 +1,5 @@
-//! The paper's claims, measured on the runs of `drumline figures` ([`super::spec::RUNS`]).
-//!
-//! Each [`Claim`] is one number with a stable key (`fig06.out_nl_c.f_first`), what it is,
-//! and its unit; `DIR/claims.txt` lists them and REPRODUCTION.md quotes them. Measurements
-//! are taken on the probe channels with [`super::measure`]: local frequencies from the
-//! first and the last half period (mean crossings), amplitudes as peaks in a window.
-//! A claim whose run is missing or too short to measure is left out.
+//! The paper's claims measured on the runs of `drumline figures`: each [`Claim`] a number with a
+//! stable key, listed in `DIR/claims.txt` and quoted in REPRODUCTION.md.
 
 use super::batch::Done;
 use super::measure::{band_peak, crossing_frequency, half_periods, half_range, peak};
@@ -12,7 +7,10 @@ use drumline::signal::max_abs_diff;
 use std::collections::HashMap;
 use std::fmt::Write;
 
-/// One measured number.
+/// One measured number. Measurements are taken on the probe channels with
+/// [`super::measure`]: local frequencies from the first and the last half period (mean
+/// crossings), amplitudes as peaks in a window. A claim whose run is missing or too short to
+/// measure is left out.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Claim {
     /// Stable key, as REPRODUCTION.md marks it (`fig06.out_nl_c.f_first`).

@@ -1,11 +1,5 @@
-//! Measurements on sampled signals: amplitudes and frequencies in time windows.
-//!
-//! A window is `[t0, t1]` of the samples `t`. The local frequency is measured by
-//! crossings of a level (zero for a transverse displacement, which oscillates about P; the
-//! window's mean for an axial one), interpolated linearly between samples: `(number of
-//! crossings - 1) / (2 (last crossing - first crossing))`, which follows a frequency that
-//! drifts (a cable being paid out) where a spectrum would smear. The dominant frequency of
-//! a whole record is [`drumline::signal::dominant_frequency`].
+//! Measurements on sampled signals: amplitudes and frequencies in time windows (the whole record's
+//! dominant frequency is [`drumline::signal::dominant_frequency`]).
 
 /// Indices of the samples with `t0 <= t <= t1`.
 pub(crate) fn window(t: &[f64], t0: f64, t1: f64) -> std::ops::Range<usize> {
@@ -56,7 +50,10 @@ pub(crate) fn crossings(t: &[f64], x: &[f64], t0: f64, t1: f64, level: Option<f6
 }
 
 /// The frequency [Hz] from the crossings of `level` ([`crossings`]) in the window
-/// (`None` with fewer than three crossings).
+/// (`None` with fewer than three crossings): `(crossings - 1) / (2 (last - first
+/// crossing))`. The level is zero for a transverse displacement (it oscillates about P), the
+/// window's mean for an axial one. This follows a frequency that drifts (a cable being paid
+/// out) where a spectrum would smear.
 pub(crate) fn crossing_frequency(
     t: &[f64],
     x: &[f64],

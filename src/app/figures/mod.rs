@@ -1,11 +1,5 @@
-//! `drumline figures`: the paper's Figures 3-13 drawn from the cases of `cases/paper/`.
-//!
-//! Every run of [`spec::RUNS`] is an ordinary run into `DIR/runs/NAME/` (in parallel,
-//! [`crate::batch`]); each figure of [`spec::FIGURES`] is then drawn with the project's
-//! SVG plotter ([`drumline::plot::render`]), the paper's line styles as the series' dash
-//! patterns, and rasterised to PNG in-process ([`drumline::plot::raster`]). [`measure`] holds the
-//! signal measurements and [`claims`] the paper's claims checked on the runs
-//! (`DIR/claims.txt`, and REPRODUCTION.md).
+//! `drumline figures`: the paper's Figures 3-13 drawn from the runs of `cases/paper/` with the
+//! paper's line styles, as SVG and PNG, and the claims measured on them (docs/verification.md).
 
 mod claims;
 mod measure;

@@ -1,14 +1,5 @@
-//! Every number that REPRODUCTION.md quotes from the figures' runs, checked against the
-//! same runs (the binary's unit tests: `cargo test --release --lib reproduction`).
-//!
-//! REPRODUCTION.md marks each quoted number with the key of its claim, as
-//! `9.23 Hz<!--fig06.out_nl_c.f_first-->` (an HTML comment: invisible when rendered). The
-//! test runs every case of the figures at full length (RK45, as the case files say: a
-//! few seconds), measures the claims ([`super::claims`]) and checks each marked number to
-//! the precision it is printed with (half a unit of its last digit). Numbers from
-//! `drumline modes` are marked `modes/CASE/KIND/K` and checked against the modes of that
-//! case file; numbers from `drumline converge` are marked `converge/STUDY/QUANTITY/K` and
-//! checked against the same study ([`crate::converge`]).
+//! Every number REPRODUCTION.md quotes from the figures' runs, checked against the same runs to its
+//! printed precision (`cargo test --release --lib reproduction`; the markers: docs/verification.md).
 
 use super::claims::{self, Claim};
 use super::{jobs, Options};

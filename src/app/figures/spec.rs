@@ -1,6 +1,5 @@
-//! The paper's Figures 3-13 as data: which runs each needs (a case file of
-//! `cases/paper/` and `--set` overrides), and per panel which channel of which run is drawn
-//! in which of the paper's line styles.
+//! The paper's Figures 3-13 as data: the runs each needs (a case of `cases/paper/` and overrides),
+//! and per panel which channel of which run is drawn in which of the paper's line styles.
 
 /// The paper's line styles: each a dash pattern and (its discriminant) a palette index,
 /// so that colour and dash agree in a figure.

@@ -1,5 +1,5 @@
-//! Every number REPRODUCTION.md quotes from the figures' runs, checked against the same runs to its
-//! printed precision (`cargo test --release --lib reproduction`; the markers: docs/verification.md).
+//! Every number REPRODUCTION.md quotes from the figures' runs, checked against the same runs to
+//! its printed precision (`cargo test --release --lib reproduction`; docs/verification.md).
 
 use super::claims::{self, Claim};
 use super::{jobs, Options};

@@ -1,15 +1,5 @@
-//! What the cost estimate knows of the machinery (src/estimate/machinery.rs,
-//! docs/sea-and-winch.md "What the estimate knows of the machinery"): the passive
-//! compensator's friction and a staged program's drum, against the steps IDA (what
-//! `auto` chooses on both) takes on the two shipped cases at their defaults.
-//!
-//! The bound, as for the other implicit estimates (tests/case/method_choice.rs): the
-//! accuracy estimate `t_end omega_need (C / rtol)^(1/p)` assumes the needed frequency
-//! carries the whole error test's scale for the whole run; where it is weaker or rings
-//! part of the time, IDA takes fewer steps (0.25-0.6 of it on `heave-600s` and the
-//! paper's Fig. 6). So the measured steps lie between 0.2 and 1 of the estimate: an
-//! upper bound within 5x. Before the machinery was known, phc-lift took 8.5x its
-//! estimate (163,799 against 19,361 steps).
+//! What the cost estimate knows of the machinery (compensator friction, a staged drum) against
+//! IDA's steps on the two shipped cases: within 0.2-1 of the estimate (docs/verification.md).
 
 use drumline::config::Case;
 use drumline::estimate::method_choice;

@@ -1,9 +1,6 @@
-//! Shared by the in-crate tests of the model and the solvers (`physics`, `fluid`,
-//! `solvers`): cases built in code (no case-file parsing needed), toy problems with known
-//! solutions, deterministic random streams, linear-algebra and finite-difference helpers.
-//! The helpers that run the `drumline` executable are `tests/support/cli.rs`.
-//!
-//! Not every test module uses all of it, hence `allow(dead_code)`.
+//! Shared by the in-crate tests: cases built in code, toy problems with known solutions, random
+//! streams, linear-algebra and finite-difference helpers (the executable's: tests/support/cli.rs).
+// Not every test module uses all of it.
 #![allow(dead_code)]
 
 use crate::banded::Banded;

@@ -1,8 +1,5 @@
-//! Added mass alone (drag off: constant coefficients `C_N = C_T = 0`, `C_M = 1`) lowers the
-//! transverse frequencies of the fixed-fixed string by `sqrt(rho / (rho + C_M rho_f pi d^2/4))`
-//! and leaves the axial ones alone (the projection `I - t t^T` removes the tangent); the
-//! axial added mass `C_MT rho_f pi d^2/4` (`fluid.coefficients.axial_added_mass`) lowers the
-//! axial ones by `sqrt(rho / (rho + m_t))` and leaves the transverse ones alone.
+//! Added mass lowers the transverse frequencies of the fixed-fixed string and the axial added mass
+//! the axial ones, each leaving the other alone, by the ratios of docs/verification.md.
 
 use crate::config::{Case, Coefficients, Dimension, EndCondition, Motion, Strain};
 use crate::model::CableModel;

@@ -1,7 +1,5 @@
-//! Issue 9, items 1-2: the submerged weight (`fluid.buoyancy`, `end.volume`) and the end body
-//! in water (`end.drag`, `end.added_mass`): the static tension, the refusal of floating
-//! cables and bodies, the exact Jacobian blocks, and a body swinging through still water
-//! against the quadratic-drag pendulum.
+//! The submerged weight and the end body in water (issue 9, items 1-2): static tension, floating
+//! cables and bodies refused, exact Jacobian blocks, a swinging body against the drag pendulum.
 
 use crate::case::parse;
 use crate::model::CableModel;

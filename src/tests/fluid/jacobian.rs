@@ -1,6 +1,5 @@
-//! The global Jacobian blocks of a `CableModel` with fluid forces against central finite
-//! differences of `R_p = M(q) p' + h(q, p)`, in 2-D and 3-D, with and without current,
-//! with a moving length and an end mass.
+//! The Jacobian blocks of a `CableModel` with fluid forces against central differences of
+//! `R_p = M(q) p' + h(q, p)`: 2-D and 3-D, with and without current, moving length, end mass.
 
 use crate::config::{Coefficients, Current, Dimension, EndCondition, Motion, Strain, Vessel};
 use crate::model::CableModel;

@@ -1,8 +1,5 @@
-//! Static drag: a taut fixed-fixed cable in a uniform current normal to it settles to the
-//! string's mid-span deflection `q l^2 / (8 H)`, `q = rho_f d C_N U^2 / 2`.
-//!
-//! The static equations `h(t, q, p = 0) = 0` are solved by Newton's method with the `K`
-//! block of the Jacobian (no time integration): `K dq = -h`.
+//! Static drag: a taut fixed-fixed cable in a uniform normal current settles to the string's
+//! mid-span deflection `q l^2 / (8 H)`, found by Newton on the statics (docs/verification.md).
 
 use crate::banded::BandedLu;
 use crate::config::{Case, Current, Dimension, EndCondition, Motion, Strain};

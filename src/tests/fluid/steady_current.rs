@@ -1,8 +1,5 @@
-//! Issue 9, item 7: a cable with a heavy body settles in a uniform current to the steady
-//! shape of the classical cable equations. Drag acts on the cable only (constant
-//! coefficients, no tangential drag, no body drag); the model starts hanging straight at
-//! rest and the normal drag damps the swing. The settled body offset and the angle at the
-//! drum are compared with the steady equations integrated by RK4 in the arc length.
+//! Issue 9, item 7: a cable with a heavy body settles in a uniform current to the steady shape of
+//! the classical cable equations, integrated by RK4 in the arc length (docs/verification.md).
 
 use crate::case::parse;
 use crate::model::CableModel;

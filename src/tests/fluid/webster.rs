@@ -1,6 +1,5 @@
-//! Webster's coefficient table (docs/model.md section 9.3): values at and around every
-//! breakpoint, continuity where the table is continuous, and `dC/dRe` against finite
-//! differences.
+//! Webster's coefficient table (docs/model.md section 9.3): values at and around every breakpoint,
+//! continuity where the table is continuous, and `dC/dRe` against finite differences.
 
 use crate::model::fluid::webster::{self, Coefficient};
 

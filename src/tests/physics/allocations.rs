@@ -1,6 +1,5 @@
-//! A global allocator that counts the allocations made on each thread, so that a test can
-//! check that a hot path allocates nothing (the tests run in parallel threads: a counter
-//! per thread sees only its own test's allocations).
+//! A global allocator counting each thread's allocations, so a test can check that a hot path
+//! allocates nothing (the tests run in parallel threads: a per-thread counter sees only its own).
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

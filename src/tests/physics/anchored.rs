@@ -1,7 +1,5 @@
-//! The anchored lower end (docs/model.md section 18): the closed-form catenary with a
-//! grounded part against an independent integration of the elastic cable's equilibrium,
-//! the Jacobian of a model with a prescribed end node against finite differences, and the
-//! static initial state in discrete equilibrium.
+//! The anchored lower end (docs/model.md section 18): the grounded catenary against an independent
+//! integration, the prescribed end node's Jacobian, the static state in discrete equilibrium.
 
 use super::validation::model as validation_model;
 use crate::model::catenary::{Catenary, Solution};

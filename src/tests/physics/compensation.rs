@@ -1,19 +1,5 @@
-//! Heave compensation (docs/model.md section 5.7) on a stiff cable: a 100 m rope
-//! (`EA = 1e8 N`) carrying 2 t in air, the sheave heaving `A sin(w t)` (`A = 1 m`,
-//! `T = 8 s`), the drum at a fixed nominal length.
-//!
-//! **Derivation.** The axial first mode is at `wn = sqrt(EA / (l (m + rho l / 3)))` =
-//! 20.7 rad/s, `r = w / wn = 0.038`: the body follows the top of the cable with the
-//! quasi-static amplification `1 + r^2 / (1 - r^2)`, the same for the sheave's heave and
-//! for the drum's pay-out (both move the whole cable along its axis: the base excitation
-//! `rho l Int N D''` and the transport terms `rho l l'' f0` agree to `O(A / l)` in the
-//! length's modulation of the stiffness). So the body's earth-fixed heave is the
-//! amplified `D_x + (l - l0)`: with `l - l0 = -g (D_x(t - lag) - D_x(-lag))` its
-//! amplitude, relative to the uncompensated one, is `|1 - g e^(-i w lag)|` — 0 for full
-//! compensation, `2 sin(w lag / 2)` for a lag alone, `1 - g` for a gain alone.
-//! Tolerance: `A / l r^2 = 1.4e-5` (stiffness modulation), the ramp's transient (the
-//! ramp of 16 s against the 0.3 s axial period: below 1e-6 m) and the solver's
-//! `rtol = 1e-7` of the amplitude: 1e-3 of the uncompensated amplitude covers them all.
+//! Heave compensation (docs/model.md section 5.7) on a stiff 100 m rope carrying 2 t in air: the
+//! body's heave against `|1 - g e^(-i w lag)|` (derivation, tolerance: docs/verification.md).
 
 use crate::case::parse;
 use crate::model::CableModel;

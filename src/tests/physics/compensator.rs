@@ -1,7 +1,5 @@
-//! The passive heave compensator (`[vessel.compensator]`, docs/sea-and-winch.md): the
-//! exact Jacobian with its border against finite differences, the linear natural period
-//! of the gas spring against the payload after a small heave (every method), and the
-//! isolation of the payload well above that period.
+//! The passive heave compensator (docs/sea-and-winch.md): the bordered Jacobian against finite
+//! differences, the gas spring's natural period (every method), the isolation above that period.
 
 use crate::config::Method;
 use crate::model::compensator::GasSpring;

@@ -1,8 +1,5 @@
-//! The compensator's analytic border (src/model/compensator_border.rs) against finite
-//! differences with every force that sees the sheave's position or velocity: the water
-//! surface crossing the first element (its wet part and the dry weight move with `D_x`),
-//! a sheared current, axial added mass, axial damping, the end body's drag, and the
-//! seabed under the body, in 3-D.
+//! The compensator's analytic border against finite differences with every force that sees the
+//! sheave's position or velocity, in 3-D (the list: docs/verification.md).
 
 use crate::tests::support::*;
 use drumline::model::CableModel;

@@ -1,7 +1,5 @@
-//! Kelvin-Voigt axial damping, `cable.axial_damping = c` [N s] (docs/damping.md): the decay
-//! of an axial mode against its analytic rate, the energy balance, and what it does for
-//! CVODE at high BDF order on a stiff cable. (Its Jacobian blocks are checked against
-//! finite differences in `physics_jacobian.rs`.)
+//! Kelvin-Voigt axial damping (docs/damping.md): an axial mode's decay against its analytic rate,
+//! the energy balance, and CVODE at high BDF order on a stiff cable (its Jacobian: `jacobian.rs`).
 
 use crate::banded::Banded;
 use crate::config::*;

@@ -1,6 +1,5 @@
-//! Every Jacobian block of the cable model against central finite differences of the
-//! residual `R_p(q, p, p') = M(q) p' + h(t, q, p)`, at random states, for every model
-//! variant and every motion law (docs/model.md section 8.1).
+//! Every Jacobian block of the cable model against central differences of `R_p(q, p, p') = M(q) p'
+//! + h(t, q, p)` at random states, every model variant and motion law (docs/model.md section 8.1).
 
 use crate::banded::Banded;
 use crate::config::*;

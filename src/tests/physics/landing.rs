@@ -1,6 +1,5 @@
-//! Landing a package on the seabed and lifting it off again (issue 15, section 3): the
-//! drum tension and the body's rest depth on the seabed against statics, and the landing
-//! and lift-off times against the length history.
+//! Landing a package on the seabed and lifting it off (issue 15, section 3): the drum tension and
+//! rest depth against statics, the landing and lift-off times against the length history.
 
 use crate::api::{load_str, run, RunSettings};
 

@@ -1,6 +1,5 @@
-//! Long pay-outs on a mesh that follows the length (docs/long-payouts.md): the bisection
-//! carries the state exactly, a bisected run agrees with the final mesh used from the
-//! start, a checkpoint at a mesh change resumes, and `shape.csv` stays one table.
+//! Long pay-outs on a mesh that follows the length (docs/long-payouts.md): bisection carries the
+//! state exactly, matches the final mesh, resumes at a mesh change; `shape.csv` stays one table.
 
 use crate::case;
 use crate::config::{AbsTolerance, Case};

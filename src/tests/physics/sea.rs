@@ -1,6 +1,5 @@
-//! The sea, the RAOs and the sheave (docs/model.md section 5.5): statistics of a random
-//! sea through a unit heave RAO, a regular wave through an RAO, rotations through the
-//! sheave's lever arm, and the seed's reproducibility.
+//! The sea, the RAOs and the sheave (docs/model.md section 5.5): a random sea's statistics through
+//! a unit RAO, a regular wave, rotations through the lever arm, the seed's reproducibility.
 
 use crate::case::parse_in;
 use crate::config::Case;

@@ -1,6 +1,5 @@
-//! Seabed contact (docs/model.md section 16): the Jacobian of the contact forces against
-//! finite differences on both sides of the switches, and the energy of an elastic,
-//! frictionless seabed through a bounce.
+//! Seabed contact (docs/model.md section 16): the contact forces' Jacobian against finite
+//! differences on both sides of the switches, an elastic frictionless seabed's energy in a bounce.
 
 use super::jacobian::central;
 use crate::config::*;

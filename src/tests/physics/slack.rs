@@ -1,7 +1,5 @@
-//! The tension-only cable (`cable.compression = "slack"`, docs/model.md section 15): the
-//! Jacobian on both sides of the switch, energy through slack-taut cycles, the bilinear
-//! oscillator against an independent tension-only SDOF, a start exactly on the switch,
-//! and RK45 against the default implicit method through snaps.
+//! The tension-only cable (docs/model.md section 15): Jacobian on both sides of the switch, energy
+//! over slack-taut cycles, a bilinear SDOF, a start on the switch, RK45 through snaps.
 
 use super::jacobian::check_block;
 use crate::config::*;

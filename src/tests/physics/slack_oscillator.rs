@@ -1,16 +1,5 @@
-//! `cases/slack/bilinear-air.toml` against the exact bilinear oscillator it stands for
-//! (issue 25: "a near-massless rope against the exact bilinear oscillator"): a 500 kg load
-//! on 0.5 kg of rope, the rope a spring-dashpot that cannot push, under the case's faded-in
-//! heave. The oscillator is integrated here, independently of the model (a classical RK4
-//! in the sheave's frame, each slack/taut switch located by bisection on the step), and
-//! the tension-only run at its defaults must meet the issue's targets against it: the snap
-//! peak within 1 % and the slack time within 2 %.
-//!
-//! The window ends at 4 s, after the first five snaps: past it the bouncing is chaotic.
-//! Measured with this oscillator (BENCHMARKS.md, "The light rope: where the steps go"):
-//! changing the load's inertia by 0.1 % (the rope's 0.5 kg, left out or doubled) moves the
-//! first five snaps by at most 0.34 % but the sixth (t = 4.18 s) by 1.3 % and the largest
-//! of the first 6 s by 17-21 % (70,686 N against 55,792 and 82,572 N).
+//! `cases/slack/bilinear-air.toml` against the exact bilinear oscillator it stands for, integrated
+//! independently: snap peak within 1 %, slack time within 2 % over 4 s (docs/verification.md).
 
 use drumline::api::{load, run, RunSettings};
 use drumline::output::Status;

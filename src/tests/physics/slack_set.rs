@@ -1,8 +1,5 @@
-//! The slack benchmark set (`cases/slack/`, issue 25; docs/slack.md "The slack benchmark
-//! set"): every case runs at its defaults to the end of a short window that holds its
-//! first slack intervals and snaps, and where the elastic law runs the same case (with the
-//! same damping) the tension-only law costs at most 5x its steps. The full runs, the
-//! references and the cases that miss a target are in BENCHMARKS.md, "The slack set".
+//! The slack benchmark set (`cases/slack/`, issue 25): every case at its defaults over a short
+//! window of snaps, at most 5x the elastic law's steps (docs/verification.md; BENCHMARKS.md).
 
 use crate::api::{load, run, RunResult, RunSettings};
 use crate::output::Status;

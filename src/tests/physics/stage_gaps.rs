@@ -1,7 +1,5 @@
-//! Staged winch programs, what `summary.json`'s `winch.time_at` says of them: the time
-//! a length stage (and the hold after the program's last stage) drives the drum along
-//! its path is `path`, not the tension winch's `free` (docs/case-keys.md, summary.json
-//! `winch`).
+//! Staged winch programs in `summary.json`'s `winch.time_at`: a length stage (and the hold after
+//! the last) drives the drum along its path, counted as `path`, not `free` (docs/case-keys.md).
 
 use drumline::config::Method;
 use drumline::run::{run_in_memory, RunOptions};

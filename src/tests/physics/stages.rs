@@ -1,8 +1,5 @@
-//! Staged winch programs (`[[motion.stage]]`, docs/model.md section 19.4): stage changes
-//! at the right time (exact for length laws, located for conditions), `l`, `l'`
-//! continuous across every change and `l''` across a change between length laws that
-//! start and stop at rest, a tension stage holding its set point, the `until` conditions,
-//! and the shipped `cases/ocean/render-recover.toml` over a short window.
+//! Staged winch programs (docs/model.md section 19.4): stage changes on time, `l`, `l'` (`l''`)
+//! continuous, tension stages, `until` conditions, `render-recover.toml` (docs/verification.md).
 
 use crate::config::{Case, Method};
 use crate::model::profile::Profile;

@@ -1,7 +1,5 @@
-//! The validation cases of `cases/validation/` held to the targets of issue 26 over short
-//! windows (the full comparisons, tables and figures are in docs/validation.md). The data
-//! are read from `../shared/reference/validation-data/` beside the repository, where CI
-//! has them.
+//! The validation cases of `cases/validation/` held to issue 26's targets over short windows (the
+//! full comparisons: docs/validation.md); the data are `../shared/reference/validation-data/`.
 
 use crate::model::catenary::Catenary;
 use crate::model::CableModel;

@@ -1,33 +1,5 @@
-//! A heaving sheave (docs/model.md section 5.4) against the linear single-degree-of-freedom
-//! solution: a light cable (`rho l / m = eps = 0.01`) with a free end body, linear strain,
-//! constant tension, the sheave moving as `D = A sin(w t)` along the cable.
-//!
-//! **The SDOF.** With the linear shape `u(x) = u_e x / l` (relative to the sheave), the
-//! absolute velocity is `D' + u_e' x / l`, so
-//! `T = 1/2 m (D' + u_e')^2 + 1/2 rho Int_0^l (D' + u_e' x/l)^2 dx`, `U = 1/2 k u_e^2`,
-//! `k = (H + EA (1 + H/EA)^3) / l` (the axial stiffness `H + k` of the linear strain,
-//! docs/model.md section 3.4, over the length), and Lagrange gives
-//! `(m + rho l/3) u_e'' + k u_e = -(m + rho l/2) D''`:
-//! the cable's own inertia couples to the base with `rho l/2` (its mass centre), not `rho l/3`.
-//! With `wn^2 = k / (m + rho l/3)`, `r = w / wn`, `beta = (m + rho l/2)/(m + rho l/3)` and
-//! the start at rest in the frame (`u_e = u_e' = 0`, `D(0) = 0`):
-//! - away from resonance, `u_e = beta A r^2/(1 - r^2) (sin w t - r sin wn t)`: the body's
-//!   motion relative to the ground, `D + u_e`, has the steady amplitude `A (1 + beta r^2 /
-//!   (1 - r^2))`, which is the classic `1 / (1 - r^2)` for `beta = 1` (a massless spring);
-//! - at resonance (`r = 1`), `u_e = beta A / 2 (sin wn t - wn t cos wn t)`: the amplitude
-//!   grows linearly, by `pi beta A` per period.
-//!
-//! **Tolerance.** The linear shape is exact for the quasi-static response (an end load and
-//! the cable's uniform inertial load `rho D''` give the same tip displacement as their
-//! work-equivalent end loads `m` and `rho l/2`), so the SDOF is the continuum's first mode
-//! up to `O(eps^2)`: its Rayleigh frequency is exact to `eps^2 / 90` relative (`x tan x =
-//! eps` against `x^2 = eps / (1 + eps/3)`), the higher modes (above `pi wn / sqrt(eps)`) take
-//! an `O(eps)` share of an `O(eps r^2)`-small quasi-static load. The mesh shifts the cable's
-//! `O(eps)` share of the inertia by `O(eps h^2)` (`h = 1/8`: ~1e-5 after the `1/12` of the
-//! consistent mass); the solver (RK45, `rtol = 1e-9`) is far below. Both bounds are
-//! `10 eps^2 = 1e-3` of the amplitude (off resonance) or of the final envelope (at
-//! resonance, where a relative frequency error `delta` drifts the phase by `2 pi N delta`
-//! over `N = 10` periods: `7e-5` rad for `delta = eps^2 / 90`).
+//! A heaving sheave (docs/model.md section 5.4) with a light cable and an end body against the
+//! linear SDOF, off and at resonance (the SDOF and the tolerance: docs/verification.md).
 
 use crate::config::*;
 use crate::model::CableModel;

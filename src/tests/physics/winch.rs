@@ -1,7 +1,5 @@
-//! The tension-controlled winch (`motion.law = "tension"`, docs/model.md section 19): the
-//! exact Jacobian with its border against finite differences, the drum's tension against
-//! its set point under a heave, the speed limit against the prescribed length, the
-//! energy balance, and the cost against the same run with its length prescribed.
+//! The tension winch (docs/model.md section 19): bordered Jacobian, the drum tension against its
+//! set point under heave, the speed limit, the energy balance, the cost against a prescribed length.
 
 use crate::config::{Case, LengthTable, Motion};
 use crate::model::CableModel;

@@ -1,7 +1,5 @@
-//! The PI-controlled tension winch (`motion.gains`, docs/model.md section 19.5): its
-//! Jacobian with the controller's unknown and the brake against finite differences, and
-//! the linear transfer function from the sheave's heave to the drum tension of a PI winch
-//! on a rigid rope with a mass, amplitude and phase, against its closed form.
+//! The PI tension winch (docs/model.md section 19.5): its Jacobian with the controller and brake,
+//! and the heave-to-tension transfer function of a rigid rope with a mass against its closed form.
 
 use crate::model::CableModel;
 use crate::tests::support::*;

@@ -1,7 +1,5 @@
-//! The generalized-alpha method (`method = "galpha"`) against theory: second-order
-//! convergence on an undamped oscillator with its exact solution, the spectral radius of a
-//! very stiff mode against `rho_inf`, agreement with a tight RK45 on a cable case within a
-//! bound derived from the tolerances, and an adaptive error that falls with `rtol`.
+//! Generalized-alpha against theory: second order on an exact oscillator, a stiff mode's spectral
+//! radius against `rho_inf`, a tight RK45 within a derived bound, an error that falls with `rtol`.
 
 use crate::case::parse;
 use crate::config::{Method, SolverOptions};

@@ -1,14 +1,5 @@
-//! ARKODE's ImEx split by component (`method = "imex"`) and ARKODE's Newton settings.
-//!
-//! - `f_E + f_I = f` at random states, for every kept dimension and end, with and without
-//!   added mass (which couples the components of `M` through the tangent).
-//! - The implicit part's Jacobian, as `OdeNewton::setup_implicit_part` assembles it (the blocks `C`, `K` with
-//!   their transverse rows zeroed), against Richardson-extrapolated central differences
-//!   of `f_I`, and the Newton solve `(I - gamma J_I) x = b` against a dense solve.
-//! - The deduced implicit right-hand side is in effect: fewer evaluations per step than
-//!   ARKODE evaluates without it.
-//!
-//! (IMEX's agreement with RK45 on the paper's cable is in `sundials_agreement.rs`.)
+//! ARKODE's ImEx split by component and its Newton settings: `f_E + f_I = f`, the implicit
+//! Jacobian and Newton solve, the deduced implicit RHS in effect (docs/verification.md).
 
 use crate::config::*;
 use crate::model::CableModel;

@@ -1,29 +1,5 @@
-//! Issue #3, item 8: on the EA = 1e8 N cases CVODE needs at least 20 times fewer RHS
-//! evaluations than RK45 for transverse results within 1e-3 b (counts, not time).
-//!
-//! Each case file of `cases/stiff/` is run at 16 elements for 0.05 s (about 6 periods of
-//! the stretched Fig. 6 cable's transverse mode, 116 Hz) with `initial.u = "static"`.
-//! Accuracy is the largest difference of the transverse midpoint displacement from a tight
-//! RK45 reference (rtol 1e-10; RK45 at rtol 1e-5 is already within ~3e-6 b of it, so the
-//! reference error is three decades below the 1e-3 b criterion), over samples every 1 ms.
-//!
-//! The counts are deterministic; measured with SUNDIALS 6.4.1 (Debian) at 0.05 s:
-//! Fig. 6 pay-out RK45 368k / CVODE 12.6k (29x), retraction 412k / 13.6k (30x),
-//! Fig. 9 pay-out 367k / 63 (~5800x). BENCHMARKS.md has the tables.
-//!
-//! Settings and why (measured in BENCHMARKS.md, "order and stability-limit study"):
-//! - RK45 at rtol 1e-4: its step is bound by the axial stability limit, so every tolerance
-//!   from 1e-4 to 1e-8 costs the same evaluations (within 1%); 1e-4 is its cheapest
-//!   tolerance that reaches 1e-3 b (1.4e-4 b on Fig. 6; at 1e-3 the result is off by ~b).
-//! - CVODE BDF with max_order = 2: orders 3-5 are not A-stable and crawl on the undamped
-//!   axial and high transverse modes (with or without stab_lim_det).
-//! - On Fig. 6, `solver.max_step = 4e-6 s` (omega h = 3e-3 for the 730 rad/s transverse
-//!   mode): CVODE's local error estimate lets the step grow where the transverse result
-//!   then drifts (free-step runs at rtol 1e-5..1e-8 reach only 1e-2..2e-3 b over 0.1 s);
-//!   with the cap the result is within 5e-4 b at rtol 1e-5.
-//!
-//! The ratio is asserted on counts with the accuracy asserted first: a method that cut its
-//! evaluations by losing accuracy fails the accuracy assertion.
+//! Issue #3, item 8: on the EA = 1e8 N cases CVODE needs at least 20x fewer RHS evaluations than
+//! RK45 for transverse results within 1e-3 b (the settings and why: docs/verification.md).
 
 use crate::config::{Case, Method, Shape, SolverOptions};
 use crate::model::CableModel;
@@ -121,7 +97,7 @@ fn assert_ratio(file: &str, (rk, cv): (u64, u64)) {
     );
 }
 
-/// BDF2, rtol 1e-5, atol_q 1e-8 m, atol_p 1e-5 m/s, max_step 4e-6 s (see the module docs).
+/// BDF2, rtol 1e-5, atol_q 1e-8 m, atol_p 1e-5 m/s, max_step 4e-6 s (docs/verification.md).
 const FIG06_CVODE: [&str; 5] = [
     "solver.max_order=2",
     "solver.rtol=1e-5",

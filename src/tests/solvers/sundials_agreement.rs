@@ -1,16 +1,5 @@
-//! CVODE, IDA, ARKODE (ESDIRK and ImEx) and RK45 agree on the paper's cable (EA = 1e4 N, fixed ends, 100 N end
-//! weight, b = 0.005 sine) at constant length and paid out at 1 m/s, in 1-D, 2-D and 3-D.
-//!
-//! Each method is compared with a tight RK45 reference (rtol 1e-11) on the transverse
-//! midpoint displacement (`v`, and `w` in 3-D) at every sample. The bound is derived from
-//! the method's tolerances and step count: every accepted step passes `||e||_WRMS <= 1`, so
-//! its local error is `|e_i| <= sqrt(N) (rtol |y_i| + atol_i)`; the transverse modes are
-//! undamped oscillations (frequencies >= omega_min), whose propagator is a rotation in
-//! `(q, p / omega)`, so a displacement error is carried unamplified and a velocity error
-//! contributes at most `1/omega_min` of itself to the displacement; the global error is
-//! at most the sum of the local ones. Over a pay-out the modal amplitudes change at most by
-//! `l_max / l0` (energy / frequency is an adiabatic invariant), which multiplies the bound.
-//! The reference's own error (same bound with its tolerances) is added.
+//! CVODE, IDA, ARKODE (ESDIRK, ImEx) and RK45 agree on the paper's cable, fixed and paid out, 1-D
+//! to 3-D, within a bound from each method's tolerances and steps (docs/verification.md).
 
 use crate::config::*;
 use crate::model::CableModel;
@@ -26,7 +15,7 @@ struct Run {
     /// Transverse midpoint displacements per sample (`v`, `w`).
     mid: Vec<[f64; 2]>,
     stats: Stats,
-    /// Per-step local-error bound on the displacement (see the module docs).
+    /// Per-step local-error bound on the displacement (docs/verification.md).
     per_step: f64,
 }
 

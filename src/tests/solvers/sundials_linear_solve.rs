@@ -1,19 +1,5 @@
-//! The structured Newton solves (what the matrix-embedded linear solver calls) equal dense
-//! solves of the full `2n x 2n` systems assembled from the same blocks, at random states.
-//!
-//! CVODE: `(I - gamma J) x = b`, `J = df/dy = [[0, I], [-M^{-1} K, -M^{-1} C]]`.
-//! IDA:   `(dR/dy + cj dR/dy') x = b = [[cj I, -I], [K, C + cj M]] x`.
-//!
-//! Bound: the dense solve is LU with partial pivoting, backward stable, so its error is
-//! `<= c n eps kappa(A) ||x||` (`kappa` the infinity-norm condition number, computed here
-//! from the explicit inverse). The structured solve is a Schur-complement reduction: one
-//! half (`x_p` for CVODE, `x_q` for IDA) from the banded LU of `S = M + gamma C +
-//! gamma^2 K` (CVODE) or `K + cj C + cj^2 M` (IDA), with relative error
-//! `<= c n eps kappa(S)`, and the other half by the recurrence `x_q = b_q + gamma x_p`
-//! or `x_p = cj x_q - b_q`, which multiplies that error by `gamma` or `cj` (for IDA with
-//! `cj ~ 1e6` this dominates: the recurrence cancels). Hence, with `u = 10 n eps`,
-//! `||x_structured - x_dense|| <= u (kappa(A) ||x|| + (1 + s) kappa(S) ||x_half||)`,
-//! `s` = `gamma` or `cj`, `x_half` the half solved through `S`.
+//! The structured Newton solves equal dense solves of the full `2n x 2n` systems at random states,
+//! within a bound from the condition numbers (docs/verification.md).
 
 use crate::config::*;
 use crate::model::CableModel;

@@ -1,14 +1,5 @@
-//! Absolute tolerances derived from the case's scales (src/case/tolerance.rs).
-//!
-//! The claim: one `solver.rtol` means the same relative accuracy on a 0.5 m laboratory
-//! string and on a cable a thousand times larger. The sharpest test of it is dimensional:
-//! scale every length by `lambda` at the same time scale (`l0, b, v0` by `lambda`; `EA`
-//! and `H` by `lambda^2`, so that `k / rho` and `H / rho` scale as velocities squared; `rho`
-//! unchanged) and the equations are the same in units of `lambda`. With tolerances that
-//! follow the case's scales the integrator's weighted error norms are the same too, so
-//! it takes the same steps and the solutions agree in scaled units to round-off. With
-//! the old fixed `atol = 1e-10` they would not. Then the derived values themselves, for
-//! the laboratory string and the 1000 m ocean deployment, against the documented rule.
+//! Absolute tolerances from the case's scales (src/estimate/tolerance.rs): a cable scaled by
+//! `lambda` takes the same steps; the derived values against the rule (docs/verification.md).
 
 use crate::case::parse;
 use crate::config::{AbsTolerance, Case, Method};

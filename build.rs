@@ -1,29 +1,13 @@
-//! Decide which SUNDIALS this build means to link, so that the crate can check it got it.
-//!
-//! `sundials-sys` 0.6.2 generates its bindings from the system headers and, when bindgen
-//! fails on them (typically `stddef.h` missing because `libclang-common-*-dev` is not
-//! installed), silently builds its bundled SUNDIALS 7.1.1 instead. This script reads the
-//! version of the SUNDIALS we *meant* to use and hands it to the crate:
-//!
-//! - `DRUMLINE_SUNDIALS_EXPECTED` (env, `"6.4.1"`, or `"bundled"` with the
-//!   `bundled-sundials` feature): `crate::sundials::version` compares it with the headers the
-//!   bindings were generated from (at compile time) and the library actually linked (at
-//!   run time);
-//! - `cfg(drumline_sundials = "6" | "7")`: the API generation, for the few calls that differ
-//!   (error handlers).
-//!
-//! It records the source commit (`DRUMLINE_SOURCE_COMMIT`, for `summary.json`): `git
-//! rev-parse HEAD`, or `unknown` when the sources are not a git checkout (a tarball, a
-//! `cargo install` from a registry).
-//!
-//! It also adds an rpath for a SUNDIALS installed outside the linker's default search path
-//! (`SUNDIALS_LIBRARY_DIR`), so that the binaries run outside cargo.
+//! Decides which SUNDIALS this build means to link, so that the crate can check it got it
+//! (vendor-notes.md); records the source commit and adds an rpath for `SUNDIALS_LIBRARY_DIR`.
 
 use std::env;
 use std::fs;
 use std::path::PathBuf;
 
-/// Hand the commit of the sources to the crate, and rebuild when it changes.
+/// Hand the commit of the sources to the crate (`DRUMLINE_SOURCE_COMMIT`, for `summary.json`),
+/// and rebuild when it changes: `git rev-parse HEAD`, or `unknown` when the sources are not a
+/// git checkout (a tarball, a `cargo install` from a registry).
 fn source_commit() {
     let git = |args: &[&str]| -> Option<String> {
         let out = std::process::Command::new("git").args(args).output().ok()?;

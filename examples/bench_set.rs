@@ -1,22 +1,5 @@
-//! The benchmark set of BENCHMARKS.md: every case at its *default* solver settings (the
-//! case file's `[solver]` section reduced to `t_end` and `max_steps`, so the method's
-//! defaults and the tolerances derived from the case's scales apply) with each method:
-//! wall time, steps, RHS / residual evaluations, and the error against a tight reference
-//! of the same case, in units of the case's amplitude (the largest displacement of the
-//! reference over all probes and components).
-//!
-//! ```sh
-//! cargo run --release --example bench_set                       # the whole set
-//! cargo run --release --example bench_set -- --methods cvode,rk45 --cases fig10
-//! cargo run --release --example bench_set -- --set solver.rtol=1e-5 --cases deploy
-//! ```
-//!
-//! References are computed once and cached in `out/bench-ref/` (delete to recompute):
-//! RK45 at rtol 1e-11 where its stability limit allows, else ARKODE ESDIRK5 at rtol 1e-9
-//! (`REFERENCES` below states which for each case). Options: `--methods a,b`, `--cases
-//! substr,...` (file-name substrings), `--set key=value` (applied to the runs, not the
-//! reference), `--skip-slow` (skip method/case pairs marked slow: RK45 on the stiff and
-//! ocean cases, whose stability limit makes it take minutes).
+//! The benchmark set of BENCHMARKS.md: every case at its default solver settings with each method,
+//! against a cached tight reference (what is measured, and how: docs/verification.md).
 
 #[path = "common/mod.rs"]
 mod common;

@@ -1,16 +1,5 @@
-//! The explicit-against-implicit column of REPRODUCTION.md: for each of the paper's
-//! figures, every case file it draws (as the file stands: no `--set` overrides, so Fig. 3
-//! at its n = 16 and Fig. 13 over the file's 2 s) computed by RK45 and by an implicit method
-//! (`drumline compare CASE --methods rk45,ida`), the largest difference on the channels the
-//! figure draws relative to that channel's amplitude, and the summed wall times.
-//!
-//! ```sh
-//! cargo run --release --example explicit_implicit                  # rk45 against ida
-//! cargo run --release --example explicit_implicit -- cvode fig05   # another method, some figures
-//! ```
-//!
-//! Runs go one after another (the wall times are of a single run on an otherwise idle
-//! core) into `out/explicit-implicit/CASE/METHOD/`; one Markdown table row per figure.
+//! REPRODUCTION.md's explicit-against-implicit column: every case file of each figure by RK45 and
+//! by an implicit method, their largest difference and wall times (docs/verification.md).
 
 #[path = "common/mod.rs"]
 mod common;

@@ -1,19 +1,5 @@
-//! Writes `cases/ocean/heave-record.csv`, the sheave motion of `heave-record.toml`: a
-//! synthetic irregular heave (a stand-in for a motion-sensor record of a ship's A-frame).
-//!
-//! ```sh
-//! cargo run --release --example heave_record > cases/ocean/heave-record.csv
-//! ```
-//!
-//! The heave is a sum of `COMPONENTS` sinusoids with amplitudes from a JONSWAP spectrum
-//! (significant height `HS`, peak period `TP`, peak enhancement `GAMMA`: DNV-RP-C205
-//! section 3.5.5) on equally spaced frequencies between 0.5 and 2.5 times the peak
-//! frequency, `a_i = sqrt(2 S(f_i) df)`, and phases from a fixed pseudo-random sequence (so
-//! the file is reproducible); the sheave is taken to follow the sea surface (heave
-//! response 1, a conservative assumption for periods much longer than the ship's heave
-//! period), with a small sway along y. The first `RAMP` seconds are multiplied by the
-//! quintic ramp `s^3 (10 - 15 s + 6 s^2)`, `s = t / RAMP`, so the record starts at rest
-//! (`D = D' = D'' = 0` at t = 0: no impulse, and the natural spline's end is exact).
+//! Writes `cases/ocean/heave-record.csv`, a synthetic irregular JONSWAP heave of the sheave that
+//! starts at rest (how it is built: docs/verification.md, "The example programs").
 
 #[path = "common/mod.rs"]
 mod common;

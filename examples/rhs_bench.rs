@@ -1,26 +1,5 @@
-//! Cost of one step's building blocks per element (issue 8, item 3; numbers in
-//! BENCHMARKS.md, "RHS and step cost"). A benchmark, not a test: nothing is asserted.
-//!
-//! ```text
-//! cargo run --release --example rhs_bench [-- --sizes 16,64,256,1024,4096 --min-ms 200
-//!     --configs 0,1,2,3 --parts rhs,setup,solve --calls 0]
-//! ```
-//!
-//! For each configuration and number of elements `n` it times, on a fixed non-trivial state
-//! (large transverse displacements, rates of 0.01-2 m/s so that Webster's laws are met in
-//! all their regimes):
-//! - `rhs`: one [`FirstOrderSystem::rhs`] (what RK45 and CVODE's non-linear iteration call);
-//! - `setup`: one [`OdeNewton::setup`] (accelerations, the blocks `M, C, K`, and
-//!   the factorisation of `M + gamma C + gamma^2 K`: CVODE's linear-solver setup);
-//! - `solve`: one [`OdeNewton::solve`] (one Newton correction).
-//!
-//! Every call is at a new time `t` (as RK45's stages are), so nothing that depends on `t`
-//! can be reused between calls unless it truly does not change. Each figure is the fastest
-//! of the batches of at least 1 ms run in `--min-ms` milliseconds (default 200), in
-//! nanoseconds per element. With
-//! `--calls N` each part is called exactly `N` times untimed, for an instruction count
-//! per call under `valgrind --tool=callgrind` (the machine is shared, wall times are noisy;
-//! instruction counts are not).
+//! Cost of one step's building blocks per element (issue 8, item 3; what is timed:
+//! docs/verification.md; numbers in BENCHMARKS.md, "RHS and step cost"). Nothing is asserted.
 
 #[path = "common/mod.rs"]
 mod common;

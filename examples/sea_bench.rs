@@ -1,15 +1,5 @@
-//! The cost of the sea's sheave motion in the right-hand side (issue 19; numbers in
-//! BENCHMARKS.md, "Sea states: the cost of D''"). A benchmark, not a test: nothing is
-//! asserted.
-//!
-//! ```text
-//! cargo run --release --example sea_bench
-//! ```
-//!
-//! For `cases/ocean/lift-jonswap.toml` at 20 elements (200 wave components, 600 sheave
-//! sinusoids), it times one call of the model's RHS (`SecondOrderProblem::forces`, which
-//! evaluates `D, D', D''` once) with the sampled wave motion, the sampled motion alone,
-//! and the exact sum of the sinusoids alone (what the RHS would pay without sampling).
+//! The cost of the sea's sheave motion in the right-hand side (issue 19; what is timed:
+//! docs/verification.md; numbers in BENCHMARKS.md, "Sea states: the cost of D''").
 
 #[path = "common/mod.rs"]
 mod common;

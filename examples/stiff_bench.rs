@@ -1,24 +1,5 @@
-//! Stiff-case benchmark and accuracy study (issue #3, item 9; numbers in BENCHMARKS.md).
-//!
-//! Every run is measured against a tight RK45 reference (rtol 1e-11) of the same case: the
-//! error is the largest difference of the transverse displacement at the probe `xi`
-//! (default 0.5, the midpoint) over the samples, in units of `b` (the amplitude of
-//! `initial.v`).
-//!
-//! ```text
-//! cargo run --release --example stiff_bench -- MODE CASE.toml [--set KEY=VALUE]...
-//!     [--xi 0.5] [--rtols 1e-5,1e-6] [--orders 2,3,4,5] [--reps 5] [--methods rk45,cvode,ida]
-//! ```
-//!
-//! Modes:
-//! - `study`: RK45 at each `--rtols` (atol_q = 1e-3 rtol * b-scale, see `tolerances`), then
-//!   CVODE at each `--rtols`, max order in `--orders`, stab_lim_det off/on: RHS evaluations,
-//!   steps, Jacobian evaluations, error / b, wall time (single run).
-//! - `grid`: CVODE at every `--orders` x `--rtols` x `--atol-q` x `--atol-p`
-//!   (stab_lim_det as in the case).
-//! - `once`: one run at the case's settings, without the reference (for callgrind).
-//! - `wall`: each of `--methods` at the case's own `[solver]` settings, `--reps` repetitions
-//!   after one warm-up: median wall time, RHS (or residual) evaluations, steps, error / b.
+//! Stiff-case benchmark and accuracy study against a tight RK45 reference (issue #3, item 9; the
+//! modes: docs/verification.md; numbers in BENCHMARKS.md).
 
 #[path = "common/mod.rs"]
 mod common;

@@ -1,7 +1,5 @@
-//! Short CVODE, IDA and ARKODE runs for `scripts/valgrind.sh`: a cable case with each method, a
-//! run that fails (`max_steps = 5`), and a callback that panics. Exits non-zero if any of
-//! them does not behave as expected, so that memcheck sees every path: success, SUNDIALS
-//! failure, and a panic carried out of a callback.
+//! Short CVODE, IDA and ARKODE runs for `scripts/valgrind.sh` (success, a SUNDIALS failure, a
+//! panicking callback); exits non-zero if any of them misbehaves.
 
 #[path = "common/mod.rs"]
 mod common;

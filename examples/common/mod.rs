@@ -1,8 +1,5 @@
-//! What the example binaries share: `--help`, and bad arguments refused as the `drumline`
-//! binary refuses them (`error: ...` on stderr, exit status 2), never by a panic.
-//!
-//! Not an example itself (a folder without `main.rs`): each example includes it with
-//! `#[path = "common/mod.rs"] mod common;`.
+//! What the example binaries share: `--help`, and bad arguments refused as `drumline` refuses them
+//! (exit 2, never a panic); included by each example with `#[path = "common/mod.rs"] mod common;`.
 
 use drumline::exit::ExitStatus;
 

@@ -1,7 +1,5 @@
-//! The native half of the `drumline` Python package: thin bindings of
-//! [`drumline::api`]. The Python half (`python/drumline/`) turns what these return
-//! into pandas / xarray objects and exceptions; every number crosses as the `f64` the
-//! library computed (columns as little-endian bytes), so nothing is rounded on the way.
+//! The native half of the `drumline` Python package: thin bindings of [`drumline::api`], whose
+//! results `python/drumline/` turns into pandas / xarray objects (docs/python.md).
 
 use drumline::api::{self, LoadedCase, RunResult, RunSettings};
 use drumline::case::CaseError;

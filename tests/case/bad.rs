@@ -1,10 +1,5 @@
-//! The catalogue of refused cases, `tests/bad-cases/*.toml`.
-//!
-//! Each file starts with `# expect: <substring of the message>`, then `# key: <dotted
-//! key>` (empty for whole-file errors) and optional `# set: key=value` overrides. Every
-//! file is one defect applied to `base.toml.ok`, which must itself be accepted, so each
-//! refusal is the file's own. Files a case names (`vessel.file`: the `*.csv` beside them)
-//! are read relative to it, as `drumline` reads them.
+//! The catalogue of refused cases, `tests/bad-cases/*.toml`: each one defect on an accepted base,
+//! refused with the expected message and key (the file format: docs/verification.md).
 
 use drumline::case::{parse, CaseError};
 use drumline::exit::ExitStatus;

@@ -1,12 +1,5 @@
-//! Property tests over the case parser and validator (issue #5 item 3):
-//!
-//! - arbitrary text and TOML-shaped noise never make `parse` panic;
-//! - valid cases mutated at random (keys set to arbitrary values of every type,
-//!   lines deleted, numbers replaced by extremes) never make it panic, and every case
-//!   it accepts builds a `CableModel` whose right-hand side at t = 0 is finite.
-//!
-//! The default run (a few seconds) uses the case counts below; set `PROPTEST_CASES`
-//! to run longer.
+//! Property tests over the case parser and validator (issue #5 item 3): noise and mutated cases
+//! never panic, and every accepted case has a finite RHS at t = 0 (`PROPTEST_CASES` for longer).
 
 use drumline::case::parse;
 use drumline::model::CableModel;

@@ -1,8 +1,5 @@
-//! The passive heave compensator's end stops (docs/sea-and-winch.md, "End stops"): a heave
-//! that drives the rod into both buffers, run by the executable. The entries are located
-//! events listed in `summary.json` (each at a crossing of the buffer's start in the
-//! samples), the run warns and continues to its end, and the buffer's force
-//! `p0 A (d / B)^2` is what the rod's own momentum balance needs over each contact.
+//! The compensator's end stops (docs/sea-and-winch.md, "End stops"), by the executable: located
+//! entries into both buffers, a warning, and the buffer force the rod's momentum balance needs.
 
 use crate::support::drumline;
 use drumline::output::ProbeTable;

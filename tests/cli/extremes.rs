@@ -1,16 +1,5 @@
-//! The extremes' estimators of `drumline sweep --seeds` against Monte Carlo: many seeds
-//! of a fast sea-state case give the empirical law of the record's maximum (and
-//! minimum), and of the maximum over `B` records (blocks of seeds, the longer
-//! duration); the MPM that each estimator states from 10 seeds, with its interval, must
-//! agree with the empirical MPM.
-//!
-//! The empirical MPM is the sample quantile at `F = 1/e` of the maxima (`1 - 1/e` of the
-//! minima): the mode of a Gumbel law, and of the maximum of many peaks whatever their
-//! tail to O(1/N). Its own 90 % interval is distribution-free: the order statistics whose
-//! ranks bracket the quantile with binomial probability 0.9. The short test asks the
-//! two intervals to overlap (the estimate and the empirical value are both uncertain,
-//! neither interval is widened); the full run (`--ignored`, BENCHMARKS.md) also checks
-//! the empirical MPM against every disjoint group of 10 seeds' interval.
+//! The extremes' estimators of `drumline sweep --seeds` against Monte Carlo: each MPM from 10
+//! seeds, with its interval, against the empirical MPM and its own interval (docs/verification.md).
 
 use crate::support::*;
 use crate::sweep::write_sea_case;

@@ -1,7 +1,5 @@
-//! The ocean cases (issue 9 items 6-7): every `cases/ocean/*.toml` passes `drumline check`,
-//! and a shortened `deploy-1000m` runs to the end with the drum carrying, at t = 0, the
-//! submerged weight of the cable and the body less the steady drag of the moving cable
-//! (the weight of a cable at rest is `src/tests/fluid/body.rs` and `tests/cli/ocean_outputs.rs`).
+//! The ocean cases (issue 9 items 6-7): every `cases/ocean/*.toml` passes `check`, and a short
+//! `deploy-1000m` starts with the drum carrying the submerged weight less the steady drag.
 
 use crate::support::{drumline, stderr};
 use drumline::output::ProbeTable;

@@ -1,6 +1,5 @@
-//! `drumline figures`: every figure drawn (SVG and PNG), a missing cases directory refused.
-//! The numbers of REPRODUCTION.md are checked against the figures' runs by the binary's
-//! own unit tests (`src/app/figures/reproduction.rs`).
+//! `drumline figures`: every figure drawn (SVG and PNG), a missing cases directory refused
+//! (REPRODUCTION.md's numbers: `src/app/figures/reproduction.rs`).
 
 use std::collections::BTreeSet;
 use std::path::PathBuf;

@@ -1,12 +1,5 @@
-//! Fig. 6's "amplitudes increase during deployment", read at a fixed depth: the modal
-//! amplitude of the paid-out string stays at `A` = 5 mm (REPRODUCTION.md, Fig. 6), but a
-//! probe at a fixed depth `x` reads `A sin(pi x / l(t))`, which grows as `x / l` falls
-//! towards 1/2. Measured on the case file's run from `shape.csv` (every node's position),
-//! interpolated linearly between the nodes to `x = 0.45 m`.
-//!
-//! Tolerance: the quasi-modal shape `A sin(pi xi)` holds to the +0.6 % amplitude change of
-//! the run and the mesh's `(pi/n)^2/24` interpolation error of the sine between nodes
-//! (`(pi/16)^2/8 = 0.5 %` at most for linear interpolation); 2 % of `A` covers both.
+//! Fig. 6's "amplitudes increase during deployment" at a fixed depth: the probe reads
+//! `A sin(pi x / l(t))`, from `shape.csv`, within 2 % of `A` (the tolerance: docs/verification.md).
 
 use drumline::case;
 use drumline::run::{run_case, RunOptions};

@@ -1,10 +1,8 @@
-//! The resolved, validated description of one run.
-//!
-//! This is the contract between the case-file layer (`crate::case`, which parses TOML,
-//! applies `--set` overrides and refuses bad input) and everything downstream: the
-//! model (`crate::model`) and the integrators (`crate::solver`). Every value here is
-//! already checked and in SI units; nothing downstream re-validates.
+//! The resolved, validated description of one run: the contract between the case reader
+//! (`crate::case`) and the model and integrators; every value checked, in SI units.
 
+// `crate::case` parses TOML, applies `--set` overrides and refuses bad input; nothing
+// downstream re-validates what is here.
 #[cfg(test)]
 pub(crate) mod fixtures;
 

@@ -1,5 +1,5 @@
 //! The cells of one run in `sweep.csv`, read from its directory (or, for Python, its results in
-//! memory): status, counts, statistics, peak fits, offset (the columns: [`super::table`]).
+//! memory): status, counts, statistics, peak fits, offset (the columns: docs/sweeps.md).
 
 use super::extremes::pot_cells;
 use super::table::{number, Row, CHANNEL_STATS, OFFSET_MAX, RUN_STATISTICS};

@@ -388,7 +388,8 @@ pub(crate) fn write_svg_and_png(svg: &Path, text: &str) -> io::Result<()> {
     std::fs::write(svg.with_extension("png"), png)
 }
 
-/// The figure for a probe table (see the module documentation).
+/// The figure for a probe table: one panel per displacement component that is not identically
+/// zero, the tensions, the length when it varies, and the energy (docs/case-keys.md, "Outputs").
 pub(crate) fn probes_figure<'a>(
     table: &'a ProbeTable,
     title: &str,

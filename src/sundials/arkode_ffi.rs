@@ -3,6 +3,11 @@
 
 #![allow(non_snake_case, non_upper_case_globals)]
 
+// The signatures are the same in SUNDIALS 6 and 7 (`realtype` and `sunrealtype` are `double`,
+// `long int` is `c_long`); in 7 the `ARKStep*` names are deprecated wrappers of `ARKode*`, still
+// exported, and `ARKStepSetErrHandlerFn` exists only in 6 (7 reports errors through the
+// context's handler stack).
+
 use std::ffi::{c_int, c_long, c_void};
 use sundials_sys::{sunrealtype, N_Vector, SUNContext, SUNLinearSolver, SUNMatrix};
 

@@ -42,7 +42,7 @@ pub(crate) fn draw(
     Ok(Some(svg))
 }
 
-/// The figure and its axes (module documentation).
+/// The figure and its axes: the seeds' maxima on Gumbel paper (docs/sweeps.md).
 pub(crate) fn figure(
     keys: &[String],
     sweep: &Table,

@@ -1,5 +1,5 @@
 //! The extremes a lifting analysis states per grid point (`summary.csv`): MPMs of each tension's
-//! maximum and minimum, intervals, seeds needed, the 0.9 rule (docs/sweeps.md, "Extremes ...").
+//! maximum and minimum, intervals, seeds needed, the 0.9 rule (docs/sweeps.md, "Extremes").
 
 use super::table::{number, Row, Table, POT_FIELDS, POT_SIDES};
 use crate::exit::Failure;

@@ -1,6 +1,7 @@
 //! The resolved, validated description of one run, in SI units: the contract between the case
 //! reader (`crate::case`) and everything downstream, which re-validates nothing.
 
+// `crate::case` parses TOML, applies `--set` overrides and refuses bad input.
 #[cfg(test)]
 pub(crate) mod fixtures;
 

@@ -99,7 +99,7 @@ fn stop_time(model: &CableModel, stage: &Stage, t_end: f64) -> f64 {
 }
 
 /// Integrate the program `stages` of `base` from `(0, y0)` to `opts.t_end`, one stage
-/// after the other (module docs). Returns the solution and what each stage did.
+/// after the other (docs/model.md section 19.4). Returns the solution and what each stage did.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn integrate<'m>(
     base: &CableModel,

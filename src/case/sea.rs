@@ -17,7 +17,7 @@ const GAMMA: Range = Range::size(1.0, 7.0, "");
 const HEADING: Range = Range::magnitude(360.0, "deg");
 const PHASE: Range = Range::magnitude(1e6, "deg");
 const LEVER: Range = Range::magnitude(1e3, "m");
-/// The default number of components (module head of src/model/spectrum.rs).
+/// The default number of components (docs/model.md section 5.5: 200 components, jittered).
 const DEFAULT_COMPONENTS: i64 = 200;
 const MAX_COMPONENTS: i64 = 20_000;
 /// The default heading: head seas.

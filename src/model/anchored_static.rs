@@ -95,7 +95,7 @@ pub(crate) fn initial_state(model: &CableModel) -> Result<Vec<f64>, ModelError> 
     Ok(y)
 }
 
-/// Newton on `h(0, q, p0) = 0` for every unknown, `p0` held (module docs), with a
+/// Newton on `h(0, q, p0) = 0` for every unknown, `p0` held (docs/model.md section 18.3), with a
 /// Levenberg-Marquardt shift.
 fn relax(model: &CableModel, y: &mut [f64]) -> Result<(), ModelError> {
     let nq = model.nq();

@@ -4,7 +4,7 @@
 use crate::config::Case;
 use nalgebra::{Matrix3, Vector3};
 
-/// The end body's added mass and drag in water (see the module head).
+/// The end body's added mass and drag in water (docs/fluid.md, "The end body").
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct EndBody {
     /// `m_a` [kg].

@@ -167,13 +167,13 @@ macro_rules! integrators {
 }
 
 integrators! {
-    /// SUNDIALS CVODE (see the module's head).
+    /// SUNDIALS CVODE (docs/methods.md, "SUNDIALS").
     Cvode => cvode;
-    /// SUNDIALS IDA (see the module's head).
+    /// SUNDIALS IDA (docs/methods.md, "SUNDIALS").
     Ida => ida;
-    /// SUNDIALS ARKODE (see the module's head).
+    /// SUNDIALS ARKODE (docs/methods.md, "SUNDIALS").
     Arkode => arkode;
-    /// SUNDIALS ARKODE, ImEx by component (see the module's head).
+    /// SUNDIALS ARKODE, ImEx by component (docs/methods.md, "SUNDIALS").
     Imex => imex;
 }
 

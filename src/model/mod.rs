@@ -729,7 +729,21 @@ impl CableModel {
     /// or one with `l`, `l'` varied for the energy balance, energy_balance.rs).
     pub(crate) fn energies_at(&self, t: f64, q: &[f64], p: &[f64], ax: &AxialState) -> (f64, f64) {
         let vs = self.sheave_at(t, q, p, ax);
-        let ax = *ax;
+        self.energies_with(t, q, p, ax, &vs, true)
+    }
+
+    /// [`Self::energies_at`] with the sheave's state `vs`; `entrained`: with the kinetic
+    /// energy of the cable's added fluid (the energy balance counts its force's work instead).
+    pub(crate) fn energies_with(
+        &self,
+        t: f64,
+        q: &[f64],
+        p: &[f64],
+        ax: &AxialState,
+        vs: &VesselState,
+        entrained: bool,
+    ) -> (f64, f64) {
+        let (ax, vs) = (*ax, *vs);
         let mut kinetic = 0.0;
         let mut strain = 0.0;
         for (e, c) in self.elements.iter().enumerate() {
@@ -738,7 +752,7 @@ impl CableModel {
             for (tau, w) in GAUSS2 {
                 kinetic += 0.5 * self.rho * ax.l * c.width() * w * ek.velocity(tau).norm_squared();
             }
-            if let Some(f) = &self.fluid {
+            if let (Some(f), true) = (&self.fluid, entrained) {
                 kinetic += f.element_kinetic_energy(&ek);
             }
             let pt = self.element_elastic(

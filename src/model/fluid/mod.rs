@@ -217,6 +217,20 @@ struct Point {
     vr: Vector3<f64>,
 }
 
+/// [`FluidModel::element_power`]'s terms [W, N].
+#[cfg(test)] // used only by the energy balance, a test
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct ElementPower {
+    /// `Int f_D . V l dxi` (<= 0 in still water).
+    pub drag: f64,
+    /// `Int -M_a A . V l dxi`.
+    pub added_mass: f64,
+    /// `Int f . dV/dl' l dxi`, the fluid's generalised force on `l`.
+    pub on_length: f64,
+    /// `Int f l dxi`, the fluid's generalised force on the sheave's displacement `D`.
+    pub on_frame: Vector3<f64>,
+}
+
 impl FluidModel {
     /// The force law of a cable of diameter `d` [m] in `fluid`.
     pub fn new(fluid: &Fluid, diameter: f64) -> Self {
@@ -551,6 +565,39 @@ impl FluidModel {
             d_t: (gt - gn)
                 * (Matrix3::from_diagonal_element(g.t.dot(&pt.vr)) + g.t * pt.vr.transpose()),
         }
+    }
+
+    /// The fluid's power on the element's material and its generalised forces on the
+    /// frame and the length, at the same Gauss points as [`Self::element_forces`]: with
+    /// `f = f_D - M_a A` and `V` the absolute velocity (transport included), the drag's
+    /// `Int f_D . V`, the added mass's `Int -M_a A . V`, `Int f . dV/dl'` and `Int f`
+    /// (`dV/dl' = e_x + (1 - xi) d_xi / l`, `dV/dD' = I`). Still water, all wet.
+    #[cfg(test)] // used only by the energy balance, a test
+    pub(crate) fn element_power(
+        &self,
+        ek: &ElementKinematics,
+        pdot: &[Vector3<f64>; 2],
+    ) -> ElementPower {
+        let mut out = ElementPower::default();
+        let Some(wet) = self.wet(ek) else {
+            return out;
+        };
+        let g = Tangent::of(ek, self.added_mass, self.axial_added_mass);
+        for (_, tau, w) in wet.points() {
+            let pt = self.point(ek, tau, w);
+            let drag = self.point_drag(&g, &pt).force;
+            let a =
+                Self::transport_acceleration(ek, &g, &pt) + pt.n[0] * pdot[0] + pt.n[1] * pdot[1];
+            let inertia = -(g.inertia * a);
+            let v = ek.velocity(tau);
+            let f = drag + inertia;
+            let dv_dl = Vector3::x() + ((1.0 - ek.xi(tau)) / ek.l) * g.s;
+            out.drag += pt.weight * drag.dot(&v);
+            out.added_mass += pt.weight * inertia.dot(&v);
+            out.on_length += pt.weight * f.dot(&dv_dl);
+            out.on_frame += pt.weight * f;
+        }
+        out
     }
 
     /// Kinetic energy of the entrained (added) fluid of one element,

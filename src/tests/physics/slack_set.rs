@@ -85,10 +85,13 @@ fn every_case_of_the_slack_set_runs_through_its_slack_at_defaults() {
     // (case, window [s], compared with the elastic law). The windows hold the first slack
     // intervals and snaps: the winch's start or stop, two or more heave cycles after the
     // ramp, the random sea's first snap (t = 34 s), the landing and the lift-off.
-    let set: [(&str, f64, bool); 10] = [
+    // `lab-heave-regular` is not compared: the elastic law's body never leaves the rope
+    // (8.3x its steps over the case's 2 s; BENCHMARKS.md, "A heave that snaps every cycle").
+    let set: [(&str, f64, bool); 11] = [
         ("lab-winch-start.toml", 0.3, true),
         ("lab-winch-stop.toml", 0.5, true),
         ("lab-heave.toml", 0.4, true),
+        ("lab-heave-regular.toml", 0.4, false),
         ("rov-cage.toml", 24.0, true),
         ("rov-cage-sea.toml", 40.0, true),
         ("heavy-rope.toml", 20.0, true),
@@ -152,6 +155,47 @@ fn a_regular_heave_that_snaps_meets_the_targets_at_its_defaults() {
     let (_, r) = run_window(file, t_end, &["solver.rtol=1e-8".to_string()]);
     assert_eq!(r.summary.status, Status::Ok, "{:?}", r.summary.reason);
     agrees("defaults", &d, "rtol 1e-8", &r, 0.01, 0.02);
+}
+
+/// A heave that snaps every cycle on a stable period-1 orbit (`lab-heave-regular`, 1.4 g:
+/// the middle of the body-on-a-tension-only-spring's period-1 window, 1.2-1.6 g;
+/// docs/slack.md, "A heave that snaps every cycle"): every method at its defaults holds
+/// issue 25's targets over the case's 2 s against IDA at rtol 1e-8, the snap peak within
+/// 1 % and the slack time within 2 %, less that reference's own distance from the twice
+/// finer mesh at the same `c` (0.09 % on the snap, 0.27 % on the slack time: BENCHMARKS.md,
+/// "A heave that snaps every cycle"), so that the bound holds against a converged answer.
+#[test]
+fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
+    let (snap, slack) = (0.01 - 0.0009, 0.02 - 0.0027);
+    let file = "lab-heave-regular.toml";
+    let t_end = 2.0;
+    let (_, reference) = run_window(
+        file,
+        t_end,
+        &[
+            "solver.rtol=1e-8".to_string(),
+            "solver.method=\"ida\"".to_string(),
+        ],
+    );
+    assert_eq!(reference.summary.status, Status::Ok, "{file}");
+    for method in ["ida", "rk45", "galpha"] {
+        let (_, r) = run_window(file, t_end, &[format!("solver.method=\"{method}\"")]);
+        assert_eq!(r.summary.status, Status::Ok, "{file} {method}");
+        assert_eq!(r.summary.t_reached, t_end, "{file} {method}");
+        // A flight every cycle after the 0.2 s fade-in: 18 cycles, each slackening and
+        // re-tensioning the body's element at least (the slack events merge flights less
+        // than one first axial period, 0.143 s, apart: a cycle is 0.1 s).
+        let stats = r.summary.tension_statistics.as_ref().expect("statistics");
+        assert!(stats.slack_events >= 1 && stats.switches >= 2 * 18, "{stats:?}");
+        agrees(
+            &format!("{file} {method}"),
+            &r,
+            "ida rtol 1e-8",
+            &reference,
+            snap,
+            slack,
+        );
+    }
 }
 
 /// What the summary tells of the switches (issue 25 section 4): the switches located, no

@@ -186,7 +186,10 @@ fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
         // re-tensioning the body's element at least (the slack events merge flights less
         // than one first axial period, 0.143 s, apart: a cycle is 0.1 s).
         let stats = r.summary.tension_statistics.as_ref().expect("statistics");
-        assert!(stats.slack_events >= 1 && stats.switches >= 2 * 18, "{stats:?}");
+        assert!(
+            stats.slack_events >= 1 && stats.switches >= 2 * 18,
+            "{stats:?}"
+        );
         agrees(
             &format!("{file} {method}"),
             &r,

@@ -595,9 +595,9 @@ mod tests {
                 .join(name);
             crate::case::load(&path, &[]).unwrap()
         };
-        // Ten 2 g cycles, 60 regular 2.5 m / 6 s cycles, 15 cycles of a 1.1 g lift in air:
-        // long heave runs that the slack estimate says snap.
-        for name in ["lab-heave.toml", "rov-cage.toml", "air-lift.toml"] {
+        // Ten 2 g cycles, 60 regular 2.5 m / 6 s cycles, twenty 1.4 g cycles: long heave
+        // runs that the slack estimate says snap.
+        for name in ["lab-heave.toml", "rov-cage.toml", "lab-heave-regular.toml"] {
             let c = case("slack", name);
             assert!(long_heave_run(&c).is_some(), "{name}");
             assert!(regular_heave_snaps(&c), "{name}");

@@ -80,6 +80,43 @@ fn agrees(
     );
 }
 
+/// Every method (IDA, RK45, generalized-alpha) at its defaults runs `file` to `t_end` and
+/// agrees with IDA at rtol 1e-8 on the snap peak and the slack time within the fractions
+/// `snap` and `slack` (see [`agrees`]); returns the three runs.
+fn every_method_agrees_with_rtol_1e_8(
+    file: &str,
+    t_end: f64,
+    snap: f64,
+    slack: f64,
+) -> Vec<RunResult> {
+    let (_, reference) = run_window(
+        file,
+        t_end,
+        &[
+            "solver.rtol=1e-8".to_string(),
+            "solver.method=\"ida\"".to_string(),
+        ],
+    );
+    assert_eq!(reference.summary.status, Status::Ok, "{file}");
+    ["ida", "rk45", "galpha"]
+        .into_iter()
+        .map(|method| {
+            let (_, r) = run_window(file, t_end, &[format!("solver.method=\"{method}\"")]);
+            assert_eq!(r.summary.status, Status::Ok, "{file} {method}");
+            assert_eq!(r.summary.t_reached, t_end, "{file} {method}");
+            agrees(
+                &format!("{file} {method}"),
+                &r,
+                "ida rtol 1e-8",
+                &reference,
+                snap,
+                slack,
+            );
+            r
+        })
+        .collect()
+}
+
 #[test]
 fn every_case_of_the_slack_set_runs_through_its_slack_at_defaults() {
     // (case, window [s], compared with the elastic law). The windows hold the first slack
@@ -167,21 +204,7 @@ fn a_regular_heave_that_snaps_meets_the_targets_at_its_defaults() {
 #[test]
 fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
     let (snap, slack) = (0.01 - 0.0009, 0.02 - 0.0027);
-    let file = "lab-heave-regular.toml";
-    let t_end = 2.0;
-    let (_, reference) = run_window(
-        file,
-        t_end,
-        &[
-            "solver.rtol=1e-8".to_string(),
-            "solver.method=\"ida\"".to_string(),
-        ],
-    );
-    assert_eq!(reference.summary.status, Status::Ok, "{file}");
-    for method in ["ida", "rk45", "galpha"] {
-        let (_, r) = run_window(file, t_end, &[format!("solver.method=\"{method}\"")]);
-        assert_eq!(r.summary.status, Status::Ok, "{file} {method}");
-        assert_eq!(r.summary.t_reached, t_end, "{file} {method}");
+    for r in every_method_agrees_with_rtol_1e_8("lab-heave-regular.toml", 2.0, snap, slack) {
         // A flight every cycle after the 0.2 s fade-in: 18 cycles, each slackening and
         // re-tensioning the body's element at least (the slack events merge flights less
         // than one first axial period, 0.143 s, apart: a cycle is 0.1 s).
@@ -189,14 +212,6 @@ fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
         assert!(
             stats.slack_events >= 1 && stats.switches >= 2 * 18,
             "{stats:?}"
-        );
-        agrees(
-            &format!("{file} {method}"),
-            &r,
-            "ida rtol 1e-8",
-            &reference,
-            snap,
-            slack,
         );
     }
 }
@@ -278,28 +293,6 @@ fn the_slack_estimate_sees_an_abrupt_winch_start_and_stop() {
 fn every_method_meets_the_targets_on_the_winch_start_and_stop() {
     let (snap, slack) = (0.01 - 0.0012, 0.02 - 0.0007);
     for file in ["lab-winch-start.toml", "lab-winch-stop.toml"] {
-        let t_end = 1.0;
-        let (_, reference) = run_window(
-            file,
-            t_end,
-            &[
-                "solver.rtol=1e-8".to_string(),
-                "solver.method=\"ida\"".to_string(),
-            ],
-        );
-        assert_eq!(reference.summary.status, Status::Ok, "{file}");
-        for method in ["ida", "rk45", "galpha"] {
-            let (_, r) = run_window(file, t_end, &[format!("solver.method=\"{method}\"")]);
-            assert_eq!(r.summary.status, Status::Ok, "{file} {method}");
-            assert_eq!(r.summary.t_reached, t_end, "{file} {method}");
-            agrees(
-                &format!("{file} {method}"),
-                &r,
-                "ida rtol 1e-8",
-                &reference,
-                snap,
-                slack,
-            );
-        }
+        every_method_agrees_with_rtol_1e_8(file, 1.0, snap, slack);
     }
 }

@@ -44,7 +44,7 @@
 //! theory; `src/tests/method_choice.rs` checks the estimate against the measured step
 //! counts and the choice on the benchmark set.
 
-use super::machinery;
+use super::machinery::{self, MeshRinging};
 use super::tolerance::{
     amplitude, case_length_range, current_extremes, derive, end_tension, nominal_rtol,
 };
@@ -328,11 +328,6 @@ pub(crate) fn estimate(case: &Case) -> Estimate {
             None => needs.push((fastest_modes.axial, why.into())),
         }
     }
-    if let Some(friction) =
-        machinery::friction_need(case, lengths.max, excursion[0], acceleration[0])
-    {
-        needs.push(friction);
-    }
     for c in 0..3 {
         if excursion[c] > 0.0 {
             let omega = (acceleration[c] / excursion[c]).sqrt();
@@ -345,10 +340,23 @@ pub(crate) fn estimate(case: &Case) -> Estimate {
     if let Some(snap) = snap_need(case, ELEMENT_OMEGA_H * c_a / h_el, damped_rate) {
         needs.push(snap);
     }
-    let (omega_need, need) = needs
+    let (other_need, other) = needs
         .into_iter()
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .expect("at least the run's own cycle");
+    // The compensator's friction needs more of a multistep method than of ARKODE
+    // (machinery.rs, `friction_need`).
+    let friction = machinery::friction_need(
+        case,
+        lengths.max,
+        lengths.min,
+        excursion[0],
+        acceleration[0],
+    );
+    let (omega_need, need, arkode_need) = match friction {
+        Some(f) if f.multistep > other_need => (f.multistep, f.what, f.one_step.max(other_need)),
+        _ => (other_need, other, other_need),
+    };
 
     let stretched_need = need == STRETCHED_NEED;
     let rtol = rtol * given_atol_factor(case);
@@ -359,10 +367,30 @@ pub(crate) fn estimate(case: &Case) -> Estimate {
             .max(omega_need * per_radian(RK45_ERROR_CONSTANT, 5.0));
     // An implicit method restarts at each stage change of a program (machinery.rs).
     let restarts = machinery::stage_changes(case) * machinery::RESTART_STEPS;
-    let ida_steps =
-        t_end * omega_need * per_radian(BDF2_ERROR_CONSTANT, BDF2_EFFECTIVE_ORDER) + restarts;
+    let accuracy = t_end * omega_need * per_radian(BDF2_ERROR_CONSTANT, BDF2_EFFECTIVE_ORDER);
+    // A tension winch's start off its set point rings the mesh's axial modes, which BDF
+    // follows (machinery.rs, `start_ringing_steps`).
+    let ringing = MeshRinging {
+        omega_need,
+        omega_max: ELEMENT_OMEGA_H * c_a / h_el,
+        beta: case.cable.axial_damping / ea,
+        rate_scale: derive(case).scale_p[0],
+        rtol,
+        l_min: lengths.min,
+        heave: acceleration[0],
+    };
+    let (ida_steps, need) = match machinery::start_ringing_steps(
+        case,
+        &ringing,
+        BDF2_ERROR_CONSTANT,
+        BDF2_EFFECTIVE_ORDER,
+    ) {
+        Some((steps, why)) if steps > accuracy => (steps + restarts, format!("{need}; {why}")),
+        _ => (accuracy + restarts, need),
+    };
     let arkode_steps =
-        t_end * omega_need * per_radian(ESDIRK5_ERROR_CONSTANT, ESDIRK5_EFFECTIVE_ORDER) + restarts;
+        t_end * arkode_need * per_radian(ESDIRK5_ERROR_CONSTANT, ESDIRK5_EFFECTIVE_ORDER)
+            + restarts;
     Estimate {
         omega_max,
         fastest,

@@ -431,4 +431,43 @@ mod tests {
         );
         assert!((23.0..25.0).contains(&rod), "{rod}");
     }
+
+    /// Undamped, the costliest mode is the mesh's highest for the whole run: the steps are
+    /// `t_end omega_max (C eps / rtol)^(1/p)` with `eps = dF / (mu omega_max)` over the
+    /// rate scale. Damping only lowers them; at the set point nothing rings.
+    #[test]
+    fn an_undamped_start_costs_the_mesh_highest_mode_for_the_whole_run() {
+        let c = case("constant-tension.toml", &[]);
+        let Motion::Tension(w) = &c.motion else {
+            panic!("a tension winch")
+        };
+        let (end, per_length) = end_tension(&c);
+        let step = w.tension - (end + per_length * c.cable.length);
+        let m = MeshRinging {
+            omega_need: 7.0,
+            omega_max: 384.0,
+            beta: 0.0,
+            rate_scale: 0.064,
+            rtol: 1e-6,
+            l_min: c.cable.length,
+            heave: 0.0,
+        };
+        let (constant, order) = (2.855e-2, 2.5);
+        let (steps, why) = start_ringing_steps(&c, &m, constant, order).unwrap();
+        let eps = step / (w.rope_inertia() * 384.0) / 0.064;
+        let want = c.solver.t_end * 384.0 * (constant * eps / 1e-6).powf(1.0 / order);
+        assert!((steps - want).abs() <= 1e-9 * want, "{steps} {want}");
+        assert!(why.contains("undamped"), "{why}");
+        let damped = MeshRinging { beta: 4.5e-4, ..m };
+        let (fewer, _) = start_ringing_steps(&c, &damped, constant, order).unwrap();
+        assert!(fewer < 0.5 * steps, "{fewer} {steps}");
+        let balanced = case(
+            "constant-tension.toml",
+            &[
+                &format!("motion.tension={}", end + per_length * c.cable.length + 1.0),
+                "motion.deadband=10.0",
+            ],
+        );
+        assert!(start_ringing_steps(&balanced, &m, constant, order).is_none());
+    }
 }

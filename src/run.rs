@@ -784,6 +784,10 @@ fn execute(
     summary.winch = winch.as_ref().map(|m| m.summary().clone());
     summary.compensator = compensator.as_ref().map(|m| m.summary().clone());
     summary.t_reached = t_last;
+    if let crate::config::Motion::Program(p) = &case.motion {
+        // A program of length stages: each stage's start is known before the run.
+        summary.program = crate::stages_run::prescribed_records(p, t_last);
+    }
     summary.samples = files.probes.rows();
     summary.wall_seconds = wall_seconds;
     summary.mesh_changes = meshes.plan().changes_until(t_last);

@@ -12,7 +12,7 @@
 //! The state is carried unchanged from stage to stage (`l, l'` are unknowns throughout),
 //! so `l` and `l'` are continuous at every change.
 
-use crate::config::{SolverOptions, Stage, StageEnd};
+use crate::config::{LengthProgram, SolverOptions, Stage, StageEnd};
 use crate::mesh::segments::{add as add_stats, on_grid};
 use crate::mesh::MeshSink;
 use crate::model::CableModel;
@@ -36,6 +36,48 @@ pub struct StageRecord {
     pub start_length: Option<f64>,
     /// The time it ended [s] (`None`: still running at the end of the run).
     pub end: Option<f64>,
+}
+
+impl StageRecord {
+    /// The record of `stage` before it runs.
+    fn new(stage: &Stage) -> Self {
+        Self {
+            law: crate::case::stage_law_text(&stage.law),
+            until: crate::case::stage_end_text(stage.end),
+            start: None,
+            start_length: None,
+            end: None,
+        }
+    }
+}
+
+/// The records of a program of length stages, a prescribed `l(t)` whose stages start at
+/// times known before the run, for a run that reached `t_reached`: as [`integrate`]'s, a
+/// stage has started if it did before `t_reached` (the first always), and ended if the
+/// next did.
+pub(crate) fn prescribed_records(program: &LengthProgram, t_reached: f64) -> Vec<StageRecord> {
+    let started = |k: usize| {
+        program
+            .starts
+            .get(k)
+            .filter(|s| k == 0 || s.0 < t_reached)
+            .copied()
+    };
+    program
+        .stages
+        .iter()
+        .enumerate()
+        .map(|(k, s)| StageRecord {
+            start: started(k).map(|s| s.0),
+            start_length: started(k).map(|s| s.1),
+            end: program
+                .starts
+                .get(k + 1)
+                .filter(|s| s.0 < t_reached)
+                .map(|s| s.0),
+            ..StageRecord::new(s)
+        })
+        .collect()
 }
 
 /// The models of the stages, made as each stage starts (a length stage's path starts
@@ -122,16 +164,7 @@ pub(crate) fn integrate<'m>(
     interval: f64,
     sink: &mut dyn MeshSink<'m>,
 ) -> (Result<Solution, SolveError>, Vec<StageRecord>) {
-    let mut records: Vec<StageRecord> = stages
-        .iter()
-        .map(|s| StageRecord {
-            law: crate::case::stage_law_text(&s.law),
-            until: crate::case::stage_end_text(s.end),
-            start: None,
-            start_length: None,
-            end: None,
-        })
-        .collect();
+    let mut records: Vec<StageRecord> = stages.iter().map(StageRecord::new).collect();
     let mut total = crate::solver::Stats::default();
     let fail = |t: f64, kind: FailureKind, stats| SolveError::new(opts.method, t, kind, stats);
     if t0 != 0.0 {

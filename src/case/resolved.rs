@@ -157,7 +157,8 @@ fn tension(case: &Case) -> Table {
 /// [`motion`] and [`motion_text`] add it).
 fn motion_law(m: &Motion) -> (Law, Vec<(&'static str, f64)>) {
     match m {
-        Motion::Fixed => (Law::Fixed, vec![]),
+        // A program's law keys are its stages' (stages.rs resolve_into).
+        Motion::Fixed | Motion::Program(_) => (Law::Fixed, vec![]),
         &Motion::Profile {
             v0,
             max_accel,

@@ -14,8 +14,9 @@ use super::names::{Law, MOTION_LAWS};
 use super::ranges::{check, short, Range};
 use super::reader::{entries, Section};
 use super::CaseError;
-use crate::config::{Case, Motion, Stage, StageEnd};
+use crate::config::{Case, LengthProgram, Motion, Stage, StageEnd};
 use crate::estimate::program::{longest_length, reach_time};
+use crate::model::stages::LengthDrive;
 use std::path::Path;
 use toml_edit::Table;
 
@@ -79,24 +80,31 @@ pub(crate) fn program(
         return Err(CaseError::new(&key, "the program has no stage"));
     }
     let mut stages = Vec::with_capacity(tables.len());
-    // The start of the next stage where it is known before the run: (t, l).
-    let mut known = Some((0.0, l0));
+    // The start of the next stage where it is known before the run: (t, l); and each
+    // stage's start as known.
+    let mut known: Option<(f64, f64)> = Some((0.0, l0));
+    let mut starts = Vec::with_capacity(tables.len() + 1);
+    // The longest the length can be at the start of the next stage [m] (infinite: a
+    // tension stage without motion.max_length before it, or a span not known ahead).
+    let mut longest = l0;
     let mut last_time = 0.0_f64;
     let count = tables.len();
     for (i, entry) in tables.iter().enumerate() {
         let st = Section::nested(entry.key.clone(), &entry.table);
         let stage = stage(&st, l0, known.map(|k| k.1), base, t_end)?;
         let end_key = end_key(&st);
+        starts.push(known);
         match stage.end {
             StageEnd::Time(t) if t.is_finite() => {
-                if t <= last_time {
+                // After a length reached at a known time, that time is the bound.
+                let after = known.map_or(last_time, |k| k.0.max(last_time));
+                if t <= after {
                     return Err(CaseError::new(
                         &end_key,
                         format!(
-                            "{} s is not after the previous stage's end, t = {} s: the stages \
-                             must be in the order they run",
+                            "{} s is not after the stage's start, t = {} s (the previous                              stage's end): the stages must be in the order they run",
                             short(t),
-                            short(last_time)
+                            short(after)
                         ),
                     ));
                 }
@@ -111,6 +119,9 @@ pub(crate) fn program(
             }
             _ => {}
         }
+        if let StageEnd::Length(target) = stage.end {
+            reachable_length(&st, &stage.law, target, known.is_some(), longest)?;
+        }
         if let (Some((t0, l)), StageEnd::Length(target)) = (known, stage.end) {
             if target <= min_length {
                 return Err(CaseError::new(
@@ -123,40 +134,95 @@ pub(crate) fn program(
                 ));
             }
             known = reach_time(&stage.law, l, target).map(|dt| (t0 + dt, target));
-        } else if let (Some((t0, l)), StageEnd::Time(t)) = (known, stage.end) {
-            if let Motion::ConstantSpeed { v0 } = stage.law {
-                let reached = l + v0 * (t - t0);
-                if t.is_finite() && reached <= min_length.max(0.0) {
-                    return Err(CaseError::new(
-                        &end_key,
-                        format!(
-                            "at {} m/s from {} m the length reaches {} m by t = {} s, below \
-                             motion.min_length = {} m",
-                            short(v0),
-                            short(l),
-                            short(reached),
-                            short(t),
-                            short(min_length)
-                        ),
-                    ));
-                }
-                known = Some((t, reached));
-            } else {
-                known = None;
+        } else if let (Some((t0, l)), StageEnd::Time(t), false) =
+            (known, stage.end, stage.is_tension())
+        {
+            // A length law's path from a known start: its length at the end is known.
+            let reached = LengthDrive::new(&stage.law, t0, l).path.at(t - t0).l;
+            if t.is_finite() && reached <= min_length.max(0.0) {
+                return Err(CaseError::new(
+                    &end_key,
+                    format!(
+                        "from {} m the stage's {} reaches {} m by t = {} s, below \
+                         motion.min_length = {} m",
+                        short(l),
+                        law_text(&stage.law),
+                        short(reached),
+                        short(t),
+                        short(min_length)
+                    ),
+                ));
             }
+            known = Some((t, reached));
         } else {
             known = None;
         }
+        longest = longest_after(&stage, known, longest);
         stages.push(stage);
     }
-    let Some(first) = stages.iter().find(|s| s.is_tension()) else {
+    if let Some(first) = stages.iter().find(|s| s.is_tension()) {
+        return Ok(Some((first.law.clone(), stages)));
+    }
+    // Length laws alone: a prescribed l(t), every start known (each end is a time or a
+    // length its law reaches from a known start, checked above).
+    if stages
+        .last()
+        .is_some_and(|s| s.end != StageEnd::Time(f64::INFINITY))
+    {
+        starts.push(known);
+    }
+    let starts = starts
+        .into_iter()
+        .collect::<Option<Vec<_>>>()
+        .ok_or_else(|| {
+            CaseError::new(&key, "a stage's start is not known before the run (a bug)")
+        })?;
+    Ok(Some((
+        Motion::Program(LengthProgram { stages, starts }),
+        Vec::new(),
+    )))
+}
+
+/// Refuse a length stage's `until_length = target` that its law `law` can never reach
+/// from any start the program allows (`known`: the start is known, and [`stage`] has
+/// checked it; else it lies in `[min_length, longest]`).
+fn reachable_length(
+    st: &Section,
+    law: &Motion,
+    target: f64,
+    known: bool,
+    longest: f64,
+) -> Result<(), CaseError> {
+    let key = st.key("until_length");
+    let recovery =
+        matches!(law, Motion::ConstantSpeed { v0 } | Motion::Profile { v0, .. } if *v0 < 0.0);
+    if !known && recovery && target > longest {
         return Err(CaseError::new(
             &key,
-            "a program of length laws alone is a prescribed l(t): give it as motion.law = \
-             \"table\" (a program needs a tension stage)",
+            format!(
+                "{} m is never reached: the stage recovers, and the length it starts from is \
+                 at most {} m (the longest the stages before it can leave)",
+                short(target),
+                short(longest)
+            ),
         ));
-    };
-    Ok(Some((first.law.clone(), stages)))
+    }
+    Ok(())
+}
+
+/// The longest the length can be after `stage` [m], from `longest` before it: the known
+/// end, the stage's length, a tension stage's `max_length` (infinite without one).
+fn longest_after(stage: &Stage, known: Option<(f64, f64)>, longest: f64) -> f64 {
+    match (&stage.law, stage.end, known) {
+        (Motion::Tension(w), _, _) => longest.max(w.max_length.unwrap_or(f64::INFINITY)),
+        // A monotone law between its start and its end.
+        (Motion::ConstantSpeed { .. } | Motion::Profile { .. }, StageEnd::Length(l), _) => {
+            longest.max(l)
+        }
+        (Motion::Fixed, _, _) => longest,
+        (_, _, Some((_, l))) if !matches!(stage.law, Motion::Table(_)) => longest.max(l),
+        _ => f64::INFINITY,
+    }
 }
 
 /// The key of the end condition `st` gives (for refusals).
@@ -179,13 +245,14 @@ fn stage(
         Law::ConstantSpeed => CONSTANT_SPEED_KEYS.to_vec(),
         Law::Profile => PROFILE_KEYS.to_vec(),
         Law::Table => TABLE_KEYS.to_vec(),
+        Law::Fixed => Vec::new(),
         // The winch's keys and its acceleration limit (shared with the profile).
         Law::Tension => [&super::winch::TENSION_KEYS[..], &["max_accel"]].concat(),
         _ => {
             return Err(CaseError::new(
                 &st.key("law"),
-                "a stage's law is \"constant-speed\", \"profile\", \"table\" (length laws) \
-                 or \"tension\"",
+                "a stage's law is \"fixed\", \"constant-speed\", \"profile\", \"table\" \
+                 (length laws) or \"tension\"",
             ))
         }
     };
@@ -254,6 +321,13 @@ fn stage(
                  conditions on the load are for tension stages",
             ))
         }
+        Law::Fixed if matches!(end, StageEnd::Length(_)) => {
+            return Err(CaseError::new(
+                &st.key("until_length"),
+                "a \"fixed\" stage holds the length: end it with until_time",
+            ))
+        }
+        Law::Fixed => Motion::Fixed,
         Law::ConstantSpeed => {
             let v0 = check(&st.key("v0"), st.required("v0", st.number("v0")?)?, SPEED)?;
             if v0 == 0.0 {
@@ -382,14 +456,15 @@ pub(crate) fn resolve_into(
     motion: &mut Table,
     stage_table: impl Fn(&Motion) -> Table,
 ) {
-    if case.stages.is_empty() {
+    let stages = case.program_stages();
+    if stages.is_empty() {
         return;
     }
     for key in law_keys() {
         motion.remove(key);
     }
     let mut array = toml_edit::ArrayOfTables::new();
-    for s in &case.stages {
+    for s in stages {
         let mut t = stage_table(&s.law);
         if let Motion::Profile { .. } = s.law {
             t.remove("target_length");
@@ -419,13 +494,14 @@ pub(crate) fn resolve_into(
 
 /// The program as a table for `drumline check` (empty without stages).
 pub(super) fn describe(case: &Case) -> String {
-    if case.stages.is_empty() {
+    let stages = case.program_stages();
+    if stages.is_empty() {
         return String::new();
     }
     let mut out = String::from(
         "winch program (motion.stage):\n  #  law                                      until\n",
     );
-    for (i, s) in case.stages.iter().enumerate() {
+    for (i, s) in stages.iter().enumerate() {
         out.push_str(&format!(
             "  {i:<2} {:<40} {}\n",
             law_text(&s.law),
@@ -452,6 +528,7 @@ pub fn law_text(law: &Motion) -> String {
         ),
         Motion::Tension(w) => format!("tension {} N", short(w.tension)),
         Motion::Table(t) => format!("table {}", t.file),
+        Motion::Fixed => "fixed (the drum holds)".to_string(),
         _ => "-".to_string(),
     }
 }

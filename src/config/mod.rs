@@ -117,6 +117,19 @@ pub enum Motion {
     /// A tension-controlled winch (docs/model.md section 19): `l` and `l'` are state,
     /// `(J / r^2) l'' = N(0, t) - T_set` within the winch's limits.
     Tension(WinchControl),
+    /// `[[motion.stage]]` of length laws alone (docs/sea-and-winch.md "Staged programs"):
+    /// a prescribed `l(t)`, each stage's law from where the previous one left the length.
+    Program(LengthProgram),
+}
+
+/// A program of length stages, with where each starts (all known before the run).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LengthProgram {
+    /// The stages, in order: length laws ending at a time or a length.
+    pub stages: Vec<Stage>,
+    /// Each stage's start `(t, l)` [s, m], and, after a last stage that ends, the start of
+    /// the hold that follows it.
+    pub starts: Vec<(f64, f64)>,
 }
 
 /// `motion.law = "tension"`: the drum holds the tension at the sheave at a set point
@@ -232,6 +245,16 @@ pub enum StageEnd {
     Slack,
     /// The drum tension `N(0)` reaches this value [N] (`until_tension`).
     Tension(f64),
+}
+
+impl Case {
+    /// The stages of the winch program, of either kind (empty: no `[[motion.stage]]`).
+    pub(crate) fn program_stages(&self) -> &[Stage] {
+        match &self.motion {
+            Motion::Program(p) => &p.stages,
+            _ => &self.stages,
+        }
+    }
 }
 
 impl Stage {
@@ -928,8 +951,9 @@ pub struct Case {
     /// Heave compensation of the winch (none: the nominal law alone).
     #[serde(default)]
     pub compensation: Option<Compensation>,
-    /// A staged winch program (`[[motion.stage]]`; empty: `motion` alone). With stages,
-    /// `motion` is the first tension stage's law (it sets the winch's unknowns).
+    /// A staged winch program with a tension stage (`[[motion.stage]]`; empty: `motion`
+    /// alone, or a program of length stages, `Motion::Program`). With stages, `motion` is
+    /// the first tension stage's law (it sets the winch's unknowns).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stages: Vec<Stage>,
     /// The finite-element model (`[model]`).

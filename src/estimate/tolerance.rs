@@ -242,7 +242,10 @@ pub(super) fn length_range(l0: f64, motion: &Motion, t_end: f64) -> LengthRange 
     let axial = AxialMotion::new(l0, motion.clone());
     let samples = match motion {
         Motion::Fixed | Motion::ConstantSpeed { .. } => 1,
-        Motion::Sinusoidal { .. } | Motion::Profile { .. } | Motion::Table(_) => LENGTH_SAMPLES,
+        Motion::Sinusoidal { .. }
+        | Motion::Profile { .. }
+        | Motion::Table(_)
+        | Motion::Program(_) => LENGTH_SAMPLES,
         Motion::Tension(_) => unreachable!("returned above"),
     };
     let mut r = LengthRange {
@@ -259,6 +262,13 @@ pub(super) fn length_range(l0: f64, motion: &Motion, t_end: f64) -> LengthRange 
     match *motion {
         Motion::Sinusoidal { v0, v1, .. } => r.max_speed = r.max_speed.max(v0.abs() + v1.abs()),
         Motion::Profile { v0, .. } => r.max_speed = r.max_speed.max(v0.abs()),
+        // A short stage can fall between the samples: each stage's own speed.
+        Motion::Program(ref p) => {
+            for s in &p.stages {
+                let v = length_range(l0, &s.law, t_end).max_speed;
+                r.max_speed = r.max_speed.max(v);
+            }
+        }
         _ => {}
     }
     r

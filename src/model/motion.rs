@@ -4,6 +4,7 @@
 
 use super::profile::Profile;
 use super::spline::NaturalSpline;
+use super::stages::LengthDrive;
 use super::vessel::VesselMotion;
 use crate::config::{Case, Compensation, Motion};
 
@@ -36,6 +37,8 @@ enum Prepared {
     None,
     Profile(Profile),
     Table(NaturalSpline),
+    /// A program's stages, each its law's path from where it starts, by start time.
+    Program(Vec<LengthDrive>),
 }
 
 /// The drum's response to the sheave's heave.
@@ -146,6 +149,17 @@ impl AxialMotion {
                 target_length,
             } => Prepared::Profile(Profile::new(l0, *v0, *max_accel, *max_jerk, *target_length)),
             Motion::Table(table) => Prepared::Table(NaturalSpline::new(&table.t, &table.l)),
+            Motion::Program(p) => Prepared::Program(
+                p.starts
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &(t0, l))| {
+                        // After a last stage that ends, the drum holds.
+                        let law = p.stages.get(k).map_or(Motion::Fixed, |s| s.law.clone());
+                        LengthDrive::new(&law, t0, l)
+                    })
+                    .collect(),
+            ),
             _ => Prepared::None,
         };
         Self {
@@ -200,6 +214,11 @@ impl AxialMotion {
                 let (l, dl, ddl) = spline.at(t);
                 return AxialState { l, dl, ddl };
             }
+            Prepared::Program(pieces) => {
+                // The stage that has started by t (the first before the program starts).
+                let d = &pieces[pieces.partition_point(|d| d.t0 <= t).saturating_sub(1)];
+                return d.path.at(t - d.t0);
+            }
             Prepared::None => {}
         }
         match self.law {
@@ -228,7 +247,9 @@ impl AxialMotion {
                 dl: 0.0,
                 ddl: 0.0,
             },
-            Motion::Profile { .. } | Motion::Table(_) => unreachable!("prepared in new"),
+            Motion::Profile { .. } | Motion::Table(_) | Motion::Program(_) => {
+                unreachable!("prepared in new")
+            }
         }
     }
 
@@ -259,9 +280,20 @@ impl AxialMotion {
             }
             return None;
         }
+        if let Prepared::Program(pieces) = &self.prepared {
+            // Stage by stage, each on its own law's search, up to where the next starts.
+            return pieces.iter().enumerate().find_map(|(k, d)| {
+                let end = pieces.get(k + 1).map_or(t_end, |n| n.t0).min(t_end);
+                (d.t0 < end || k == 0)
+                    .then(|| d.path.first_time_at_or_below(l_min, end - d.t0))
+                    .flatten()
+                    .map(|dt| d.t0 + dt)
+            });
+        }
         match self.law {
             // The winch stops at motion.min_length itself (model/winch.rs).
             Motion::Fixed | Motion::Tension(_) => None,
+            Motion::Program(_) => unreachable!("searched above"),
             Motion::Profile { v0, .. } => {
                 // Monotone: below l_min at the end, or never.
                 if v0 >= 0.0 || self.at(t_end).l > l_min {

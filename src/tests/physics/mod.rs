@@ -11,6 +11,7 @@ mod dynamics;
 mod frequencies;
 mod jacobian;
 mod landing;
+mod length_program;
 mod mesh;
 mod sea;
 mod seabed;

@@ -62,7 +62,7 @@ fn tension_stage(tension: f64, end: &str) -> String {
     )
 }
 
-fn run(text: &str, method: Method) -> (Case, RunReport) {
+pub(super) fn run(text: &str, method: Method) -> (Case, RunReport) {
     let case = crate::case::parse(text, &[]).unwrap_or_else(|e| panic!("{e}"));
     let mut integrator = integrator_for(method);
     let report = run_in_memory(&case, integrator.as_mut(), &RunOptions::default())
@@ -70,11 +70,11 @@ fn run(text: &str, method: Method) -> (Case, RunReport) {
     (case, report)
 }
 
-fn probes(report: &RunReport) -> &ProbeTable {
+pub(super) fn probes(report: &RunReport) -> &ProbeTable {
     report.probes.as_ref().expect("kept")
 }
 
-fn column<'a>(p: &'a ProbeTable, name: &str) -> &'a [f64] {
+pub(super) fn column<'a>(p: &'a ProbeTable, name: &str) -> &'a [f64] {
     p.column(name)
         .unwrap_or_else(|| panic!("no column {name}: {:?}", p.names))
 }

@@ -102,7 +102,8 @@ pub(crate) fn program(
                     return Err(CaseError::new(
                         &end_key,
                         format!(
-                            "{} s is not after the stage's start, t = {} s (the previous                              stage's end): the stages must be in the order they run",
+                            "{} s is not after the stage's start, t = {} s (the previous \
+                             stage's end): the stages must be in the order they run",
                             short(t),
                             short(after)
                         ),
@@ -122,7 +123,8 @@ pub(crate) fn program(
         if let StageEnd::Length(target) = stage.end {
             reachable_length(&st, &stage.law, target, known.is_some(), longest)?;
         }
-        if let (Some((t0, l)), StageEnd::Length(target)) = (known, stage.end) {
+        let next = next_start(&stage, known);
+        if let (Some(_), StageEnd::Length(target)) = (known, stage.end) {
             if target <= min_length {
                 return Err(CaseError::new(
                     &end_key,
@@ -133,17 +135,13 @@ pub(crate) fn program(
                     ),
                 ));
             }
-            known = reach_time(&stage.law, l, target).map(|dt| (t0 + dt, target));
-        } else if let (Some((t0, l)), StageEnd::Time(t), false) =
-            (known, stage.end, stage.is_tension())
-        {
-            // A length law's path from a known start: its length at the end is known.
-            let reached = LengthDrive::new(&stage.law, t0, l).path.at(t - t0).l;
-            if t.is_finite() && reached <= min_length.max(0.0) {
+        }
+        if let (Some((_, l)), Some((t, reached)), StageEnd::Time(_)) = (known, next, stage.end) {
+            if reached <= min_length.max(0.0) {
                 return Err(CaseError::new(
                     &end_key,
                     format!(
-                        "from {} m the stage's {} reaches {} m by t = {} s, below \
+                        "from {} m the stage's {} reaches {} m by t = {} s, at or below \
                          motion.min_length = {} m",
                         short(l),
                         law_text(&stage.law),
@@ -153,10 +151,8 @@ pub(crate) fn program(
                     ),
                 ));
             }
-            known = Some((t, reached));
-        } else {
-            known = None;
         }
+        known = next;
         longest = longest_after(&stage, known, longest);
         stages.push(stage);
     }
@@ -181,6 +177,20 @@ pub(crate) fn program(
         Motion::Program(LengthProgram { stages, starts }),
         Vec::new(),
     )))
+}
+
+/// Where the stage after `stage` starts, `(t, l)`, when `stage` starts at `known` and
+/// its end is known before the run: the length it runs to (its law's closed form, a
+/// table's crossing), or a length law's length at its `until_time`.
+fn next_start(stage: &Stage, known: Option<(f64, f64)>) -> Option<(f64, f64)> {
+    let (t0, l) = known?;
+    match stage.end {
+        StageEnd::Length(target) => reach_time(&stage.law, l, target).map(|dt| (t0 + dt, target)),
+        StageEnd::Time(t) if t.is_finite() && !stage.is_tension() => {
+            Some((t, LengthDrive::new(&stage.law, t0, l).path.at(t - t0).l))
+        }
+        _ => None,
+    }
 }
 
 /// Refuse a length stage's `until_length = target` that its law `law` can never reach
@@ -395,8 +405,18 @@ pub(crate) fn check_program(case: &Case) -> Result<(), CaseError> {
     let (body, per_length) = crate::model::prestress::submerged_masses(case);
     let longest = longest_length(case);
     let heaviest = (body + per_length * longest) * case.gravity;
+    // The longest the length can be when the stage starts [m] (infinite: not bounded).
+    let mut before = case.cable.length;
+    let mut known = Some((0.0, case.cable.length));
     for (i, s) in case.stages.iter().enumerate() {
         let key = |name: &str| format!("motion.stage[{i}].{name}");
+        // The longest during the stage (its rope on the drum, a monotone law's end).
+        known = next_start(s, known);
+        let during = longest_after(s, known, before);
+        before = during;
+        if s.end == StageEnd::Landed {
+            landing_in_reach(case, &key("until"), during)?;
+        }
         match (s.end, &s.law) {
             (StageEnd::Landed, _) if case.seabed.is_none() => {
                 return Err(CaseError::new(
@@ -446,6 +466,43 @@ pub(crate) fn check_program(case: &Case) -> Result<(), CaseError> {
             let table = format!("motion.stage[{}]", case.stages.len() - 1);
             super::winch::check_tension_stops(case, w, &table)?;
         }
+    }
+    Ok(())
+}
+
+/// Refuse `until = "landed"` (key `key`) where the seabed lies deeper than the end can
+/// ever be with at most `longest` m of line out: that line hanging straight down from
+/// the sheave at the lowest its heave can take it (vessel.rs `heave_bound`, half the
+/// compensator's stroke on top), stretched beyond its prestressed length by as much
+/// again as its whole submerged weight would stretch it (a dynamic tension up to the
+/// heaviest line's static one once more; a snap beyond that is what a run reports).
+fn landing_in_reach(case: &Case, key: &str, longest: f64) -> Result<(), CaseError> {
+    let Some(bed) = &case.seabed else {
+        return Ok(());
+    };
+    if !longest.is_finite() {
+        return Ok(());
+    }
+    let (body, per_length) = crate::model::prestress::submerged_masses(case);
+    let weight = ((body + per_length * longest) * case.gravity).max(0.0);
+    let stretch = longest * weight / case.cable.axial_stiffness;
+    let heave = crate::model::vessel::VesselMotion::new(&case.vessel).heave_bound()
+        + case.vessel.compensator.map_or(0.0, |c| 0.5 * c.stroke);
+    let reach = longest + stretch + heave;
+    if bed.depth > reach {
+        return Err(CaseError::new(
+            key,
+            format!(
+                "the end can never land: the seabed is {} m down, and with at most {} m of \
+                 line out (the stages before and this one's max_length) the end reaches {} m \
+                 at most ({} m of stretch at twice the static tension, {} m of heave)",
+                short(bed.depth),
+                short(longest),
+                short(reach),
+                short(stretch),
+                short(heave)
+            ),
+        ));
     }
     Ok(())
 }

@@ -64,6 +64,15 @@ impl NaturalSpline {
         &self.m
     }
 
+    /// A bound on `|S|` over the samples' span: the largest sample plus the most the
+    /// spline leaves its chords by, `h^2 max|m| / 8` (on an interval `S - chord` vanishes
+    /// at both ends and its second derivative is `S''`, so `|S - chord| <= h^2 |S''| / 8`).
+    pub(crate) fn bound(&self) -> f64 {
+        let (y, m) = self.extremes();
+        let h = self.t.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
+        y + h * h * m / 8.0
+    }
+
     /// The shortest interval between samples [s].
     pub(crate) fn shortest_interval(&self) -> f64 {
         self.t

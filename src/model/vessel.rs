@@ -138,6 +138,18 @@ impl VesselMotion {
         (d, ddd)
     }
 
+    /// A bound on `|D_x|` over all time: every sinusoid's amplitude summed (the waves'
+    /// too, random or not: the sum of their amplitudes is a bound, though never reached),
+    /// and a record's [`NaturalSpline::bound`]; the ramp only scales them down.
+    pub(crate) fn heave_bound(&self) -> f64 {
+        let amplitudes: f64 = self.components[0]
+            .iter()
+            .chain(&self.waves[0])
+            .map(|s| s.amplitude.abs())
+            .sum();
+        amplitudes + self.recorded[0].as_ref().map_or(0.0, NaturalSpline::bound)
+    }
+
     /// The size of the waves' motion along `c`: `|D|` and `|D''|` as [`Self::extremes`].
     fn wave_size(&self, c: usize) -> (f64, f64) {
         let terms = &self.waves[c];

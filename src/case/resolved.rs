@@ -230,6 +230,9 @@ fn motion(case: &Case) -> Table {
 /// The axial motion as a case file gives it, for messages:
 /// `motion.law = "constant-speed", v0 = 1 m/s`.
 pub(crate) fn motion_text(m: &Motion) -> String {
+    if let Motion::Program(p) = m {
+        return format!("[[motion.stage]] ({} length stages)", p.stages.len());
+    }
     let (law, params) = motion_law(m);
     let mut text = format!("motion.law = \"{}\"", name_of(&MOTION_LAWS, law));
     if let Motion::Table(t) = m {

@@ -124,39 +124,57 @@ fn a_table_stage_ends_at_its_tables_crossing() {
     assert_eq!(program.at(25.0), held(212.0));
 }
 
-/// The same constant-speed pay-out, as one law and as a program of two stages split at
-/// 2 s: the runs' drum tensions agree to the integrators' tolerance, with IDA and with
-/// rk45, and the program costs the same steps (the change at 2 s is no change of the law).
+/// Two programs and the single laws with the same `l(t)`: a constant-speed pay-out split
+/// into two stages at 2 s, and a profile to 205 m followed by a hold (the profile law with
+/// that target holds there too). The runs' drum tensions agree to the integrators'
+/// tolerance, with IDA and with rk45, and the programs cost the same steps.
 ///
-/// Tolerance: the two runs integrate the same equations, whose `l(t)` differ by the
-/// rounding of `t - 2` (1e-14 m); each is within its error control, `rtol` relative per
-/// step, of the exact drum tension, and their difference is at most the sum of the two
-/// global errors, each bounded by `rtol |N|` times the number of steps between samples
-/// (about 10 at the 0.01 s grid): `2 x 10 rtol max|N|`.
+/// Tolerance: each pair integrates the same equations, whose `l(t)` differ by the
+/// rounding of `t - t0` (1e-14 m); each run is within its error control, `rtol` relative
+/// per step, of the exact drum tension, and their difference is at most the sum of the
+/// two global errors, each bounded by `rtol |N|` times the number of steps between
+/// samples (about 10 at the 0.01 s grid): `2 x 10 rtol max|N|`. Steps within 5 %.
 #[test]
-fn a_split_pay_out_runs_as_the_single_law() {
-    let split = "[[motion.stage]]\nlaw = \"constant-speed\"\nv0 = 1.0\nuntil_time = 2.0\n\
-        [[motion.stage]]\nlaw = \"constant-speed\"\nv0 = 1.0\n";
-    let single = "law = \"constant-speed\"\nv0 = 1.0\n";
-    for method in [Method::Ida, Method::Rk45] {
-        let (case, program) = run(&package(split, 4.0, ""), method);
-        let (_, alone) = run(&package(single, 4.0, ""), method);
-        let (a, b) = (probes(&program), probes(&alone));
-        let (na, nb) = (column(a, "N@0"), column(b, "N@0"));
-        assert_eq!(na.len(), nb.len());
-        let largest = nb.iter().fold(0.0_f64, |m, n| m.max(n.abs()));
-        let bound = 2.0 * 10.0 * case.solver.rtol * largest;
-        for (k, (x, y)) in na.iter().zip(nb).enumerate() {
+fn length_programs_run_as_the_single_laws() {
+    let profile = "law = \"profile\"\nv0 = 1.0\nmax_accel = 0.5\nmax_jerk = 0.5\n";
+    let pairs = [
+        (
+            "[[motion.stage]]\nlaw = \"constant-speed\"\nv0 = 1.0\nuntil_time = 2.0\n\
+             [[motion.stage]]\nlaw = \"constant-speed\"\nv0 = 1.0\n"
+                .to_string(),
+            "law = \"constant-speed\"\nv0 = 1.0\n".to_string(),
+            4.0,
+        ),
+        (
+            format!(
+                "[[motion.stage]]\n{profile}until_length = 205.0\n\
+                 [[motion.stage]]\nlaw = \"fixed\"\nuntil_time = 9.0\n"
+            ),
+            format!("{profile}target_length = 205.0\n"),
+            10.0,
+        ),
+    ];
+    for (stages, single, t_end) in &pairs {
+        for method in [Method::Ida, Method::Rk45] {
+            let (case, program) = run(&package(stages, *t_end, ""), method);
+            let (_, alone) = run(&package(single, *t_end, ""), method);
+            let (a, b) = (probes(&program), probes(&alone));
+            let (na, nb) = (column(a, "N@0"), column(b, "N@0"));
+            assert_eq!(na.len(), nb.len());
+            let largest = nb.iter().fold(0.0_f64, |m, n| m.max(n.abs()));
+            let bound = 2.0 * 10.0 * case.solver.rtol * largest;
+            for (k, (x, y)) in na.iter().zip(nb).enumerate() {
+                assert!(
+                    (x - y).abs() <= bound,
+                    "{method:?}: N(0) {x} vs {y} at sample {k}"
+                );
+            }
+            let (sa, sb) = (program.summary.stats.steps, alone.summary.stats.steps);
             assert!(
-                (x - y).abs() <= bound,
-                "{method:?}: N(0) {x} vs {y} at sample {k}"
+                sa.abs_diff(sb) * 20 <= sb,
+                "{method:?}: {sa} steps against the law's {sb}"
             );
         }
-        let (sa, sb) = (program.summary.stats.steps, alone.summary.stats.steps);
-        assert!(
-            sa.abs_diff(sb) * 20 <= sb,
-            "{method:?}: {sa} steps against the law's {sb}"
-        );
     }
 }
 

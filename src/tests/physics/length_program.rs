@@ -56,6 +56,17 @@ fn a_length_program_is_its_stages_laws_one_after_the_other() {
         (15.0 + stop, 205.0),
     ];
     assert_eq!(p.starts, starts);
+    // `check` prints it as a tension program's: one row a stage.
+    let table = crate::case::describe_sea_and_winch(&case);
+    for row in [
+        "constant-speed 1 m/s",
+        "l = 210 m",
+        "fixed",
+        "t = 15 s",
+        "l = 205 m",
+    ] {
+        assert!(table.contains(row), "{row} not in\n{table}");
+    }
     let program = AxialMotion::new(case.cable.length, case.motion.clone());
     let payout = AxialMotion::new(200.0, Motion::ConstantSpeed { v0: 1.0 });
     let recover = AxialMotion::new(210.0, recovery());

@@ -78,11 +78,21 @@ pub(crate) fn check_length(
             ));
         }
     }
+    let axial = AxialMotion::new(l0, motion.clone());
+    // A program names the stage that gets there.
+    let stage = match motion {
+        Motion::Program(p) => axial
+            .first_time_at_or_below(min_length, t_end)
+            .map(|t| p.starts.partition_point(|s| s.0 <= t).saturating_sub(1))
+            .filter(|&k| k < p.stages.len()),
+        _ => None,
+    };
+    let key = stage.map_or("solver.t_end".to_string(), |k| format!("motion.stage[{k}]"));
     check_reach(
-        &AxialMotion::new(l0, motion.clone()),
+        &axial,
         min_length,
         t_end,
-        "solver.t_end",
+        &key,
         "shorten the run or change the motion",
     )
 }

@@ -152,7 +152,8 @@ fn tension(case: &Case) -> Table {
 /// [`motion`] and [`motion_text`] add it).
 fn motion_law(m: &Motion) -> (Law, Vec<(&'static str, f64)>) {
     match m {
-        Motion::Fixed => (Law::Fixed, vec![]),
+        // A program's law keys are its stages' (stages.rs resolve_into).
+        Motion::Fixed | Motion::Program(_) => (Law::Fixed, vec![]),
         &Motion::Profile {
             v0,
             max_accel,
@@ -224,6 +225,9 @@ fn motion(case: &Case) -> Table {
 /// The axial motion as a case file gives it, for messages:
 /// `motion.law = "constant-speed", v0 = 1 m/s`.
 pub(crate) fn motion_text(m: &Motion) -> String {
+    if let Motion::Program(p) = m {
+        return format!("[[motion.stage]] ({} length stages)", p.stages.len());
+    }
     let (law, params) = motion_law(m);
     let mut text = format!("motion.law = \"{}\"", name_of(&MOTION_LAWS, law));
     if let Motion::Table(t) = m {

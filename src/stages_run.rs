@@ -1,5 +1,5 @@
-//! A run of a staged winch program: one integrator call per stage, ended by a stop time or by
-//! the stage's condition as a located switch (docs/model.md section 19.4).
+//! A run of a staged program with a tension stage: one integrator call per stage, ended by a stop
+//! time or by the stage's condition as a located switch (docs/model.md section 19.4).
 
 use crate::config::{LengthProgram, SolverOptions, Stage, StageEnd};
 use crate::mesh::segments::{add as add_stats, on_grid};

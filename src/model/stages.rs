@@ -1,5 +1,5 @@
-//! A staged winch program in the model: the stage being run, how it drives `l, l'`, and the
-//! switching function that ends it (docs/model.md section 19.4).
+//! A staged winch program with a tension stage in the model: the stage being run, how it drives
+//! `l, l'`, and the switching function that ends it (docs/model.md section 19.4).
 
 use super::motion::{first_table_time, AxialMotion};
 use super::winch::Winch;

@@ -7,7 +7,7 @@ use super::reader::{entries, Section};
 use super::CaseError;
 use crate::config::{Case, LengthProgram, Motion, Stage, StageEnd};
 use crate::estimate::program::{longest_length, reach_time};
-use crate::model::stages::LengthDrive;
+use crate::model::motion::LengthDrive;
 use std::path::Path;
 use toml_edit::Table;
 

@@ -90,7 +90,7 @@ pub(crate) fn profile(s: &Section, l0: f64) -> Result<Motion, CaseError> {
 /// `law = "table"`: `motion.file` (relative to `base`) with `t, l` or `t, speed`
 /// covering `[0, t_end]`, starting at `start` (`Some(cable.length)`); `None`: a program's
 /// `table` stage, whose lengths count from wherever the stage starts (the model shifts
-/// them there, `crate::model::stages::LengthDrive`), so neither its first length nor
+/// them there, `crate::model::motion::LengthDrive`), so neither its first length nor
 /// its sign is checked here, and speeds are integrated from 0.
 pub(crate) fn table(
     s: &Section,

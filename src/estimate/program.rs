@@ -2,7 +2,7 @@
 //! times its stages end where those are known (docs/estimates.md).
 
 use crate::config::{Case, Motion, StageEnd};
-use crate::model::stages::LengthDrive;
+use crate::model::motion::LengthDrive;
 
 /// The longest the cable of a program can be [m]: the rope on the drum, the seabed's
 /// depth, the lengths the stages run to, the initial length.

@@ -3,7 +3,6 @@
 
 use super::profile::Profile;
 use super::spline::NaturalSpline;
-use super::stages::LengthDrive;
 use super::vessel::VesselMotion;
 use crate::config::{Case, Compensation, Motion};
 
@@ -345,6 +344,67 @@ impl AxialMotion {
 
     fn bisect(&self, l_min: f64, a: f64, b: f64) -> f64 {
         bisect_first(|t| self.at(t).l <= l_min, a, b)
+    }
+}
+
+/// A length stage's path: its law from the stage's start `(t0, l0)`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct LengthDrive {
+    /// The stage's start [s].
+    pub t0: f64,
+    /// The law, in the stage's own time `t - t0`, from the start length.
+    pub path: AxialMotion,
+}
+
+impl LengthDrive {
+    /// The path of the length law `law` from `l0` at `t0`. A `table` stage's lengths
+    /// count from where it starts: its table is shifted by a constant so that its path
+    /// passes through `l0` at the stage's start (the natural spline of shifted samples is
+    /// the shifted spline, so its `l'`, `l''` are the table's).
+    pub(crate) fn new(law: &Motion, t0: f64, l0: f64) -> Self {
+        let law = match law {
+            Motion::Table(table) => {
+                let shift = l0 - AxialMotion::new(l0, law.clone()).at(0.0).l;
+                let mut shifted = table.clone();
+                shifted.l.iter_mut().for_each(|l| *l += shift);
+                Motion::Table(shifted)
+            }
+            other => other.clone(),
+        };
+        Self {
+            t0,
+            path: AxialMotion::new(l0, law),
+        }
+    }
+
+    /// The time the path reaches `target` [s] (exact for constant speed and the profile:
+    /// their closed forms), `None` if it never does.
+    pub(crate) fn time_at_length(&self, target: f64) -> Option<f64> {
+        let dt = match self.path.law {
+            Motion::ConstantSpeed { v0 } => (target - self.path.l0) / v0,
+            Motion::Profile {
+                v0,
+                max_accel,
+                max_jerk,
+                ..
+            } => Profile::new(self.path.l0, v0, max_accel, max_jerk, Some(target)).stop_time(),
+            Motion::Table(ref table) => self.table_time_at_length(&table.t, target)?,
+            _ => return None,
+        };
+        (dt >= 0.0).then_some(self.t0 + dt)
+    }
+}
+
+impl LengthDrive {
+    /// The first time on the stage's clock a table's path reaches `target`, within its
+    /// samples `t` (`None` if it does not; [`first_table_time`]).
+    fn table_time_at_length(&self, t: &[f64], target: f64) -> Option<f64> {
+        let gap = |s: f64| self.path.at(s).l - target;
+        let side = gap(0.0);
+        if side == 0.0 {
+            return Some(0.0);
+        }
+        first_table_time(t, f64::INFINITY, |s| gap(s) * side <= 0.0)
     }
 }
 

@@ -1,7 +1,7 @@
 //! A staged winch program with a tension stage in the model: the stage being run, how it drives
 //! `l, l'`, and the switching function that ends it (docs/model.md section 19.4).
 
-use super::motion::{first_table_time, AxialMotion};
+use super::motion::LengthDrive;
 use super::winch::Winch;
 use super::CableModel;
 use crate::config::{Motion, Stage, StageEnd};
@@ -20,73 +20,14 @@ pub(crate) const LANDED_FRACTION: f64 = 0.5;
 /// at zero (section 15), so the switch sits just above it.
 pub(crate) const SLACK_FRACTION: f64 = 1e-3;
 
-/// A length stage's path: its law from the stage's start `(t0, l0)`.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct LengthDrive {
-    /// The stage's start [s].
-    pub t0: f64,
-    /// The law, in the stage's own time `t - t0`, from the start length.
-    pub path: AxialMotion,
-}
-
+/// A length stage of a tension program follows its path through a servo.
 impl LengthDrive {
-    /// The path of the length law `law` from `l0` at `t0`. A `table` stage's lengths
-    /// count from where it starts: its table is shifted by a constant so that its path
-    /// passes through `l0` at the stage's start (the natural spline of shifted samples is
-    /// the shifted spline, so its `l'`, `l''` are the table's).
-    pub(crate) fn new(law: &Motion, t0: f64, l0: f64) -> Self {
-        let law = match law {
-            Motion::Table(table) => {
-                let shift = l0 - AxialMotion::new(l0, law.clone()).at(0.0).l;
-                let mut shifted = table.clone();
-                shifted.l.iter_mut().for_each(|l| *l += shift);
-                Motion::Table(shifted)
-            }
-            other => other.clone(),
-        };
-        Self {
-            t0,
-            path: AxialMotion::new(l0, law),
-        }
-    }
-
     /// `l''` at `(t, l, l')`: the path's own, and the servo's pull onto it.
     #[inline]
     pub(crate) fn acceleration(&self, t: f64, l: f64, dl: f64) -> f64 {
         let p = self.path.at(t - self.t0);
         let w = SERVO_RATE;
         p.ddl + 2.0 * w * (p.dl - dl) + w * w * (p.l - l)
-    }
-
-    /// The time the path reaches `target` [s] (exact for constant speed and the profile:
-    /// their closed forms), `None` if it never does.
-    pub(crate) fn time_at_length(&self, target: f64) -> Option<f64> {
-        let dt = match self.path.law {
-            Motion::ConstantSpeed { v0 } => (target - self.path.l0) / v0,
-            Motion::Profile {
-                v0,
-                max_accel,
-                max_jerk,
-                ..
-            } => super::profile::Profile::new(self.path.l0, v0, max_accel, max_jerk, Some(target))
-                .stop_time(),
-            Motion::Table(ref table) => self.table_time_at_length(&table.t, target)?,
-            _ => return None,
-        };
-        (dt >= 0.0).then_some(self.t0 + dt)
-    }
-}
-
-impl LengthDrive {
-    /// The first time on the stage's clock a table's path reaches `target`, within its
-    /// samples `t` (`None` if it does not; motion.rs [`first_table_time`]).
-    fn table_time_at_length(&self, t: &[f64], target: f64) -> Option<f64> {
-        let gap = |s: f64| self.path.at(s).l - target;
-        let side = gap(0.0);
-        if side == 0.0 {
-            return Some(0.0);
-        }
-        first_table_time(t, f64::INFINITY, |s| gap(s) * side <= 0.0)
     }
 }
 

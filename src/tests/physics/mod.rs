@@ -24,4 +24,5 @@ mod static_init;
 mod validation;
 mod vessel;
 mod winch;
+mod winch_limits;
 mod winch_pi;

@@ -8,7 +8,7 @@ use crate::tests::support::*;
 
 /// A 5 t package (4.3 t submerged) on `length` m of 25 mm wire in sea water, the winch set
 /// to `tension` N; `extra` is appended to the case (more keys, sections).
-fn package(length: f64, tension: f64, extra: &str) -> String {
+pub(super) fn package(length: f64, tension: f64, extra: &str) -> String {
     format!(
         r#"
 title = "winch test"
@@ -208,7 +208,7 @@ fn the_analytic_length_columns_hold_with_every_force() {
 }
 
 /// `(t, l, l', N(0))` of a run of `model` sampled every `interval`.
-fn history(model: &CableModel, interval: f64) -> (Vec<f64>, Vec<[f64; 3]>, u64) {
+pub(super) fn history(model: &CableModel, interval: f64) -> (Vec<f64>, Vec<[f64; 3]>, u64) {
     let (rec, sol) = simulate(model, interval);
     let n = model.nq();
     let w = model.layout().winch_index();
@@ -229,7 +229,7 @@ fn history(model: &CableModel, interval: f64) -> (Vec<f64>, Vec<[f64; 3]>, u64) 
 
 /// The case `text` of [`package`] with its drum fixed (`law = "fixed"`, the winch's keys
 /// removed).
-fn fixed_drum(text: &str) -> String {
+pub(super) fn fixed_drum(text: &str) -> String {
     text.lines()
         .filter(|l| {
             !["tension =", "inertia =", "drum_radius =", "max_accel ="]

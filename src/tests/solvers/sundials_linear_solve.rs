@@ -3,7 +3,7 @@
 
 use crate::config::*;
 use crate::model::CableModel;
-use crate::problem::{FirstOrderSystem, SecondOrderProblem};
+use crate::problem::{Block, FirstOrderSystem, JacobianBlocks, SecondOrderProblem};
 use crate::solver::{DaeNewton, OdeNewton};
 use crate::tests::support::*;
 use faer::linalg::solvers::DenseSolveCore;
@@ -11,6 +11,33 @@ use faer::prelude::*;
 use faer::Mat;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
+
+/// The whole block `X` of `blocks` (banded part and border) as a dense matrix, column by
+/// column through [`JacobianBlocks::mul_add`].
+fn dense_block(blocks: &JacobianBlocks, block: Block) -> Mat<f64> {
+    let n = blocks.m.n();
+    let mut x = Mat::<f64>::zeros(n, n);
+    let (mut e, mut col) = (vec![0.0; n], vec![0.0; n]);
+    for j in 0..n {
+        e[j] = 1.0;
+        col.fill(0.0);
+        blocks.mul_add(block, 1.0, &e, &mut col);
+        for (i, v) in col.iter().enumerate() {
+            x[(i, j)] = *v;
+        }
+        e[j] = 0.0;
+    }
+    x
+}
+
+/// `(M, C, K)` of `blocks`, dense, with the border.
+fn dense_blocks(blocks: &JacobianBlocks) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+    (
+        dense_block(blocks, Block::M),
+        dense_block(blocks, Block::C),
+        dense_block(blocks, Block::K),
+    )
+}
 
 /// Dense `I - gamma J` from the blocks.
 fn dense_cvode(m: &Mat<f64>, c: &Mat<f64>, k: &Mat<f64>, gamma: f64) -> Mat<f64> {
@@ -119,12 +146,7 @@ fn check_problem(problem: &dyn SecondOrderProblem, y0: &[f64], t: f64, scale: f6
             if g != gamma {
                 ode.refactor(&mut sys, t, g).unwrap();
             }
-            let blocks = sys.blocks();
-            let (m, c, k) = (
-                blocks.m.to_dense(),
-                blocks.c.to_dense(),
-                blocks.k.to_dense(),
-            );
+            let (m, c, k) = dense_blocks(sys.blocks());
             let a = dense_cvode(&m, &c, &k, g);
             let mut x = b.clone();
             ode.solve(&mut sys, &mut x);
@@ -154,12 +176,7 @@ fn check_problem(problem: &dyn SecondOrderProblem, y0: &[f64], t: f64, scale: f6
             if c_j != cj {
                 dae.refactor(&mut sys, t, c_j).unwrap();
             }
-            let blocks = sys.blocks();
-            let (m, c, k) = (
-                blocks.m.to_dense(),
-                blocks.c.to_dense(),
-                blocks.k.to_dense(),
-            );
+            let (m, c, k) = dense_blocks(sys.blocks());
             let a = dense_ida(&m, &c, &k, c_j);
             let mut x = b.clone();
             dae.solve(&mut sys, &mut x);
@@ -226,4 +243,56 @@ fn cable_structured_equals_dense_every_configuration() {
             }
         }
     }
+}
+
+/// A bordered problem (docs/model.md section 19): a PI tension winch, whose length and
+/// controller's integral couple to every row. The dense reference sees the border through
+/// [`JacobianBlocks::mul_add`]; the structured solve is the banded factorisation with the
+/// Woodbury correction (problem.rs), within the same bound as the banded problems.
+#[test]
+fn a_bordered_winch_problem_structured_equals_dense() {
+    let text = r#"
+title = "bordered solve"
+[cable]
+length = 200.0
+mass_per_length = 2.6
+axial_stiffness = 8.0e7
+diameter = 0.025
+[end]
+condition = "free"
+mass = 5000.0
+volume = 0.64
+[tension]
+model = "gravity"
+[motion]
+law = "tension"
+tension = 48000.0
+inertia = 2000.0
+drum_radius = 1.0
+max_accel = 10.0
+min_length = 10.0
+gains = [0.5, 0.8]
+deadband = 200.0
+[initial]
+u = "static"
+[model]
+dimension = 2
+elements = 6
+[fluid]
+density = 1025.0
+viscosity = 1.08e-3
+[solver]
+t_end = 1.0
+"#;
+    let case = crate::case::parse(text, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let model = CableModel::new(&case).unwrap_or_else(|e| panic!("{e}"));
+    assert!(model.layout().winch_index().is_some() && model.layout().controller_index().is_some());
+    let mut sys = FirstOrderSystem::new(&model);
+    let y0 = model.initial_state();
+    sys.jacobian_of_rhs(0.05, &y0).unwrap();
+    assert!(
+        sys.blocks().border.is_some(),
+        "the winch's problem has a border"
+    );
+    check_problem(&model, &y0, 0.05, 1e-3, 7);
 }

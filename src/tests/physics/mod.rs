@@ -23,6 +23,6 @@ mod stages;
 mod static_init;
 mod validation;
 mod vessel;
-mod winch;
+pub(super) mod winch;
 mod winch_limits;
 mod winch_pi;

@@ -8,7 +8,7 @@ use crate::tests::support::*;
 
 /// A 5 t package (4.3 t submerged) on `length` m of 25 mm wire in sea water, the winch set
 /// to `tension` N; `extra` is appended to the case (more keys, sections).
-pub(super) fn package(length: f64, tension: f64, extra: &str) -> String {
+pub(in crate::tests) fn package(length: f64, tension: f64, extra: &str) -> String {
     format!(
         r#"
 title = "winch test"

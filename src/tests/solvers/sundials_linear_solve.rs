@@ -251,40 +251,13 @@ fn cable_structured_equals_dense_every_configuration() {
 /// Woodbury correction (problem.rs), within the same bound as the banded problems.
 #[test]
 fn a_bordered_winch_problem_structured_equals_dense() {
-    let text = r#"
-title = "bordered solve"
-[cable]
-length = 200.0
-mass_per_length = 2.6
-axial_stiffness = 8.0e7
-diameter = 0.025
-[end]
-condition = "free"
-mass = 5000.0
-volume = 0.64
-[tension]
-model = "gravity"
-[motion]
-law = "tension"
-tension = 48000.0
-inertia = 2000.0
-drum_radius = 1.0
-max_accel = 10.0
-min_length = 10.0
-gains = [0.5, 0.8]
-deadband = 200.0
-[initial]
-u = "static"
-[model]
-dimension = 2
-elements = 6
-[fluid]
-density = 1025.0
-viscosity = 1.08e-3
-[solver]
-t_end = 1.0
-"#;
-    let case = crate::case::parse(text, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let text = crate::tests::physics::winch::package(200.0, 48000.0, "");
+    let keys = [
+        "motion.max_accel=10.0".to_string(),
+        "motion.gains=[0.5, 0.8]".to_string(),
+        "motion.deadband=200.0".to_string(),
+    ];
+    let case = crate::case::parse(&text, &keys).unwrap_or_else(|e| panic!("{e}"));
     let model = CableModel::new(&case).unwrap_or_else(|e| panic!("{e}"));
     assert!(model.layout().winch_index().is_some() && model.layout().controller_index().is_some());
     let mut sys = FirstOrderSystem::new(&model);

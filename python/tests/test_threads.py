@@ -40,3 +40,13 @@ def test_another_thread_runs_while_a_run_is_going(string_case):
         done.wait(0.001)
     t.join()
     assert ticks > 1
+
+
+def test_a_sweep_gives_the_same_table_on_any_number_of_threads(string_case):
+    # `threads=` (docs/python.md) sets how many runs go at once, not what they give.
+    grid = {"model.elements": [4, 6, 8]}
+    one = drumline.sweep(string_case, grid=grid, method="rk45", threads=1)
+    three = drumline.sweep(string_case, grid=grid, method="rk45", threads=3)
+    same = [c for c in one.columns if c != "wall_seconds"]
+    assert list(one["run"]) == [1, 2, 3]
+    assert one[same].equals(three[same])

@@ -1,6 +1,6 @@
 //! Long runs (issue 9 item 5): checkpoints and `drumline resume`, Ctrl-C.
 
-use crate::support::{drumline, stderr};
+use crate::support::{drumline, stderr, temporaries};
 use drumline::output::ProbeTable;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -422,4 +422,18 @@ fn after_kill_9_the_summary_agrees_with_the_outputs() {
         "{t_reached} s, {rows} samples"
     );
     assert_eq!(table.time()[rows - 1], t_reached);
+    // The only temporary files are the disk held for the final state and summary
+    // (docs/long-runs-and-checkpoints.md), which the next run in the directory writes over.
+    assert_eq!(
+        temporaries(&out),
+        ["state.json.tmp", "summary.json.tmp"],
+        "after kill -9"
+    );
+    run(d, "out", &["--set", "solver.t_end=0.05"]);
+    assert_eq!(summary(&out)["status"], "ok");
+    assert_eq!(
+        temporaries(&out),
+        Vec::<String>::new(),
+        "after the next run"
+    );
 }

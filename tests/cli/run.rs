@@ -64,6 +64,9 @@ fn a_tiny_run_writes_csv_summary_state_and_plot() {
     // v for three probes, the tension at the drum and the three probes, and the energy
     // (u, w identically zero in 1-D).
     assert_eq!(svg.matches("<polyline").count(), 8);
+    // The disk held for the final summary and state (`summary.json.tmp`, `state.json.tmp`)
+    // is given back by a run that ends: nothing temporary is left behind.
+    assert_eq!(temporaries(&out), Vec::<String>::new());
 }
 
 #[test]

@@ -1,9 +1,9 @@
 //! `end.anchor` of an anchored lower end, and the checks that need the rest of the case,
 //! refused before any work with the keys and the numbers (docs/model.md section 18.5).
 
+use super::error::CaseError;
 use super::ranges::short;
 use super::reader::{value_vector3, Section};
-use super::CaseError;
 use crate::config::{Case, Dimension, EndCondition};
 
 /// `end.anchor` (`None` for another end; required for `anchored`).

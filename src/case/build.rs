@@ -1,13 +1,13 @@
 //! Building a validated [`Case`] from the (already key-checked) document, section by
 //! section, refusing the first value out of range or combination that does not fit.
 
+use super::error::CaseError;
 use super::limits::{self, MEMORY_LIMIT_BYTES};
 use super::names::*;
 use super::ranges::{check, short, Range};
 use super::reader::{
     number, required_number, value_number, value_vector3, wrong_type, wrong_value_type, Section,
 };
-use super::CaseError;
 use crate::config::*;
 use crate::estimate::frequency::{first_axial_period, first_transverse_frequency};
 use crate::estimate::settings;

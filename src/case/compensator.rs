@@ -1,9 +1,9 @@
 //! `[vessel.compensator]`: the passive heave compensator's keys, and the checks that need the
 //! whole case: incompatible features, the static stroke (docs/case-keys.md).
 
+use super::error::CaseError;
 use super::ranges::{short, Range};
 use super::reader::{number, required_number, Section};
-use super::CaseError;
 use crate::config::{Case, Compensator, Dimension, EndCondition, Motion};
 use crate::model::compensator::{GasSpring, END_STOP_BUFFER};
 

@@ -1,8 +1,15 @@
 //! A numeric CSV file a case names (`motion.file`, `vessel.file`, `vessel.rao`): a BOM, `#` and
 //! blank lines skipped, a header of known columns, finite numbers; refusals name key and line.
 
-use super::CaseError;
+use super::error::CaseError;
 use std::path::Path;
+
+/// `text` without a leading UTF-8 byte-order mark, which Excel writes at the start of a
+/// "CSV UTF-8" file: invisible on a terminal, it would otherwise be part of the first
+/// column's name. Every CSV drumline reads goes through this.
+pub(crate) fn without_bom(text: &str) -> &str {
+    text.strip_prefix('\u{feff}').unwrap_or(text)
+}
 
 /// The rows of a file, with the line each came from.
 pub(crate) struct CsvTable {
@@ -41,7 +48,7 @@ pub(crate) fn read(
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(&path)
         .map_err(|e| CaseError::new(key, format!("cannot read {shown}: {e}")))?;
-    let mut lines = super::without_bom(&text)
+    let mut lines = without_bom(&text)
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))

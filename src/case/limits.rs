@@ -1,8 +1,8 @@
 //! Checks that need several keys at once: the memory a discretisation needs, the first
 //! natural frequency `omega_ratio` refers to, the length history above its minimum.
 
+use super::error::CaseError;
 use super::ranges::short;
-use super::CaseError;
 use crate::config::{Dimension, EndCondition, Motion, Tension};
 use crate::model::motion::AxialMotion;
 

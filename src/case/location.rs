@@ -1,9 +1,28 @@
 //! Where a refused key is written in the case text, so that a message can start with
 //! `file:line:column` like a compiler's.
 
-use super::Location;
 use std::ops::Range;
 use toml_edit::{Document, Item, TableLike, Value};
+
+/// A position in a case file: 1-based line and column (in characters).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    /// The file, when the text was read from one ([`super::load`]).
+    pub file: Option<String>,
+    /// Line, from 1.
+    pub line: usize,
+    /// Column in characters, from 1.
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.file {
+            Some(file) => write!(f, "{file}:{}:{}", self.line, self.column),
+            None => write!(f, "line {}, column {}", self.line, self.column),
+        }
+    }
+}
 
 /// The position of `key` (a dotted path, possibly with `[i]` indices) in `text`: the key
 /// itself, an array element, or, when the key is missing, the deepest section of its path

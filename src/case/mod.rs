@@ -5,6 +5,7 @@ mod anchor;
 mod build;
 mod compensator;
 mod csv;
+mod error;
 mod limits;
 mod location;
 mod names;
@@ -22,11 +23,12 @@ mod vessel;
 mod winch;
 
 use crate::config::Case;
-use crate::exit::ExitStatus;
 use std::path::Path;
 use toml_edit::DocumentMut;
 
+pub use self::{error::CaseError, location::Location};
 pub(crate) use build::describe_length;
+pub(crate) use csv::without_bom;
 pub(crate) use record::describe as describe_record;
 pub use stages::{end_text as stage_end_text, law_text as stage_law_text};
 
@@ -37,70 +39,6 @@ pub use stages::{end_text as stage_end_text, law_text as stage_law_text};
 pub(crate) fn describe_sea_and_winch(case: &Case) -> String {
     winch::describe(case) + &stages::describe(case)
 }
-
-/// A case refused before any work: which key, why, and where it is written.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct CaseError {
-    /// Dotted key path, e.g. `cable.length` (empty for whole-file problems).
-    pub key: String,
-    /// Why the value is refused.
-    pub reason: String,
-    /// Where the key (or the deepest written section of its path, or a syntax error) is
-    /// in the case text; `None` for a value given by an override or not written at all.
-    pub location: Option<Location>,
-}
-
-/// A position in a case file: 1-based line and column (in characters).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Location {
-    /// The file, when the text was read from one ([`load`]).
-    pub file: Option<String>,
-    /// Line, from 1.
-    pub line: usize,
-    /// Column in characters, from 1.
-    pub column: usize,
-}
-
-impl std::fmt::Display for Location {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match &self.file {
-            Some(file) => write!(f, "{file}:{}:{}", self.line, self.column),
-            None => write!(f, "line {}, column {}", self.line, self.column),
-        }
-    }
-}
-
-impl CaseError {
-    /// A refusal of `key` for `reason`, at no location yet.
-    pub fn new(key: &str, reason: impl Into<String>) -> Self {
-        Self {
-            key: key.to_string(),
-            reason: reason.into(),
-            location: None,
-        }
-    }
-
-    /// The process exit status for this error: always bad input
-    /// ([`ExitStatus::BadInput`], 2).
-    pub fn exit_code(&self) -> i32 {
-        ExitStatus::BadInput.code()
-    }
-}
-
-impl std::fmt::Display for CaseError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if let Some(at) = &self.location {
-            write!(f, "{at}: ")?;
-        }
-        if self.key.is_empty() {
-            write!(f, "{}", self.reason)
-        } else {
-            write!(f, "`{}`: {}", self.key, self.reason)
-        }
-    }
-}
-
-impl std::error::Error for CaseError {}
 
 /// The SI unit of a case key as docs/case-keys.md lists it (the test
 /// `case_key_reference` checks that list against the keys the reader accepts):
@@ -114,13 +52,6 @@ pub(crate) fn unit_of_key(key: &str) -> Option<&'static str> {
         .and_then(|rest| rest.split('|').next())
         .map(str::trim)
         .filter(|u| !u.is_empty())
-}
-
-/// `text` without a leading UTF-8 byte-order mark, which Excel writes at the start of a
-/// "CSV UTF-8" file: invisible on a terminal, it would otherwise be part of the first
-/// column's name. Every CSV drumline reads goes through this.
-pub(crate) fn without_bom(text: &str) -> &str {
-    text.strip_prefix('\u{feff}').unwrap_or(text)
 }
 
 /// Read, override (`key.path=value`, TOML syntax) and validate a case file.

@@ -1,7 +1,7 @@
 //! `--set key.path=value` overrides, applied to the document before validation, so
 //! that an overridden value is checked exactly like one written in the file.
 
-use super::{schema, CaseError};
+use super::{error::CaseError, schema};
 use toml_edit::{DocumentMut, Item, Table, TableLike, Value};
 
 /// Apply every override in order (a later one wins).

@@ -1,7 +1,7 @@
 //! Physical ranges of the numeric keys: physical lower bounds, and an envelope far from
 //! overflow and underflow beyond any real cable (docs/case-keys.md, "Case format").
 
-use super::CaseError;
+use super::error::CaseError;
 // The one number formatter of messages, for the case reader next to its ranges.
 pub(crate) use crate::short_number::short;
 

@@ -2,8 +2,8 @@
 //! (docs/sea-and-winch.md for the columns and conventions; docs/case-keys.md, `[sea]`).
 
 use super::csv::CsvTable;
+use super::error::CaseError;
 use super::ranges::short;
-use super::CaseError;
 use crate::model::rao::{Complex64, RaoTable, MOTIONS};
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! Typed access to one section of the TOML document, with refusals that name the key.
 
+use super::error::CaseError;
 use super::ranges::{check, Range};
-use super::CaseError;
 use toml_edit::{Item, TableLike, Value};
 
 /// A table of the document (possibly absent: then every key reads as missing).

@@ -1,8 +1,8 @@
 //! `vessel.file`: a recorded motion of the sheave, a CSV file of samples `t,x,y,z` covering
 //! the run (docs/ocean-cases.md, "Vessel motion").
 
+use super::error::CaseError;
 use super::ranges::{check, short, Range};
-use super::CaseError;
 use crate::config::{Dimension, VesselRecord};
 use std::path::Path;
 

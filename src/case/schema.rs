@@ -1,7 +1,7 @@
 //! The set of valid case-file keys, and the refusal of every other key with the nearest
 //! valid name suggested (docs/case-keys.md).
 
-use super::CaseError;
+use super::error::CaseError;
 use toml_edit::TableLike;
 
 /// One valid key and, if it can be a table, its valid sub-keys.

@@ -1,9 +1,9 @@
 //! `[sea]` and the vessel keys that turn waves into the sheave's motion: `vessel.rao`,
 //! `vessel.sheave`, `vessel.heading` (docs/case-keys.md; docs/model.md section 5.5).
 
+use super::error::CaseError;
 use super::ranges::{check, short, Range};
 use super::reader::{entries, number, Section};
-use super::CaseError;
 use crate::config::{Dimension, RandomSea, SeaSource, Sinusoid, WaveMotion};
 use crate::model::rao::{Complex64, RaoTable, SheaveGeometry};
 use crate::model::spectrum::{SeaSpectrum, Spectrum, WaveComponent};

@@ -1,9 +1,9 @@
 //! The `[seabed]` section and its checks before any work (docs/model.md section 16,
 //! docs/slack.md "Seabed").
 
+use super::error::CaseError;
 use super::ranges::{short, Range};
 use super::reader::{number, required_number, Section};
-use super::CaseError;
 use crate::config::{Dimension, EndCondition, Seabed, Vessel};
 
 /// Depths as lengths: the cable must reach them.

@@ -1,10 +1,10 @@
 //! `[[motion.stage]]`: a staged winch program, each stage a law and its end, refused before
 //! the run where it can be (docs/model.md section 19.4, docs/case-keys.md `[motion]`).
 
+use super::error::CaseError;
 use super::names::{Law, MOTION_LAWS};
 use super::ranges::{check, short, Range};
 use super::reader::{entries, Section};
-use super::CaseError;
 use crate::config::{Case, LengthProgram, Motion, Stage, StageEnd};
 use crate::estimate::program::{longest_length, reach_time};
 use crate::model::motion::LengthDrive;

@@ -1,9 +1,9 @@
 //! The `[vessel]` section: sinusoids, a recorded motion and the motion in the waves of `[sea]`,
 //! all added and faded in over `vessel.ramp` (docs/model.md section 5.4; docs/case-keys.md).
 
+use super::error::CaseError;
 use super::ranges::{check, Range};
 use super::reader::{entries, Section};
-use super::CaseError;
 use crate::config::{Dimension, Sinusoid, Vessel};
 use std::path::Path;
 use toml_edit::Item;

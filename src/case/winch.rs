@@ -1,9 +1,9 @@
 //! The winch laws of `[motion]` beyond the closed forms: `profile`, `table` and
 //! `[motion.compensation]` (docs/model.md sections 5.6 and 5.7).
 
+use super::error::CaseError;
 use super::ranges::{check, short, Range};
 use super::reader::Section;
-use super::CaseError;
 use crate::config::{
     Case, Compensation, EndCondition, LengthTable, Motion, SetPointTable, WinchControl,
 };

@@ -301,4 +301,23 @@ mod tests {
             );
         }
     }
+
+    /// The operability chart's title (16 px) is never cut off: the figure is at least as
+    /// wide as the title at 0.6 em a character plus its 20 px margins, however few cells.
+    #[test]
+    fn a_long_title_widens_the_chart_instead_of_being_cut_off() {
+        let t = Table::parse_csv(
+            "cable.length,end.mass,duration_s,N@0.max\n500,1,600,5\n900,1,600,7\n",
+        )
+        .unwrap();
+        let mut h = heatmap(&t, "cable.length", "end.mass", "N@0.max", "sweep.csv").unwrap();
+        h.title = "N@0.max over cable.length and end.mass, the largest of every seed and \
+                   stage of a long sweep"
+            .into();
+        let svg = render_heatmap(&h);
+        let at = svg.find(" width=\"").unwrap() + 8;
+        let width: f64 = svg[at..].split('"').next().unwrap().parse().unwrap();
+        let needed = 40.0 + 0.6 * 16.0 * h.title.chars().count() as f64;
+        assert!(width >= needed, "{width} < {needed}");
+    }
 }

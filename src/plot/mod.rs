@@ -421,7 +421,7 @@ pub(crate) fn probes_figure<'a>(
         }
     }
     let mut panels = Vec::new();
-    let tensions: Vec<(&Point, &Vec<f64>)> = channels
+    let mut tensions: Vec<(&Point, &Vec<f64>)> = channels
         .iter()
         .zip(&table.columns)
         .filter_map(|(ch, y)| match ch {
@@ -429,6 +429,13 @@ pub(crate) fn probes_figure<'a>(
             _ => None,
         })
         .collect();
+    // A probe at x/l = 0 (`N@0.0`) is the drum's own `N@0`: one curve, one legend entry.
+    let mut seen: Vec<f64> = Vec::new();
+    tensions.retain(|(at, _)| {
+        let first = !seen.contains(&at.xi);
+        seen.push(at.xi);
+        first
+    });
     let drum = tensions.iter().find(|(at, _)| at.xi == 0.0);
     let along: Vec<Series> = tensions
         .iter()
@@ -1647,6 +1654,19 @@ pub(crate) mod tests {
         elements(&svg).unwrap();
         assert!(svg.contains("tension N [N]"), "{svg}");
         assert!(svg.contains("drum (x/l = 0)"));
+        // A probe at x/l = 0 as well (land-package's probes [0.0, 0.9, 1.0]): the drum is
+        // drawn and named once.
+        let mut text = String::from(
+            "t,l,energy,u@0.0,v@0.0,w@0.0,N@0,N@0.0,N@1,x@end,y@end,z@end,speed@end\n",
+        );
+        for k in 0..=100 {
+            let t = k as f64 * 0.1;
+            let n = 1000.0 + t;
+            let _ = writeln!(text, "{t},10,1,0,0,0,{n},{n},900,10,0.1,0,0");
+        }
+        let twice = ProbeTable::parse(&text).unwrap();
+        let svg = render(&probes_figure(&twice, "tension", None));
+        assert_eq!(svg.matches("drum (x/l = 0)").count(), 1, "{svg}");
         // shape.csv: 8 snapshots of a 2-element cable swinging out along y.
         let dir = tempfile::tempdir().unwrap();
         let csv = dir.path().join("shape.csv");

@@ -1,6 +1,7 @@
 //! Physics of the discrete cable model: natural frequencies, the Jacobian blocks, energy,
 //! planarity and the moving-length string, the static axial initial state.
 
+mod air_lift_switches;
 mod allocations;
 mod anchored;
 mod compensation;

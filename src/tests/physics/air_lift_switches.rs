@@ -37,13 +37,6 @@ struct Rise {
     returns: u64,
 }
 
-/// What follows the last located switch: the rise it began or ended, or nothing yet.
-#[derive(Debug, Clone, Copy)]
-enum Latest {
-    None,
-    Rise(usize),
-}
-
 /// Follows every element's switching function (its lower end tension) through the run.
 struct Switches<'m> {
     model: &'m CableModel,
@@ -53,7 +46,8 @@ struct Switches<'m> {
     /// The rise each element is in, while taut after a re-tension.
     open: Vec<Option<usize>>,
     rises: Vec<Rise>,
-    latest: Latest,
+    /// The rise the last located switch began or ended (none: a fall from the static state).
+    latest: Option<usize>,
     returns: u64,
 }
 
@@ -65,7 +59,7 @@ impl<'m> Switches<'m> {
             g: vec![0.0; model.switch_count()],
             open: vec![None; model.layout().elements()],
             rises: Vec::new(),
-            latest: Latest::None,
+            latest: None,
             returns: 0,
         };
         s.evaluate(0.0, y0);
@@ -92,7 +86,7 @@ impl SampleSink for Switches<'_> {
                 r.peak = r.peak.max(self.g[e]);
             }
         }
-        if let Latest::Rise(k) = self.latest {
+        if let Some(k) = self.latest {
             self.rises[k].returns += 1;
         }
         self.returns += 1;
@@ -112,7 +106,7 @@ impl SampleSink for Switches<'_> {
             *open = Some(self.rises.len() - 1);
         }
         // A fall: the steps after it belong to the bounce it ends (a hold removes both).
-        self.latest = open.map_or(Latest::None, Latest::Rise);
+        self.latest = *open;
         if !rising {
             *open = None;
         }

@@ -159,7 +159,7 @@ impl Banded {
 }
 
 /// The matrix is singular: the pivot of this column is exactly zero (or, for
-/// [`BandedLdl`], not positive: the matrix is not positive definite).
+/// `BandedLdl`, not positive: the matrix is not positive definite).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
 #[error("banded matrix is singular (zero pivot in column {column})")]
 pub struct Singular {

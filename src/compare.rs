@@ -42,9 +42,9 @@ pub struct MethodResult {
     /// Why it did not finish, if it did not.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
-    /// The last sample's time [s].
+    /// The last sample's time \[s\].
     pub t_reached: f64,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub wall_seconds: f64,
     /// Accepted steps.
     pub steps: u64,
@@ -78,8 +78,8 @@ pub struct ChannelComparison {
     pub amplitude: f64,
     /// Every pair of methods, in method order.
     pub pairs: Vec<PairDiff>,
-    /// Dominant frequency [Hz] per method, in method order (`None`: a signal that does not
-    /// oscillate about its trend, [`crate::signal::oscillates`]).
+    /// Dominant frequency \[Hz\] per method, in method order (`None`: a signal that does not
+    /// oscillate about its trend, `crate::signal::oscillates`).
     pub frequency_hz: Vec<Option<f64>>,
 }
 
@@ -92,7 +92,7 @@ pub struct Comparison {
     pub methods: Vec<MethodResult>,
     /// Samples compared (the common leading part of all results).
     pub samples: usize,
-    /// The time of the last sample compared [s].
+    /// The time of the last sample compared \[s\].
     pub t_compared: f64,
     /// Every channel compared (channels that are zero in every result are left out).
     pub channels: Vec<ChannelComparison>,
@@ -563,7 +563,7 @@ pub struct ReferenceReport {
     pub method: String,
     /// Its relative tolerance.
     pub rtol: f64,
-    /// Its wall time [s] (of the run that computed it, when cached).
+    /// Its wall time \[s\] (of the run that computed it, when cached).
     pub wall_seconds: f64,
     /// Read from the output directory rather than computed.
     pub cached: bool,

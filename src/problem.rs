@@ -303,7 +303,7 @@ pub enum EvalError {
     NonFinite {
         /// What held it: `"state"`, `"force"` or `"residual"`.
         what: &'static str,
-        /// The time of the evaluation [s].
+        /// The time of the evaluation \[s\].
         t: f64,
         /// The index in `y = (q, p)` of the first non-finite entry.
         index: usize,
@@ -315,7 +315,7 @@ pub enum EvalError {
     Singular {
         /// Which matrix: `"mass matrix"` or `"Newton matrix"`.
         what: &'static str,
-        /// The time of the evaluation [s].
+        /// The time of the evaluation \[s\].
         t: f64,
         /// The factorisation's failure (the column).
         source: Singular,

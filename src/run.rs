@@ -59,7 +59,7 @@ pub struct RunOptions {
     /// outputs are flushed, a checkpoint written, `summary.json` says "interrupted".
     pub stop: Option<Arc<AtomicBool>>,
     /// Keep the rows of `probes.csv` and `shape.csv` in memory too
-    /// ([`RunReport::probes`], [`RunReport::shape`]); always so for [`run_in_memory`].
+    /// ([`RunReport::probes`], [`RunReport::shape`]); always so for `run_in_memory`.
     pub keep: bool,
 }
 

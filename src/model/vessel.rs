@@ -18,7 +18,7 @@ use std::f64::consts::TAU;
 /// `D`, `D'`, `D''` at one instant.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct VesselState {
-    /// `D` [m].
+    /// `D` \[m\].
     pub d: Vector3<f64>,
     /// `D'` [m/s].
     pub dd: Vector3<f64>,
@@ -38,7 +38,7 @@ pub struct VesselMotion {
     random: bool,
     /// The waves sampled over the run (shared: a model's clones need not copy it).
     sampled: Option<Arc<SampledSinusoids>>,
-    /// `vessel.ramp` [s].
+    /// `vessel.ramp` \[s\].
     ramp: f64,
 }
 
@@ -75,7 +75,7 @@ impl VesselMotion {
     }
 
     /// The same motion with many wave components sampled over a run to `t_end` (see
-    /// [`SampledSinusoids`]): the right-hand side's cost no longer grows with them.
+    /// `SampledSinusoids`): the right-hand side's cost no longer grows with them.
     pub fn sampled(mut self, t_end: f64) -> Self {
         if self.waves.iter().map(Vec::len).sum::<usize>() > SAMPLE_ABOVE {
             let table = SampledSinusoids::new(&self.waves, HORIZON_MARGIN * t_end);
@@ -84,7 +84,7 @@ impl VesselMotion {
         self
     }
 
-    /// The shortest time scale of the motion [s]: the shortest sinusoid's or wave's
+    /// The shortest time scale of the motion \[s\]: the shortest sinusoid's or wave's
     /// period, or four record intervals (infinite for a still sheave).
     pub(crate) fn shortest_period(&self) -> f64 {
         let periods = self.components.iter().chain(&self.waves).flatten();

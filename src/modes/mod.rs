@@ -23,7 +23,7 @@ pub enum ModeKind {
 /// One natural mode.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Mode {
-    /// Natural frequency [Hz].
+    /// Natural frequency \[Hz\].
     pub frequency_hz: f64,
     /// Axial or transverse.
     pub kind: ModeKind,
@@ -42,7 +42,7 @@ pub struct Modes {
     pub title: String,
     /// Number of elements of the model.
     pub elements: usize,
-    /// The cable length `l0` [m] at which the modes are taken.
+    /// The cable length `l0` \[m\] at which the modes are taken.
     pub length: f64,
     /// `coordinates[i]`: what entry `i` of a shape is (e.g. `v at node 3 (x/l = 0.1875)`).
     pub coordinates: Vec<String>,
@@ -59,15 +59,15 @@ pub struct ModesJson {
     pub title: String,
     /// [`Modes::elements`].
     pub elements: usize,
-    /// [`Modes::length`] [m].
+    /// [`Modes::length`] \[m\].
     pub length_m: f64,
-    /// [`Mode::frequency_hz`] of each mode [Hz].
+    /// [`Mode::frequency_hz`] of each mode \[Hz\].
     pub frequencies_hz: Vec<f64>,
     /// [`Mode::kind`] of each mode.
     pub kind: Vec<ModeKind>,
     /// [`Mode::order`] of each mode.
     pub order: Vec<usize>,
-    /// [`Mode::continuum_hz`] of each mode [Hz] (null: no closed form).
+    /// [`Mode::continuum_hz`] of each mode \[Hz\] (null: no closed form).
     pub continuum_hz: Vec<Option<f64>>,
     /// [`Modes::coordinates`].
     pub coordinates: Vec<String>,
@@ -96,7 +96,7 @@ pub fn compute(case: &Case, count: usize) -> Result<Modes, ModesError> {
     compute_at(case, count, case.cable.length)
 }
 
-/// The lowest `count` modes of `case` with `length` [m] deployed (the static state of
+/// The lowest `count` modes of `case` with `length` \[m\] deployed (the static state of
 /// that length; `case.cable.length` is `l(0)`).
 ///
 /// The model is linearised about its static configuration P (`q = p = 0`) and frozen at

@@ -19,11 +19,11 @@ const LENGTH_SAMPLES: usize = 4096;
 pub struct LengthSweep {
     /// The case's title.
     pub title: String,
-    /// The deployed lengths [m], increasing.
+    /// The deployed lengths \[m\], increasing.
     pub lengths_m: Vec<f64>,
     /// One curve per mode (kind and order) found at every length.
     pub curves: Vec<Curve>,
-    /// The shortest and longest period of the vessel's motion [s]: its sinusoids, its
+    /// The shortest and longest period of the vessel's motion \[s\]: its sinusoids, its
     /// regular waves and a random sea's half-power band; `None` for a still vessel.
     pub forcing_periods_s: Option<(f64, f64)>,
 }
@@ -35,7 +35,7 @@ pub struct Curve {
     pub kind: ModeKind,
     /// The mode's order within its kind (1: the fundamental).
     pub order: usize,
-    /// The period at each length [s].
+    /// The period at each length \[s\].
     pub periods_s: Vec<f64>,
 }
 
@@ -83,7 +83,7 @@ fn forcing_periods(case: &Case) -> Option<(f64, f64)> {
     })
 }
 
-/// The shortest and longest period [s] at which the sea's spectrum is half its peak,
+/// The shortest and longest period \[s\] at which the sea's spectrum is half its peak,
 /// searched over its components' range (`sea.min_period` ... `sea.max_period`).
 fn half_power_band(r: &crate::config::RandomSea) -> [f64; 2] {
     use crate::model::spectrum::{SeaSpectrum, Spectrum};
@@ -163,7 +163,7 @@ pub fn sweep(case: &Case, count: usize) -> Result<LengthSweep, ModesError> {
 }
 
 impl LengthSweep {
-    /// The printed table: the periods [s] at every fourth length... all of them, compact.
+    /// The printed table: the periods \[s\] at every fourth length... all of them, compact.
     pub fn table(&self) -> String {
         let mut s = String::new();
         let _ = writeln!(

@@ -73,26 +73,26 @@ impl From<&Probe> for Point {
 /// One column of `probes.csv`.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Channel {
-    /// `t` [s].
+    /// `t` \[s\].
     Time,
-    /// `l`, the cable length [m].
+    /// `l`, the cable length \[m\].
     Length,
-    /// `energy`, kinetic plus strain [J].
+    /// `energy`, kinetic plus strain \[J\].
     Energy,
-    /// `u@P`, `v@P`, `w@P`: dynamic displacement component (0 = u, axial) at probe `P` [m].
+    /// `u@P`, `v@P`, `w@P`: dynamic displacement component (0 = u, axial) at probe `P` \[m\].
     Displacement {
         /// 0 = u, 1 = v, 2 = w.
         component: usize,
         /// The probe.
         at: Point,
     },
-    /// `N@P`: total tension `H + k eps` at probe `P` (`N@0`: at the drum) [N].
+    /// `N@P`: total tension `H + k eps` at probe `P` (`N@0`: at the drum) \[N\].
     Tension {
         /// The probe (or the drum).
         at: Point,
     },
     /// `x@end` (depth below the drum), `y@end`, `z@end` (horizontal offsets): the
-    /// position of the lower end [m].
+    /// position of the lower end \[m\].
     EndPosition {
         /// 0 = x, 1 = y, 2 = z.
         axis: usize,
@@ -100,7 +100,7 @@ pub enum Channel {
     /// `speed@end`: the speed of the lower end [m/s].
     EndSpeed,
     /// `x@sheave`, `y@sheave`, `z@sheave`: the sheave's earth-fixed displacement from its
-    /// mean position [m] (written when the sheave moves).
+    /// mean position \[m\] (written when the sheave moves).
     SheavePosition {
         /// 0 = x, 1 = y, 2 = z.
         axis: usize,
@@ -108,33 +108,33 @@ pub enum Channel {
     /// `slack`: 1 if some part of the cable is slack, else 0 (the tension-only law).
     Slack,
     /// `contact@end`: the seabed's normal force on the end node (the body and the cable lumped
-    /// there) [N] (with `[seabed]`).
+    /// there) \[N\] (with `[seabed]`).
     EndContact,
-    /// `N@anchor`: the tension at the anchor [N] (an anchored line; the same as `N@1`).
+    /// `N@anchor`: the tension at the anchor \[N\] (an anchored line; the same as `N@1`).
     AnchorTension,
     /// `angle@anchor`: the uplift angle of the line leaving the anchor, above the
-    /// horizontal [deg] (an anchored line).
+    /// horizontal \[deg\] (an anchored line).
     AnchorAngle,
     /// `s@touchdown`: the arc length of the line from the anchor to its touchdown point,
-    /// where it leaves the seabed [m] (anchored, with `[seabed]`).
+    /// where it leaves the seabed \[m\] (anchored, with `[seabed]`).
     TouchdownArc,
-    /// `x@touchdown`, `y@touchdown`, `z@touchdown`: the touchdown point, earth-fixed [m].
+    /// `x@touchdown`, `y@touchdown`, `z@touchdown`: the touchdown point, earth-fixed \[m\].
     TouchdownPosition {
         /// 0 = x, 1 = y, 2 = z.
         axis: usize,
     },
-    /// `laid`: the length of line lying on the seabed [m] (anchored, with `[seabed]`).
+    /// `laid`: the length of line lying on the seabed \[m\] (anchored, with `[seabed]`).
     Laid,
     /// `dl`, `ddl`, `torque@drum`, `power@drum`: a tension-controlled winch's
-    /// quantities ([`WINCH`]).
+    /// quantities (`WINCH`).
     Winch {
-        /// The index in [`WINCH`].
+        /// The index in `WINCH`.
         quantity: usize,
     },
     /// `s@compensator`, `ds@compensator`: a passive heave compensator's stroke and its
-    /// rate ([`COMPENSATOR`]).
+    /// rate (`COMPENSATOR`).
     Compensator {
-        /// The index in [`COMPENSATOR`].
+        /// The index in `COMPENSATOR`.
         quantity: usize,
     },
     /// A column this version does not know (kept when reading).

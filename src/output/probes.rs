@@ -12,7 +12,7 @@ use std::path::Path;
 
 /// The CSV header for a case's probes, with or without a seabed, with the sheave's
 /// columns if it moves, the anchor's for an anchored line and a tension-controlled winch's
-/// (see [`probe_columns`]).
+/// (see `probe_columns`).
 pub fn header(probes: &[Probe], extras: Extras) -> String {
     let names: Vec<String> = probe_columns(probes, extras)
         .iter()
@@ -282,7 +282,7 @@ impl ProbeTable {
         Some(&self.columns[i])
     }
 
-    /// The time column `t` [s] (the first).
+    /// The time column `t` \[s\] (the first).
     pub fn time(&self) -> &[f64] {
         &self.columns[0]
     }

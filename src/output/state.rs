@@ -9,7 +9,7 @@ use std::path::Path;
 /// A state of a run and its case (`state.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct State {
-    /// The time of the state [s].
+    /// The time of the state \[s\].
     pub t: f64,
     /// The state `y = (q, p)` at `t`.
     pub y: Vec<f64>,

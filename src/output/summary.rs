@@ -44,9 +44,9 @@ pub struct Summary {
     /// Why the run failed (what, when, what to try); absent on success.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
-    /// Requested end time [s].
+    /// Requested end time \[s\].
     pub t_end: f64,
-    /// Time of the last sample written [s].
+    /// Time of the last sample written \[s\].
     pub t_reached: f64,
     /// Rows in `probes.csv`.
     pub samples: u64,
@@ -68,7 +68,7 @@ pub struct Summary {
     /// What the run warned about (also printed on stderr): slack, long slack, stiffness.
     #[serde(default)]
     pub warnings: Vec<String>,
-    /// Wall time of the run [s].
+    /// Wall time of the run \[s\].
     pub wall_seconds: f64,
     /// What a tension-controlled winch did (`motion.law = "tension"`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -300,7 +300,7 @@ impl<'a> Series<'a> {
 }
 
 /// A filled band between two curves: the range (min to max) of a signal per window of a
-/// long run ([`envelope`]).
+/// long run (`envelope`).
 pub struct Band {
     /// The legend's text.
     pub label: String,

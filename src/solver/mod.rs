@@ -45,7 +45,7 @@ pub struct Stats {
     pub error_test_failures: u64,
     /// Order of the last step (5 for RK45).
     pub last_order: u32,
-    /// Size of the last step [s].
+    /// Size of the last step \[s\].
     pub last_step: f64,
     /// Set when the method's stiffness detection fired.
     pub stiffness_detected: bool,
@@ -102,7 +102,7 @@ pub trait SampleSink {
 /// Collects samples in memory (tests, comparisons).
 #[derive(Debug, Default, Clone)]
 pub struct Recorder {
-    /// The sample times [s].
+    /// The sample times \[s\].
     pub t: Vec<f64>,
     /// The state `y = (q, p)` at each sample time.
     pub y: Vec<Vec<f64>>,
@@ -158,7 +158,7 @@ pub enum FailureKind {
     /// `solver.max_steps` (the value) was reached before `t_end`.
     #[error("maximum number of steps ({0}) reached")]
     TooManySteps(u64),
-    /// The step size [s] fell below what round-off resolves.
+    /// The step size \[s\] fell below what round-off resolves.
     #[error("step size {0:.3e} s fell below the round-off limit")]
     StepTooSmall(f64),
     /// `rtol`/`atol` ask for more than machine precision.
@@ -221,7 +221,7 @@ fn repeated_eval(last: &Option<EvalError>, flag: i32) -> String {
 pub struct SolveError {
     /// The method that failed.
     pub method: Method,
-    /// The time reached [s].
+    /// The time reached \[s\].
     pub t: f64,
     /// What went wrong.
     pub kind: FailureKind,
@@ -252,7 +252,7 @@ impl SolveError {
 /// A successful run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
-    /// The time the run ended [s] (`opts.t_end`).
+    /// The time the run ended \[s\] (`opts.t_end`).
     pub t_end: f64,
     /// The state `y = (q, p)` at `t_end`.
     pub y_end: Vec<f64>,

@@ -42,7 +42,7 @@ impl Method {
 /// What the extremes of a sweep with seeds are stated for.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExtremesOptions {
-    /// The duration of the MPMs [s]; `None`: the simulated one (each point's
+    /// The duration of the MPMs \[s\]; `None`: the simulated one (each point's
     /// `duration_s`).
     pub duration: Option<f64>,
     /// The estimator.
@@ -149,7 +149,7 @@ pub(crate) struct Seeds<'a> {
     pub columns: &'a [String],
     /// The rows of the point's finished runs.
     pub rows: Vec<&'a [String]>,
-    /// The duration of each seed's statistics [s].
+    /// The duration of each seed's statistics \[s\].
     pub duration: f64,
 }
 
@@ -187,7 +187,7 @@ impl Seeds<'_> {
             .collect()
     }
 
-    /// The MPMs of the maximum and the minimum of `channel` over `target` [s].
+    /// The MPMs of the maximum and the minimum of `channel` over `target` \[s\].
     pub(crate) fn extremes(
         &self,
         channel: &str,

@@ -7,4 +7,5 @@ pub(crate) mod method_choice;
 pub(crate) mod program;
 pub(crate) mod settings;
 pub(crate) mod slack;
+pub(crate) mod snap_orbit;
 pub(crate) mod tolerance;

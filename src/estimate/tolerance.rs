@@ -10,6 +10,8 @@ use crate::model::prestress::submerged_masses;
 use crate::model::vessel::VesselMotion;
 use crate::short_number::short;
 
+use super::snap_orbit;
+
 /// Ratio of the smallest to the largest component scale.
 const SCALE_FLOOR_RATIO: f64 = 1e-3;
 /// Scale of a case in which nothing moves, relative to its length.
@@ -31,27 +33,36 @@ pub(crate) const LONG_RUN_CYCLES: f64 = 10.0;
 
 /// The relative tolerance of a case that names none: [`LONG_HEAVE_RTOL`] on a long
 /// heave run ([`long_heave_run`]) unless it is a regular heave that snaps
-/// ([`regular_heave_snaps`]), [`DEFAULT_RTOL`] otherwise.
+/// ([`regular_heave_snaps`]) along a sequence that multiplies an error beyond what the
+/// long run's tolerance affords ([`snap_orbit`]), [`DEFAULT_RTOL`] otherwise.
 pub(crate) fn default_rtol(case: &Case) -> f64 {
-    if long_heave_run(case).is_some() && !regular_heave_snaps(case) {
+    if long_heave_run(case).is_some() && !snaps_multiply_errors(case) {
         LONG_HEAVE_RTOL
     } else {
         DEFAULT_RTOL
     }
 }
 
+/// A regular heave that snaps ([`regular_heave_snaps`]) whose snap sequence multiplies an
+/// error by more than [`snap_orbit::GROWTH_BOUND`] over the run, or whose growth the
+/// estimate cannot tell ([`snap_orbit::estimate`]): a chaotic sequence (`lab-heave`,
+/// 2 g), not a stable periodic orbit that forgets an error (`lab-heave-regular`, 1.4 g).
+pub(crate) fn snaps_multiply_errors(case: &Case) -> bool {
+    regular_heave_snaps(case) && !snap_orbit::estimate(case).is_some_and(|o| o.bounded())
+}
+
 /// A regular heave (sinusoids, regular waves through the RAOs: no random sea and no
 /// record) that `drumline check`'s slack estimate says slackens the cable (likely or
-/// expected, [`crate::estimate::slack::estimate`]). There the answer is the snap load,
-/// which repeats (or, bouncing, builds up) cycle after cycle and is the design number of
-/// one deterministic trajectory, not a statistic over many oscillations: the long run's
-/// 1 % on the drum tension's range says nothing about it. A snap ends a free fall whose
-/// length the tolerance sets, and a sequence of them compounds the error: on
-/// `cases/slack/lab-heave.toml` (ten 2 g cycles) `snap_max_N` is 3.7 % low at rtol 1e-4
-/// and 0.09 % at 1e-6 against rtol 1e-8 (BENCHMARKS.md, "The slack set"). A random sea
-/// (or a record, one realisation of an irregular one) snaps now and then, and its extremes
-/// are a statistic over seeds whose spread is far above the integration error at 1e-4
-/// (the 30-minute hold: 0.02 % at 1e-4): it keeps [`LONG_HEAVE_RTOL`].
+/// expected, [`crate::estimate::slack::estimate`]). There the answer is the snap load of
+/// one deterministic trajectory, not a statistic over many oscillations, and a snap ends a
+/// free fall whose length the tolerance sets: whether the long run's tolerance holds
+/// depends on how the sequence of snaps carries an error ([`snaps_multiply_errors`]). On
+/// `cases/slack/lab-heave.toml` (ten 2 g cycles, chaotic) `snap_max_N` is 3.7 % low at
+/// rtol 1e-4 and 0.09 % at 1e-6 against rtol 1e-8; on `lab-heave-regular` (1.4 g, a stable
+/// period-1 orbit) 0.02 % at 1e-4 (BENCHMARKS.md, "Snap orbits"). A random sea (or a
+/// record, one realisation of an irregular one) snaps now and then, and its extremes are
+/// a statistic over seeds whose spread is far above the integration error at 1e-4 (the
+/// 30-minute hold: 0.02 % at 1e-4): it keeps [`LONG_HEAVE_RTOL`].
 pub(crate) fn regular_heave_snaps(case: &Case) -> bool {
     let v = &case.vessel;
     let irregular = v.record.is_some() || v.waves.as_ref().is_some_and(|w| w.random);
@@ -434,17 +445,29 @@ pub(crate) fn describe(case: &Case) -> String {
         ));
     }
     if let Some(period) = long_heave_run(case) {
-        if regular_heave_snaps(case) && opts.rtol == DEFAULT_RTOL {
+        let snaps = regular_heave_snaps(case);
+        if snaps && case.request.rtol.is_none() {
+            let orbit = snap_orbit::estimate(case);
+            let bounded = orbit.is_some_and(|o| o.bounded());
             out.push_str(&format!(
-                "  (a long heave run, {} s >= {LONG_RUN_CYCLES} periods of {} s, but a regular \
-                 heave that the slack estimate says slackens the cable: its answer is the snap \
-                 load of one trajectory, not a statistic, so it keeps the default {})\n",
+                "  (a long heave run, {} s >= {LONG_RUN_CYCLES} periods of {} s, under a regular \
+                 heave that the slack estimate says slackens the cable: {}; {})\n",
                 short(case.solver.t_end),
                 short(period),
-                short(DEFAULT_RTOL)
+                snap_orbit::describe(orbit.as_ref()),
+                if bounded {
+                    format!(
+                        "a stable sequence of snaps forgets an error: the long run's {}",
+                        short(LONG_HEAVE_RTOL)
+                    )
+                } else {
+                    format!(
+                        "a sequence that multiplies an error: the default {}",
+                        short(DEFAULT_RTOL)
+                    )
+                }
             ));
-        }
-        if opts.rtol == LONG_HEAVE_RTOL {
+        } else if opts.rtol == LONG_HEAVE_RTOL {
             out.push_str(&format!(
                 "  (the default of a long heave run or sea state: {} s >= {LONG_RUN_CYCLES} \
                  periods of the heave's longest component, {} s, at a held length; the answer \
@@ -552,7 +575,7 @@ mod tests {
     }
 
     #[test]
-    fn a_regular_heave_that_snaps_keeps_the_default_tolerance() {
+    fn a_regular_heave_that_snaps_keeps_the_default_tolerance_where_its_snaps_multiply_errors() {
         let case = |dir: &str, name: &str| {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
                 .join("cases")
@@ -560,15 +583,27 @@ mod tests {
                 .join(name);
             crate::case::load(&path, &[]).unwrap()
         };
-        // Ten 2 g cycles, 60 regular 2.5 m / 6 s cycles, twenty 1.4 g cycles: long heave
-        // runs that the slack estimate says snap.
-        for name in ["lab-heave.toml", "rov-cage.toml", "lab-heave-regular.toml"] {
+        // Ten 2 g cycles (chaotic), 60 regular 2.5 m / 6 s cycles, twenty 1.4 g cycles (a
+        // stable period-1 orbit): long heave runs that the slack estimate says snap.
+        for (name, rtol) in [
+            ("lab-heave.toml", DEFAULT_RTOL),
+            ("rov-cage.toml", LONG_HEAVE_RTOL),
+            ("lab-heave-regular.toml", LONG_HEAVE_RTOL),
+        ] {
             let c = case("slack", name);
             assert!(long_heave_run(&c).is_some(), "{name}");
             assert!(regular_heave_snaps(&c), "{name}");
-            assert_eq!(c.solver.rtol, DEFAULT_RTOL, "{name}");
-            // `drumline check` says why the long run keeps the default.
-            assert!(describe(&c).contains("regular heave"), "{name}");
+            assert_eq!(snaps_multiply_errors(&c), rtol == DEFAULT_RTOL, "{name}");
+            assert_eq!(c.solver.rtol, rtol, "{name}");
+            // `drumline check` says which and why: the growth against the bound.
+            let why = describe(&c);
+            assert!(why.contains("an error grows at most"), "{name}: {why}");
+            let verdict = if rtol == DEFAULT_RTOL {
+                "beyond"
+            } else {
+                "within"
+            };
+            assert!(why.contains(verdict), "{name}: {why}");
         }
         // The same cage in a random sea snaps now and then: a statistic over seeds.
         let sea = case("slack", "rov-cage-sea.toml");

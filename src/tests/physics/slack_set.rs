@@ -8,15 +8,20 @@ use std::path::Path;
 /// At most this many times the steps of the elastic law on the same case (issue 25).
 const STEP_RATIO: f64 = 5.0;
 
-fn run_window(file: &str, t_end: f64, extra: &[String]) -> (f64, RunResult) {
+/// The case over `[0, t_end]` with the overrides `extra`.
+fn window(file: &str, t_end: f64, extra: &[String]) -> crate::api::LoadedCase {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("cases/slack")
         .join(file);
     let mut sets = vec![format!("solver.t_end={t_end}")];
     sets.extend_from_slice(extra);
-    let case = load(&path)
+    load(&path)
         .and_then(|c| c.with_overrides(&sets))
-        .unwrap_or_else(|e| panic!("{file}: {e}"));
+        .unwrap_or_else(|e| panic!("{file}: {e}"))
+}
+
+fn run_window(file: &str, t_end: f64, extra: &[String]) -> (f64, RunResult) {
+    let case = window(file, t_end, extra);
     let r = run(&case, &RunSettings::default()).unwrap_or_else(|e| panic!("{file}: {e}"));
     (case.case().cable.axial_damping, r)
 }
@@ -33,11 +38,15 @@ fn runs_through_slack(file: &str, t_end: f64) -> (f64, RunResult) {
     (c, r)
 }
 
-/// The elastic law's steps on the same case with the damping the tension-only run had.
-fn elastic_steps(file: &str, t_end: f64, damping: f64) -> u64 {
+/// The elastic law's steps on the same case, like for like: with the damping and at the
+/// relative tolerance the tension-only run had (the default tolerance follows the law: a
+/// long regular heave that snaps may keep 1e-6 tension-only where the elastic law, which
+/// never snaps, takes the long run's 1e-4; `estimate::tolerance::snaps_multiply_errors`).
+fn elastic_steps(file: &str, t_end: f64, damping: f64, rtol: f64) -> u64 {
     let sets = [
         "cable.compression=\"elastic\"".to_string(),
         format!("cable.axial_damping={damping:e}"),
+        format!("solver.rtol={rtol:e}"),
     ];
     let (_, r) = run_window(file, t_end, &sets);
     assert_eq!(r.summary.status, Status::Ok, "{file} elastic");
@@ -119,13 +128,16 @@ fn every_case_of_the_slack_set_runs_through_its_slack_at_defaults() {
     // (case, window [s], compared with the elastic law). The windows hold the first slack
     // intervals and snaps: the winch's start or stop, two or more heave cycles after the
     // ramp, the random sea's first snap (t = 34 s), the landing and the lift-off.
-    // `lab-heave-regular` is not compared: the elastic law's body never leaves the rope
-    // (8.3x its steps over the case's 2 s; BENCHMARKS.md, "A heave that snaps every cycle").
+    // `lab-heave-regular` over its first 0.4 s (two cycles after the fade-in, rtol 1e-6:
+    // not yet a long run) takes 4.5x the elastic law's steps; over the case's 2 s, at the
+    // default 1e-4 its stable snaps now get (`estimate::snap_orbit`), 8.4x like for like
+    // (11,885 against 1,419): the elastic law's body never leaves the rope, and while it
+    // flies the tension-only rope's nodes fall free (BENCHMARKS.md, "Snap orbits").
     let set: [(&str, f64, bool); 11] = [
         ("lab-winch-start.toml", 0.3, true),
         ("lab-winch-stop.toml", 0.5, true),
         ("lab-heave.toml", 0.4, true),
-        ("lab-heave-regular.toml", 0.4, false),
+        ("lab-heave-regular.toml", 0.4, true),
         ("rov-cage.toml", 24.0, true),
         ("rov-cage-sea.toml", 40.0, true),
         ("heavy-rope.toml", 20.0, true),
@@ -141,7 +153,8 @@ fn every_case_of_the_slack_set_runs_through_its_slack_at_defaults() {
         }
         let steps = r.summary.stats.steps;
         if compare {
-            let elastic = elastic_steps(file, t_end, c);
+            let rtol = window(file, t_end, &[]).case().solver.rtol;
+            let elastic = elastic_steps(file, t_end, c, rtol);
             let ratio = steps as f64 / elastic as f64;
             println!("{file}: {steps} steps, elastic {elastic}: {ratio:.2}x");
             assert!(
@@ -172,8 +185,10 @@ fn generalized_alpha_runs_the_air_lift_through_its_snaps() {
     agrees("galpha", &g, "ida", &i, 0.01 - 0.0006, 0.02 - 0.0006);
 }
 
-/// A regular heave that snaps is resolved at the default tolerance although the run is
-/// long (`tolerance::regular_heave_snaps`): `lab-heave`'s ten 2 g cycles, at its defaults,
+/// A regular heave that snaps along a chaotic sequence is resolved at the default tolerance
+/// although the run is long (`tolerance::snaps_multiply_errors`: its equivalent oscillator
+/// multiplies an error 164x over the run, beyond the 100 the long run's 1e-4 affords):
+/// `lab-heave`'s ten 2 g cycles, at its defaults,
 /// hold issue 25's targets against the same case at rtol 1e-8, the snap peak within 1 %
 /// and the slack time within 2 % (at the long run's 1e-4 it was 3.7 % and 1.6 % off; at
 /// 1e-6 0.09 % and 0.01 %: BENCHMARKS.md, "The slack set at its targets"). The rtol 1e-8
@@ -185,6 +200,8 @@ fn generalized_alpha_runs_the_air_lift_through_its_snaps() {
 fn a_regular_heave_that_snaps_meets_the_targets_at_its_defaults() {
     let file = "lab-heave.toml";
     let t_end = 1.0;
+    let rtol = window(file, t_end, &[]).case().solver.rtol;
+    assert_eq!(rtol, crate::estimate::tolerance::DEFAULT_RTOL);
     let (_, d) = runs_through_slack(file, t_end);
     let (_, r) = run_window(file, t_end, &["solver.rtol=1e-8".to_string()]);
     assert_eq!(r.summary.status, Status::Ok, "{:?}", r.summary.reason);
@@ -193,7 +210,8 @@ fn a_regular_heave_that_snaps_meets_the_targets_at_its_defaults() {
 
 /// A heave that snaps every cycle on a stable period-1 orbit (`lab-heave-regular`, 1.4 g:
 /// the middle of the body-on-a-tension-only-spring's period-1 window, 1.2-1.6 g;
-/// docs/slack.md, "A heave that snaps every cycle"): every method at its defaults holds
+/// docs/slack.md, "A heave that snaps every cycle"): every method at its defaults (the long
+/// run's rtol 1e-4: its snaps forget an error, `estimate::snap_orbit`) holds
 /// issue 25's targets over the case's 2 s against IDA at rtol 1e-8, the snap peak within
 /// 1 % and the slack time within 2 %, less that reference's own distance from the twice
 /// finer mesh at the same `c` (0.09 % on the snap, 0.27 % on the slack time: BENCHMARKS.md,
@@ -201,6 +219,8 @@ fn a_regular_heave_that_snaps_meets_the_targets_at_its_defaults() {
 #[test]
 fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
     let (snap, slack) = (0.01 - 0.0009, 0.02 - 0.0027);
+    let rtol = window("lab-heave-regular.toml", 2.0, &[]).case().solver.rtol;
+    assert_eq!(rtol, crate::estimate::tolerance::LONG_HEAVE_RTOL);
     for r in every_method_agrees_with_rtol_1e_8("lab-heave-regular.toml", 2.0, snap, slack) {
         // A flight every cycle after the 0.2 s fade-in: 18 cycles, each slackening and
         // re-tensioning the body's element at least (the slack events merge flights less

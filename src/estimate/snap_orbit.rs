@@ -135,7 +135,8 @@ pub(crate) fn estimate(case: &Case) -> Option<SnapOrbit> {
     let shortest = section.min(std::f64::consts::TAU / omega);
     let sections = (t_end / section).ceil().max(1.0);
     let per_section = (STEPS_PER_PERIOD * section / shortest).ceil();
-    if !(per_section * sections <= MAX_STEPS) {
+    let steps = per_section * sections;
+    if !steps.is_finite() || steps > MAX_STEPS {
         return None;
     }
     let (sections, per_section) = (sections as usize, per_section as usize);
@@ -171,9 +172,9 @@ pub(crate) fn estimate(case: &Case) -> Option<SnapOrbit> {
         lowest = lowest.min(log_growth);
         largest_rise = largest_rise.max(log_growth - lowest);
         // Back to the initial separation along the separation's direction.
-        let r = delta / d;
-        for c in 0..2 {
-            pair[1][c] = pair[0][c] + r * (pair[1][c] - pair[0][c]);
+        let (r, reference) = (delta / d, pair[0]);
+        for (x, x0) in pair[1].iter_mut().zip(reference) {
+            *x = x0 + r * (*x - x0);
         }
     }
     Some(SnapOrbit {

@@ -219,7 +219,10 @@ fn a_regular_heave_that_snaps_meets_the_targets_at_its_defaults() {
 #[test]
 fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
     let (snap, slack) = (0.01 - 0.0009, 0.02 - 0.0027);
-    let rtol = window("lab-heave-regular.toml", 2.0, &[]).case().solver.rtol;
+    let rtol = window("lab-heave-regular.toml", 2.0, &[])
+        .case()
+        .solver
+        .rtol;
     assert_eq!(rtol, crate::estimate::tolerance::LONG_HEAVE_RTOL);
     for r in every_method_agrees_with_rtol_1e_8("lab-heave-regular.toml", 2.0, snap, slack) {
         // A flight every cycle after the 0.2 s fade-in: 18 cycles, each slackening and

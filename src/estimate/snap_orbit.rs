@@ -8,13 +8,18 @@ use crate::model::vessel::{VesselMotion, VesselState};
 
 /// Issue 25's target on the snap peak: 1 % of a converged reference.
 pub(crate) const SNAP_TARGET: f64 = 0.01;
+/// The snap's relative error per unit of `rtol` and of growth, measured: `lab-heave`'s
+/// `snap_max_N` 3.7 % off at rtol 1e-4 with the oscillator's growth 164 (2.3; the
+/// oscillator's exponent, +5.0 1/s, is below the full model's +6.0 by the same factor over
+/// the run), `lab-heave-regular`'s 0.022 % with 1.97 (1.1). The larger is kept.
+pub(crate) const ERROR_PER_RTOL: f64 = 2.3;
 /// The largest growth of an error the long run's tolerance affords. An integration at
 /// `rtol` leaves a relative error of about `rtol` in the state (the error test's local
 /// bound, not compounded where the orbit forgets it); the snap sequence multiplies it by
-/// the growth `G`, so the snap is within the target where `G rtol <= SNAP_TARGET`:
-/// `G <= 0.01 / 1e-4 = 100`. Measured: `lab-heave`'s error at 1e-4, 3.7 %, is 370 rtol,
-/// `lab-heave-regular`'s, 0.02 %, 2 rtol (BENCHMARKS.md, "Snap orbits").
-pub(crate) const GROWTH_BOUND: f64 = SNAP_TARGET / LONG_HEAVE_RTOL;
+/// the growth `G`, so the snap is within the target where
+/// `ERROR_PER_RTOL G rtol <= SNAP_TARGET`: `G <= 0.01 / (2.3 x 1e-4) = 43`
+/// (BENCHMARKS.md, "Snap orbits").
+pub(crate) const GROWTH_BOUND: f64 = SNAP_TARGET / (ERROR_PER_RTOL * LONG_HEAVE_RTOL);
 /// Steps of the oscillator's RK4 per shortest time scale (the heave's shortest period or
 /// the oscillator's own): 400 resolve a period-1 orbit's section to 1e-4 m/s
 /// (docs/slack.md, "A heave that snaps every cycle").
@@ -217,7 +222,7 @@ pub(crate) fn describe(orbit: Option<&SnapOrbit>) -> String {
         Some(o) => format!(
             "on the equivalent oscillator (the body on the rope's axial spring) the tension \
              reaches zero in {} of {} heave cycles and an error grows at most {:.3}x \
-             (exponent {:+.3} 1/s), {} the {GROWTH_BOUND} that rtol {LONG_HEAVE_RTOL:e} \
+             (exponent {:+.3} 1/s), {} the {GROWTH_BOUND:.0} that rtol {LONG_HEAVE_RTOL:e} \
              affords (1 % on the snap)",
             o.flights,
             o.sections,

@@ -187,7 +187,7 @@ fn generalized_alpha_runs_the_air_lift_through_its_snaps() {
 
 /// A regular heave that snaps along a chaotic sequence is resolved at the default tolerance
 /// although the run is long (`tolerance::snaps_multiply_errors`: its equivalent oscillator
-/// multiplies an error 164x over the run, beyond the 100 the long run's 1e-4 affords):
+/// multiplies an error 164x over the run, beyond the 43 the long run's 1e-4 affords):
 /// `lab-heave`'s ten 2 g cycles, at its defaults,
 /// hold issue 25's targets against the same case at rtol 1e-8, the snap peak within 1 %
 /// and the slack time within 2 % (at the long run's 1e-4 it was 3.7 % and 1.6 % off; at

@@ -221,12 +221,17 @@ pub(crate) fn describe(orbit: Option<&SnapOrbit>) -> String {
     match orbit {
         Some(o) => format!(
             "on the equivalent oscillator (the body on the rope's axial spring) the tension \
-             reaches zero in {} of {} heave cycles and an error grows at most {:.3}x \
+             reaches zero in {} of {} heave cycles and an error grows at most {}x \
              (exponent {:+.3} 1/s), {} the {GROWTH_BOUND:.0} that rtol {LONG_HEAVE_RTOL:e} \
              affords (1 % on the snap)",
             o.flights,
             o.sections,
-            o.growth,
+            // Three digits: the growth spans 1 to 1e40 and more.
+            if o.growth < 1e3 {
+                format!("{:.3}", o.growth)
+            } else {
+                format!("{:.2e}", o.growth)
+            },
             o.exponent,
             if o.bounded() { "within" } else { "beyond" },
         ),

@@ -262,6 +262,14 @@ mod tests {
         estimate(&slack_case("lab-heave-regular.toml", &sets)).unwrap()
     }
 
+    /// The laboratory string's damping rate `(c / l) / (2 M)` [1/s] and ratio `zeta`: 100 N
+    /// on 0.5 m of a 1 kg/m rope, EA 1e4 N, the default segment damping `c` = 3.125 N s.
+    fn lab_string_damping() -> (f64, f64) {
+        let mass: f64 = 100.0 / 9.81 + 0.5 / 3.0;
+        let rate = 3.125 / 0.5 / (2.0 * mass);
+        (rate, rate / (2e4 / mass).sqrt())
+    }
+
     /// On the rope's elastic law the oscillator is linear: every separation decays at the
     /// damping's rate `zeta omega_n = (c / l) / (2 M)`, `M = m + rho l / 3`, whatever the
     /// heave. In the norm the estimate takes (`y / y_s`, `v / (omega_n y_s)`: the energy's
@@ -277,10 +285,7 @@ mod tests {
             format!("solver.t_end={t_end}"),
         ];
         let o = estimate(&slack_case("lab-heave-regular.toml", &sets)).unwrap();
-        // 100 N on 0.5 m of a 1 kg/m rope, EA 1e4 N.
-        let mass: f64 = 100.0 / 9.81 + 0.5 / 3.0;
-        let rate = 3.125 / 0.5 / (2.0 * mass);
-        let zeta = rate / (2e4 / mass).sqrt();
+        let (rate, zeta) = lab_string_damping();
         assert!(
             (o.exponent + rate).abs() <= 2.0 * zeta / t_end,
             "{} against -{rate}",
@@ -292,12 +297,18 @@ mod tests {
     /// The body on the tension-only spring of the laboratory string under its 0.1 s heave:
     /// a stable period-1 orbit from 1.2 to 1.65 g and chaos at 2 g (docs/slack.md, "A heave
     /// that snaps every cycle"): over 40 s, 400 flights, the mean exponent is negative and the
-    /// growth within the bound across the window, positive and far beyond it at 2 g.
+    /// growth within the bound across the window, positive and far beyond it at 2 g. No
+    /// exponent can fall below the damping's rate: the flow's divergence is `-(c / l) / M`
+    /// while taut and 0 in flight, so the two exponents sum to at least `-(c / l) / M`
+    /// (Liouville) and the larger is at least half of it, `2 zeta / t_end` allowed for the
+    /// norm's oscillation as in the linear case.
     #[test]
     fn the_period_one_window_forgets_errors_and_two_g_multiplies_them() {
+        let (rate, zeta) = lab_string_damping();
         for g in [1.2, 1.4, 1.6] {
             let o = lab_string_at(g, 40.0);
             assert!(o.exponent < 0.0 && o.bounded(), "{g} g: {o:?}");
+            assert!(o.exponent >= -rate - 2.0 * zeta / 40.0, "{g} g: {o:?}");
             assert!(o.flights >= 350, "{g} g: {o:?}");
         }
         let chaotic = lab_string_at(2.0, 40.0);

@@ -115,7 +115,9 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         ));
     }
 
-    let model = model(&root.section("model")?, end.condition)?;
+    let model_s = root.section("model")?;
+    let elements_given = model_s.has("elements");
+    let model = model(&model_s, end.condition)?;
     cable.compression = compression(&cable_s, model.strain)?;
     let initial = initial(&root.section("initial")?, model.dimension, cable.length)?;
 
@@ -170,6 +172,12 @@ pub(crate) fn case(root: &dyn TableLike, base: &Path) -> Result<Case, CaseError>
         output,
         request: SolverRequest::default(),
     };
+    if !elements_given && crate::estimate::light_rope::light_rope(&case).is_some() {
+        // The rope's inertia is immaterial: one element is the body on a massless spring,
+        // where more would add only the interior nodes' chatter (docs/slack.md, "A light
+        // rope").
+        case.model.elements = 1;
+    }
     resolve_damping(&mut case, damping);
     check_mesh_plan(&case)?;
     check_end_element_length(&case)?;
@@ -273,6 +281,10 @@ fn resolve_damping(case: &mut Case, input: DampingInput) {
     let segment = |case: &Case, ratio: f64| ratio * longest_element(case) * (ea * rho).sqrt();
     let (c, source) = match input {
         DampingInput::Given => (case.cable.axial_damping, DampingSource::Given),
+        // On one element the only axial mode is the body on the rope, a physical mode, not
+        // the mesh's: damping it critically would change the physics (docs/slack.md, "A
+        // light rope"); the run warns that its snaps depend on the rope's own damping.
+        DampingInput::None if case.model.elements == 1 => (0.0, DampingSource::Given),
         DampingInput::None if slack_expected(case) => {
             let ratio = DEFAULT_SEGMENT_DAMPING_RATIO;
             let by_default = true;
@@ -732,10 +744,10 @@ fn model(s: &Section, end: EndCondition) -> Result<Discretisation, CaseError> {
     };
     let strain = s.choice("strain", &STRAINS, Some(Strain::Nonlinear))?;
     let n = s.integer("elements")?.unwrap_or(DEFAULT_ELEMENTS);
-    if n < 2 {
+    if n < 1 {
         return Err(CaseError::new(
             "model.elements",
-            format!("must be at least 2, got {n}"),
+            format!("must be at least 1, got {n}"),
         ));
     }
     let bytes = limits::memory_bytes(n as f64, dimension, end);

@@ -2,6 +2,7 @@
 //! and the outputs use (docs/estimates.md).
 
 pub(crate) mod frequency;
+pub(crate) mod light_rope;
 pub(crate) mod machinery;
 pub(crate) mod method_choice;
 pub(crate) mod program;

@@ -168,6 +168,12 @@ pub(crate) fn estimate(case: &Case) -> Option<SlackEstimate> {
     Some(e)
 }
 
+/// The shortest and the longest length of the case's winch law over the run.
+pub(crate) fn case_length_range(case: &Case) -> (f64, f64) {
+    let nominal = AxialMotion::new(case.cable.length, case.motion.clone());
+    length_range(&nominal, case.solver.t_end)
+}
+
 /// The shortest and the longest length of the winch's law over `[0, t_end]` (sampled as
 /// [`winch_outruns_body`] samples it).
 fn length_range(motion: &AxialMotion, t_end: f64) -> (f64, f64) {
@@ -196,12 +202,16 @@ pub(crate) struct SnapMesh {
     /// The fewest elements, graded to `end_needed` at the body, whose longest meets the
     /// front length (`None` undamped, or beyond 100,000).
     pub elements_needed: Option<usize>,
+    /// The rope is light ([`super::light_rope::LIGHT_ROPE_SHARE`] of the body): a snap
+    /// rises over `(pi / 2) / sqrt(mu)` >= 15.7 of its wave transits, so the rope is
+    /// quasi-static through it and the front needs no mesh.
+    pub light: bool,
 }
 
 impl SnapMesh {
     /// Does the mesh meet both conditions?
     pub(crate) fn resolved(&self) -> bool {
-        self.end_length <= self.end_needed && self.largest <= self.front_length
+        self.end_length <= self.end_needed && (self.light || self.largest <= self.front_length)
     }
 
     /// What to set, for a message: the keys and the values the snap needs.
@@ -266,6 +276,7 @@ pub(crate) fn snap_mesh(case: &Case) -> Option<SnapMesh> {
         largest: l * have.node(1),
         front_length,
         elements_needed,
+        light: rho * l < super::light_rope::LIGHT_ROPE_SHARE * body,
     })
 }
 
@@ -310,6 +321,17 @@ pub(crate) fn describe(case: &Case) -> String {
              \"Damping\")\n",
             case.cable.axial_damping
         ));
+    }
+    if case.model.elements == 1 {
+        match super::light_rope::light_rope(case) {
+            Some(rope) => extra.push_str(&rope.describe()),
+            None => extra.push_str(&format!(
+                "mesh: one element (model.elements = 1): the rope's own inertia, its waves and \
+                 any fluid load along it are left out; one element is meant for a rope below \
+                 {:.0} % of a free body's mass, in air (docs/slack.md, \"A light rope\")\n",
+                100.0 * super::light_rope::LIGHT_ROPE_SHARE
+            )),
+        }
     }
     let Some(e) = estimate(case) else {
         return extra;

@@ -147,9 +147,9 @@ impl CableModel {
     /// The model of `case` without its initial state.
     fn discretised(case: &Case) -> Result<Self, ModelError> {
         let n = case.model.elements;
-        if n < 2 {
+        if n < 1 {
             return Err(ModelError::Invalid(format!(
-                "model.elements = {n}: at least 2 are needed"
+                "model.elements = {n}: at least 1 is needed"
             )));
         }
         let winch = match &case.motion {

@@ -56,15 +56,10 @@ const CHATTER_SHARE: f64 = 0.5;
 /// ... and the busiest element switched at least this many times.
 const CHATTER_SWITCHES: u64 = 100;
 
-/// A rope lighter than this share of the end mass is "light" for the chatter warning: its
-/// nodes' flight between slack elements sets the cost, not the answer. Measured on
-/// `cases/slack/bilinear-air.toml` (0.1 %): 2, 5, 10, 20, 40 elements take 6,582 to
-/// 211,311 IDA steps over its first five snaps with the snap peak within 0.16 % and the
-/// slack time within 0.15 % of one another (BENCHMARKS.md, "The light rope: where the
-/// steps go"). At 11 % (`air-lift`) the rope's inertia moves the snap by 0.5 % between
-/// meshes: the mesh is part of the answer there. The threshold sits between the two, and
-/// the warning asks for two meshes to be compared.
-const LIGHT_ROPE_SHARE: f64 = 0.01;
+/// A rope lighter than this share of the end mass is "light" for the chatter warning, as
+/// for the default one-element mesh: its nodes' flight between slack elements sets the
+/// cost, not the answer (BENCHMARKS.md, "The light rope: where the steps go").
+use crate::estimate::light_rope::LIGHT_ROPE_SHARE;
 
 /// Thresholds of the loop warning: the model keeps a slack part straight (no bending
 /// stiffness, no transverse stiffness there), where a real rope falls into loops.
@@ -401,6 +396,17 @@ fn undamped_warning(model: &CableModel) -> Option<String> {
         return None;
     }
     let n = model.layout().elements();
+    if n == 1 {
+        // One element has no mesh modes: its one axial mode is the body on the rope.
+        return Some(
+            "the rope is undamped: on one element (a light rope) its only axial mode is the \
+             body on the rope, a physical mode, and its snaps are those of the undamped \
+             bilinear oscillator; they depend on the rope's own damping, which the case does \
+             not give (cable.axial_damping_ratio or cable.axial_damping; docs/slack.md, \"A \
+             light rope\")"
+                .to_string(),
+        );
+    }
     let l = case.cable.length;
     let h_min = (0..n)
         .map(|e| (model.node_xi(e + 1) - model.node_xi(e)) * l)

@@ -49,7 +49,8 @@ pub(crate) struct Convergence {
     pub failed: Vec<String>,
 }
 
-/// Check and sort the element counts (at least two distinct, each at least 2).
+/// Check and sort the element counts (at least two distinct, each at least 1; the case
+/// reader refuses 1 where the lower end does not move).
 pub(crate) fn element_list(elements: &[usize]) -> Result<Vec<usize>, Failure> {
     let mut e = elements.to_vec();
     e.sort_unstable();
@@ -59,9 +60,9 @@ pub(crate) fn element_list(elements: &[usize]) -> Result<Vec<usize>, Failure> {
             "--elements needs at least two different numbers, e.g. 4,8,16,32,64",
         ));
     }
-    if e[0] < 2 {
+    if e[0] < 1 {
         return Err(Failure::bad_input(format!(
-            "--elements: {} is too few (model.elements >= 2)",
+            "--elements: {} is too few (model.elements >= 1)",
             e[0]
         )));
     }

@@ -750,6 +750,18 @@ fn model(s: &Section, end: EndCondition) -> Result<Discretisation, CaseError> {
             format!("must be at least 1, got {n}"),
         ));
     }
+    if n == 1 && !end.moves_in(dimension) {
+        return Err(CaseError::new(
+            "model.elements",
+            format!(
+                "1 element between the drum and an end that does not move in the model's \
+                 dimension (end.condition = \"{}\", model.dimension = {}) has no unknowns: \
+                 give at least 2",
+                name_of(&END_CONDITIONS, end),
+                dimension.components().len()
+            ),
+        ));
+    }
     let bytes = limits::memory_bytes(n as f64, dimension, end);
     if bytes > MEMORY_LIMIT_BYTES || usize::try_from(n).is_err() {
         return Err(CaseError::new(

@@ -62,6 +62,12 @@ impl EndCondition {
             EndCondition::Anchored => false,
         }
     }
+
+    /// Whether the end has a free component among those `dimension` keeps: on one element
+    /// it is the model's only node with unknowns.
+    pub(crate) fn moves_in(self, dimension: Dimension) -> bool {
+        dimension.components().iter().any(|&c| self.is_free(c))
+    }
 }
 
 /// Static prestress `H(x, t)`.

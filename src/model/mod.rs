@@ -147,9 +147,10 @@ impl CableModel {
     /// The model of `case` without its initial state.
     fn discretised(case: &Case) -> Result<Self, ModelError> {
         let n = case.model.elements;
-        if n < 1 {
+        if n < 1 || (n == 1 && !case.end.condition.moves_in(case.model.dimension)) {
             return Err(ModelError::Invalid(format!(
-                "model.elements = {n}: at least 1 is needed"
+                "model.elements = {n}: at least 1 is needed, 2 where the lower end does not \
+                 move (end.condition)"
             )));
         }
         let winch = match &case.motion {

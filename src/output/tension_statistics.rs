@@ -341,8 +341,9 @@ impl TensionObserver<'_> {
             format!(
                 "the rope ({} kg) is {:.2} % of the end mass: its nodes fly free between slack \
                  elements and their chatter sets the cost, not the answer; fewer elements \
-                 (model.elements) give the same snaps in far fewer steps: compare two meshes \
-                 (docs/slack.md, \"A light rope\")",
+                 (model.elements) give the same snaps in far fewer steps: in air on a free \
+                 body, leave model.elements out for one element; elsewhere compare two \
+                 meshes (docs/slack.md, \"A light rope\")",
                 short(rope),
                 100.0 * rope / case.end.mass
             )

@@ -13,6 +13,7 @@ mod jacobian;
 mod landing;
 mod length_program;
 mod mesh;
+mod one_element;
 mod sea;
 mod seabed;
 mod slack;

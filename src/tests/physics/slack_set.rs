@@ -24,7 +24,12 @@ fn run_window(file: &str, t_end: f64, extra: &[String]) -> (f64, RunResult) {
 /// Runs to the end of the window and went slack in it; returns the damping it ran with
 /// and the run.
 fn runs_through_slack(file: &str, t_end: f64) -> (f64, RunResult) {
-    let (c, r) = run_window(file, t_end, &[]);
+    runs_through_slack_with(file, t_end, &[])
+}
+
+/// [`runs_through_slack`] with the keys `extra` set.
+fn runs_through_slack_with(file: &str, t_end: f64, extra: &[String]) -> (f64, RunResult) {
+    let (c, r) = run_window(file, t_end, extra);
     let s = &r.summary;
     assert_eq!(s.status, Status::Ok, "{file}: {:?}", s.reason);
     assert_eq!(s.t_reached, t_end, "{file}");
@@ -132,13 +137,12 @@ fn every_case_of_the_slack_set_runs_through_its_slack_at_defaults() {
         ("land-frame.toml", 50.0, true),
         ("land-lift-off.toml", 85.0, false),
         ("air-lift.toml", 6.0, false),
-        ("bilinear-air.toml", 4.0, false),
+        // One element by default (a 0.1 % rope in air), undamped: the elastic law at the
+        // same mesh and `c` (BENCHMARKS.md, "One element for a light rope").
+        ("bilinear-air.toml", 4.0, true),
     ];
     for (file, t_end, compare) in set {
         let (c, r) = runs_through_slack(file, t_end);
-        if file == "bilinear-air.toml" {
-            the_summary_counts_the_switches_and_names_the_chatter(&r);
-        }
         let steps = r.summary.stats.steps;
         if compare {
             let elastic = elastic_steps(file, t_end, c);
@@ -217,11 +221,13 @@ fn every_method_meets_the_targets_on_a_heave_that_snaps_every_cycle() {
 /// restart where the law is `C^1` (the gravity tension's elements, no seabed), the share
 /// of steps within one first axial period of a switch, and a chatter warning naming the
 /// busiest element and its time window where the switches set the cost: the near-massless
-/// rope of `bilinear-air`, whose light nodes fly free between slack elements, switches
-/// thousands of times in its first slack interval, and the warning says that on a rope
-/// this light the mesh, not the damping, is the remedy.
-/// (Checked on the set's own `bilinear-air` run, above.)
-fn the_summary_counts_the_switches_and_names_the_chatter(r: &RunResult) {
+/// rope of `bilinear-air` on the 20 elements it had before its default became one, whose
+/// light nodes fly free between slack elements, switches thousands of times in its first
+/// slack interval, and the warning says that on a rope this light the mesh, not the
+/// damping, is the remedy.
+#[test]
+fn the_summary_counts_the_switches_and_names_the_chatter() {
+    let (_, r) = runs_through_slack_with("bilinear-air.toml", 4.0, &["model.elements=20".into()]);
     let s = &r.summary;
     let stats = s.tension_statistics.as_ref().expect("statistics");
     assert!(stats.switches >= 100, "{stats:?}");
@@ -248,7 +254,9 @@ fn the_summary_counts_the_switches_and_names_the_chatter(r: &RunResult) {
     // A rope of 0.1 % of the load: the advice is the mesh, not the damping (its answer
     // does not depend on the nodes; `tests/physics/slack_oscillator.rs`).
     assert!(
-        chatter.contains("fewer elements (model.elements)") && chatter.contains("0.10 %"),
+        chatter.contains("fewer elements (model.elements)")
+            && chatter.contains("0.10 %")
+            && chatter.contains("leave model.elements out for one element"),
         "{chatter}"
     );
 }

@@ -5,8 +5,8 @@ use super::method_choice::{choose, default_max_steps};
 use super::tolerance::{default_rtol, derive, long_heave_run};
 use crate::config::{AbsTolerance, Case, Method, OptionError, SolverOptions};
 
-/// Default `solver.max_order` where the cable's axial damping makes BDF5 pay
-/// ([`damping_stabilises_bdf5`]).
+/// Default `solver.max_order` where BDF5 pays
+/// ([`bdf5_pays`]).
 pub(crate) const DAMPED_MAX_ORDER: u32 = 5;
 
 /// Resolve `case.solver` from `case.request` and the case: the tolerances (given, or the
@@ -30,7 +30,7 @@ pub(crate) fn resolve(case: &mut Case) -> Result<(), OptionError> {
     // makes those modes decay, BDF5 takes fewer steps, except on a long sea state.
     let max_order = request
         .max_order
-        .unwrap_or(if damping_stabilises_bdf5(case) {
+        .unwrap_or(if bdf5_pays(case) {
             DAMPED_MAX_ORDER
         } else {
             SolverOptions::default().max_order
@@ -62,7 +62,7 @@ pub(crate) fn with_method(case: &Case, method: Option<Method>) -> Result<Case, O
     Ok(c)
 }
 
-/// Where axial damping makes BDF5 pay: on every damped case but a long sea state at its
+/// Where BDF5 pays: on every damped case (and every one-element one) but a long sea state at its
 /// default tolerance (a random `[sea]`, [`long_heave_run`],
 /// `tolerance::LONG_HEAVE_RTOL`). There the waves keep the first axial mode excited for
 /// hundreds of cycles, which the step follows at any order, and BDF5 crawls on the
@@ -72,9 +72,14 @@ pub(crate) fn with_method(case: &Case, method: Option<Method>) -> Result<Case, O
 /// 0.63 s at BDF2 (BENCHMARKS.md "Sea states at 1000x real time"; on `heave-600s` with a
 /// rope's 1-2 % damping BDF2 was as fast, 0.69 against 0.97 s and 0.62 against 0.63 s).
 /// On the short slack cases under a regular heave BDF5 saves 1.4-3.5x, so they keep it.
-fn damping_stabilises_bdf5(case: &Case) -> bool {
+///
+/// On one element (a light rope's default mesh) there are no undamped stiff modes: the one
+/// axial mode is the body on the rope, which the step resolves, so BDF5 pays undamped too
+/// (`bilinear-air` over 4 s: 1,039 IDA steps against BDF2's 6,002, the snaps within 0.08 %
+/// of rtol 1e-8; BENCHMARKS.md, "One element for a light rope").
+fn bdf5_pays(case: &Case) -> bool {
     let sea_state = case.vessel.waves.as_ref().is_some_and(|w| w.random)
         && case.request.rtol.is_none()
         && long_heave_run(case).is_some();
-    case.cable.axial_damping > 0.0 && !sea_state
+    (case.cable.axial_damping > 0.0 || case.model.elements == 1) && !sea_state
 }

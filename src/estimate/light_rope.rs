@@ -33,7 +33,7 @@ impl LightRope {
         format!(
             "mesh: one element (model.elements = 1, the default for a light rope in air on a \
              free body): the rope ({} kg at its longest) is {} % of the body's {} kg, \
-             below {:.0} %: its own axial modes lie {:.0}x above the body's and it is \
+             below {:.0} %: its own axial modes lie at least {:.0}x above the body's and it is \
              quasi-static through a snap; no segment damping by default, the one axial mode \
              is the body on the rope (docs/slack.md, \"A light rope\")\n",
             short(self.rope_mass),

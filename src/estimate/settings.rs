@@ -28,13 +28,11 @@ pub(crate) fn resolve(case: &mut Case) -> Result<(), OptionError> {
     // The BDF order policy (BENCHMARKS.md, "Defaults"): orders 3-5 are not A-stable and
     // crawl on undamped stiff axial modes, so the default is BDF2; where the axial damping
     // makes those modes decay, BDF5 takes fewer steps, except on a long sea state.
-    let max_order = request
-        .max_order
-        .unwrap_or(if bdf5_pays(case) {
-            DAMPED_MAX_ORDER
-        } else {
-            SolverOptions::default().max_order
-        });
+    let max_order = request.max_order.unwrap_or(if bdf5_pays(case) {
+        DAMPED_MAX_ORDER
+    } else {
+        SolverOptions::default().max_order
+    });
     case.solver.max_order = max_order;
     match request.method {
         Some(m) => case.solver.method = m,

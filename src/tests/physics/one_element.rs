@@ -109,7 +109,10 @@ fn a_light_rope_in_air_gets_one_element_by_default() {
         ],
     )
     .unwrap();
-    assert_eq!(wet.model.elements, 16, "a rope in water keeps the default mesh");
+    assert_eq!(
+        wet.model.elements, 16,
+        "a rope in water keeps the default mesh"
+    );
 
     // air-lift: 5.5 kg of rope on 50 kg, 11 %; 10x heavier: 1 %, the threshold.
     for (file, sets) in [

@@ -134,3 +134,72 @@ fn a_light_rope_in_air_gets_one_element_by_default() {
         "{fixed}"
     );
 }
+
+/// One element under the heave is the model's own bilinear oscillator: the body with a
+/// third of the rope's mass (`M + rho l / 3`), on a spring `(Hbar + kbar) / l` that cannot
+/// push, pulled by the element's mean static tension `Hbar = (M + rho l / 2) g` (where the
+/// element's weight goes), the heave's inertial force on `M + rho l / 2` (the consistent
+/// load of a uniform field). `bilinear-air` at rtol 1e-8 (its tolerance share below 1e-5:
+/// 1e-8 and 1e-10 agree to 3e-6) over its first five snaps against it, integrated by the
+/// oscillator test's RK4 with bisected switches: the first snap within 2.5e-4, the largest
+/// relative term the oscillator leaves out (the Green strain's `eps^2 / 2` against `eps`,
+/// `eps / 2` at the first snap's strain 4.7e-4; measured 5e-5). The slack time is not
+/// compared here: the element's static tension falls from the drum to the body by the
+/// rope's weight, so its body end goes slack (which the run counts) 3e-6 m of stretch
+/// before the mean does, and the first slack begins at 0.017 m/s: the run's slack time is
+/// 3.0e-4 longer, a definition, not an error (`slack_oscillator.rs` holds it to the
+/// target). The test's textbook oscillator (weight `M g`, heave on `M + rho l / 3`) sits
+/// 0.28 % above on the first snap: that is the rope's share of the weight and of the
+/// heave, not the mesh.
+#[test]
+fn one_element_under_the_heave_is_the_models_own_oscillator() {
+    use super::slack_oscillator::Oscillator;
+    let t_end = 4.0;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/slack/bilinear-air.toml");
+    let case = load(&path)
+        .and_then(|c| {
+            c.with_overrides(&[
+                format!("solver.t_end={t_end}"),
+                "solver.rtol=1e-8".to_string(),
+                "solver.method=\"ida\"".to_string(),
+            ])
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    let c = case.case();
+    assert_eq!(c.model.elements, 1);
+    let (m, l, rho, g, ea) = (
+        c.end.mass,
+        c.cable.length,
+        c.cable.mass_per_length,
+        c.gravity,
+        c.cable.axial_stiffness,
+    );
+    let hbar = (m + rho * l / 2.0) * g;
+    let kbar = ea * (1.0 + hbar / ea).powi(3);
+    let heave = &c.vessel.x[0];
+    let osc = Oscillator {
+        m: m + rho * l / 3.0,
+        weight: hbar,
+        k: (hbar + kbar) / l,
+        c: c.cable.axial_damping / l,
+        heave_mass: m + rho * l / 2.0,
+        amplitude: heave.amplitude,
+        period: heave.period,
+        ramp: c.vessel.ramp,
+    };
+    let period_1 = 2.0 * PI * (osc.m / osc.k).sqrt();
+    let (snaps, slack) = osc.run(t_end, 1e-5, period_1);
+    // The drum's tension: half the rope's weight above the element's mean.
+    let first = snaps[0] + rho * l * g / 2.0;
+    let r = crate::api::run(&case, &Default::default()).unwrap_or_else(|e| panic!("{e}"));
+    let s = r.summary.tension_statistics.as_ref().expect("statistics");
+    let run_first = s.first_snap_N.expect("a snap");
+    println!(
+        "one element: first snap {run_first} N (oscillator {first}), slack {} s ({slack})",
+        s.slack_seconds
+    );
+    assert!(
+        (run_first - first).abs() <= 2.5e-4 * first,
+        "{run_first} N against {first} N"
+    );
+}

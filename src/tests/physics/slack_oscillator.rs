@@ -6,18 +6,21 @@ use drumline::output::Status;
 use std::path::Path;
 
 /// The oscillator: the load's displacement `u` below its static position in the sheave's
-/// frame, `m u'' = W - T - m D''(t)` with the tension `T = max(0, W + k u + c u')` of the
+/// frame, `m u'' = W - T - m_D D''(t)` with the tension `T = max(0, W + k u + c u')` of the
 /// rope (`k = EA / L`, `c` the Kelvin-Voigt `c` over `L`), `W` the load's weight and
-/// `m` its mass with a third of the rope's (the first mode's share).
-struct Oscillator {
-    m: f64,
-    weight: f64,
-    k: f64,
-    c: f64,
+/// `m` its mass with a third of the rope's (the first mode's share); `m_D = m` here
+/// (`one_element.rs` sets the model's own terms).
+pub(super) struct Oscillator {
+    pub(super) m: f64,
+    pub(super) weight: f64,
+    pub(super) k: f64,
+    pub(super) c: f64,
+    /// The mass the heave's inertial force acts on, `m_D`.
+    pub(super) heave_mass: f64,
     /// The heave `D = r(t) A sin(2 pi t / T)` (one sinusoid, phase 0) and its ramp [s].
-    amplitude: f64,
-    period: f64,
-    ramp: f64,
+    pub(super) amplitude: f64,
+    pub(super) period: f64,
+    pub(super) ramp: f64,
 }
 
 impl Oscillator {
@@ -47,7 +50,7 @@ impl Oscillator {
         let rope = if taut { self.tension([u, v]) } else { 0.0 };
         [
             v,
-            (self.weight - rope) / self.m - self.heave_acceleration(t),
+            (self.weight - rope - self.heave_mass * self.heave_acceleration(t)) / self.m,
         ]
     }
 
@@ -65,7 +68,7 @@ impl Oscillator {
 
     /// From rest at the static position to `t_end` with steps `h`: the largest tension
     /// within `period_1` after each re-tensioning (the snaps), the time slack.
-    fn run(&self, t_end: f64, h: f64, period_1: f64) -> (Vec<f64>, f64) {
+    pub(super) fn run(&self, t_end: f64, h: f64, period_1: f64) -> (Vec<f64>, f64) {
         let (mut t, mut y, mut taut) = (0.0, [0.0, 0.0], true);
         let (mut snaps, mut slack, mut retaut, mut slack_from) = (Vec::new(), 0.0, None, 0.0);
         while t < t_end - 1e-12 {
@@ -132,11 +135,13 @@ fn the_near_massless_rope_meets_the_exact_bilinear_oscillator() {
     assert_eq!(heave.len(), 1, "one sinusoid");
     assert_eq!(heave[0].phase, 0.0);
     let g = c.gravity;
+    let m = c.end.mass + rho * length / 3.0;
     let osc = Oscillator {
-        m: c.end.mass + rho * length / 3.0,
+        m,
         weight: c.end.mass * g,
         k: c.cable.axial_stiffness / length,
         c: c.cable.axial_damping / length,
+        heave_mass: m,
         amplitude: heave[0].amplitude,
         period: heave[0].period,
         ramp: c.vessel.ramp,

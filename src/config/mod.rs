@@ -77,7 +77,7 @@ pub enum Tension {
     Gravity,
     /// `H = H0`.
     Constant {
-        /// `H0` [N].
+        /// `H0` \[N\].
         value: f64,
     },
 }
@@ -111,10 +111,10 @@ pub enum Motion {
         max_accel: f64,
         /// Largest `|l'''|` [m/s^3] (> 0): it makes `l''` continuous.
         max_jerk: f64,
-        /// The length at which the winch stops [m] (none: it runs on).
+        /// The length at which the winch stops \[m\] (none: it runs on).
         target_length: Option<f64>,
     },
-    /// `motion.file`: a table of lengths [m] at times [s] (speeds already integrated),
+    /// `motion.file`: a table of lengths \[m\] at times \[s\] (speeds already integrated),
     /// interpolated by a natural cubic spline (continuous `l`, `l'`, `l''`).
     Table(LengthTable),
     /// A tension-controlled winch (docs/model.md section 19): `l` and `l'` are state,
@@ -139,7 +139,7 @@ pub struct LengthProgram {
 /// (docs/model.md section 19, docs/sea-and-winch.md).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WinchControl {
-    /// `T_set` [N]: the tension the motor's torque `r T_set` holds (with a set-point
+    /// `T_set` \[N\]: the tension the motor's torque `r T_set` holds (with a set-point
     /// table, its value at `t = 0`).
     pub tension: f64,
     /// `motion.file`: the set point as a table of `t, tension` (none: `tension` throughout).
@@ -150,32 +150,32 @@ pub struct WinchControl {
     pub gains: [f64; 2],
     /// The drum's (and the rope's on it) moment of inertia `J` [kg m^2] (> 0).
     pub inertia: f64,
-    /// The drum's radius `r` [m] (> 0): the drum's inertia at the rope is `J / r^2`.
+    /// The drum's radius `r` \[m\] (> 0): the drum's inertia at the rope is `J / r^2`.
     pub drum_radius: f64,
     /// The largest `|l'|` [m/s] (infinite: none).
     pub max_speed: f64,
     /// The largest `|l''|` [m/s^2] (infinite: none).
     pub max_accel: f64,
-    /// The brake's holding force at the rope [N] (0: no brake): the drum stops while
+    /// The brake's holding force at the rope \[N\] (0: no brake): the drum stops while
     /// `|N(0) - T_set|` is within it.
     pub deadband: f64,
-    /// The rope on the drum [m]: pay-out stops at this length (none: unlimited).
+    /// The rope on the drum \[m\]: pay-out stops at this length (none: unlimited).
     pub max_length: Option<f64>,
 }
 
 impl WinchControl {
-    /// `J / r^2` [kg]: the drum's inertia felt along the rope.
+    /// `J / r^2` \[kg\]: the drum's inertia felt along the rope.
     pub(crate) fn rope_inertia(&self) -> f64 {
         self.inertia / (self.drum_radius * self.drum_radius)
     }
 
-    /// `T_set(t)` [N].
+    /// `T_set(t)` \[N\].
     #[inline]
     pub(crate) fn set_point_at(&self, t: f64) -> f64 {
         self.set_point.as_ref().map_or(self.tension, |s| s.at(t))
     }
 
-    /// The lowest and highest set point of the run [N].
+    /// The lowest and highest set point of the run \[N\].
     pub(crate) fn set_point_range(&self) -> (f64, f64) {
         match &self.set_point {
             None => (self.tension, self.tension),
@@ -195,16 +195,16 @@ impl WinchControl {
     }
 }
 
-/// The samples of a tension winch's `motion.file`: set points [N] at times [s], linear in
+/// The samples of a tension winch's `motion.file`: set points \[N\] at times \[s\], linear in
 /// between (a command: no overshoot between the samples, and a step stays a ramp of one
 /// interval).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct SetPointTable {
     /// The CSV file as the case names it.
     pub file: String,
-    /// Sample times [s], strictly increasing, covering the run.
+    /// Sample times \[s\], strictly increasing, covering the run.
     pub t: Vec<f64>,
-    /// Set points [N] at those times.
+    /// Set points \[N\] at those times.
     pub tension: Vec<f64>,
 }
 
@@ -238,15 +238,15 @@ pub struct Stage {
 /// What ends a stage of a winch program.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum StageEnd {
-    /// The program's clock reaches this time [s] (`until_time`).
+    /// The program's clock reaches this time \[s\] (`until_time`).
     Time(f64),
-    /// The length reaches this value [m] (`until_length`, length laws only).
+    /// The length reaches this value \[m\] (`until_length`, length laws only).
     Length(f64),
     /// The seabed carries half the end body's submerged weight (`until = "landed"`).
     Landed,
     /// The tension at the lower end falls to zero (`until = "slack"`).
     Slack,
-    /// The drum tension `N(0)` reaches this value [N] (`until_tension`).
+    /// The drum tension `N(0)` reaches this value \[N\] (`until_tension`).
     Tension(f64),
 }
 
@@ -272,9 +272,9 @@ impl Stage {
 pub struct LengthTable {
     /// The CSV file as the case names it.
     pub file: String,
-    /// Sample times [s], strictly increasing, covering the run.
+    /// Sample times \[s\], strictly increasing, covering the run.
     pub t: Vec<f64>,
-    /// Lengths [m] at those times.
+    /// Lengths \[m\] at those times.
     pub l: Vec<f64>,
 }
 
@@ -284,7 +284,7 @@ pub struct LengthTable {
 pub struct Compensation {
     /// The fraction of the sheave's heave the drum follows, 0 to 1.
     pub efficiency: f64,
-    /// The delay of the winch's response [s].
+    /// The delay of the winch's response \[s\].
     pub lag: f64,
     /// The winch's largest drum speed [m/s] (nominal plus compensation).
     pub max_speed: f64,
@@ -299,17 +299,17 @@ pub enum Shape {
     Zero,
     /// `b sin(pi s)`.
     Sine {
-        /// `b` [m].
+        /// `b` \[m\].
         amplitude: f64,
     },
     /// `b s`.
     Linear {
-        /// `b` [m] (at `s = 1`).
+        /// `b` \[m\] (at `s = 1`).
         amplitude: f64,
     },
     /// `-(pi b^2 / (8 l0)) sin(2 pi s)`, `b` the transverse amplitude; for `u`.
     TensionConsistent {
-        /// `b` [m], the transverse amplitude.
+        /// `b` \[m\], the transverse amplitude.
         b: f64,
     },
     /// For `u`: the axial displacements and rates in equilibrium with the transverse
@@ -330,13 +330,13 @@ pub enum RateConvention {
 /// The cable's properties in the prestressed configuration P (`[cable]`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Cable {
-    /// `l0` [m].
+    /// `l0` \[m\].
     pub length: f64,
     /// `rho` [kg/m], in the prestressed configuration P.
     pub mass_per_length: f64,
-    /// `EA` [N].
+    /// `EA` \[N\].
     pub axial_stiffness: f64,
-    /// `d` [m]; required with a fluid.
+    /// `d` \[m\]; required with a fluid.
     pub diameter: Option<f64>,
     /// Kelvin-Voigt axial damping `c` [N s]: the tension gains `c d(eps)/dt` (0: none).
     #[serde(default)]
@@ -392,12 +392,12 @@ pub enum Compression {
 pub struct End {
     /// Which components are held at `x = l` (docs/model.md section 4.2).
     pub condition: EndCondition,
-    /// `m` [kg] (a `weight` in the case file is converted with `gravity`).
+    /// `m` \[kg\] (a `weight` in the case file is converted with `gravity`).
     pub mass: f64,
     /// The end body in water (all zero: a bare end mass, the paper's).
     #[serde(default)]
     pub body: Body,
-    /// The anchor `[x, y, z]` [m] from the sheave's mean position (`x` down), for an
+    /// The anchor `[x, y, z]` \[m\] from the sheave's mean position (`x` down), for an
     /// `anchored` end.
     #[serde(default)]
     pub anchor: Option<[f64; 3]>,
@@ -409,7 +409,7 @@ pub struct End {
 pub struct Body {
     /// `V` [m^3], the displaced volume: the submerged weight is `(m - rho_f V) g`.
     pub volume: f64,
-    /// Isotropic added mass [kg], in the end's free directions.
+    /// Isotropic added mass \[kg\], in the end's free directions.
     pub added_mass: f64,
     /// Quadratic drag `0.5 rho_f C_d A |V_r| V_r` on the body's velocity relative to the
     /// current (`None`: no drag).
@@ -425,14 +425,14 @@ pub struct BodyDrag {
     pub coefficient: f64,
 }
 
-/// Current as a function of depth `x` [m] below the drum.
+/// Current as a function of depth `x` \[m\] below the drum.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Current {
     /// The same current `[U_x, U_y, U_z]` [m/s] at every depth.
     Uniform([f64; 3]),
     /// Depths strictly increasing; linear in between, constant beyond the ends.
     Profile {
-        /// Depths [m] below the drum, strictly increasing.
+        /// Depths \[m\] below the drum, strictly increasing.
         depths: Vec<f64>,
         /// Current `[U_x, U_y, U_z]` [m/s] at each depth.
         velocities: Vec<[f64; 3]>,
@@ -492,7 +492,7 @@ pub struct Fluid {
     /// `(m - rho_f V) g` (false: the in-air weights, the paper's).
     #[serde(default = "default_buoyancy")]
     pub buoyancy: bool,
-    /// `fluid.surface` [m]: the still water level's depth below the sheave's mean position
+    /// `fluid.surface` \[m\]: the still water level's depth below the sheave's mean position
     /// (`x` down; negative: above it). Above it the cable is in air: no buoyancy, drag or
     /// added mass (docs/model.md section 9.10). `None`: the whole cable is in the water.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -522,15 +522,15 @@ pub struct Discretisation {
     pub strain: Strain,
     /// Number of elements `n >= 2` at the start (the mesh may change, see below).
     pub elements: usize,
-    /// `model.max_element_length` [m]: when `l(t) / n` would exceed it (pay-out) every
+    /// `model.max_element_length` \[m\]: when `l(t) / n` would exceed it (pay-out) every
     /// element is bisected, `n -> 2n` (docs/long-payouts.md). `None`: the mesh is fixed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_element_length: Option<f64>,
-    /// `model.min_element_length` [m]: when `l(t) / n` would fall below it (recovery)
+    /// `model.min_element_length` \[m\]: when `l(t) / n` would fall below it (recovery)
     /// neighbouring elements are merged in pairs, `n -> n/2`. `None`: no merging.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_element_length: Option<f64>,
-    /// `model.end_element_length` [m]: the length of the element at the lower end, at the
+    /// `model.end_element_length` \[m\]: the length of the element at the lower end, at the
     /// initial length; the mesh is graded toward the lower end to reach it
     /// (`model::grid`; docs/slack.md, "The mesh a snap needs"). `None`: uniform.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -722,11 +722,11 @@ pub struct SolverOptions {
     pub method: Method,
     /// Relative tolerance.
     pub rtol: f64,
-    /// Absolute tolerance on displacements `q` [m].
+    /// Absolute tolerance on displacements `q` \[m\].
     pub atol_q: AbsTolerance,
     /// Absolute tolerance on velocities `p` [m/s].
     pub atol_p: AbsTolerance,
-    /// End of the run [s] (it starts at `t = 0`).
+    /// End of the run \[s\] (it starts at `t = 0`).
     pub t_end: f64,
     /// The most steps the integrator may take (over the whole run).
     pub max_steps: u64,
@@ -922,13 +922,13 @@ pub struct Probe {
 /// What is written and how often (`[output]`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Output {
-    /// Sampling interval [s].
+    /// Sampling interval \[s\].
     pub interval: f64,
     /// The points sampled at every interval.
     pub probes: Vec<Probe>,
-    /// Interval between the snapshots of the whole cable in `shape.csv` [s].
+    /// Interval between the snapshots of the whole cable in `shape.csv` \[s\].
     pub shape_interval: f64,
-    /// `summary.json`'s `tension_statistics` cover `t >= statistics_from` [s] (default 0),
+    /// `summary.json`'s `tension_statistics` cover `t >= statistics_from` \[s\] (default 0),
     /// so that a start or a ramp can be left out.
     #[serde(default)]
     pub statistics_from: f64,
@@ -949,7 +949,7 @@ pub struct Case {
     pub gravity: f64,
     /// The nominal axial motion `l(t)` (`[motion]`).
     pub motion: Motion,
-    /// Runs whose length would fall below this [m] are refused (default 0).
+    /// Runs whose length would fall below this \[m\] are refused (default 0).
     pub min_length: f64,
     /// Heave compensation of the winch (none: the nominal law alone).
     #[serde(default)]
@@ -1025,7 +1025,7 @@ impl SolverRequest {
 /// it at the end body and at the cable's nodes, and regularised Coulomb friction along it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Seabed {
-    /// Depth of the seabed below the sheave's mean position [m] (earth-fixed, `x` down).
+    /// Depth of the seabed below the sheave's mean position \[m\] (earth-fixed, `x` down).
     pub depth: f64,
     /// Normal stiffness under the end body [N/m].
     pub body_stiffness: f64,
@@ -1047,11 +1047,11 @@ pub struct Seabed {
 /// One sinusoid `A sin(2 pi t / T + phase)` of a vessel displacement.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Sinusoid {
-    /// `A` [m].
+    /// `A` \[m\].
     pub amplitude: f64,
-    /// `T` [s] (> 0).
+    /// `T` \[s\] (> 0).
     pub period: f64,
-    /// Phase [rad].
+    /// Phase \[rad\].
     pub phase: f64,
 }
 
@@ -1060,11 +1060,11 @@ pub struct Sinusoid {
 /// (docs/model.md section 5.4).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct Vessel {
-    /// Sinusoids of the displacement along x (down) [m].
+    /// Sinusoids of the displacement along x (down) \[m\].
     pub x: Vec<Sinusoid>,
-    /// Sinusoids of the displacement along y [m].
+    /// Sinusoids of the displacement along y \[m\].
     pub y: Vec<Sinusoid>,
-    /// Sinusoids of the displacement along z [m].
+    /// Sinusoids of the displacement along z \[m\].
     pub z: Vec<Sinusoid>,
     /// A recorded motion (`vessel.file`), added to the sinusoids.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -1072,7 +1072,7 @@ pub struct Vessel {
     /// The sheave's motion in the waves (`[sea]` through `vessel.rao`), added to both.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub waves: Option<WaveMotion>,
-    /// `vessel.ramp` [s]: every motion above is faded in over this time by a C2 ramp
+    /// `vessel.ramp` \[s\]: every motion above is faded in over this time by a C2 ramp
     /// (0: none).
     #[serde(default)]
     pub ramp: f64,
@@ -1087,21 +1087,21 @@ pub struct Vessel {
 /// 0 at mid-stroke) is a state (docs/sea-and-winch.md, "passive heave compensator").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Compensator {
-    /// The cylinder's stroke [m]: `s` runs over `[-stroke/2, stroke/2]`.
+    /// The cylinder's stroke \[m\]: `s` runs over `[-stroke/2, stroke/2]`.
     pub stroke: f64,
     /// `V0` [m^3]: the accumulator's gas volume at mid-stroke (`s = 0`).
     pub gas_volume: f64,
-    /// `p0` [Pa]: the gas pressure at mid-stroke (at the volume `V0`).
+    /// `p0` \[Pa\]: the gas pressure at mid-stroke (at the volume `V0`).
     pub precharge: f64,
     /// The polytropic exponent `n` (1 isothermal .. 1.4 adiabatic).
     pub polytropic: f64,
     /// The piston's area `A` [m^2].
     pub piston_area: f64,
-    /// The moving mass (sheave, rod, piston) [kg] (> 0).
+    /// The moving mass (sheave, rod, piston) \[kg\] (> 0).
     pub mass: f64,
     /// The rod's linear damping [N s/m].
     pub damping: f64,
-    /// The seals' Coulomb friction [N] (regularised, docs/sea-and-winch.md).
+    /// The seals' Coulomb friction \[N\] (regularised, docs/sea-and-winch.md).
     pub friction: f64,
 }
 
@@ -1136,15 +1136,15 @@ pub struct WaveMotion {
 pub struct SeaSource {
     /// The random sea, if any.
     pub random: Option<RandomSea>,
-    /// `sea.heading` [deg].
+    /// `sea.heading` \[deg\].
     pub heading: f64,
-    /// `sea.waves`: height [m], period [s], heading [deg], phase [deg] of each.
+    /// `sea.waves`: height \[m\], period \[s\], heading \[deg\], phase \[deg\] of each.
     pub waves: Vec<[f64; 4]>,
     /// `vessel.rao`: the RAO file's path, absolute.
     pub rao: String,
-    /// `vessel.sheave` [m], vessel axes.
+    /// `vessel.sheave` \[m\], vessel axes.
     pub sheave: [f64; 3],
-    /// `vessel.heading` [deg].
+    /// `vessel.heading` \[deg\].
     pub vessel_heading: f64,
 }
 
@@ -1153,17 +1153,17 @@ pub struct SeaSource {
 pub struct RandomSea {
     /// `Some(gamma)` for JONSWAP, `None` for Pierson-Moskowitz.
     pub jonswap_gamma: Option<f64>,
-    /// `sea.hs`: significant wave height [m].
+    /// `sea.hs`: significant wave height \[m\].
     pub hs: f64,
-    /// `sea.tp`: peak period [s].
+    /// `sea.tp`: peak period \[s\].
     pub tp: f64,
     /// `sea.seed`: seed of the random phases.
     pub seed: u64,
     /// `sea.components`: number of wave components.
     pub components: usize,
-    /// `sea.min_period`: shortest period of the components [s].
+    /// `sea.min_period`: shortest period of the components \[s\].
     pub min_period: f64,
-    /// `sea.max_period`: longest period of the components [s].
+    /// `sea.max_period`: longest period of the components \[s\].
     pub max_period: f64,
 }
 
@@ -1174,9 +1174,9 @@ pub struct VesselRecord {
     /// The CSV file as the case names it (the samples below are its content, so a
     /// checkpoint needs no file).
     pub file: String,
-    /// Sample times [s].
+    /// Sample times \[s\].
     pub t: Vec<f64>,
-    /// Displacements [m] of x, y, z at those times (empty: a column the file leaves out,
+    /// Displacements \[m\] of x, y, z at those times (empty: a column the file leaves out,
     /// zero).
     pub d: [Vec<f64>; 3],
 }

@@ -365,7 +365,7 @@ impl CableModel {
         }
     }
 
-    /// The seabed's normal force on the end body at `(t, y)` [N] (0 without a seabed or
+    /// The seabed's normal force on the end body at `(t, y)` \[N\] (0 without a seabed or
     /// clear of it).
     pub(crate) fn end_contact(&self, t: f64, y: &[f64]) -> f64 {
         let Some(s) = &self.seabed else {
@@ -377,7 +377,7 @@ impl CableModel {
     }
 
     /// The cable resting on the seabed at `(t, y)`: its length and the largest horizontal
-    /// distance of its nodes from the body [m] (zeros without a seabed).
+    /// distance of its nodes from the body \[m\] (zeros without a seabed).
     pub(crate) fn laid_cable(&self, t: f64, y: &[f64]) -> (f64, f64) {
         let Some(s) = &self.seabed else {
             return (0.0, 0.0);
@@ -487,7 +487,7 @@ impl CableModel {
     }
 
     /// The tension-only law's switching function of element `e`: the lower of its end
-    /// tensions [N] (negative when some part of it is slack).
+    /// tensions \[N\] (negative when some part of it is slack).
     fn element_switch(&self, e: usize, l: f64, s: &Vector3<f64>, r: &Vector3<f64>) -> f64 {
         slack::element_switch(
             self.element_total_tension(e, l, s, r),
@@ -697,7 +697,7 @@ impl CableModel {
     }
 
     /// Displacement `(u, v, w)` at `x / l(t) = xi` from `q` (the first half of `y`).
-    /// `q` must be lifted for an anchored end ([`Self::displacement_at_time`] lifts it).
+    /// `q` must be lifted for an anchored end (`Self::displacement_at_time` lifts it).
     pub fn displacement_at(&self, q: &[f64], xi: f64) -> [f64; 3] {
         let (e, tau) = self.grid.locate(xi);
         let a = self.layout.nodal(q, e);
@@ -1206,7 +1206,7 @@ impl SecondOrderProblem for CableModel {
     }
 
     /// The cable's tension-only switches (one per element, with `compression = "slack"`),
-    /// then the seabed's ([`CableModel::seabed_switch_offset`]).
+    /// then the seabed's (`CableModel::seabed_switch_offset`).
     fn switch_count(&self) -> usize {
         self.seabed_switch_offset()
             + self.seabed_switch_count()

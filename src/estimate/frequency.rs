@@ -1,6 +1,7 @@
 //! The first natural frequencies of the cable, in closed form.
 
-use crate::config::Case;
+use crate::config::{Case, Tension};
+use crate::model::prestress::submerged_masses;
 
 /// The first axial period of the cable [s]: with an end mass `m` free to move axially,
 /// `2 pi sqrt((m + rho l / 3) / (EA / l))` (Rayleigh); with a fixed lower end, `2 l / c`,
@@ -36,4 +37,17 @@ pub(crate) fn axial_mass(case: &Case, l: f64) -> f64 {
 /// `Omega = 63.6 rad/s`, the 0.1 s transverse period the paper states.
 pub(crate) fn first_transverse_frequency(hbar: f64, rho: f64, l0: f64) -> f64 {
     std::f64::consts::PI / l0 * (hbar / rho).sqrt()
+}
+
+/// Static tension at the lower end and its gradient `dH/ds` in the distance `s` above it
+/// (the submerged weights in water with `fluid.buoyancy`).
+pub(super) fn end_tension(case: &Case) -> (f64, f64) {
+    match case.tension {
+        Tension::Gravity => {
+            // In water with buoyancy, the submerged weights (as the model's prestress).
+            let (end, per_length) = submerged_masses(case);
+            (case.gravity * end, case.gravity * per_length)
+        }
+        Tension::Constant { value } => (value, 0.0),
+    }
 }

@@ -2,16 +2,17 @@
 //! of a light rope in air on a free body; docs/slack.md, "A light rope").
 
 use crate::config::{Case, EndCondition};
+use crate::model::motion::AxialMotion;
 use crate::short_number::short;
 
 /// The rope's mass, at its longest over the run, below this share of the body's (with added
 /// mass) gets one element by default. The same share bounds the rope of the element at the
-/// body in the snap-mesh rule ([`super::slack::END_MASS_FRACTION`]): below it the rope's own
+/// body in the snap-mesh rule (`slack::END_MASS_FRACTION` is this share): below it the rope's own
 /// axial modes lie at least `(pi / 2) / sqrt(0.01)` = 15.7 times above the body's, it holds
 /// a third of its share (0.33 %) of the first mode's kinetic energy, and one element, whose
 /// linear shape is that mode's Rayleigh shape, errs in its frequency by `mu^2 / 90` (1e-6;
 /// docs/slack.md, "A light rope").
-pub(crate) const LIGHT_ROPE_SHARE: f64 = super::slack::END_MASS_FRACTION;
+pub(crate) const LIGHT_ROPE_SHARE: f64 = 0.01;
 
 /// Why a case's rope is light enough for one element.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,7 +65,8 @@ pub(crate) fn light_rope(case: &Case) -> Option<LightRope> {
     {
         return None;
     }
-    let (_, longest) = super::slack::case_length_range(case);
+    let (_, longest) =
+        AxialMotion::new(case.cable.length, case.motion.clone()).length_range(case.solver.t_end);
     let rope_mass = case.cable.mass_per_length * longest.max(case.cable.length);
     (rope_mass < LIGHT_ROPE_SHARE * body_mass).then_some(LightRope {
         rope_mass,

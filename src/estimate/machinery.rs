@@ -2,7 +2,7 @@
 //! (docs/sea-and-winch.md, "What the estimate knows of the machinery").
 
 use super::frequency::axial_mass;
-use super::tolerance::end_tension;
+use super::frequency::end_tension;
 use crate::config::{Case, Motion, StageEnd, WinchControl};
 use crate::model::compensator::{GasSpring, FRICTION_SPEED};
 use crate::short_number::{round3, short};

@@ -1,10 +1,9 @@
 //! `solver.method = "auto"` (the default): which integrator a case needs, decided before the
 //! run from a cheap estimate of each method's cost (docs/estimates.md; docs/methods.md).
 
+use super::frequency::end_tension;
 use super::machinery::{self, MeshRinging};
-use super::tolerance::{
-    amplitude, case_length_range, current_extremes, derive, end_tension, nominal_rtol,
-};
+use super::tolerance::{amplitude, case_length_range, current_extremes, derive, nominal_rtol};
 use crate::config::{
     AbsTolerance, Case, Compression, Dimension, EndCondition, Method, Motion, Shape, Strain,
 };

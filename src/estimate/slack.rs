@@ -115,7 +115,7 @@ pub(crate) fn estimate(case: &Case) -> Option<SlackEstimate> {
     // The estimate at each length the run passes through that can decide it: the initial,
     // the shortest and the longest (the body's static tension is the same at all; the
     // drum's grows with the length, the axial period too).
-    let (shortest, longest) = length_range(&nominal, t_end);
+    let (shortest, longest) = nominal.length_range(t_end);
     let mut worst: Option<SlackEstimate> = None;
     for l in [case.cable.length, shortest, longest] {
         let axial_period = first_axial_period_at(case, l);
@@ -168,24 +168,10 @@ pub(crate) fn estimate(case: &Case) -> Option<SlackEstimate> {
     Some(e)
 }
 
-/// The shortest and the longest length of the case's winch law over the run.
-pub(crate) fn case_length_range(case: &Case) -> (f64, f64) {
-    let nominal = AxialMotion::new(case.cable.length, case.motion.clone());
-    length_range(&nominal, case.solver.t_end)
-}
-
-/// The shortest and the longest length of the winch's law over `[0, t_end]` (sampled as
-/// [`winch_outruns_body`] samples it).
-fn length_range(motion: &AxialMotion, t_end: f64) -> (f64, f64) {
-    (0..=4096).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), k| {
-        let l = motion.at(t_end * k as f64 / 4096.0).l;
-        (lo.min(l), hi.max(l))
-    })
-}
-
 /// The rope in the element at the body, as a fraction of the body's mass with added mass,
-/// that keeps the snap load within about half a percent ([`snap_mesh`]).
-pub(crate) const END_MASS_FRACTION: f64 = 0.01;
+/// that keeps the snap load within about half a percent ([`snap_mesh`]): the share below
+/// which a whole rope is light (docs/slack.md, "A light rope").
+pub(crate) const END_MASS_FRACTION: f64 = super::light_rope::LIGHT_ROPE_SHARE;
 
 /// Whether a mesh resolves a snap ([`snap_mesh`]): the element lengths at the initial length
 /// [m] it has and the ones the snap needs.

@@ -2,7 +2,7 @@
 //! Two nearby trajectories of the equivalent oscillator (docs/slack.md, "A heave that snaps every cycle").
 
 use super::frequency::axial_mass;
-use super::tolerance::{end_tension, LONG_HEAVE_RTOL};
+use super::frequency::end_tension;
 use crate::config::{Case, Compression};
 use crate::model::vessel::{VesselMotion, VesselState};
 
@@ -13,13 +13,15 @@ pub(crate) const SNAP_TARGET: f64 = 0.01;
 /// oscillator's exponent, +5.0 1/s, is below the full model's +6.0 by the same factor over
 /// the run), `lab-heave-regular`'s 0.022 % with 1.97 (1.1). The larger is kept.
 pub(crate) const ERROR_PER_RTOL: f64 = 2.3;
-/// The largest growth of an error the long run's tolerance affords. An integration at
+/// The largest growth of an error a tolerance `rtol` affords. An integration at
 /// `rtol` leaves a relative error of about `rtol` in the state (the error test's local
 /// bound, not compounded where the orbit forgets it); the snap sequence multiplies it by
 /// the growth `G`, so the snap is within the target where
-/// `ERROR_PER_RTOL G rtol <= SNAP_TARGET`: `G <= 0.01 / (2.3 x 1e-4) = 43`
-/// (BENCHMARKS.md, "Snap orbits").
-pub(crate) const GROWTH_BOUND: f64 = SNAP_TARGET / (ERROR_PER_RTOL * LONG_HEAVE_RTOL);
+/// `ERROR_PER_RTOL G rtol <= SNAP_TARGET`: at the long heave run's 1e-4,
+/// `G <= 0.01 / (2.3 x 1e-4) = 43` (BENCHMARKS.md, "Snap orbits").
+pub(crate) fn growth_bound(rtol: f64) -> f64 {
+    SNAP_TARGET / (ERROR_PER_RTOL * rtol)
+}
 /// Steps of the oscillator's RK4 per shortest time scale (the heave's shortest period or
 /// the oscillator's own): 400 resolve a period-1 orbit's section to 1e-4 m/s
 /// (docs/slack.md, "A heave that snaps every cycle").
@@ -112,9 +114,10 @@ pub(crate) struct SnapOrbit {
 }
 
 impl SnapOrbit {
-    /// Does the run's snap sequence keep an error within [`GROWTH_BOUND`]?
-    pub(crate) fn bounded(&self) -> bool {
-        self.growth <= GROWTH_BOUND
+    /// Does the run's snap sequence keep an error within what `rtol` affords
+    /// ([`growth_bound`])?
+    pub(crate) fn bounded(&self, rtol: f64) -> bool {
+        self.growth <= growth_bound(rtol)
     }
 }
 
@@ -216,13 +219,13 @@ fn rk4_step(
 }
 
 /// What `drumline check` says of a long regular heave that snaps: the growth, the
-/// exponent, and whether the long run's tolerance affords them.
-pub(crate) fn describe(orbit: Option<&SnapOrbit>) -> String {
+/// exponent, and whether the tolerance `rtol` (the long run's) affords them.
+pub(crate) fn describe(orbit: Option<&SnapOrbit>, rtol: f64) -> String {
     match orbit {
         Some(o) => format!(
             "on the equivalent oscillator (the body on the rope's axial spring) the tension \
              reaches zero in {} of {} heave cycles and an error grows at most {}x \
-             (exponent {:+.3} 1/s), {} the {GROWTH_BOUND:.0} that rtol {LONG_HEAVE_RTOL:e} \
+             (exponent {:+.3} 1/s), {} the {:.0} that rtol {rtol:e} \
              affords (1 % on the snap)",
             o.flights,
             o.sections,
@@ -233,7 +236,8 @@ pub(crate) fn describe(orbit: Option<&SnapOrbit>) -> String {
                 format!("{:.2e}", o.growth)
             },
             o.exponent,
-            if o.bounded() { "within" } else { "beyond" },
+            if o.bounded(rtol) { "within" } else { "beyond" },
+            growth_bound(rtol),
         ),
         None => "the growth of an error along its snaps is not estimated (no equivalent \
                  oscillator, or too many of its steps)"
@@ -244,6 +248,7 @@ pub(crate) fn describe(orbit: Option<&SnapOrbit>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::estimate::tolerance::LONG_HEAVE_RTOL;
 
     fn slack_case(name: &str, overrides: &[String]) -> Case {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -291,7 +296,10 @@ mod tests {
             "{} against -{rate}",
             o.exponent
         );
-        assert!(o.bounded() && o.growth <= 1.0 + 2.0 * zeta, "{o:?}");
+        assert!(
+            o.bounded(LONG_HEAVE_RTOL) && o.growth <= 1.0 + 2.0 * zeta,
+            "{o:?}"
+        );
     }
 
     /// The body on the tension-only spring of the laboratory string under its 0.1 s heave:
@@ -307,12 +315,18 @@ mod tests {
         let (rate, zeta) = lab_string_damping();
         for g in [1.2, 1.4, 1.6] {
             let o = lab_string_at(g, 40.0);
-            assert!(o.exponent < 0.0 && o.bounded(), "{g} g: {o:?}");
+            assert!(
+                o.exponent < 0.0 && o.bounded(LONG_HEAVE_RTOL),
+                "{g} g: {o:?}"
+            );
             assert!(o.exponent >= -rate - 2.0 * zeta / 40.0, "{g} g: {o:?}");
             assert!(o.flights >= 350, "{g} g: {o:?}");
         }
         let chaotic = lab_string_at(2.0, 40.0);
-        assert!(chaotic.exponent > 0.0 && !chaotic.bounded(), "{chaotic:?}");
+        assert!(
+            chaotic.exponent > 0.0 && !chaotic.bounded(LONG_HEAVE_RTOL),
+            "{chaotic:?}"
+        );
     }
 
     /// The two laboratory cases the rule separates: `lab-heave` (10 cycles at 2 g, the
@@ -321,9 +335,15 @@ mod tests {
     #[test]
     fn the_estimate_tells_the_chaotic_heave_from_the_periodic_one() {
         let chaotic = estimate(&slack_case("lab-heave.toml", &[])).unwrap();
-        assert!(chaotic.exponent > 0.0 && !chaotic.bounded(), "{chaotic:?}");
+        assert!(
+            chaotic.exponent > 0.0 && !chaotic.bounded(LONG_HEAVE_RTOL),
+            "{chaotic:?}"
+        );
         let regular = estimate(&slack_case("lab-heave-regular.toml", &[])).unwrap();
-        assert!(regular.exponent < 0.0 && regular.bounded(), "{regular:?}");
+        assert!(
+            regular.exponent < 0.0 && regular.bounded(LONG_HEAVE_RTOL),
+            "{regular:?}"
+        );
         // Both snap: the body leaves the rope in most cycles after the fade-in.
         assert!(
             chaotic.flights >= 5 && regular.flights >= 10,

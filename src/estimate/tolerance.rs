@@ -1,15 +1,13 @@
 //! Absolute tolerances from the case's own scales, and the default relative tolerance
 //! (docs/methods.md, "Tolerances" and "Tolerances of long runs whose answer is a statistic").
 
-use crate::config::{
-    AbsTolerance, Case, Coefficients, Current, EndCondition, Motion, Shape, Tension,
-};
+use crate::config::{AbsTolerance, Case, Coefficients, Current, EndCondition, Motion, Shape};
 use crate::model::fluid::webster;
 use crate::model::motion::AxialMotion;
-use crate::model::prestress::submerged_masses;
 use crate::model::vessel::VesselMotion;
 use crate::short_number::short;
 
+use super::frequency::end_tension;
 use super::snap_orbit;
 
 /// Ratio of the smallest to the largest component scale.
@@ -44,11 +42,12 @@ pub(crate) fn default_rtol(case: &Case) -> f64 {
 }
 
 /// A regular heave that snaps ([`regular_heave_snaps`]) whose snap sequence multiplies an
-/// error by more than [`snap_orbit::GROWTH_BOUND`] over the run, or whose growth the
+/// error by more than [`snap_orbit::growth_bound`] of [`LONG_HEAVE_RTOL`] over the run, or whose growth the
 /// estimate cannot tell ([`snap_orbit::estimate`]): a chaotic sequence (`lab-heave`,
 /// 2 g), not a stable periodic orbit that forgets an error (`lab-heave-regular`, 1.4 g).
 pub(crate) fn snaps_multiply_errors(case: &Case) -> bool {
-    regular_heave_snaps(case) && !snap_orbit::estimate(case).is_some_and(|o| o.bounded())
+    regular_heave_snaps(case)
+        && !snap_orbit::estimate(case).is_some_and(|o| o.bounded(LONG_HEAVE_RTOL))
 }
 
 /// A regular heave (sinusoids, regular waves through the RAOs: no random sea and no
@@ -238,19 +237,6 @@ pub(super) fn length_range(l0: f64, motion: &Motion, t_end: f64) -> LengthRange 
         _ => {}
     }
     r
-}
-
-/// Static tension at the lower end and its gradient `dH/ds` in the distance `s` above it
-/// (the submerged weights in water with `fluid.buoyancy`).
-pub(super) fn end_tension(case: &Case) -> (f64, f64) {
-    match case.tension {
-        Tension::Gravity => {
-            // In water with buoyancy, the submerged weights (as the model's prestress).
-            let (end, per_length) = submerged_masses(case);
-            (case.gravity * end, case.gravity * per_length)
-        }
-        Tension::Constant { value } => (value, 0.0),
-    }
 }
 
 /// `Int_0^L f s / (h + w s) ds`: the end offset of a free-ended string under a uniform
@@ -448,13 +434,13 @@ pub(crate) fn describe(case: &Case) -> String {
         let snaps = regular_heave_snaps(case);
         if snaps && case.request.rtol.is_none() {
             let orbit = snap_orbit::estimate(case);
-            let bounded = orbit.is_some_and(|o| o.bounded());
+            let bounded = orbit.is_some_and(|o| o.bounded(LONG_HEAVE_RTOL));
             out.push_str(&format!(
                 "  (a long heave run, {} s >= {LONG_RUN_CYCLES} periods of {} s, under a regular \
                  heave that the slack estimate says slackens the cable: {}; {})\n",
                 short(case.solver.t_end),
                 short(period),
-                snap_orbit::describe(orbit.as_ref()),
+                snap_orbit::describe(orbit.as_ref(), LONG_HEAVE_RTOL),
                 if bounded {
                     format!(
                         "a stable sequence of snaps forgets an error: the long run's {}",

@@ -189,6 +189,15 @@ impl AxialMotion {
         }
     }
 
+    /// The shortest and the longest length over `[0, t_end]`, sampled at 4097 instants:
+    /// the estimates' view of a law before the run.
+    pub(crate) fn length_range(&self, t_end: f64) -> (f64, f64) {
+        (0..=4096).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), k| {
+            let l = self.at(t_end * k as f64 / 4096.0).l;
+            (lo.min(l), hi.max(l))
+        })
+    }
+
     /// `l`, `l'`, `l''` at `t`.
     pub fn at(&self, t: f64) -> AxialState {
         let mut s = self.nominal(t);

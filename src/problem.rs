@@ -293,6 +293,13 @@ pub trait SecondOrderProblem {
     fn restarts_at(&self, _i: usize) -> bool {
         true
     }
+    /// The times, known before the run and increasing, at which the forces' dependence on
+    /// `t` jumps (a prescribed `l'` or `l''` that jumps where a stage of a program ends).
+    /// The laws are right-continuous there; every integrator ends a step just before
+    /// each (so that no step evaluates the next law) and restarts at it.
+    fn breakpoints(&self) -> &[f64] {
+        &[]
+    }
 }
 
 /// Why an evaluation of the first-order system could not be completed.

@@ -1000,6 +1000,10 @@ impl SecondOrderProblem for CableModel {
         self.layout.nq()
     }
 
+    fn breakpoints(&self) -> &[f64] {
+        self.motion.breakpoints()
+    }
+
     fn half_bandwidth(&self) -> usize {
         self.layout.half_bandwidth()
     }

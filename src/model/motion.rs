@@ -28,6 +28,9 @@ pub struct AxialMotion {
     prepared: Prepared,
     /// The heave compensation on top of the law.
     compensation: Option<Compensator>,
+    /// The program's stage starts where `l'` or `l''` jumps, increasing (empty for a
+    /// single law): the integrators stop there ([`Self::breakpoints`]).
+    breaks: Vec<f64>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -160,12 +163,24 @@ impl AxialMotion {
             ),
             _ => Prepared::None,
         };
+        let breaks = match &prepared {
+            Prepared::Program(pieces) => jumps(pieces),
+            _ => Vec::new(),
+        };
         Self {
             l0,
             law,
             prepared,
             compensation: None,
+            breaks,
         }
+    }
+
+    /// The times at which `l'` or `l''` jumps (a program's stage starts where the new law
+    /// does not go on at the old one's rates), increasing. The compensation on top is
+    /// smooth, so these are the motion's only jumps; `l` itself is continuous.
+    pub(crate) fn breakpoints(&self) -> &[f64] {
+        &self.breaks
     }
 
     /// The motion of `case`: its law and, if any, the heave compensation of the sheave's
@@ -354,6 +369,25 @@ impl AxialMotion {
     fn bisect(&self, l_min: f64, a: f64, b: f64) -> f64 {
         bisect_first(|t| self.at(t).l <= l_min, a, b)
     }
+}
+
+/// A jump in `l'` [m/s] or `l''` [m/s^2] smaller than this is the rounding of two closed
+/// forms meeting (a profile that stops reaches `l' = 0` to about 1e-16 m/s), not a jump.
+const RATE_JUMP: f64 = 1e-9;
+
+/// The starts of `pieces` (after the first) where `l'` or `l''` of the stage that ends
+/// differs from that of the one that starts.
+fn jumps(pieces: &[LengthDrive]) -> Vec<f64> {
+    let mut breaks: Vec<f64> = pieces
+        .windows(2)
+        .filter(|w| {
+            let (a, b) = (w[0].path.at(w[1].t0 - w[0].t0), w[1].path.at(0.0));
+            (a.dl - b.dl).abs() > RATE_JUMP || (a.ddl - b.ddl).abs() > RATE_JUMP
+        })
+        .map(|w| w[1].t0)
+        .collect();
+    breaks.dedup();
+    breaks
 }
 
 /// A length stage's path: its law from the stage's start `(t0, l0)`.

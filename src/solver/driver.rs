@@ -4,8 +4,8 @@
 use super::step_state::{MethodMemory, StepState};
 use super::switches::SwitchState;
 use super::{
-    abs_tolerances, check_inputs, sample_times, FailureKind, SampleSink, Solution, SolveError,
-    Stats,
+    abs_tolerances, breakpoints_within, check_inputs, sample_times, FailureKind, SampleSink,
+    Solution, SolveError, Stats,
 };
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalError, FirstOrderSystem};
@@ -324,6 +324,9 @@ pub(super) fn drive<S: Stepper>(
         h_max,
         mut attempts,
     } = begun;
+    // Where the law jumps: each step that would pass one ends just before it instead.
+    let mut breaks = breakpoints_within(sys, t0, t_end);
+    let mut y_break = vec![0.0; if breaks.is_empty() { 0 } else { sys.len() }];
     let mut t = t0;
     loop {
         // Attempts, accepted or not (DOPRI5's NMAX).
@@ -334,9 +337,12 @@ pub(super) fn drive<S: Stepper>(
         if stepper.too_small(t, h, t_end) {
             return Err(failure(sys, o.stats, t, FailureKind::StepTooSmall(h)));
         }
-        // Stretch (by at most 1 %) or clip the step to land on t_end exactly.
-        let mut last = t + 1.01 * h >= t_end;
-        let h_step = if last { t_end - t } else { h };
+        // Stretch (by at most 1 %) or clip the step to land exactly on t_end, or on the
+        // largest time before the next breakpoint (so that no stage of the step evaluates
+        // the law after it).
+        let stop = breaks.first().map_or(t_end, |b| b.next_down());
+        let mut landing = t + 1.01 * h >= stop;
+        let h_step = if landing { stop - t } else { h };
         attempts += 1;
         let next_h = match stepper.attempt(sys, (t, h_step), h_max, &mut o.stats) {
             Ok(Attempt::Accepted { next_h }) => next_h,
@@ -353,10 +359,10 @@ pub(super) fn drive<S: Stepper>(
         };
         o.stats.steps += 1;
         o.stats.last_step = h_step;
-        let planned = if last { t_end } else { t + h_step };
-        let (t_new, switched) = match o.finish_step(sys, stepper, (t, h_step, planned)) {
+        let planned = if landing { stop } else { t + h_step };
+        let (mut t_new, switched) = match o.finish_step(sys, stepper, (t, h_step, planned)) {
             Ok(end) => {
-                last &= !end.shortened;
+                landing &= !end.shortened;
                 (end.t, end.switched)
             }
             Err((t_fail, e)) => return Err(failure(sys, o.stats, t_fail, output(e))),
@@ -368,6 +374,21 @@ pub(super) fn drive<S: Stepper>(
             o.stats.restarts += 1;
         } else {
             stepper.advance(h_step);
+        }
+        let last = landing && breaks.is_empty();
+        if let (true, Some((&tb, rest))) = (landing, breaks.split_first()) {
+            // Just before the breakpoint: report the step's end, then go on from its state
+            // at the breakpoint itself (one rounding later) under the law after it.
+            if let Err(e) = o.sink.accepted(t_new, stepper.state()) {
+                return Err(failure(sys, o.stats, t_new, output(e)));
+            }
+            y_break.copy_from_slice(stepper.state());
+            if let Err(e) = stepper.restart(sys, tb, &y_break) {
+                return Err(failure(sys, o.stats, tb, e.into()));
+            }
+            o.stats.restarts += 1;
+            breaks = rest;
+            t_new = tb;
         }
         if o.switches.active() {
             o.switches.advance();

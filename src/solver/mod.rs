@@ -271,6 +271,17 @@ pub(crate) fn abs_tolerances(sys: &FirstOrderSystem, opts: &SolverOptions) -> Ve
     q.chain(p).collect()
 }
 
+/// The problem's breakpoints ([`crate::problem::SecondOrderProblem::breakpoints`]) strictly
+/// inside `(t0, t_end)`: where a run stops, just before each, and restarts.
+pub(crate) fn breakpoints_within<'a>(sys: &FirstOrderSystem<'a>, t0: f64, t_end: f64) -> &'a [f64] {
+    let all = sys.problem().breakpoints();
+    let (a, b) = (
+        all.partition_point(|&t| t <= t0),
+        all.partition_point(|&t| t < t_end),
+    );
+    &all[a..b.max(a)]
+}
+
 /// The checks every method makes of the call before it starts: the initial state against
 /// the system, the time span and the sampling interval. The options are not checked again:
 /// they were checked once, where they were resolved (`crate::estimate::settings::resolve`,

@@ -3,8 +3,8 @@
 
 use super::sundials_newton::{DaeNewton, OdeNewton};
 use super::{
-    abs_tolerances, check_inputs, sample_times, FailureKind, Integrator, SampleSink, Solution,
-    SolveError, Stats,
+    abs_tolerances, breakpoints_within, check_inputs, sample_times, FailureKind, Integrator,
+    SampleSink, Solution, SolveError, Stats,
 };
 use crate::config::{Method, SolverOptions};
 use crate::problem::{EvalCounts, EvalError, FirstOrderSystem};
@@ -260,10 +260,13 @@ where
         Vec::new()
     };
     let atol = abs_tolerances(sys.system(), opts);
+    // A copy: `sys` is lent to the run (a few times, once per run).
+    let breakpoints = breakpoints_within(sys.system(), t0, opts.t_end).to_vec();
     let settings = Settings {
         rtol: opts.rtol,
         atol: &atol,
         t_end: opts.t_end,
+        breakpoints: &breakpoints,
         max_steps: opts.max_steps,
         initial_step: opts.initial_step,
         max_step: opts.max_step,

@@ -31,6 +31,9 @@ pub(crate) struct Settings<'a> {
     pub atol: &'a [f64],
     /// The end of the run (also the stop time: no step goes past it).
     pub t_end: f64,
+    /// Where the forces' dependence on `t` jumps, increasing, strictly between the start
+    /// and `t_end`: the run stops just before each and restarts at it.
+    pub breakpoints: &'a [f64],
     /// Steps over the whole run (SUNDIALS' own limit is per call).
     pub max_steps: u64,
     /// 0: the integrator's own choice.
@@ -50,7 +53,7 @@ pub(crate) struct Counters {
     pub last_step: f64,
     /// Sign changes of switching functions located (one per function and root).
     pub events: u64,
-    /// Restarts of the integrator at located roots (`*ReInit`).
+    /// Restarts of the integrator at located roots and at breakpoints (`*ReInit`).
     pub restarts: u64,
 }
 
@@ -332,6 +335,8 @@ pub(crate) fn solve<S: NewtonSystem, I: Package<S>>(
         data: &mut data,
         base: Counters::default(),
         roots: vec![0; switches],
+        breakpoints: settings.breakpoints,
+        stop: stop_time(settings.breakpoints.first().copied(), settings.t_end),
     };
     let result = sample(&mut run, &ctx, t0, y0, settings, samples, observer);
     drop(mem);
@@ -411,7 +416,8 @@ unsafe fn configure<S: NewtonSystem, I: Package<S>>(
             "SetLinearSolver",
         )?;
         integrator.configure(m)?;
-        call((c.set_stop_time)(m, settings.t_end), "SetStopTime")?;
+        let first_stop = stop_time(settings.breakpoints.first().copied(), settings.t_end);
+        call((c.set_stop_time)(m, first_stop), "SetStopTime")?;
         if settings.initial_step > 0.0 {
             call((c.set_init_step)(m, settings.initial_step), "SetInitStep")?;
         }
@@ -433,6 +439,12 @@ unsafe fn configure<S: NewtonSystem, I: Package<S>>(
     Ok(())
 }
 
+/// Where a run stops next: just before the next breakpoint (the largest time below it, so
+/// that the step that ends there evaluates only the law before it), or at `t_end`.
+fn stop_time(breakpoint: Option<f64>, t_end: f64) -> f64 {
+    breakpoint.map_or(t_end, f64::next_down)
+}
+
 /// A live, configured run between solver calls. Every method takes `&mut self` or
 /// `&self`, and the solver call itself is [`Run::advance`] (`&mut self`), so no callback
 /// runs while another method reads the memory or the user data.
@@ -447,6 +459,10 @@ struct Run<'r, 's, 'c, S: NewtonSystem, I> {
     base: Counters,
     /// `*GetRootInfo`'s output, one entry per switching function.
     roots: Vec<c_int>,
+    /// The breakpoints not reached yet.
+    breakpoints: &'r [f64],
+    /// The stop time set: [`stop_time`] of the next breakpoint.
+    stop: f64,
 }
 
 impl<S: NewtonSystem, I: Package<S>> Run<'_, '_, '_, S, I> {
@@ -544,20 +560,40 @@ impl<S: NewtonSystem, I: Package<S>> Run<'_, '_, '_, S, I> {
                 // cautious first-step estimate: the law changed, not the time scale (the
                 // first steps after a restart are of order 1 and the error test will
                 // shorten a step that is too long).
+                let failed = |name: &str, flag| {
+                    let prefix = I::CALLS.prefix;
+                    RunFailure::Configure(format!("{prefix}{name} failed with flag {flag}"))
+                };
                 if base.last_step > 0.0 {
                     // SAFETY: the memory is live and idle.
                     let flag = unsafe { (I::CALLS.set_init_step)(mem, base.last_step) };
                     if flag < 0 {
-                        return Err(RunFailure::Configure(format!(
-                            "{}SetInitStep failed with flag {flag}",
-                            I::CALLS.prefix
-                        )));
+                        return Err(failed("SetInitStep", flag));
                     }
+                }
+                // Set again after every `*ReInit`: SUNDIALS versions differ in whether a
+                // stop time survives it, and whether it is cleared once reached.
+                // SAFETY: the memory is live and idle.
+                let flag = unsafe { (I::CALLS.set_stop_time)(mem, self.stop) };
+                if flag < 0 {
+                    return Err(failed("SetStopTime", flag));
                 }
                 self.base = base;
                 Ok(())
             }
         }
+    }
+
+    /// Was the stop just before the next breakpoint reached at `t`? Then the breakpoint
+    /// is passed: returns it (the time to restart at) and aims the stop at the next one.
+    fn pass_breakpoint(&mut self, t: f64, t_end: f64) -> Option<f64> {
+        let (&next, rest) = self.breakpoints.split_first()?;
+        if t < self.stop {
+            return None;
+        }
+        self.breakpoints = rest;
+        self.stop = stop_time(rest.first().copied(), t_end);
+        Some(next)
     }
 
     fn outcome(&mut self) -> &CallbackRecord<S::Error> {
@@ -651,6 +687,18 @@ fn sample<S: NewtonSystem, I: Package<S>>(
         observer
             .accepted(t_reached, y)
             .map_err(|e| output(run, t_reached, e))?;
+        if let Some(tb) = run.pass_breakpoint(t_reached, settings.t_end) {
+            // The law jumps at `tb`, one rounding after the step's end: go on from there
+            // with the state reached (it moves by the rates times 1e-16 relative) under
+            // the law after it, as at a force jump. A root located at the same time needs
+            // no second restart.
+            run.restart(tb)
+                .map_err(|f| stop(run, tb, f, ctx.take_message()))?;
+            let y = run.y.as_slice();
+            observer.accepted(tb, y).map_err(|e| output(run, tb, e))?;
+            t = tb;
+            continue;
+        }
         // A root of a switch whose force is C^1 needs no restart: the integrator goes on
         // with its history (the root was located for the outputs).
         if needs_restart && t_reached < settings.t_end {

@@ -7,7 +7,8 @@ use crate::model::motion::{AxialMotion, AxialState};
 use crate::model::profile::Profile;
 
 /// Pay out at 1 m/s to 210 m, hold until 15 s, recover with a profile to 205 m.
-const PAYOUT_HOLD_RECOVER: &str = "[[motion.stage]]\nlaw = \"constant-speed\"\nv0 = 1.0\n\
+pub(super) const PAYOUT_HOLD_RECOVER: &str =
+    "[[motion.stage]]\nlaw = \"constant-speed\"\nv0 = 1.0\n\
     until_length = 210.0\n\
     [[motion.stage]]\nlaw = \"fixed\"\nuntil_time = 15.0\n\
     [[motion.stage]]\nlaw = \"profile\"\nv0 = -0.5\nmax_accel = 0.5\nmax_jerk = 0.5\n\

@@ -15,6 +15,7 @@ mod landing;
 mod length_program;
 mod mesh;
 mod one_element;
+mod rate_jumps;
 mod sea;
 mod seabed;
 mod slack;

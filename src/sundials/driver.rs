@@ -445,6 +445,15 @@ fn stop_time(breakpoint: Option<f64>, t_end: f64) -> f64 {
     breakpoint.map_or(t_end, f64::next_down)
 }
 
+/// The first step after a restart.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum FirstStep {
+    /// The step the run had reached.
+    Last,
+    /// SUNDIALS' own estimate.
+    Estimate,
+}
+
 /// A live, configured run between solver calls. Every method takes `&mut self` or
 /// `&self`, and the solver call itself is [`Run::advance`] (`&mut self`), so no callback
 /// runs while another method reads the memory or the user data.
@@ -536,7 +545,7 @@ impl<S: NewtonSystem, I: Package<S>> Run<'_, '_, '_, S, I> {
 
     /// Restart at the current `(t, y)`: the counters so far are kept in `base`, and the
     /// Jacobian is re-evaluated at the first solve (the force law changed).
-    fn restart(&mut self, t: f64) -> Result<(), RunFailure<S::Error>> {
+    fn restart(&mut self, t: f64, first: FirstStep) -> Result<(), RunFailure<S::Error>> {
         let mut base = self.counters();
         base.restarts += 1;
         let (mem, y, yp) = (self.mem, self.y.as_raw(), self.yp_raw());
@@ -556,17 +565,22 @@ impl<S: NewtonSystem, I: Package<S>> Run<'_, '_, '_, S, I> {
                 I::CALLS.prefix
             ))),
             Ok(_) => {
-                // Resume with the step size the run had reached rather than SUNDIALS'
-                // cautious first-step estimate: the law changed, not the time scale (the
-                // first steps after a restart are of order 1 and the error test will
-                // shorten a step that is too long).
+                // At a root, resume with the step size the run had reached rather than
+                // SUNDIALS' cautious first-step estimate: the law changed, not the time
+                // scale (the first steps after a restart are of order 1 and the error
+                // test will shorten a step that is too long).
                 let failed = |name: &str, flag| {
                     let prefix = I::CALLS.prefix;
                     RunFailure::Configure(format!("{prefix}{name} failed with flag {flag}"))
                 };
-                if base.last_step > 0.0 {
+                let h = match first {
+                    FirstStep::Last => base.last_step,
+                    // 0: SUNDIALS estimates it (it keeps a step set before a `*ReInit`).
+                    FirstStep::Estimate => 0.0,
+                };
+                if h > 0.0 || first == FirstStep::Estimate {
                     // SAFETY: the memory is live and idle.
-                    let flag = unsafe { (I::CALLS.set_init_step)(mem, base.last_step) };
+                    let flag = unsafe { (I::CALLS.set_init_step)(mem, h) };
                     if flag < 0 {
                         return Err(failed("SetInitStep", flag));
                     }
@@ -642,7 +656,7 @@ fn sample<S: NewtonSystem, I: Package<S>>(
             // at the same (t, y) is the cure: `*Rcheck1` at a fresh start sets a function
             // that is zero at both points aside until it leaves zero.
             root_kept_at = None;
-            run.restart(t)
+            run.restart(t, FirstStep::Last)
                 .map_err(|f| stop(run, t, f, ctx.take_message()))?;
             ctx.take_message();
             continue;
@@ -690,9 +704,10 @@ fn sample<S: NewtonSystem, I: Package<S>>(
         if let Some(tb) = run.pass_breakpoint(t_reached, settings.t_end) {
             // The law jumps at `tb`, one rounding after the step's end: go on from there
             // with the state reached (it moves by the rates times 1e-16 relative) under
-            // the law after it, as at a force jump. A root located at the same time needs
-            // no second restart.
-            run.restart(tb)
+            // the law after it, as at a force jump, but from SUNDIALS' own first step:
+            // the jump in the rates starts a transient the last step knows nothing of. A
+            // root located at the same time needs no second restart.
+            run.restart(tb, FirstStep::Estimate)
                 .map_err(|f| stop(run, tb, f, ctx.take_message()))?;
             let y = run.y.as_slice();
             observer.accepted(tb, y).map_err(|e| output(run, tb, e))?;
@@ -702,7 +717,7 @@ fn sample<S: NewtonSystem, I: Package<S>>(
         // A root of a switch whose force is C^1 needs no restart: the integrator goes on
         // with its history (the root was located for the outputs).
         if needs_restart && t_reached < settings.t_end {
-            run.restart(t_reached)
+            run.restart(t_reached, FirstStep::Last)
                 .map_err(|f| stop(run, t_reached, f, ctx.take_message()))?;
         } else if flag == ROOT_RETURN {
             root_kept_at = Some(t_reached);

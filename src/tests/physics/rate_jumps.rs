@@ -1,5 +1,5 @@
 //! A prescribed program's jumps in `l'`: every method ends a step just before each and
-//! restarts at it (docs/methods.md "Breakpoints"), and generalized-alpha then sees the kink.
+//! restarts at it (docs/methods.md, "Breakpoints"), and generalized-alpha then sees the kink.
 
 use super::length_program::PAYOUT_HOLD_RECOVER;
 use super::stages::{package, run};

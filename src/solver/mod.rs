@@ -54,7 +54,7 @@ pub struct Stats {
     #[serde(default)]
     pub events: u64,
     /// Restarts of the integrator at located switches (one per switch time: several
-    /// functions crossing together cost one).
+    /// functions crossing together cost one) and at the problem's breakpoints.
     #[serde(default)]
     pub restarts: u64,
 }

@@ -54,7 +54,7 @@ pub struct Stats {
     #[serde(default)]
     pub events: u64,
     /// Restarts of the integrator at located switches (one per switch time: several
-    /// functions crossing together cost one).
+    /// functions crossing together cost one) and at the problem's breakpoints.
     #[serde(default)]
     pub restarts: u64,
 }
@@ -269,6 +269,17 @@ pub(crate) fn abs_tolerances(sys: &FirstOrderSystem, opts: &SolverOptions) -> Ve
     let q = (0..nq).map(|i| opts.atol_q.of(problem.component(i), opts.rtol));
     let p = (0..nq).map(|i| opts.atol_p.of(problem.component(i), opts.rtol));
     q.chain(p).collect()
+}
+
+/// The problem's breakpoints ([`crate::problem::SecondOrderProblem::breakpoints`]) strictly
+/// inside `(t0, t_end)`: where a run stops, just before each, and restarts.
+pub(crate) fn breakpoints_within<'a>(sys: &FirstOrderSystem<'a>, t0: f64, t_end: f64) -> &'a [f64] {
+    let all = sys.problem().breakpoints();
+    let (a, b) = (
+        all.partition_point(|&t| t <= t0),
+        all.partition_point(|&t| t < t_end),
+    );
+    &all[a..b.max(a)]
 }
 
 /// The checks every method makes of the call before it starts: the initial state against

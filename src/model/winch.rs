@@ -9,8 +9,8 @@ pub(crate) const V_BRAKE: f64 = 1e-2;
 
 /// The time constant [s] of the speed limits' servo: the drum's acceleration toward a
 /// speed limit is at most (the speed left to it) / `T_STOP`, so it approaches the limit
-/// exponentially and does not exceed it; past it (a stop's cap falling) it decelerates
-/// at the excess over `T_STOP`.
+/// exponentially and does not exceed it; past it it decelerates at the excess over
+/// `T_STOP`, at most `max_accel`.
 pub(crate) const T_STOP: f64 = 0.02;
 
 /// Which limit shapes `l''` at an instant (none: the drum follows its equation).
@@ -100,14 +100,23 @@ impl Winch {
         ki * (self.rope_inertia * a + self.brake(dl) - integral) / (1.0 + kp)
     }
 
-    /// The largest speed toward a stop `s` metres away [m/s]: `max_speed`, or less on the
-    /// braking curve `sqrt(2 max_accel s)` that stops the drum at it (0 at and past it).
+    /// The speed limits' servo command toward a stop `s` metres away [m/s] (negative past
+    /// it): `max_speed`, or less on the braking curve, chosen so that the drum following it
+    /// with the servo's lag decelerates at most at `max_accel` and stops at the stop
+    /// (docs/model.md section 19.2). The drum keeps below the trajectory
+    /// `g(s) = sqrt(2 max_accel (s - s_0))`, `s_0 = 2 max_accel T_STOP^2`, which meets the
+    /// line `g = s / (2 T_STOP)` tangentially at `s_1 = 2 s_0`; the command is
+    /// `g - T_STOP g g'`: `g - max_accel T_STOP` on the square root, `s / (4 T_STOP)` on the
+    /// line (the critically damped servo of the held drum).
     fn cap(&self, s: f64) -> f64 {
-        // Within `2 max_accel T_STOP^2` of the stop the curve's slope would exceed the
-        // servo's `1 / T_STOP` (and make the held drum stiff): there the cap is `s / T_STOP`.
-        let s = s.max(0.0);
-        let curve = (2.0 * self.control.max_accel * s).sqrt();
-        curve.min(s / T_STOP).min(self.control.max_speed)
+        let accel = self.control.max_accel;
+        let s_1 = 4.0 * accel * T_STOP * T_STOP;
+        let command = if s <= s_1 {
+            s / (4.0 * T_STOP)
+        } else {
+            (2.0 * accel * (s - 0.5 * s_1)).sqrt() - accel * T_STOP
+        };
+        command.min(self.control.max_speed)
     }
 
     /// `l''` and the limit that set it, at time `t`, length `l`, speed `dl`, drum tension
@@ -135,9 +144,9 @@ impl Winch {
             limit = WinchLimit::Acceleration;
         }
         // The speed limits act through a servo of time constant T_STOP: beyond its cap
-        // the drum decelerates at (excess speed) / T_STOP at least. The bound is
-        // continuous in the state, so is l'' (a bang-bang switch would chatter along the
-        // limit, every step of an integrator across it).
+        // the drum decelerates at (excess speed) / T_STOP, at most max_accel. The bound
+        // is continuous in the state, so is l'' (a bang-bang switch would chatter along
+        // the limit, every step of an integrator across it).
         let kind = |cap: f64| {
             if cap < c.max_speed {
                 WinchLimit::Length
@@ -157,7 +166,9 @@ impl Winch {
             a = bound;
             limit = kind(down);
         }
-        (a, limit)
+        // The drive's limit: from a state under the braking curve the servo asks for no
+        // more (section 19.2); above it (a drum handed over too fast) it brakes at this.
+        (a.clamp(-c.max_accel, c.max_accel), limit)
     }
 }
 
@@ -203,15 +214,78 @@ mod tests {
     #[test]
     fn the_drum_stops_at_the_end_of_its_rope() {
         let w = winch();
-        // 0.5 m from the end: the braking curve allows sqrt(2 * 1 * 0.5) = 1 m/s.
-        let (a, limit) = w.acceleration(0.0, 99.5, 1.0, 1100.0, 0.0);
+        // 0.5 m from the end, on the drum's braking trajectory g = sqrt(2 * 1 * (0.5 -
+        // 8e-4)): it decelerates at max_accel; at the servo's command g - max_accel T_STOP it
+        // holds its speed (the servo's lag); faster, the drive's limit.
+        let g = (2.0 * (0.5 - 8e-4_f64)).sqrt();
+        let (a, limit) = w.acceleration(0.0, 99.5, g, 1100.0, 0.0);
         assert_eq!(limit, WinchLimit::Length);
-        assert!(a.abs() < 1e-12, "{a}");
+        assert!((a + 1.0).abs() < 1e-12, "{a}");
+        assert!(w.acceleration(0.0, 99.5, g - T_STOP, 1100.0, 0.0).0.abs() < 1e-12);
+        assert_eq!(w.acceleration(0.0, 99.5, 1.5, 1100.0, 0.0).0, -1.0);
         // At rest at the end: held (no outward acceleration), free to recover.
         assert_eq!(w.acceleration(0.0, 100.0, 0.0, 1100.0, 0.0).0, 0.0);
         assert_eq!(w.acceleration(0.0, 100.0, 0.0, 900.0, 0.0).0, -0.5);
         // And at min_length for recovery.
         assert_eq!(w.acceleration(0.0, 10.0, 0.0, 900.0, 0.0).0, 0.0);
+    }
+
+    /// A stop from `max_speed` (2 m/s, 10 m from either end) with the motor pulling the
+    /// drum at 5 times `max_accel`: the speed limits' own demand (before the drive's clip)
+    /// decelerates it at most at `max_accel`, it keeps below the braking curve
+    /// `sqrt(2 max_accel s)` and stops at the end without passing it. Without the lag's
+    /// allowance (the command `min(sqrt(2 max_accel s), s / T_STOP)`, unclipped) the demand
+    /// peaks at 2.09 `max_accel`, the drum runs 4.2 cm/s above the curve and 0.83 mm past
+    /// the end.
+    ///
+    /// Integrated by RK4 at `dt = T_STOP / 200`. On the braking trajectory the demand is
+    /// `-max_accel`, the drive's clip: the integration rides a kink of `l''` (slope
+    /// `-1 / T_STOP` in `l'` on one side, 0 on the other), where RK4's error per step is
+    /// `O(dt^2 max_accel / T_STOP)` in the speed; attracted back at `1 / T_STOP`, the
+    /// speed errs by `(dt / T_STOP)^2 max_accel T_STOP` and the demand, `1 / T_STOP` of
+    /// it, by `(dt / T_STOP)^2 max_accel` (2.5e-5; measured 1.6e-6). Lengths: `T_STOP`
+    /// times the speed's error.
+    #[test]
+    fn the_servo_stops_the_drum_within_max_accel() {
+        let w = winch();
+        let (accel, dt) = (w.control.max_accel, T_STOP / 200.0);
+        // Toward max_length (outward, N(0) = 2000 N) and toward min_length (N(0) = 0).
+        for (l0, v0, n0, toward) in [(90.0, 2.0, 2000.0, 100.0), (20.0, -2.0, 0.0, 10.0)] {
+            let sign: f64 = if toward > l0 { 1.0 } else { -1.0 };
+            let rate = |y: [f64; 2]| [y[1], w.acceleration(0.0, y[0], y[1], n0, 0.0).0];
+            let (mut y, mut hardest, mut above, mut past) = ([l0, v0], 0.0_f64, 0.0_f64, 0.0_f64);
+            for _ in 0..(12.0 / dt) as usize {
+                // The distance to the stop and the speed toward it; the servo's demand
+                // (toward it), which the motor's max_accel bounds from above.
+                let (s, u) = (sign * (toward - y[0]), sign * y[1]);
+                let demand = (w.cap(s) - u) / T_STOP;
+                hardest = hardest.max(-demand.min(accel));
+                above = above.max(u - (2.0 * accel * s.max(0.0)).sqrt());
+                past = past.max(-s);
+                let k1 = rate(y);
+                let k2 = rate([y[0] + 0.5 * dt * k1[0], y[1] + 0.5 * dt * k1[1]]);
+                let k3 = rate([y[0] + 0.5 * dt * k2[0], y[1] + 0.5 * dt * k2[1]]);
+                let k4 = rate([y[0] + dt * k3[0], y[1] + dt * k3[1]]);
+                for i in 0..2 {
+                    y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                }
+            }
+            let tol = (dt / T_STOP).powi(2) * accel * T_STOP;
+            eprintln!(
+                "stop at {toward} m: decelerated at {hardest:.9} m/s^2, {above:.3e} m/s above \
+                 the curve, {past:.3e} m past the end; at 12 s {y:?}"
+            );
+            assert!(
+                hardest <= accel + tol / T_STOP,
+                "decelerated at {hardest} m/s^2"
+            );
+            assert!(above <= tol, "{above} m/s above the braking curve");
+            assert!(past <= tol * T_STOP, "{past} m past the end");
+            assert!(
+                (y[0] - toward).abs() <= tol * T_STOP && y[1].abs() <= tol,
+                "not stopped at {toward} m: {y:?}"
+            );
+        }
     }
 
     /// The PI law: `mu l'' = (1 + kp) e + I - B`, and `I' = ki e` within the limits; at

@@ -2,7 +2,7 @@
 //! and its brake holding the drum within the deadband (docs/sea-and-winch.md, "The winch").
 
 use super::winch::{fixed_drum, history, package};
-use crate::model::winch::{T_STOP, V_BRAKE};
+use crate::model::winch::V_BRAKE;
 use crate::model::CableModel;
 use crate::run::{run_in_memory, RunOptions};
 use crate::solver::integrator_for;
@@ -30,23 +30,29 @@ fn static_drum_tension(length: f64) -> f64 {
 /// to the set point during the render (the drum would leave its limit). Tolerances: the
 /// servo approaches the speed limit as `e^(-t / T_STOP)` (1e-4 of it within 0.2 s, the
 /// window starts 2 s in) and never exceeds it, to the integration's error (`rtol` 1e-8,
-/// 1e-6 of the speed allows for its sum); it lags its braking curve by `T_STOP`, so the
-/// drum runs past the end by at most `max_speed T_STOP` (10 mm; measured 1.25 mm). The
+/// 1e-6 of the speed allows for its sum). The braking curve allows for the servo's lag
+/// (docs/model.md section 19.2): `|l''| <= max_accel` in the samples (the law's clip, to
+/// round-off) and in the means over their intervals (the speeds' error, `rtol max_speed`
+/// twice over 10 ms: 1e-6 m/s^2), and the drum does not pass `max_length`: by at most the
+/// integration's error in `l`, `rtol max_length` (2.1 um). The old curve, which did not
+/// allow for the lag, decelerated at 3.0 m/s^2 and ran 1.25 mm past the end. The
 /// summary's energies (trapezoids on the steps) against trapezoids on the 10 ms samples:
 /// the samples' error is `dt^2 / 12` of `|P''|`, `P` ringing at the rope's first axial
 /// mode (~8 rad/s), `(0.01 * 8)^2 / 12` ~ 5e-4 of the ringing's share of the power; 1e-3.
 #[test]
 fn below_the_weight_the_winch_renders_at_its_speed_limit_to_the_end_of_its_rope() {
     let (l0, max_length, max_speed) = (200.0, 210.0, 0.5);
+    // The solver's tolerance, the package's max_accel, the samples' interval.
+    let (rtol, max_accel, dt) = (1e-8, 1.5, 0.01);
     let t_set = static_drum_tension(l0) - 20000.0;
-    let output = "[output]\ninterval = 0.01\nprobes = [0.0, 1.0]\n";
+    let output = format!("[output]\ninterval = {dt}\nprobes = [0.0, 1.0]\n");
     let case = crate::case::parse(
-        &package(l0, t_set, output),
+        &package(l0, t_set, &output),
         &[
             "motion.max_speed=0.5".into(),
             "motion.max_length=210.0".into(),
             "solver.t_end=30.0".into(),
-            "solver.rtol=1e-8".into(),
+            format!("solver.rtol={rtol}"),
         ],
     )
     .unwrap_or_else(|e| panic!("{e}"));
@@ -55,7 +61,12 @@ fn below_the_weight_the_winch_renders_at_its_speed_limit_to_the_end_of_its_rope(
         .unwrap_or_else(|e| panic!("{e}"));
     let p = report.probes.as_ref().expect("kept");
     let col = |name: &str| p.column(name).unwrap_or_else(|| panic!("no {name}"));
-    let (t, l, dl, n0) = (col("t"), col("l"), col("dl"), col("N@0"));
+    let (t, l, dl, ddl, n0) = (col("t"), col("l"), col("dl"), col("ddl"), col("N@0"));
+    // The largest |l''| of the samples, and of the mean over each interval.
+    let hardest = ddl.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
+    let hardest_mean = (1..t.len())
+        .map(|k| ((dl[k] - dl[k - 1]) / (t[k] - t[k - 1])).abs())
+        .fold(0.0_f64, f64::max);
     let fastest = dl.iter().copied().fold(f64::MIN, f64::max);
     assert!(
         fastest <= max_speed * (1.0 + 1e-6),
@@ -73,7 +84,7 @@ fn below_the_weight_the_winch_renders_at_its_speed_limit_to_the_end_of_its_rope(
         "the render left its speed limit: l' = {slowest_at_the_limit} m/s"
     );
     let longest = l.iter().copied().fold(f64::MIN, f64::max);
-    let overshoot = max_speed * T_STOP;
+    let overshoot = rtol * max_length;
     let last = l.len() - 1;
     let w = report.summary.winch.as_ref().expect("a winch");
     // Trapezoids of the power's positive and negative parts on the samples.
@@ -87,8 +98,18 @@ fn below_the_weight_the_winch_renders_at_its_speed_limit_to_the_end_of_its_rope(
     eprintln!(
         "render: set {t_set:.0} N, l' at the limit >= {slowest_at_the_limit:.8} m/s (max \
          {fastest:.8}); longest {longest:.6} m, l(30 s) = {:.6} m, l' = {:.2e} m/s; \
-         summary {w:?}; sampled taken {taken:.1} J, given {given:.1} J",
-        l[last], dl[last]
+         summary {w:?}; sampled taken {taken:.1} J, given {given:.1} J; |l''| <= \
+         {hardest:.9} m/s^2 (interval means {hardest_mean:.9}), past max_length by {:.3e} m; \
+         {} steps",
+        l[last],
+        dl[last],
+        longest - max_length,
+        report.summary.stats.steps
+    );
+    assert!(
+        hardest <= max_accel * (1.0 + 1e-12)
+            && hardest_mean <= max_accel + 2.0 * rtol * max_speed / dt,
+        "|l''| = {hardest} m/s^2 (interval means {hardest_mean}) above max_accel"
     );
     assert!(
         longest <= max_length + overshoot,

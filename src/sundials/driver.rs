@@ -573,12 +573,12 @@ impl<S: NewtonSystem, I: Package<S>> Run<'_, '_, '_, S, I> {
                     let prefix = I::CALLS.prefix;
                     RunFailure::Configure(format!("{prefix}{name} failed with flag {flag}"))
                 };
-                let h = match first {
-                    FirstStep::Last => base.last_step,
+                let first_step = match first {
+                    FirstStep::Last => (base.last_step > 0.0).then_some(base.last_step),
                     // 0: SUNDIALS estimates it (it keeps a step set before a `*ReInit`).
-                    FirstStep::Estimate => 0.0,
+                    FirstStep::Estimate => Some(0.0),
                 };
-                if h > 0.0 || first == FirstStep::Estimate {
+                if let Some(h) = first_step {
                     // SAFETY: the memory is live and idle.
                     let flag = unsafe { (I::CALLS.set_init_step)(mem, h) };
                     if flag < 0 {
